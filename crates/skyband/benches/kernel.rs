@@ -1,0 +1,123 @@
+//! Points per second of the band kernel (run: `cargo bench -p skyband --bench kernel`).
+//!
+//! * the CIE 171 case 5.11 room (2 × 1 m window) with a 16 × 16 work-plane
+//!   grid at 0.85 m, under the CIE overcast and the CIE clear (type 12) skies;
+//! * generated "city" scenes of about 1k, 10k, 100k and 1M triangles (a grid
+//!   of boxes of varied heights), 64 points at street level and on façades,
+//!   so that the cost's growth with scene size is visible.
+//!
+//! All runs use the rayon pool (all cores), as `skyband points` does.
+
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+use std::time::Duration;
+
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use glam::DVec3;
+use skyband::geometry::Material;
+use skyband::sky::{Normalisation, Sky, SkyModel};
+use skyband::sun::SunPosition;
+use skyband::{Scene, SceneBuilder};
+
+fn overcast() -> Sky {
+    Sky::new(
+        SkyModel::cie_overcast(),
+        Normalisation::ZenithLuminance(1000.0),
+        None,
+    )
+    .unwrap()
+}
+
+fn room_grid() -> Vec<(DVec3, DVec3)> {
+    let mut pts = Vec::new();
+    for i in 0..16 {
+        for j in 0..16 {
+            let x = 0.125 + 0.25 * i as f64;
+            let y = 0.125 + 0.25 * j as f64;
+            pts.push((DVec3::new(x, y, 0.85), DVec3::Z));
+        }
+    }
+    pts
+}
+
+/// A city of `n × n` boxes on a 12 m pitch, 8 m footprint, heights 6–30 m.
+fn city(b: &mut SceneBuilder, n: usize) {
+    let m = b.material(Material::opaque("facade", 0.3));
+    for i in 0..n {
+        for j in 0..n {
+            let x0 = (i as f64 - n as f64 / 2.0) * 12.0 + 2.0;
+            let y0 = (j as f64 - n as f64 / 2.0) * 12.0 + 2.0;
+            let h = 6.0 + ((i * 7 + j * 13) % 9) as f64 * 3.0;
+            let (lo, hi) = (DVec3::new(x0, y0, 0.0), DVec3::new(x0 + 8.0, y0 + 8.0, h));
+            common::rect(b, DVec3::new(lo.x, lo.y, hi.z), hi, m);
+            common::rect(b, lo, DVec3::new(hi.x, lo.y, hi.z), m);
+            common::rect(b, DVec3::new(lo.x, hi.y, lo.z), hi, m);
+            common::rect(b, lo, DVec3::new(lo.x, hi.y, hi.z), m);
+            common::rect(b, DVec3::new(hi.x, lo.y, lo.z), hi, m);
+            common::rect(b, lo, DVec3::new(hi.x, hi.y, lo.z), m);
+        }
+    }
+}
+
+fn city_points() -> Vec<(DVec3, DVec3)> {
+    let mut pts = Vec::new();
+    for k in 0..32 {
+        // Street level in the 4 m gaps, and on façades facing the street.
+        let x = 1.0 + (k % 8) as f64 * 1.5 - 6.0;
+        let y = -0.5 * (k / 8) as f64;
+        pts.push((DVec3::new(x, y, 0.0), DVec3::Z));
+        pts.push((DVec3::new(2.0, x, 1.5 + (k % 5) as f64 * 2.0), -DVec3::X));
+    }
+    pts
+}
+
+fn bench_room(c: &mut Criterion) {
+    let mut g = c.benchmark_group("room_5_11_grid");
+    g.measurement_time(Duration::from_secs(5));
+    let pts = room_grid();
+    g.throughput(Throughput::Elements(pts.len() as u64));
+    let sun = SunPosition::new(60.0, 180.0);
+    let skies = [
+        ("overcast", overcast()),
+        (
+            "clear_type12",
+            Sky::new(
+                SkyModel::cie_general(12, sun).unwrap(),
+                Normalisation::ZenithLuminance(1000.0),
+                None,
+            )
+            .unwrap(),
+        ),
+    ];
+    for (name, sky) in skies {
+        let mut b = Scene::builder(sky);
+        common::room_5_11(&mut b, [1.0, 3.0, 1.0, 2.0]);
+        let scene = b.build().unwrap();
+        g.bench_function(name, |bench| {
+            bench.iter(|| scene.illuminance_many(&pts, &|_| {}))
+        });
+    }
+    g.finish();
+}
+
+fn bench_city(c: &mut Criterion) {
+    let mut g = c.benchmark_group("city");
+    g.sample_size(10);
+    g.measurement_time(Duration::from_secs(8));
+    let pts = city_points();
+    g.throughput(Throughput::Elements(pts.len() as u64));
+    for n in [9usize, 29, 91, 289] {
+        let mut b = Scene::builder(overcast());
+        city(&mut b, n);
+        let scene = b.build().unwrap();
+        let tris = scene.triangles().len();
+        g.bench_function(format!("{tris}_triangles"), |bench| {
+            bench.iter(|| scene.illuminance_many(&pts, &|_| {}))
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench_room, bench_city);
+criterion_main!(benches);

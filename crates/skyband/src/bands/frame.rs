@@ -1,0 +1,99 @@
+//! The band frame at a calculation point (design §1, "Frame and parametrisation").
+//!
+//! X is a horizontal unit axis in the surface plane, `X = normalise(Z × N)`
+//! (any horizontal axis when the surface is horizontal), `Y = N × X`. The
+//! sample plane of tilt δ ∈ [0, π] contains P and X and is spanned by X and
+//! `V(δ) = cos δ · Y + sin δ · N`; its sample line is
+//! `ω(α, δ) = cos α · X + sin α · V(δ)`, α ∈ [0, π].
+
+use glam::DVec3;
+
+/// Below this horizontal length of `Z × N` the surface counts as horizontal.
+const HORIZONTAL_EPS: f64 = 1e-12;
+
+/// Orthonormal frame (X, Y, N) at a point P.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Frame {
+    pub origin: DVec3,
+    pub x: DVec3,
+    pub y: DVec3,
+    pub n: DVec3,
+}
+
+impl Frame {
+    /// The frame at `origin` for the unit surface normal `normal`.
+    pub fn at(origin: DVec3, normal: DVec3) -> Frame {
+        let n = normal.normalize();
+        let zx = DVec3::Z.cross(n);
+        let x = if zx.length() > HORIZONTAL_EPS {
+            zx.normalize()
+        } else {
+            DVec3::X
+        };
+        let y = n.cross(x);
+        Frame { origin, x, y, n }
+    }
+
+    /// Coordinates of the world point `p` in the frame: (·X, ·Y, ·N) of p − P.
+    #[inline]
+    pub fn local(&self, p: DVec3) -> DVec3 {
+        let d = p - self.origin;
+        DVec3::new(d.dot(self.x), d.dot(self.y), d.dot(self.n))
+    }
+
+    /// The in-plane direction V(δ).
+    #[inline]
+    pub fn v(&self, delta: f64) -> DVec3 {
+        let (s, c) = delta.sin_cos();
+        self.y * c + self.n * s
+    }
+
+    /// World direction of the sample line ω(α, δ).
+    #[inline]
+    pub fn direction(&self, alpha: f64, delta: f64) -> DVec3 {
+        let (sa, ca) = alpha.sin_cos();
+        self.x * ca + self.v(delta) * sa
+    }
+
+    /// Tilt δ_h ∈ [0, π] of the sample plane that contains the horizon:
+    /// planes with δ < δ_h look at the sky, beyond it at the ground. For a
+    /// surface tilted β from horizontal, δ_h = π − β (reference sheet §0).
+    pub fn horizon_delta(&self) -> f64 {
+        let beta = self.n.z.clamp(-1.0, 1.0).acos();
+        std::f64::consts::PI - beta
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn frame_is_orthonormal_and_x_horizontal() {
+        for n in [
+            DVec3::Z,
+            -DVec3::Z,
+            DVec3::new(0.3, -0.5, 0.8).normalize(),
+            DVec3::new(1.0, 0.0, 0.0),
+            DVec3::new(0.0, -0.2, -0.9).normalize(),
+        ] {
+            let f = Frame::at(DVec3::ZERO, n);
+            assert!(f.x.z.abs() < 1e-15);
+            assert!((f.x.length() - 1.0).abs() < 1e-12 && (f.y.length() - 1.0).abs() < 1e-12);
+            assert!(f.x.dot(f.y).abs() < 1e-12 && f.x.dot(f.n).abs() < 1e-12);
+            // cos(ω, N) = sin α sin δ.
+            let (a, d) = (1.1, 0.7);
+            assert!((f.direction(a, d).dot(f.n) - a.sin() * d.sin()).abs() < 1e-12);
+            // The sample line at δ_h is horizontal.
+            let dh = f.horizon_delta();
+            assert!(f.v(dh).z.abs() < 1e-12, "{n:?}");
+            if dh > 1e-3 {
+                assert!(f.v(dh - 1e-3).z > 0.0);
+            }
+            if dh < PI - 1e-3 {
+                assert!(f.v(dh + 1e-3).z < 0.0);
+            }
+        }
+    }
+}

@@ -1,0 +1,678 @@
+//! The band-source kernel (design §1): illuminance at a point from the sky,
+//! the ground and the surfaces it sees, by sample planes.
+//!
+//! At a point P with normal N the hemisphere is swept by sample planes of
+//! tilt δ ∈ [0, π] about a horizontal axis X of the surface ([`frame`]). Each
+//! plane cuts the scene's triangles into segments; the nearest segment along
+//! each direction α of the sample line is what P sees there ([`plane`]). The
+//! density `G(δ) = ∫ L sin²α dα` over the line is integrated with the sky's
+//! luminance, the ground's or a surface's ([`integrate`]), and
+//! `E = ∫ G(δ) sin δ dδ` band by band.
+//!
+//! Beyond the paper:
+//! * bands are split exactly where the line crosses the horizon (δ_h = π − β)
+//!   and at the plane through the sun, so G is smooth inside each region;
+//! * a band is bisected while the planes at its edges and centre see
+//!   different things (a different sequence of triangle edges bounding the
+//!   open parts of the line), or while the BVH reports geometry that lies
+//!   wholly between two planes, down to [`BandSettings::max_depth`];
+//! * the planes are found by one BVH traversal per refinement level that
+//!   serves every plane of that level: a node's box covers a range of tilts
+//!   (the paper's "existing range of each object", step 3), and only the
+//!   planes inside that range descend into it.
+//!
+//! Settings (optional; the defaults need no tuning):
+//! ```toml
+//! [settings]
+//! bands = 32              # base bands over [0, π]
+//! refinement_depth = 8    # bisections where the scene changes
+//! ```
+
+pub mod frame;
+pub mod integrate;
+pub mod plane;
+
+use std::sync::OnceLock;
+
+use glam::DVec3;
+
+use crate::geometry::{MaterialKind, Node};
+use crate::Scene;
+use frame::Frame;
+use integrate::{band_weights, sin2_integral, GaussRule, LineIntegrator, GL_ORDER_ALPHA};
+use plane::{
+    alpha_of_pseudo, cut_triangle, resolve, signature_triangle, ResolveScratch, Run, Seen, Segment,
+};
+
+/// Offset along the normal for rays leaving a surface point (metres).
+pub const SURFACE_OFFSET_M: f64 = 1e-6;
+/// Triangles whose vertices all lie within this distance of the receiving
+/// plane (or behind it) cannot be seen from it (metres).
+const COPLANAR_EPS_M: f64 = 1e-9;
+/// Geometry lying wholly between two neighbouring planes forces a bisection
+/// when its tilt range is at least this fraction of the gap.
+const GAP_FEATURE_FRACTION: f64 = 1.0 / 16.0;
+/// A band whose planes see different things is bisected while its estimated
+/// quadrature error exceeds this fraction of the illuminance scale (sky plus
+/// ground light on a horizontal plane), pro rata to the band's share of the
+/// hemisphere: the estimated total error stays below 1e-5 of that scale,
+/// 0.001 percentage points of daylight factor.
+const REFINE_TOLERANCE: f64 = 1e-5;
+
+/// A band whose planes all see the same edges is still bisected while the
+/// middle plane departs from the chord of its neighbours by more than this
+/// fraction of the illuminance scale (G is then far from quadratic, as where
+/// a tall wall's visible width shrinks towards its top). A smooth sky departs
+/// by ~4e-4 over a base band, so this does not refine open sky.
+const CURVATURE_TOLERANCE: f64 = 1e-3;
+/// Vertex tilts closer than this to a band edge, or to each other, count as
+/// one (radians).
+const KINK_MERGE_RAD: f64 = 1e-7;
+/// Distance from a vertex tilt at which each side of it is evaluated
+/// (radians); the sliver between is left out, an error below 1e-8 of the
+/// band's share.
+const KINK_OFFSET_RAD: f64 = 1e-9;
+
+/// Band layout and refinement.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BandSettings {
+    /// Base bands over δ ∈ [0, π] (divided among the sky and ground regions).
+    pub base_bands: u32,
+    /// Most bisections of a base band.
+    pub max_depth: u32,
+}
+
+/// Default base band count: with bisection this meets the 1 % / 0.02 pp
+/// accuracy target of the CIE 171 cases (see the tests and the closing notes).
+pub const DEFAULT_BASE_BANDS: u32 = 32;
+/// Default refinement depth.
+pub const DEFAULT_MAX_DEPTH: u32 = 8;
+
+impl Default for BandSettings {
+    fn default() -> Self {
+        Self {
+            base_bands: DEFAULT_BASE_BANDS,
+            max_depth: DEFAULT_MAX_DEPTH,
+        }
+    }
+}
+
+/// Diffuse illuminance at a point, by where it comes from (lux).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct DiffuseParts {
+    pub sky_lux: f64,
+    pub ground_lux: f64,
+    pub surface_lux: f64,
+    /// Sample planes evaluated (a cost measure).
+    pub planes: u32,
+}
+
+/// Luminance of the scene's surfaces as seen from outside (for interreflection).
+pub trait SurfaceLuminance: Sync {
+    /// Luminance (cd/m²) of triangle `triangle` at world point `point`, on the
+    /// side facing direction `-towards_viewer`.
+    fn luminance_cd_m2(&self, triangle: u32, point: DVec3, towards_viewer: DVec3) -> f64;
+}
+
+fn alpha_rule() -> &'static GaussRule {
+    static RULE: OnceLock<GaussRule> = OnceLock::new();
+    RULE.get_or_init(|| GaussRule::new(GL_ORDER_ALPHA))
+}
+
+/// Monotone stand-in for the tilt angle φ = atan2(n, y) ∈ [0, π] of a point
+/// with n ≥ 0 (no trigonometry): 0 at +Y, 1 at +N, 2 at −Y.
+#[inline]
+fn pseudo_angle(y: f64, n: f64) -> f64 {
+    let d = y.abs() + n;
+    if d <= 0.0 {
+        1.0
+    } else {
+        1.0 - y / d
+    }
+}
+
+const FULL_RANGE: (f64, f64) = (0.0, 2.0);
+
+/// Range of pseudo tilt covered by a node's box, or `None` when it lies
+/// wholly behind the surface. Conservative.
+fn box_range(frame: &Frame, node: &Node) -> Option<(f64, f64)> {
+    let (mut ymin, mut ymax, mut nmin, mut nmax) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+    let mut pts = [(0.0, 0.0); 8];
+    for (k, c) in node.bounds.corners().iter().enumerate() {
+        let d = *c - frame.origin;
+        let (y, n) = (d.dot(frame.y), d.dot(frame.n));
+        pts[k] = (y, n);
+        ymin = ymin.min(y);
+        ymax = ymax.max(y);
+        nmin = nmin.min(n);
+        nmax = nmax.max(n);
+    }
+    if nmax <= COPLANAR_EPS_M {
+        return None;
+    }
+    if ymin <= 0.0 && ymax >= 0.0 && nmin <= 0.0 {
+        return Some(FULL_RANGE);
+    }
+    let (mut lo, mut hi) = (f64::MAX, f64::MIN);
+    for &(y, n) in &pts {
+        if n >= 0.0 {
+            let p = pseudo_angle(y, n);
+            lo = lo.min(p);
+            hi = hi.max(p);
+        }
+    }
+    if nmin < 0.0 {
+        if ymin > 0.0 {
+            lo = 0.0;
+        } else {
+            hi = 2.0;
+        }
+    }
+    Some((lo, hi))
+}
+
+/// Range of pseudo tilt covered by a triangle (local coordinates), or `None`
+/// when it cannot be seen from the surface.
+fn triangle_range(v: &[DVec3; 3]) -> Option<(f64, f64)> {
+    let nmax = v[0].z.max(v[1].z).max(v[2].z);
+    if nmax <= COPLANAR_EPS_M {
+        return None;
+    }
+    // Does the (y, n) projection contain the origin (the X axis through P)?
+    let cross = |a: DVec3, b: DVec3| a.y * b.z - a.z * b.y;
+    let (c0, c1, c2) = (cross(v[0], v[1]), cross(v[1], v[2]), cross(v[2], v[0]));
+    if (c0 >= 0.0 && c1 >= 0.0 && c2 >= 0.0) || (c0 <= 0.0 && c1 <= 0.0 && c2 <= 0.0) {
+        return Some(FULL_RANGE);
+    }
+    let (mut lo, mut hi) = (f64::MAX, f64::MIN);
+    let mut take = |y: f64, n: f64| {
+        let p = pseudo_angle(y, n);
+        lo = lo.min(p);
+        hi = hi.max(p);
+    };
+    for i in 0..3 {
+        let (a, b) = (v[i], v[(i + 1) % 3]);
+        if a.z >= 0.0 {
+            take(a.y, a.z);
+        }
+        if (a.z < 0.0) != (b.z < 0.0) {
+            let t = a.z / (a.z - b.z);
+            take(a.y + (b.y - a.y) * t, 0.0);
+        }
+    }
+    Some((lo, hi))
+}
+
+/// Whether unobstructed directions of a plane see the sky or the ground.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Region {
+    Sky,
+    Ground,
+}
+
+#[derive(Clone, Debug)]
+struct PlaneEval {
+    delta: f64,
+    cos_d: f64,
+    sin_d: f64,
+    pseudo: f64,
+    region: Region,
+    evaluated: bool,
+    /// Geometry lies wholly between this plane and the next one in the query.
+    gap_after: bool,
+    g: f64,
+    g_ground: f64,
+    g_surface: f64,
+    /// The plane's signature: `sig_len` entries of `Scratch::signatures` from `sig_start`.
+    sig_start: u32,
+    sig_len: u32,
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Band {
+    a: u32,
+    m: u32,
+    b: u32,
+    depth: u32,
+}
+
+/// Per-thread reusable buffers of the kernel.
+#[derive(Default, Debug)]
+pub struct Scratch {
+    planes: Vec<PlaneEval>,
+    bands: Vec<Band>,
+    next_bands: Vec<Band>,
+    query: Vec<u32>,
+    query_pseudo: Vec<f64>,
+    cut: Vec<(u32, Segment)>,
+    signatures: Vec<u64>,
+    signature: Vec<u64>,
+    kinks: Vec<f64>,
+    plane_segments: Vec<Segment>,
+    runs: Vec<Run>,
+    resolve: ResolveScratch,
+    stack: Vec<u32>,
+}
+
+/// The diffuse illuminance at `p` on a surface of unit normal `normal`.
+pub fn diffuse_illuminance(scene: &Scene, p: DVec3, normal: DVec3) -> DiffuseParts {
+    thread_local! {
+        static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default());
+    }
+    SCRATCH.with(|s| diffuse_illuminance_with(scene, p, normal, None, &mut s.borrow_mut()))
+}
+
+/// As [`diffuse_illuminance`], with surface luminances for interreflection and
+/// explicit scratch buffers.
+pub fn diffuse_illuminance_with(
+    scene: &Scene,
+    p: DVec3,
+    normal: DVec3,
+    surfaces: Option<&dyn SurfaceLuminance>,
+    scratch: &mut Scratch,
+) -> DiffuseParts {
+    let frame = Frame::at(p, normal);
+    let kernel = Kernel {
+        scene,
+        frame,
+        line: LineIntegrator::new(scene.sky(), alpha_rule()),
+        ground_luminance: scene.ground_luminance_cd_m2(),
+        surfaces,
+    };
+    kernel.run(scratch)
+}
+
+struct Kernel<'a> {
+    scene: &'a Scene,
+    frame: Frame,
+    line: LineIntegrator<'a>,
+    ground_luminance: f64,
+    surfaces: Option<&'a dyn SurfaceLuminance>,
+}
+
+impl Kernel<'_> {
+    fn run(&self, s: &mut Scratch) -> DiffuseParts {
+        s.planes.clear();
+        s.bands.clear();
+        s.signatures.clear();
+        let settings = self.scene.settings().bands;
+        let pi = std::f64::consts::PI;
+
+        // Region boundaries: 0, the sun's plane, the horizon, π.
+        let dh = self.frame.horizon_delta();
+        let mut cuts: Vec<(f64, f64)> = Vec::with_capacity(3);
+        cuts.push((0.0, dh));
+        cuts.push((dh, pi));
+        let mut regions: Vec<(f64, f64, Region)> = Vec::with_capacity(4);
+        for (k, &(a, b)) in cuts.iter().enumerate() {
+            if b - a <= 1e-12 {
+                continue;
+            }
+            let region = if k == 0 { Region::Sky } else { Region::Ground };
+            if region == Region::Sky {
+                if let Some(sun) = self.scene.sky().model().sun() {
+                    let l = self.frame.local(self.frame.origin + sun.direction());
+                    if l.z > 0.0 {
+                        let ds = l.z.atan2(l.y);
+                        if ds > a + 1e-9 && ds < b - 1e-9 {
+                            regions.push((a, ds, region));
+                            regions.push((ds, b, region));
+                            continue;
+                        }
+                    }
+                }
+            }
+            regions.push((a, b, region));
+        }
+        for &(a, b, region) in &regions {
+            let n = ((settings.base_bands.max(1) as f64) * (b - a) / pi)
+                .ceil()
+                .max(1.0) as usize;
+            let step = (b - a) / n as f64;
+            let mut prev = self.push_plane(s, a, region);
+            for k in 0..n {
+                let m = self.push_plane(s, a + step * (k as f64 + 0.5), region);
+                let end = if k + 1 == n {
+                    b
+                } else {
+                    a + step * (k + 1) as f64
+                };
+                let e = self.push_plane(s, end, region);
+                s.bands.push(Band {
+                    a: prev,
+                    m,
+                    b: e,
+                    depth: 0,
+                });
+                prev = e;
+            }
+        }
+
+        let scale = self.scene.sky().horizontal_illuminance_lux() + self.ground_luminance * pi;
+        let mut parts = DiffuseParts::default();
+        loop {
+            self.evaluate_level(s);
+            s.next_bands.clear();
+            let bands = std::mem::take(&mut s.bands);
+            for band in &bands {
+                let (pa, pm, pb) = (
+                    &s.planes[band.a as usize],
+                    &s.planes[band.m as usize],
+                    &s.planes[band.b as usize],
+                );
+                let sig = |q: &PlaneEval| {
+                    &s.signatures[q.sig_start as usize..(q.sig_start + q.sig_len) as usize]
+                };
+                let same = sig(pa) == sig(pm) && sig(pm) == sig(pb);
+                let gaps = pa.gap_after || pm.gap_after;
+                let total = |q: &PlaneEval| q.g + q.g_ground + q.g_surface;
+                // Deviation of the middle from the chord, over the band's weight.
+                let weight = pa.delta.cos() - pb.delta.cos();
+                let error =
+                    (total(pm) - 0.5 * (total(pa) + total(pb))).abs() * weight * (2.0 / 3.0);
+                let tolerance = if same {
+                    CURVATURE_TOLERANCE
+                } else {
+                    REFINE_TOLERANCE
+                };
+                let small = error <= tolerance * scale * weight * 0.5;
+                if (!gaps && small) || band.depth >= settings.max_depth {
+                    let w = band_weights(pa.delta, pb.delta);
+                    let acc =
+                        |f: &dyn Fn(&PlaneEval) -> f64| w[0] * f(pa) + w[1] * f(pm) + w[2] * f(pb);
+                    parts.sky_lux += acc(&|q| q.g);
+                    parts.ground_lux += acc(&|q| q.g_ground);
+                    parts.surface_lux += acc(&|q| q.g_surface);
+                    continue;
+                }
+                let region = pa.region;
+                let (da, dm, db) = (pa.delta, pm.delta, pb.delta);
+                let depth = band.depth + 1;
+                // Where the planes see different edges, G changes form at the
+                // tilts of the vertices of the triangles that bound the open
+                // parts (a kink, or a jump where an edge lies in a sample
+                // plane): split there exactly, evaluating each side a hair
+                // away from the vertex, unless geometry hides between planes.
+                s.kinks.clear();
+                let (mut start_kink, mut end_kink) = (false, false);
+                if !gaps && !same {
+                    for q in [pa, pm, pb] {
+                        for &entry in sig(q) {
+                            let Some(t) = signature_triangle(entry) else {
+                                continue;
+                            };
+                            for v in self.scene.triangles()[t as usize].vertices {
+                                let l = self.frame.local(v);
+                                if l.z <= COPLANAR_EPS_M {
+                                    continue;
+                                }
+                                let d = l.z.atan2(l.y);
+                                if (d - da).abs() <= KINK_MERGE_RAD {
+                                    start_kink = true;
+                                } else if (d - db).abs() <= KINK_MERGE_RAD {
+                                    end_kink = true;
+                                } else if d > da && d < db {
+                                    s.kinks.push(d);
+                                }
+                            }
+                        }
+                    }
+                }
+                if !s.kinks.is_empty() || start_kink || end_kink {
+                    s.kinks.sort_by(|x, y| x.total_cmp(y));
+                    s.kinks.dedup_by(|x, y| *x - *y <= KINK_MERGE_RAD);
+                    let kinks = std::mem::take(&mut s.kinks);
+                    let count = kinks.len() + 1;
+                    for k in 0..count {
+                        let lo = if k == 0 { da } else { kinks[k - 1] };
+                        let hi = if k == count - 1 { db } else { kinks[k] };
+                        let left = if k == 0 && !start_kink {
+                            band.a
+                        } else {
+                            self.push_plane(s, lo + KINK_OFFSET_RAD, region)
+                        };
+                        let mid = self.push_plane(s, 0.5 * (lo + hi), region);
+                        let right = if k == count - 1 && !end_kink {
+                            band.b
+                        } else {
+                            self.push_plane(s, hi - KINK_OFFSET_RAD, region)
+                        };
+                        s.next_bands.push(Band {
+                            a: left,
+                            m: mid,
+                            b: right,
+                            depth,
+                        });
+                    }
+                    s.kinks = kinks;
+                    continue;
+                }
+                let m1 = self.push_plane(s, 0.5 * (da + dm), region);
+                let m2 = self.push_plane(s, 0.5 * (dm + db), region);
+                s.next_bands.push(Band {
+                    a: band.a,
+                    m: m1,
+                    b: band.m,
+                    depth,
+                });
+                s.next_bands.push(Band {
+                    a: band.m,
+                    m: m2,
+                    b: band.b,
+                    depth,
+                });
+            }
+            s.bands = bands;
+            std::mem::swap(&mut s.bands, &mut s.next_bands);
+            if s.bands.is_empty() {
+                break;
+            }
+        }
+        parts.planes = s.planes.iter().filter(|p| p.evaluated).count() as u32;
+        parts
+    }
+
+    fn push_plane(&self, s: &mut Scratch, delta: f64, region: Region) -> u32 {
+        let (sd, cd) = delta.sin_cos();
+        s.planes.push(PlaneEval {
+            delta,
+            cos_d: cd,
+            sin_d: sd,
+            pseudo: pseudo_angle(cd, sd.max(0.0)),
+            region,
+            evaluated: false,
+            gap_after: false,
+            g: 0.0,
+            g_ground: 0.0,
+            g_surface: 0.0,
+            sig_start: 0,
+            sig_len: 0,
+        });
+        (s.planes.len() - 1) as u32
+    }
+
+    /// Finds the segments of every unevaluated plane of the active bands in one
+    /// BVH traversal, then resolves and integrates each plane.
+    fn evaluate_level(&self, s: &mut Scratch) {
+        s.query.clear();
+        for b in &s.bands {
+            s.query.extend([b.a, b.m, b.b]);
+        }
+        s.query.sort_unstable();
+        s.query.dedup();
+        {
+            let planes = &s.planes;
+            s.query.sort_by(|&i, &j| {
+                planes[i as usize]
+                    .pseudo
+                    .total_cmp(&planes[j as usize].pseudo)
+                    .then(i.cmp(&j))
+            });
+        }
+        s.query_pseudo.clear();
+        s.query_pseudo
+            .extend(s.query.iter().map(|&i| s.planes[i as usize].pseudo));
+        for &i in &s.query {
+            s.planes[i as usize].gap_after = false;
+        }
+        s.cut.clear();
+        self.traverse(s);
+        // Group segments by plane (stable: traversal order is deterministic).
+        s.cut.sort_by_key(|c| c.0);
+        let mut k = 0;
+        let query = std::mem::take(&mut s.query);
+        let mut plane_ids: Vec<u32> = query
+            .iter()
+            .copied()
+            .filter(|&i| !s.planes[i as usize].evaluated)
+            .collect();
+        plane_ids.sort_unstable();
+        for &pi in &plane_ids {
+            s.plane_segments.clear();
+            while k < s.cut.len() && s.cut[k].0 < pi {
+                k += 1;
+            }
+            while k < s.cut.len() && s.cut[k].0 == pi {
+                s.plane_segments.push(s.cut[k].1);
+                k += 1;
+            }
+            resolve(
+                &s.plane_segments,
+                &mut s.resolve,
+                &mut s.runs,
+                &mut s.signature,
+            );
+            let plane = &s.planes[pi as usize];
+            let (g, gg, gs) =
+                self.integrate_plane(plane.delta, plane.region, &s.runs, &s.plane_segments);
+            let plane = &mut s.planes[pi as usize];
+            plane.sig_start = s.signatures.len() as u32;
+            plane.sig_len = s.signature.len() as u32;
+            s.signatures.extend_from_slice(&s.signature);
+            plane.g = g;
+            plane.g_ground = gg;
+            plane.g_surface = gs;
+            plane.evaluated = true;
+        }
+        s.query = query;
+    }
+
+    /// G(δ) split into sky, ground and surface parts (cd/m² · rad).
+    fn integrate_plane(
+        &self,
+        delta: f64,
+        region: Region,
+        runs: &[Run],
+        segments: &[Segment],
+    ) -> (f64, f64, f64) {
+        let (mut sky, mut ground, mut surface) = (0.0, 0.0, 0.0);
+        for r in runs {
+            match r.seen {
+                Seen::Open => {
+                    let (a0, a1) = (alpha_of_pseudo(r.p0), alpha_of_pseudo(r.p1));
+                    match region {
+                        Region::Sky => {
+                            sky += r.transmittance * self.line.sky(&self.frame, delta, a0, a1)
+                        }
+                        Region::Ground => {
+                            ground += r.transmittance
+                                * self.ground_luminance
+                                * (sin2_integral(a1) - sin2_integral(a0))
+                        }
+                    }
+                }
+                Seen::Surface(tri) => {
+                    if let Some(lum) = self.surfaces {
+                        let (a0, a1) = (alpha_of_pseudo(r.p0), alpha_of_pseudo(r.p1));
+                        let seg = &segments[r.segment as usize];
+                        let rule = alpha_rule();
+                        surface += r.transmittance
+                            * rule.integrate(a0, a1, |alpha| {
+                                let w = self.frame.direction(alpha, delta);
+                                let t = seg.depth(alpha);
+                                let sa = alpha.sin();
+                                lum.luminance_cd_m2(tri, self.frame.origin + w * t, w) * sa * sa
+                            });
+                    }
+                }
+            }
+        }
+        (sky, ground, surface)
+    }
+
+    fn traverse(&self, s: &mut Scratch) {
+        let bvh = self.scene.bvh();
+        if bvh.nodes.is_empty() {
+            return;
+        }
+        let tris = self.scene.triangles();
+        let materials = self.scene.materials();
+        s.stack.clear();
+        s.stack.push(0);
+        while let Some(ni) = s.stack.pop() {
+            let node = &bvh.nodes[ni as usize];
+            let Some((lo, hi)) = box_range(&self.frame, node) else {
+                continue;
+            };
+            let Some((i0, i1)) = self.planes_in(s, lo, hi) else {
+                continue;
+            };
+            if !node.is_leaf() {
+                s.stack.push(node.first + 1);
+                s.stack.push(node.first);
+                continue;
+            }
+            let _ = (i0, i1);
+            for &ti in bvh.leaf_triangles(node) {
+                let tri = &tris[ti as usize];
+                let v = [
+                    self.frame.local(tri.vertices[0]),
+                    self.frame.local(tri.vertices[1]),
+                    self.frame.local(tri.vertices[2]),
+                ];
+                let Some((lo, hi)) = triangle_range(&v) else {
+                    continue;
+                };
+                let Some((j0, j1)) = self.planes_in(s, lo, hi) else {
+                    continue;
+                };
+                let glass = match materials[tri.material as usize].kind {
+                    MaterialKind::Glass {
+                        normal_transmittance,
+                    } => Some(normal_transmittance),
+                    _ => None,
+                };
+                for q in j0..=j1 {
+                    let pi = s.query[q];
+                    let plane = &s.planes[pi as usize];
+                    if plane.evaluated {
+                        continue;
+                    }
+                    if let Some(seg) = cut_triangle(ti, &v, plane.cos_d, plane.sin_d, glass) {
+                        s.cut.push((pi, seg));
+                    }
+                }
+            }
+        }
+    }
+
+    /// Query positions of the planes with pseudo tilt in [lo, hi]; `None` when
+    /// there are none (then geometry that big in a gap flags the gap).
+    fn planes_in(&self, s: &mut Scratch, lo: f64, hi: f64) -> Option<(usize, usize)> {
+        let qp = &s.query_pseudo;
+        let i0 = qp.partition_point(|&p| p < lo);
+        let i1 = qp.partition_point(|&p| p <= hi);
+        if i0 < i1 {
+            return Some((i0, i1 - 1));
+        }
+        // Wholly inside the gap between query[i0 − 1] and query[i0].
+        if i0 > 0 && i0 < qp.len() {
+            let gap = qp[i0] - qp[i0 - 1];
+            if hi - lo >= GAP_FEATURE_FRACTION * gap {
+                let pi = s.query[i0 - 1];
+                s.planes[pi as usize].gap_after = true;
+            }
+        }
+        None
+    }
+}

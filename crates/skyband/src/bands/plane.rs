@@ -1,0 +1,408 @@
+//! Visibility along one sample plane: the 2-D hidden-line elimination of the
+//! paper's step 5-iii, for arbitrary triangles.
+//!
+//! Every triangle that crosses the sample plane leaves a segment in it. In the
+//! plane's own coordinates `(a, b)` — `a` along X, `b` along V(δ) — the sample
+//! line is the upper half circle, so each segment is clipped to `b ≥ 0` and
+//! spans an interval of α = atan2(b, a). Sweeping α, the nearest opaque
+//! segment is what the point sees; where none covers α the line is open (sky
+//! or ground), possibly through glass.
+
+use glam::DVec3;
+
+/// How a segment endpoint arose: the plane cut edge 0 (v0v1), 1 (v1v2) or
+/// 2 (v2v0); passed through vertex 0, 1 or 2 (codes 3–5); or was clipped at
+/// the surface plane, b = 0 (code 6). Signatures compare these to tell when
+/// neighbouring sample planes see different things.
+pub type EdgeCode = u8;
+pub const EDGE_CLIPPED: EdgeCode = 6;
+
+/// Shortest extent of a segment that counts (pseudo angle, ≈ radians).
+const MIN_SEGMENT_SPAN: f64 = 1e-13;
+/// Shortest elementary interval that is resolved (pseudo angle).
+const MIN_INTERVAL: f64 = 1e-13;
+
+/// Monotone stand-in for α = atan2(b, a) ∈ [0, π] with b ≥ 0, free of
+/// trigonometry: 0 along +X, 1 along V, 2 along −X.
+#[inline]
+pub fn pseudo_alpha(a: f64, b: f64) -> f64 {
+    let d = a.abs() + b;
+    if d <= 0.0 {
+        0.0
+    } else {
+        1.0 - a / d
+    }
+}
+
+/// A (not normalised) direction (a, b) whose pseudo angle is `p`.
+#[inline]
+pub fn pseudo_direction(p: f64) -> [f64; 2] {
+    if p <= 1.0 {
+        [1.0 - p, p]
+    } else {
+        [1.0 - p, 2.0 - p]
+    }
+}
+
+/// The true angle α of pseudo angle `p`.
+#[inline]
+pub fn alpha_of_pseudo(p: f64) -> f64 {
+    let [a, b] = pseudo_direction(p);
+    b.atan2(a)
+}
+
+/// Signature entry kinds (top two bits). A boundary entry is
+/// `triangle << 8 | edge << 1 | opens`, where `opens` is 1 when the line
+/// becomes open there.
+pub const SIGNATURE_KIND_MASK: u64 = 3 << 62;
+pub const SIGNATURE_BOUNDARY: u64 = 0;
+pub const SIGNATURE_GLASS: u64 = 1 << 62;
+pub const SIGNATURE_ENDS: u64 = 2 << 62;
+
+/// The triangle named by a boundary entry of a signature.
+#[inline]
+pub fn signature_triangle(entry: u64) -> Option<u32> {
+    (entry & SIGNATURE_KIND_MASK == SIGNATURE_BOUNDARY).then_some((entry >> 8) as u32)
+}
+
+/// A triangle's trace in a sample plane.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Segment {
+    pub triangle: u32,
+    /// Endpoints in plane coordinates (a, b), ordered by α.
+    pub q0: [f64; 2],
+    pub q1: [f64; 2],
+    /// Pseudo angles ([`pseudo_alpha`]) of the endpoints, p0 < p1.
+    pub p0: f64,
+    pub p1: f64,
+    pub edge0: EdgeCode,
+    pub edge1: EdgeCode,
+    /// `None` for an opaque surface, `Some(τ)` for glass of transmittance τ.
+    pub glass: Option<f64>,
+}
+
+impl Segment {
+    /// Distance from P along direction α to the segment's line.
+    #[inline]
+    pub fn depth(&self, alpha: f64) -> f64 {
+        let (s, c) = alpha.sin_cos();
+        self.depth_along([c, s])
+    }
+
+    /// Distance to the segment's line along the direction (c, s), in units
+    /// of that direction's length (so depths along one direction compare).
+    #[inline]
+    pub fn depth_along(&self, [c, s]: [f64; 2]) -> f64 {
+        let d = [self.q1[0] - self.q0[0], self.q1[1] - self.q0[1]];
+        let num = self.q0[0] * d[1] - self.q0[1] * d[0];
+        let den = c * d[1] - s * d[0];
+        if den.abs() < 1e-300 {
+            // Radial segment: its nearer end.
+            (self.q0[0].hypot(self.q0[1])).min(self.q1[0].hypot(self.q1[1]))
+        } else {
+            num / den
+        }
+    }
+}
+
+/// Cuts the triangle with local vertex coordinates `v` (each (x, y, n) in the
+/// point's frame) by the sample plane of tilt δ (`cos_d`, `sin_d`); returns the
+/// part of the trace with b ≥ 0.
+pub fn cut_triangle(
+    triangle: u32,
+    v: &[DVec3; 3],
+    cos_d: f64,
+    sin_d: f64,
+    glass: Option<f64>,
+) -> Option<Segment> {
+    // Signed distance to the plane along its normal W = −sin δ Y + cos δ N.
+    let d = [
+        -sin_d * v[0].y + cos_d * v[0].z,
+        -sin_d * v[1].y + cos_d * v[1].z,
+        -sin_d * v[2].y + cos_d * v[2].z,
+    ];
+    if d[0] == 0.0 && d[1] == 0.0 && d[2] == 0.0 {
+        return None; // the triangle lies in the sample plane
+    }
+    let mut pts: [(DVec3, EdgeCode); 3] = [(DVec3::ZERO, 0); 3];
+    let mut k = 0;
+    for i in 0..3 {
+        if d[i] == 0.0 {
+            pts[k] = (v[i], 3 + i as EdgeCode);
+            k += 1;
+        }
+    }
+    for i in 0..3 {
+        let j = (i + 1) % 3;
+        if (d[i] < 0.0 && d[j] > 0.0) || (d[i] > 0.0 && d[j] < 0.0) {
+            if k == 3 {
+                break;
+            }
+            let t = d[i] / (d[i] - d[j]);
+            pts[k] = (v[i] + (v[j] - v[i]) * t, i as EdgeCode);
+            k += 1;
+        }
+    }
+    if k < 2 {
+        return None;
+    }
+    let to_plane = |p: DVec3| [p.x, p.y * cos_d + p.z * sin_d];
+    let (mut p0, mut e0) = (to_plane(pts[0].0), pts[0].1);
+    let (mut p1, mut e1) = (to_plane(pts[1].0), pts[1].1);
+    // Clip to the half plane in front of the surface, b ≥ 0.
+    if p0[1] < 0.0 && p1[1] < 0.0 {
+        return None;
+    }
+    if p0[1] < 0.0 || p1[1] < 0.0 {
+        let t = p0[1] / (p0[1] - p1[1]);
+        let c = [p0[0] + (p1[0] - p0[0]) * t, 0.0];
+        if p0[1] < 0.0 {
+            p0 = c;
+            e0 = EDGE_CLIPPED;
+        } else {
+            p1 = c;
+            e1 = EDGE_CLIPPED;
+        }
+    }
+    let mut a0 = pseudo_alpha(p0[0], p0[1]);
+    let mut a1 = pseudo_alpha(p1[0], p1[1]);
+    if a0 > a1 {
+        std::mem::swap(&mut a0, &mut a1);
+        std::mem::swap(&mut p0, &mut p1);
+        std::mem::swap(&mut e0, &mut e1);
+    }
+    if a1 - a0 < MIN_SEGMENT_SPAN {
+        return None;
+    }
+    Some(Segment {
+        triangle,
+        q0: p0,
+        q1: p1,
+        p0: a0,
+        p1: a1,
+        edge0: e0,
+        edge1: e1,
+        glass,
+    })
+}
+
+/// What a run of the sample line sees.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Seen {
+    /// Nothing opaque: the sky or the ground, whichever the plane looks at.
+    Open,
+    /// The opaque triangle with this index.
+    Surface(u32),
+}
+
+/// A maximal interval of the sample line that sees one thing, in pseudo
+/// angles ([`pseudo_alpha`]; [`alpha_of_pseudo`] gives radians).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Run {
+    pub p0: f64,
+    pub p1: f64,
+    pub seen: Seen,
+    /// Product of the transmittances of the glass in front (1 with none).
+    pub transmittance: f64,
+    /// Index of the segment seen (into the plane's segment list), for surfaces.
+    pub segment: u32,
+}
+
+/// Reusable buffers for [`resolve`].
+#[derive(Default, Debug)]
+pub struct ResolveScratch {
+    events: Vec<f64>,
+    order: Vec<u32>,
+    active: Vec<u32>,
+}
+
+/// Resolves the segments of one plane into runs along α ∈ [0, π] and writes
+/// the plane's *signature*: the sequence of open/surface transitions, each
+/// named by the triangle edge that makes it (and glass boundaries). Two planes
+/// with equal signatures see the same things bounded by the same edges, so the
+/// illuminance varies smoothly between them.
+pub fn resolve(
+    segments: &[Segment],
+    scratch: &mut ResolveScratch,
+    runs: &mut Vec<Run>,
+    signature: &mut Vec<u64>,
+) {
+    runs.clear();
+    signature.clear();
+    let (p_first, p_last) = (0.0, 2.0);
+    if segments.is_empty() {
+        runs.push(Run {
+            p0: 0.0,
+            p1: 2.0,
+            seen: Seen::Open,
+            transmittance: 1.0,
+            segment: u32::MAX,
+        });
+        return;
+    }
+    let ev = &mut scratch.events;
+    ev.clear();
+    ev.push(p_first);
+    ev.push(p_last);
+    for s in segments {
+        ev.push(s.p0);
+        ev.push(s.p1);
+    }
+    ev.sort_unstable_by(|a, b| a.total_cmp(b));
+    ev.dedup();
+    let order = &mut scratch.order;
+    order.clear();
+    order.extend(0..segments.len() as u32);
+    order.sort_by(|&i, &j| {
+        let (a, b) = (&segments[i as usize], &segments[j as usize]);
+        a.p0.total_cmp(&b.p0).then(a.triangle.cmp(&b.triangle))
+    });
+    let active = &mut scratch.active;
+    active.clear();
+    let mut next = 0usize;
+    for w in 0..ev.len() - 1 {
+        let (lo, hi) = (ev[w], ev[w + 1]);
+        if hi - lo < MIN_INTERVAL {
+            continue;
+        }
+        while next < order.len() && segments[order[next] as usize].p0 <= lo {
+            active.push(order[next]);
+            next += 1;
+        }
+        active.retain(|&i| segments[i as usize].p1 >= hi);
+        let mid = pseudo_direction(0.5 * (lo + hi));
+        let mut best: Option<(f64, u32)> = None;
+        for &i in active.iter() {
+            let s = &segments[i as usize];
+            if s.glass.is_none() {
+                let t = s.depth_along(mid);
+                if best.is_none_or(|(bt, bi)| {
+                    t < bt || (t == bt && s.triangle < segments[bi as usize].triangle)
+                }) {
+                    best = Some((t, i));
+                }
+            }
+        }
+        let mut tau = 1.0;
+        for &i in active.iter() {
+            let s = &segments[i as usize];
+            if let Some(g) = s.glass {
+                if best.is_none_or(|(bt, _)| s.depth_along(mid) < bt) {
+                    tau *= g;
+                }
+            }
+        }
+        let (seen, seg) = match best {
+            Some((_, i)) => (Seen::Surface(segments[i as usize].triangle), i),
+            None => (Seen::Open, u32::MAX),
+        };
+        match runs.last_mut() {
+            Some(r) if r.seen == seen && r.transmittance == tau && r.p1 == lo => r.p1 = hi,
+            _ => runs.push(Run {
+                p0: lo,
+                p1: hi,
+                seen,
+                transmittance: tau,
+                segment: seg,
+            }),
+        }
+    }
+    // Signature: transitions between open and surface runs, by the edge that
+    // makes them; changes of transmittance within open runs, by the glass edge.
+    let key = |s: &Segment, e: EdgeCode| ((s.triangle as u64) << 8) | ((e as u64) << 1);
+    let mut prev_open: Option<bool> = None;
+    for (k, r) in runs.iter().enumerate() {
+        let open = matches!(r.seen, Seen::Open);
+        if let Some(po) = prev_open {
+            if po != open {
+                let edge = if open {
+                    let s = &segments[runs[k - 1].segment as usize];
+                    key(s, s.edge1)
+                } else {
+                    let s = &segments[r.segment as usize];
+                    key(s, s.edge0)
+                };
+                signature.push(edge | open as u64);
+            } else if open && runs[k - 1].transmittance != r.transmittance {
+                signature.push(SIGNATURE_GLASS | (r.transmittance.to_bits() >> 2));
+            }
+        }
+        prev_open = Some(open);
+    }
+    if let (Some(first), Some(last)) = (runs.first(), runs.last()) {
+        // Record whether the ends of the line are open, so an occluder that
+        // grows over an end is noticed.
+        signature.push(
+            SIGNATURE_ENDS
+                | matches!(first.seen, Seen::Open) as u64
+                | (2 * matches!(last.seen, Seen::Open) as u64),
+        );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn seg(t: u32, q0: [f64; 2], q1: [f64; 2]) -> Segment {
+        let (a0, a1) = (pseudo_alpha(q0[0], q0[1]), pseudo_alpha(q1[0], q1[1]));
+        Segment {
+            triangle: t,
+            q0,
+            q1,
+            p0: a0,
+            p1: a1,
+            edge0: 0,
+            edge1: 1,
+            glass: None,
+        }
+    }
+
+    #[test]
+    fn nearer_segment_hides_farther_one() {
+        // Far segment spans α ∈ [45°, 135°]; a near one spans [80°, 100°].
+        let far = seg(0, [10.0, 10.0], [-10.0, 10.0]);
+        let a = 80f64.to_radians();
+        let b = 100f64.to_radians();
+        let near = seg(1, [a.cos(), a.sin()], [b.cos(), b.sin()]);
+        let mut runs = Vec::new();
+        let mut sig = Vec::new();
+        resolve(
+            &[far, near],
+            &mut ResolveScratch::default(),
+            &mut runs,
+            &mut sig,
+        );
+        let seen: Vec<_> = runs.iter().map(|r| r.seen).collect();
+        assert_eq!(
+            seen,
+            vec![
+                Seen::Open,
+                Seen::Surface(0),
+                Seen::Surface(1),
+                Seen::Surface(0),
+                Seen::Open
+            ]
+        );
+        assert!((alpha_of_pseudo(runs[2].p0) - a).abs() < 1e-12);
+        assert!((alpha_of_pseudo(runs[2].p1) - b).abs() < 1e-12);
+        // Two open/surface transitions plus the end record.
+        assert_eq!(sig.len(), 3);
+    }
+
+    #[test]
+    fn cut_gives_the_trace_of_a_vertical_wall() {
+        // Wall in the plane y = 2 (in front of a horizontal point), n from 0 to 3.
+        let v = [
+            DVec3::new(-1.0, 2.0, 0.0),
+            DVec3::new(1.0, 2.0, 0.0),
+            DVec3::new(0.0, 2.0, 3.0),
+        ];
+        let d = 45f64.to_radians();
+        let s = cut_triangle(7, &v, d.cos(), d.sin(), None).unwrap();
+        // The plane at 45° meets y = 2 at n = 2: b = 2√2, a ∈ [−1/3, 1/3].
+        assert!((s.q0[1] - 2.0 * 2f64.sqrt()).abs() < 1e-12);
+        assert!((s.q0[0].abs() - 1.0 / 3.0).abs() < 1e-12);
+        assert!(s.p0 < 1.0 && s.p1 > 1.0);
+    }
+}

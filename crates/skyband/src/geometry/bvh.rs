@@ -1,0 +1,463 @@
+//! A bounding-volume hierarchy over the scene's triangles.
+//!
+//! Built once per scene by binned surface-area-heuristic splits
+//! (deterministic: the same triangles give the same tree). It answers
+//! ray queries here (shadow rays, primary rays) and exposes its nodes so the
+//! band kernel can traverse it with its own test, the range of sample-plane
+//! tilts a node's box covers (see [`crate::bands`]).
+
+use glam::DVec3;
+
+use super::{Material, MaterialKind, Triangle};
+
+/// Most triangles in a leaf.
+const MAX_LEAF_TRIANGLES: usize = 4;
+/// Number of bins per axis for the SAH split search.
+const SAH_BINS: usize = 16;
+/// Relative cost of a ray–box test against a ray–triangle test (SAH).
+const SAH_TRAVERSAL_COST: f64 = 1.0;
+
+/// Axis-aligned box.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Aabb {
+    pub min: DVec3,
+    pub max: DVec3,
+}
+
+impl Aabb {
+    pub const EMPTY: Aabb = Aabb {
+        min: DVec3::splat(f64::INFINITY),
+        max: DVec3::splat(f64::NEG_INFINITY),
+    };
+
+    pub fn grow_point(&mut self, p: DVec3) {
+        self.min = self.min.min(p);
+        self.max = self.max.max(p);
+    }
+
+    pub fn grow(&mut self, b: &Aabb) {
+        self.min = self.min.min(b.min);
+        self.max = self.max.max(b.max);
+    }
+
+    pub fn of_triangle(t: &Triangle) -> Aabb {
+        let mut b = Aabb::EMPTY;
+        for v in t.vertices {
+            b.grow_point(v);
+        }
+        b
+    }
+
+    pub fn half_area(&self) -> f64 {
+        let d = (self.max - self.min).max(DVec3::ZERO);
+        d.x * d.y + d.y * d.z + d.z * d.x
+    }
+
+    pub fn corners(&self) -> [DVec3; 8] {
+        let (a, b) = (self.min, self.max);
+        [
+            DVec3::new(a.x, a.y, a.z),
+            DVec3::new(b.x, a.y, a.z),
+            DVec3::new(a.x, b.y, a.z),
+            DVec3::new(b.x, b.y, a.z),
+            DVec3::new(a.x, a.y, b.z),
+            DVec3::new(b.x, a.y, b.z),
+            DVec3::new(a.x, b.y, b.z),
+            DVec3::new(b.x, b.y, b.z),
+        ]
+    }
+
+    /// Ray–box slab test; returns the entry distance if the ray hits within
+    /// `t_max`. Axes along which the ray does not move are tested directly, so
+    /// rays starting on a slab face are handled exactly.
+    #[inline]
+    fn hit(&self, origin: DVec3, inv_dir: DVec3, t_max: f64) -> Option<f64> {
+        let mut enter = 0.0f64;
+        let mut exit = t_max;
+        for k in 0..3 {
+            let (o, inv) = (origin[k], inv_dir[k]);
+            if inv.is_infinite() {
+                if o < self.min[k] || o > self.max[k] {
+                    return None;
+                }
+                continue;
+            }
+            let t0 = (self.min[k] - o) * inv;
+            let t1 = (self.max[k] - o) * inv;
+            enter = enter.max(t0.min(t1));
+            exit = exit.min(t0.max(t1));
+        }
+        (enter <= exit).then_some(enter)
+    }
+}
+
+/// A node: an inner node has `count == 0` and children `first` and `first + 1`;
+/// a leaf holds `count` triangle indices starting at `first` in [`Bvh::indices`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Node {
+    pub bounds: Aabb,
+    pub first: u32,
+    pub count: u32,
+}
+
+impl Node {
+    pub fn is_leaf(&self) -> bool {
+        self.count > 0
+    }
+}
+
+/// The hierarchy; node 0 is the root (absent for an empty scene).
+#[derive(Clone, Debug, Default)]
+pub struct Bvh {
+    pub nodes: Vec<Node>,
+    pub indices: Vec<u32>,
+}
+
+/// The nearest hit of a ray.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RayHit {
+    pub t: f64,
+    pub triangle: u32,
+    /// Barycentric coordinates of the hit (weights of vertices 1 and 2).
+    pub u: f64,
+    pub v: f64,
+}
+
+/// Möller–Trumbore ray–triangle intersection; returns (t, u, v).
+#[inline]
+pub fn intersect_triangle(t: &Triangle, origin: DVec3, dir: DVec3) -> Option<(f64, f64, f64)> {
+    let [a, b, c] = t.vertices;
+    let e1 = b - a;
+    let e2 = c - a;
+    let p = dir.cross(e2);
+    let det = e1.dot(p);
+    if det.abs() < 1e-300 {
+        return None;
+    }
+    let inv = 1.0 / det;
+    let s = origin - a;
+    let u = s.dot(p) * inv;
+    if !(0.0..=1.0).contains(&u) {
+        return None;
+    }
+    let q = s.cross(e1);
+    let v = dir.dot(q) * inv;
+    if v < 0.0 || u + v > 1.0 {
+        return None;
+    }
+    let dist = e2.dot(q) * inv;
+    (dist > 0.0).then_some((dist, u, v))
+}
+
+struct BuildItem {
+    bounds: Aabb,
+    centroid: DVec3,
+    index: u32,
+}
+
+impl Bvh {
+    /// Builds the hierarchy over `triangles`.
+    pub fn build(triangles: &[Triangle]) -> Bvh {
+        let mut items: Vec<BuildItem> = triangles
+            .iter()
+            .enumerate()
+            .map(|(i, t)| {
+                let bounds = Aabb::of_triangle(t);
+                BuildItem {
+                    bounds,
+                    centroid: (bounds.min + bounds.max) * 0.5,
+                    index: i as u32,
+                }
+            })
+            .collect();
+        let mut bvh = Bvh::default();
+        if items.is_empty() {
+            return bvh;
+        }
+        bvh.nodes.push(Node {
+            bounds: Aabb::EMPTY,
+            first: 0,
+            count: 0,
+        });
+        let n = items.len();
+        bvh.split(0, &mut items, 0, n);
+        bvh.indices = items.iter().map(|it| it.index).collect();
+        bvh
+    }
+
+    fn split(&mut self, node: usize, items: &mut [BuildItem], start: usize, end: usize) {
+        let slice = &mut items[start..end];
+        let mut bounds = Aabb::EMPTY;
+        let mut cbounds = Aabb::EMPTY;
+        for it in slice.iter() {
+            bounds.grow(&it.bounds);
+            cbounds.grow_point(it.centroid);
+        }
+        self.nodes[node].bounds = bounds;
+        let count = slice.len();
+        let make_leaf = |bvh: &mut Bvh| {
+            bvh.nodes[node].first = start as u32;
+            bvh.nodes[node].count = count as u32;
+        };
+        if count <= MAX_LEAF_TRIANGLES {
+            make_leaf(self);
+            return;
+        }
+        // Binned SAH over the widest centroid axis.
+        let extent = cbounds.max - cbounds.min;
+        let axis = if extent.x >= extent.y && extent.x >= extent.z {
+            0
+        } else if extent.y >= extent.z {
+            1
+        } else {
+            2
+        };
+        let lo = cbounds.min[axis];
+        let width = extent[axis];
+        let mid = if width <= 0.0 {
+            count / 2
+        } else {
+            let mut bin_bounds = [Aabb::EMPTY; SAH_BINS];
+            let mut bin_count = [0usize; SAH_BINS];
+            let bin_of = |c: f64| (((c - lo) / width * SAH_BINS as f64) as usize).min(SAH_BINS - 1);
+            for it in slice.iter() {
+                let b = bin_of(it.centroid[axis]);
+                bin_bounds[b].grow(&it.bounds);
+                bin_count[b] += 1;
+            }
+            let mut best = (f64::INFINITY, 0usize);
+            for cut in 1..SAH_BINS {
+                let (mut lb, mut rb) = (Aabb::EMPTY, Aabb::EMPTY);
+                let (mut lc, mut rc) = (0, 0);
+                for b in 0..cut {
+                    lb.grow(&bin_bounds[b]);
+                    lc += bin_count[b];
+                }
+                for b in cut..SAH_BINS {
+                    rb.grow(&bin_bounds[b]);
+                    rc += bin_count[b];
+                }
+                if lc == 0 || rc == 0 {
+                    continue;
+                }
+                let cost = lb.half_area() * lc as f64 + rb.half_area() * rc as f64;
+                if cost < best.0 {
+                    best = (cost, cut);
+                }
+            }
+            let leaf_cost = bounds.half_area() * count as f64;
+            if best.0 == f64::INFINITY {
+                count / 2
+            } else if best.0 + SAH_TRAVERSAL_COST * bounds.half_area() >= leaf_cost
+                && count <= 2 * MAX_LEAF_TRIANGLES
+            {
+                make_leaf(self);
+                return;
+            } else {
+                // Stable partition keeps the build deterministic.
+                let cut = best.1;
+                slice.sort_by_key(|it| bin_of(it.centroid[axis]) >= cut);
+                slice
+                    .iter()
+                    .position(|it| bin_of(it.centroid[axis]) >= cut)
+                    .unwrap_or(count / 2)
+            }
+        };
+        // Degenerate partitions (all centroids in one bin) split by index order.
+        let mid = if mid == 0 || mid == count {
+            count / 2
+        } else {
+            mid
+        };
+        self.push_children(node, items, start, start + mid, end);
+    }
+
+    fn push_children(
+        &mut self,
+        node: usize,
+        items: &mut [BuildItem],
+        start: usize,
+        mid: usize,
+        end: usize,
+    ) {
+        let left = self.nodes.len();
+        let empty = Node {
+            bounds: Aabb::EMPTY,
+            first: 0,
+            count: 0,
+        };
+        self.nodes.push(empty);
+        self.nodes.push(empty);
+        self.nodes[node].first = left as u32;
+        self.nodes[node].count = 0;
+        self.split(left, items, start, mid);
+        self.split(left + 1, items, mid, end);
+    }
+
+    /// The leaf triangle indices of node `node` (empty for inner nodes).
+    pub fn leaf_triangles(&self, node: &Node) -> &[u32] {
+        &self.indices[node.first as usize..(node.first + node.count) as usize]
+    }
+
+    /// Nearest triangle hit by the ray `origin + t·dir`, 0 < t < `t_max`.
+    pub fn closest_hit(
+        &self,
+        triangles: &[Triangle],
+        origin: DVec3,
+        dir: DVec3,
+        t_max: f64,
+    ) -> Option<RayHit> {
+        let mut best: Option<RayHit> = None;
+        let mut limit = t_max;
+        self.walk_ray(origin, dir, &mut limit, |i, limit| {
+            if let Some((t, u, v)) = intersect_triangle(&triangles[i as usize], origin, dir) {
+                if t < *limit {
+                    *limit = t;
+                    best = Some(RayHit {
+                        t,
+                        triangle: i,
+                        u,
+                        v,
+                    });
+                }
+            }
+            false
+        });
+        best
+    }
+
+    /// True when an opaque triangle blocks the ray within `t_max` (glass and
+    /// openings do not block).
+    pub fn occluded(
+        &self,
+        triangles: &[Triangle],
+        materials: &[Material],
+        origin: DVec3,
+        dir: DVec3,
+        t_max: f64,
+    ) -> bool {
+        let mut limit = t_max;
+        let mut blocked = false;
+        self.walk_ray(origin, dir, &mut limit, |i, limit| {
+            let tri = &triangles[i as usize];
+            if !matches!(materials[tri.material as usize].kind, MaterialKind::Opaque) {
+                return false;
+            }
+            if let Some((t, _, _)) = intersect_triangle(tri, origin, dir) {
+                if t < *limit {
+                    blocked = true;
+                    return true;
+                }
+            }
+            false
+        });
+        blocked
+    }
+
+    /// Front-to-back traversal; `visit` returns true to stop.
+    fn walk_ray(
+        &self,
+        origin: DVec3,
+        dir: DVec3,
+        limit: &mut f64,
+        mut visit: impl FnMut(u32, &mut f64) -> bool,
+    ) {
+        if self.nodes.is_empty() {
+            return;
+        }
+        let inv_dir = DVec3::ONE / dir;
+        let mut stack: Vec<u32> = Vec::with_capacity(64);
+        stack.push(0);
+        while let Some(ni) = stack.pop() {
+            let node = &self.nodes[ni as usize];
+            if node.bounds.hit(origin, inv_dir, *limit).is_none() {
+                continue;
+            }
+            if node.is_leaf() {
+                for &i in self.leaf_triangles(node) {
+                    if visit(i, limit) {
+                        return;
+                    }
+                }
+            } else {
+                let (l, r) = (node.first, node.first + 1);
+                let dl = self.nodes[l as usize].bounds.hit(origin, inv_dir, *limit);
+                let dr = self.nodes[r as usize].bounds.hit(origin, inv_dir, *limit);
+                match (dl, dr) {
+                    (Some(a), Some(b)) => {
+                        // Push the farther first so the nearer is visited first.
+                        if a <= b {
+                            stack.push(r);
+                            stack.push(l);
+                        } else {
+                            stack.push(l);
+                            stack.push(r);
+                        }
+                    }
+                    (Some(_), None) => stack.push(l),
+                    (None, Some(_)) => stack.push(r),
+                    (None, None) => {}
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn grid(n: usize) -> Vec<Triangle> {
+        let mut tris = Vec::new();
+        for i in 0..n {
+            for j in 0..n {
+                let (x, y) = (i as f64, j as f64);
+                let z = ((i * 7 + j * 3) % 5) as f64 * 0.1;
+                tris.push(Triangle::new(
+                    DVec3::new(x, y, z),
+                    DVec3::new(x + 1.0, y, z),
+                    DVec3::new(x, y + 1.0, z),
+                    0,
+                ));
+            }
+        }
+        tris
+    }
+
+    #[test]
+    fn closest_hit_matches_brute_force() {
+        let tris = grid(12);
+        let bvh = Bvh::build(&tris);
+        for k in 0..200 {
+            let f = k as f64;
+            let origin = DVec3::new((f * 0.37) % 12.0, (f * 0.61) % 12.0, 5.0);
+            let dir = DVec3::new((f * 0.13).sin() * 0.3, (f * 0.29).cos() * 0.3, -1.0).normalize();
+            let brute = tris
+                .iter()
+                .enumerate()
+                .filter_map(|(i, t)| intersect_triangle(t, origin, dir).map(|h| (h.0, i)))
+                .min_by(|a, b| a.0.total_cmp(&b.0));
+            let hit = bvh.closest_hit(&tris, origin, dir, f64::INFINITY);
+            assert_eq!(
+                hit.map(|h| h.triangle as usize),
+                brute.map(|b| b.1),
+                "ray {k}"
+            );
+        }
+    }
+
+    #[test]
+    fn every_triangle_is_in_exactly_one_leaf() {
+        let tris = grid(9);
+        let bvh = Bvh::build(&tris);
+        let mut seen = vec![0; tris.len()];
+        for n in bvh.nodes.iter().filter(|n| n.is_leaf()) {
+            for &i in bvh.leaf_triangles(n) {
+                seen[i as usize] += 1;
+                let b = Aabb::of_triangle(&tris[i as usize]);
+                assert!(n.bounds.min.cmple(b.min).all() && n.bounds.max.cmpge(b.max).all());
+            }
+        }
+        assert!(seen.iter().all(|&c| c == 1));
+    }
+}

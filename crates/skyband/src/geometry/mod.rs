@@ -1,0 +1,22 @@
+//! Scene geometry: triangles with materials, and the BVH that answers both
+//! ray queries (shadow rays, primary rays) and sample-plane queries (which
+//! triangles a plane tilted by δ about the point's X axis can cut).
+//!
+//! Surfaces are two-sided and winding is ignored (as in Radiance). Openings
+//! are holes: triangles of an `opening` material are never stored.
+//!
+//! ```toml
+//! [materials.wall]
+//! reflectance = 0.5            # or [r, g, b]
+//! [materials.pane]
+//! kind = "glass"
+//! transmittance = 0.8
+//! ```
+
+pub mod bvh;
+pub mod material;
+pub mod mesh;
+
+pub use bvh::{Aabb, Bvh, Node, RayHit};
+pub use material::{Material, MaterialId, MaterialKind};
+pub use mesh::{Triangle, TriangleMesh};

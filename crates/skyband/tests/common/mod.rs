@@ -1,0 +1,133 @@
+//! Shared test geometry: the CIE 171:2006 daylight test room (4 × 4 × 3 m,
+//! all internal reflectances 0) with its openings (reference sheet §7).
+
+#![allow(dead_code)]
+
+use glam::DVec3;
+use skyband::geometry::{Material, MaterialId};
+use skyband::SceneBuilder;
+
+/// Adds the axis-aligned rectangle with corners `a` and `b` (equal in one
+/// coordinate) as two triangles.
+pub fn rect(b: &mut SceneBuilder, lo: DVec3, hi: DVec3, m: MaterialId) {
+    let d = hi - lo;
+    let (p0, p1, p2, p3) = if d.x == 0.0 {
+        (
+            lo,
+            DVec3::new(lo.x, hi.y, lo.z),
+            hi,
+            DVec3::new(lo.x, lo.y, hi.z),
+        )
+    } else if d.y == 0.0 {
+        (
+            lo,
+            DVec3::new(hi.x, lo.y, lo.z),
+            hi,
+            DVec3::new(lo.x, lo.y, hi.z),
+        )
+    } else {
+        (
+            lo,
+            DVec3::new(hi.x, lo.y, lo.z),
+            hi,
+            DVec3::new(lo.x, hi.y, lo.z),
+        )
+    };
+    b.triangle([p0, p1, p2], m);
+    b.triangle([p0, p2, p3], m);
+}
+
+/// A rectangle in a coordinate plane with a rectangular hole, as four strips.
+/// `u` and `v` are the in-plane axes (0 = x, 1 = y, 2 = z), `w` the fixed
+/// coordinate; outer [u0,u1]×[v0,v1], hole [h_u0,h_u1]×[h_v0,h_v1].
+pub fn rect_with_hole(
+    b: &mut SceneBuilder,
+    axes: (usize, usize, usize),
+    w: f64,
+    outer: [f64; 4],
+    hole: [f64; 4],
+    m: MaterialId,
+) {
+    let (u, v, n) = axes;
+    let pt = |pu: f64, pv: f64| {
+        let mut p = [0.0; 3];
+        p[u] = pu;
+        p[v] = pv;
+        p[n] = w;
+        DVec3::from_array(p)
+    };
+    let [u0, u1, v0, v1] = outer;
+    let [hu0, hu1, hv0, hv1] = hole;
+    let strips = [
+        [u0, u1, v0, hv0],
+        [u0, u1, hv1, v1],
+        [u0, hu0, hv0, hv1],
+        [hu1, u1, hv0, hv1],
+    ];
+    for [a0, a1, b0, b1] in strips {
+        if a1 - a0 > 0.0 && b1 - b0 > 0.0 {
+            rect(b, pt(a0, b0), pt(a1, b1), m);
+        }
+    }
+}
+
+/// Room for case 5.9: roof opening `size` × `size` centred in the ceiling.
+pub fn room_5_9(b: &mut SceneBuilder, size: f64) {
+    let m = b.material(Material::opaque("black", 0.0));
+    rect(b, DVec3::new(0.0, 0.0, 0.0), DVec3::new(4.0, 4.0, 0.0), m);
+    rect(b, DVec3::new(0.0, 0.0, 0.0), DVec3::new(4.0, 0.0, 3.0), m);
+    rect(b, DVec3::new(0.0, 4.0, 0.0), DVec3::new(4.0, 4.0, 3.0), m);
+    rect(b, DVec3::new(0.0, 0.0, 0.0), DVec3::new(0.0, 4.0, 3.0), m);
+    rect(b, DVec3::new(4.0, 0.0, 0.0), DVec3::new(4.0, 4.0, 3.0), m);
+    let (h0, h1) = (2.0 - size / 2.0, 2.0 + size / 2.0);
+    rect_with_hole(b, (0, 1, 2), 3.0, [0.0, 4.0, 0.0, 4.0], [h0, h1, h0, h1], m);
+}
+
+/// Room for case 5.11: façade opening in the wall y = 0 (x in [x0, x1], z in
+/// [z0, z1]).
+pub fn room_5_11(b: &mut SceneBuilder, hole: [f64; 4]) {
+    let m = b.material(Material::opaque("black", 0.0));
+    rect(b, DVec3::new(0.0, 0.0, 0.0), DVec3::new(4.0, 4.0, 0.0), m);
+    rect(b, DVec3::new(0.0, 0.0, 3.0), DVec3::new(4.0, 4.0, 3.0), m);
+    rect(b, DVec3::new(0.0, 4.0, 0.0), DVec3::new(4.0, 4.0, 3.0), m);
+    rect(b, DVec3::new(0.0, 0.0, 0.0), DVec3::new(0.0, 4.0, 3.0), m);
+    rect(b, DVec3::new(4.0, 0.0, 0.0), DVec3::new(4.0, 4.0, 3.0), m);
+    rect_with_hole(b, (0, 2, 1), 0.0, [0.0, 4.0, 0.0, 3.0], hole, m);
+}
+
+/// Calculation points of the cases: (name, position, normal).
+pub fn points_5_9() -> Vec<(String, DVec3, DVec3)> {
+    let mut v = Vec::new();
+    for (k, name) in ["A", "B", "C", "D", "E", "F"].iter().enumerate() {
+        v.push((
+            name.to_string(),
+            DVec3::new(2.0, 0.0, 2.75 - 0.5 * k as f64),
+            DVec3::Y,
+        ));
+    }
+    for (k, name) in ["G", "H", "I", "J", "K", "L", "M", "N"].iter().enumerate() {
+        v.push((
+            name.to_string(),
+            DVec3::new(2.0, 0.25 + 0.5 * k as f64, 0.0),
+            DVec3::Z,
+        ));
+    }
+    v
+}
+
+pub fn points_5_11() -> Vec<(String, DVec3, DVec3)> {
+    let mut v = Vec::new();
+    for (k, name) in ["A", "B", "C", "D", "E", "F"].iter().enumerate() {
+        v.push((
+            name.to_string(),
+            DVec3::new(2.0, 4.0, 2.75 - 0.5 * k as f64),
+            -DVec3::Y,
+        ));
+    }
+    for (k, name) in ["G", "H", "I", "J", "K", "L", "M", "N"].iter().enumerate() {
+        let y = 3.75 - 0.5 * k as f64;
+        v.push((name.to_string(), DVec3::new(2.0, y, 0.0), DVec3::Z));
+        v.push((format!("{name}'"), DVec3::new(2.0, y, 3.0), -DVec3::Z));
+    }
+    v
+}
