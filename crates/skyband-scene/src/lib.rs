@@ -1,0 +1,168 @@
+//! # skyband-scene — scene files for skyband
+//!
+//! Reads a scene file (TOML, with geometry inline or in Wavefront OBJ files)
+//! and returns a ready [`skyband::Scene`] plus what the command line needs:
+//! the camera, warnings, and a one-line description of the sky. The engine
+//! itself knows nothing of files; this crate is the only place that does.
+//!
+//! ```toml
+//! [sky]
+//! model = "cie-overcast"            # uniform | cie-overcast | cie-clear | cie-general | blend
+//! zenith_luminance = 8000.0         # cd/m² (or horizontal_illuminance in lux)
+//!
+//! [sun]                             # optional
+//! altitude = 40.0                   # degrees above the horizon
+//! azimuth = 180.0                   # degrees clockwise from north
+//! direct_normal_illuminance = 80000.0   # lux; omit for no direct sun
+//!
+//! [ground]
+//! reflectance = 0.2
+//!
+//! [materials.wall]
+//! reflectance = 0.5                 # or [r, g, b]
+//! [materials.pane]
+//! kind = "glass"                    # opaque (default) | glass | opening
+//! transmittance = 0.8
+//!
+//! [[mesh]]
+//! file = "room.obj"                 # relative to this file; usemtl names refer to [materials.*]
+//! material = "wall"                 # for faces without usemtl
+//! rotate_z = 90.0                   # degrees counter-clockwise (scale, then rotate, then translate)
+//! translate = [10.0, 0.0, 0.0]
+//!
+//! [[box]]
+//! min = [-1.0, -1.0, 0.0]
+//! max = [1.0, 1.0, 3.0]
+//! material = "wall"
+//!
+//! [settings]
+//! interreflection = false
+//!
+//! [camera]
+//! position = [20.0, -30.0, 8.0]
+//! look_at = [0.0, 0.0, 2.0]
+//! fov = 50.0                        # horizontal, degrees
+//! width = 640
+//! height = 400
+//! ```
+//!
+//! Every key is described in `docs/scene-reference.md`. Unknown keys are
+//! errors, in every table; so are values out of range. Every
+//! [`SceneFileError`] names the file, the line and the key path, like
+//! `room.toml:12: sky.model: unknown sky model "cie-foggy" (expected one of:
+//! uniform, cie-overcast, cie-clear, cie-general, blend)`; errors inside an
+//! OBJ file also name that file and its line.
+//!
+//! What is *not* an error, but a warning in [`LoadedScene::warnings`]:
+//! degenerate (zero-area) triangles, which the engine drops
+//! (`dropped 3 degenerate triangles`); a `[[mesh]]` whose OBJ file has no
+//! faces (nothing is added); OBJ points and lines (skipped); a sun with
+//! direct illuminance below the horizon. A scene with no geometry at all is
+//! valid: open ground under the sky.
+//!
+//! ```no_run
+//! let loaded = skyband_scene::load_scene(std::path::Path::new("room.toml"))?;
+//! for w in &loaded.warnings {
+//!     eprintln!("warning: {w}");
+//! }
+//! let e = loaded.scene.illuminance(glam::DVec3::new(0.0, 0.0, 0.8), glam::DVec3::Z);
+//! println!("{}: {:.0} lux", loaded.sky_description, e.total_lux);
+//! # Ok::<(), skyband_scene::SceneFileError>(())
+//! ```
+
+mod build;
+mod error;
+mod locate;
+mod obj;
+mod schema;
+
+use std::path::{Path, PathBuf};
+
+pub use error::SceneFileError;
+
+/// A scene file, read, checked and turned into an engine scene.
+#[derive(Clone, Debug)]
+pub struct LoadedScene {
+    /// The engine scene: geometry with its BVH, materials, sky, sun, ground
+    /// and settings.
+    pub scene: skyband::Scene,
+    /// The `[camera]` table, if the file has one.
+    pub camera: Option<CameraSpec>,
+    /// Things worth telling the user that do not stop the calculation, each
+    /// starting with `FILE:LINE: KEY:` where there is one.
+    pub warnings: Vec<String>,
+    /// The scene file, as given (used in messages).
+    pub source: PathBuf,
+    /// The folder that relative paths in the file are taken from.
+    pub base_dir: PathBuf,
+    /// One line about the sky, e.g. `cie-overcast sky, zenith luminance 8000
+    /// cd/m² (given), unobstructed horizontal illuminance 19548 lux`.
+    pub sky_description: String,
+}
+
+/// A camera, from the `[camera]` table. Units: metres and degrees; world
+/// frame Z up, X east, Y north.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CameraSpec {
+    pub position: [f64; 3],
+    pub look_at: [f64; 3],
+    /// Up direction (not necessarily perpendicular to the view direction; not
+    /// parallel to it). Default `[0, 0, 1]`.
+    pub up: [f64; 3],
+    /// Horizontal field of view in degrees. Default 50 (perspective) or 180
+    /// (fisheye).
+    pub fov_deg: f64,
+    /// Image size in pixels. Defaults 640 × 400.
+    pub width: u32,
+    pub height: u32,
+    pub projection: Projection,
+}
+
+/// How the camera maps directions to the image.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub enum Projection {
+    /// Pinhole perspective (`"perspective"`, the default); fov in (0°, 180°).
+    #[default]
+    Perspective,
+    /// Equidistant (angular) fisheye (`"fisheye"`); fov in (0°, 360°].
+    Fisheye,
+}
+
+impl Projection {
+    /// The name used in scene files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Perspective => "perspective",
+            Self::Fisheye => "fisheye",
+        }
+    }
+}
+
+/// Reads the scene file at `path`. Relative paths in it (OBJ files) are taken
+/// from the file's folder.
+pub fn load_scene(path: &Path) -> Result<LoadedScene, SceneFileError> {
+    let bytes = std::fs::read(path).map_err(|source| SceneFileError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let text = String::from_utf8(bytes).map_err(|e| SceneFileError::Read {
+        path: path.to_path_buf(),
+        source: std::io::Error::new(std::io::ErrorKind::InvalidData, e.utf8_error()),
+    })?;
+    let base_dir = match path.parent() {
+        Some(dir) if !dir.as_os_str().is_empty() => dir,
+        _ => Path::new("."),
+    };
+    parse_scene_str(&text, path, base_dir)
+}
+
+/// Reads a scene from the text of a scene file. `path_for_messages` names it
+/// in errors and warnings (it need not exist); relative paths in it are taken
+/// from `base_dir`.
+pub fn parse_scene_str(
+    text: &str,
+    path_for_messages: &Path,
+    base_dir: &Path,
+) -> Result<LoadedScene, SceneFileError> {
+    build::parse(text, path_for_messages, base_dir)
+}
