@@ -255,3 +255,36 @@ fn sun_shadow_of_a_box_falls_where_the_geometry_says() {
         0.0
     );
 }
+
+#[test]
+fn occlusion_culling_changes_nothing_beyond_the_tolerance() {
+    let sun = SunPosition::new(30.0, 200.0);
+    let build = |cull: bool| {
+        let mut b = Scene::builder(sky(SkyModel::cie_general(12, sun).unwrap()));
+        b.ground_reflectance(0.2);
+        obstacles(&mut b);
+        let mut st = Settings::default();
+        st.bands.occlusion_culling = cull;
+        b.settings(st);
+        b.build().unwrap()
+    };
+    let (on, off) = (build(true), build(false));
+    assert!(
+        on.triangles().len() >= 64,
+        "culling must be active for this test"
+    );
+    for k in 0..40 {
+        let f = k as f64;
+        let p = DVec3::new(
+            (f * 0.71).sin() * 18.0,
+            (f * 0.37).cos() * 18.0,
+            (k % 4) as f64,
+        );
+        let n = DVec3::new((f * 1.1).sin(), (f * 0.7).cos(), 0.6).normalize();
+        let (a, b) = (on.illuminance(p, n), off.illuminance(p, n));
+        assert!(
+            (a.sky_lux - b.sky_lux).abs() <= 1e-12 * b.sky_lux.max(1.0),
+            "{p}: {a:?} vs {b:?}"
+        );
+    }
+}

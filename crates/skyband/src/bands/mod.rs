@@ -30,6 +30,7 @@
 
 pub mod frame;
 pub mod integrate;
+pub mod occlusion;
 pub mod plane;
 
 use std::sync::OnceLock;
@@ -40,8 +41,10 @@ use crate::geometry::{MaterialKind, Node};
 use crate::Scene;
 use frame::Frame;
 use integrate::{band_weights, sin2_integral, GaussRule, LineIntegrator, GL_ORDER_ALPHA};
+use occlusion::{segment_min_distance, Coverage};
 use plane::{
-    alpha_of_pseudo, cut_triangle, resolve, signature_triangle, ResolveScratch, Run, Seen, Segment,
+    alpha_of_pseudo, cut_triangle, pseudo_alpha, resolve, signature_triangle, ResolveScratch, Run,
+    Seen, Segment,
 };
 
 /// Offset along the normal for rays leaving a surface point (metres).
@@ -73,6 +76,12 @@ const KINK_MERGE_RAD: f64 = 1e-7;
 /// band's share.
 const KINK_OFFSET_RAD: f64 = 1e-9;
 
+/// Pieces an opaque segment is cut into for the occlusion coverage.
+const COVERAGE_PIECES: usize = 4;
+/// Scenes smaller than this are not occlusion-culled: every plane sees most
+/// of their triangles, and the bookkeeping would cost more than it saves.
+const OCCLUSION_MIN_TRIANGLES: usize = 64;
+
 /// Band layout and refinement.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BandSettings {
@@ -80,6 +89,9 @@ pub struct BandSettings {
     pub base_bands: u32,
     /// Most bisections of a base band.
     pub max_depth: u32,
+    /// Skip geometry hidden behind nearer surfaces on each sample line (an
+    /// optimisation only: results are the same with it off).
+    pub occlusion_culling: bool,
 }
 
 /// Default base band count: with bisection this meets the 1 % / 0.02 pp
@@ -93,6 +105,7 @@ impl Default for BandSettings {
         Self {
             base_bands: DEFAULT_BASE_BANDS,
             max_depth: DEFAULT_MAX_DEPTH,
+            occlusion_culling: true,
         }
     }
 }
@@ -133,14 +146,13 @@ fn pseudo_angle(y: f64, n: f64) -> f64 {
 
 const FULL_RANGE: (f64, f64) = (0.0, 2.0);
 
-/// Range of pseudo tilt covered by a node's box, or `None` when it lies
-/// wholly behind the surface. Conservative.
-fn box_range(frame: &Frame, node: &Node) -> Option<(f64, f64)> {
+/// Range of pseudo tilt covered by a node's box (corners in the point's
+/// frame), or `None` when it lies wholly behind the surface. Conservative.
+fn box_range(corners: &[DVec3; 8]) -> Option<(f64, f64)> {
     let (mut ymin, mut ymax, mut nmin, mut nmax) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
     let mut pts = [(0.0, 0.0); 8];
-    for (k, c) in node.bounds.corners().iter().enumerate() {
-        let d = *c - frame.origin;
-        let (y, n) = (d.dot(frame.y), d.dot(frame.n));
+    for (k, c) in corners.iter().enumerate() {
+        let (y, n) = (c.y, c.z);
         pts[k] = (y, n);
         ymin = ymin.min(y);
         ymax = ymax.max(y);
@@ -248,6 +260,8 @@ pub struct Scratch {
     signatures: Vec<u64>,
     signature: Vec<u64>,
     kinks: Vec<f64>,
+    /// Opaque coverage per query position, for occlusion culling.
+    coverage: Vec<Coverage>,
     plane_segments: Vec<Segment>,
     runs: Vec<Run>,
     resolve: ResolveScratch,
@@ -607,22 +621,68 @@ impl Kernel<'_> {
         }
         let tris = self.scene.triangles();
         let materials = self.scene.materials();
+        let nq = s.query.len();
+        if s.coverage.len() < nq {
+            s.coverage.resize_with(nq, Coverage::default);
+        }
+        for c in &mut s.coverage[..nq] {
+            c.clear();
+        }
+        let cull =
+            self.scene.settings().bands.occlusion_culling && tris.len() >= OCCLUSION_MIN_TRIANGLES;
+        let origin = self.frame.origin;
+        let distance = |n: &Node| {
+            (n.bounds.min - origin)
+                .max(origin - n.bounds.max)
+                .max(DVec3::ZERO)
+                .length()
+        };
         s.stack.clear();
         s.stack.push(0);
         while let Some(ni) = s.stack.pop() {
             let node = &bvh.nodes[ni as usize];
-            let Some((lo, hi)) = box_range(&self.frame, node) else {
+            let corners = node.bounds.corners().map(|c| self.frame.local(c));
+            let Some((lo, hi)) = box_range(&corners) else {
                 continue;
             };
             let Some((i0, i1)) = self.planes_in(s, lo, hi) else {
                 continue;
             };
-            if !node.is_leaf() {
-                s.stack.push(node.first + 1);
-                s.stack.push(node.first);
+            // Occlusion: is the node hidden on every plane that needs it?
+            let near = distance(node);
+            let visible = !cull
+                || (i0..=i1).any(|q| {
+                    let plane = &s.planes[s.query[q] as usize];
+                    if plane.evaluated {
+                        return false;
+                    }
+                    let (mut alo, mut ahi) = (f64::MAX, f64::MIN);
+                    for c in &corners {
+                        let b = c.y * plane.cos_d + c.z * plane.sin_d;
+                        if b <= 0.0 {
+                            return true;
+                        }
+                        let p = pseudo_alpha(c.x, b);
+                        alo = alo.min(p);
+                        ahi = ahi.max(p);
+                    }
+                    !s.coverage[q].hides(alo, ahi, near)
+                });
+            if !visible {
                 continue;
             }
-            let _ = (i0, i1);
+            if !node.is_leaf() {
+                // Front to back: the nearer child is popped first.
+                let (l, r) = (node.first, node.first + 1);
+                if distance(&bvh.nodes[l as usize]) <= distance(&bvh.nodes[r as usize]) {
+                    s.stack.push(r);
+                    s.stack.push(l);
+                } else {
+                    s.stack.push(l);
+                    s.stack.push(r);
+                }
+                continue;
+            }
             for &ti in bvh.leaf_triangles(node) {
                 let tri = &tris[ti as usize];
                 let v = [
@@ -648,9 +708,45 @@ impl Kernel<'_> {
                     if plane.evaluated {
                         continue;
                     }
-                    if let Some(seg) = cut_triangle(ti, &v, plane.cos_d, plane.sin_d, glass) {
+                    let Some(seg) = cut_triangle(ti, &v, plane.cos_d, plane.sin_d, glass) else {
+                        continue;
+                    };
+                    let cover = &mut s.coverage[q];
+                    if !cull {
                         s.cut.push((pi, seg));
+                        continue;
                     }
+                    if cover.hides(seg.p0, seg.p1, segment_min_distance(seg.q0, seg.q1)) {
+                        continue;
+                    }
+                    if glass.is_none() {
+                        // Cover in pieces, so a segment seen at a grazing
+                        // angle bounds the depth tightly near its near end.
+                        let mut prev = (seg.q0, seg.p0);
+                        for k in 1..=COVERAGE_PIECES {
+                            let t = k as f64 / COVERAGE_PIECES as f64;
+                            let q = [
+                                seg.q0[0] + (seg.q1[0] - seg.q0[0]) * t,
+                                seg.q0[1] + (seg.q1[1] - seg.q0[1]) * t,
+                            ];
+                            let p = if k == COVERAGE_PIECES {
+                                seg.p1
+                            } else {
+                                pseudo_alpha(q[0], q[1])
+                            };
+                            let far = (prev.0[0] * prev.0[0] + prev.0[1] * prev.0[1])
+                                .max(q[0] * q[0] + q[1] * q[1])
+                                .sqrt();
+                            let (lo, hi) = if prev.1 <= p {
+                                (prev.1, p)
+                            } else {
+                                (p, prev.1)
+                            };
+                            cover.add(lo, hi, far);
+                            prev = (q, p);
+                        }
+                    }
+                    s.cut.push((pi, seg));
                 }
             }
         }

@@ -214,6 +214,7 @@ pub struct ResolveScratch {
     events: Vec<f64>,
     order: Vec<u32>,
     active: Vec<u32>,
+    glass: Vec<u32>,
 }
 
 /// Resolves the segments of one plane into runs along α ∈ [0, π] and writes
@@ -257,43 +258,66 @@ pub fn resolve(
         let (a, b) = (&segments[i as usize], &segments[j as usize]);
         a.p0.total_cmp(&b.p0).then(a.triangle.cmp(&b.triangle))
     });
+    // Sweep α. Opaque segments that overlap in α keep their depth order
+    // (triangles do not interpenetrate), so the nearest one only needs a full
+    // search when it ends; in between, only segments that start can displace it.
     let active = &mut scratch.active;
     active.clear();
+    let glass = &mut scratch.glass;
+    glass.clear();
     let mut next = 0usize;
+    let mut best: Option<u32> = None;
     for w in 0..ev.len() - 1 {
         let (lo, hi) = (ev[w], ev[w + 1]);
         if hi - lo < MIN_INTERVAL {
             continue;
         }
+        let mid = pseudo_direction(0.5 * (lo + hi));
+        let depth = |i: u32| segments[i as usize].depth_along(mid);
+        let nearer = |i: u32, b: Option<u32>| {
+            b.is_none_or(|b| {
+                let (t, tb) = (depth(i), depth(b));
+                t < tb || (t == tb && segments[i as usize].triangle < segments[b as usize].triangle)
+            })
+        };
+        let expired = best.is_some_and(|b| segments[b as usize].p1 < hi);
+        let first_new = active.len();
         while next < order.len() && segments[order[next] as usize].p0 <= lo {
-            active.push(order[next]);
+            let i = order[next];
+            if segments[i as usize].glass.is_some() {
+                glass.push(i);
+            } else {
+                active.push(i);
+            }
             next += 1;
         }
-        active.retain(|&i| segments[i as usize].p1 >= hi);
-        let mid = pseudo_direction(0.5 * (lo + hi));
-        let mut best: Option<(f64, u32)> = None;
-        for &i in active.iter() {
-            let s = &segments[i as usize];
-            if s.glass.is_none() {
-                let t = s.depth_along(mid);
-                if best.is_none_or(|(bt, bi)| {
-                    t < bt || (t == bt && s.triangle < segments[bi as usize].triangle)
-                }) {
-                    best = Some((t, i));
+        if expired || best.is_none() {
+            active.retain(|&i| segments[i as usize].p1 >= hi);
+            best = None;
+            for &i in active.iter() {
+                if nearer(i, best) {
+                    best = Some(i);
+                }
+            }
+        } else {
+            for &i in &active[first_new..] {
+                if nearer(i, best) {
+                    best = Some(i);
                 }
             }
         }
         let mut tau = 1.0;
-        for &i in active.iter() {
-            let s = &segments[i as usize];
-            if let Some(g) = s.glass {
-                if best.is_none_or(|(bt, _)| s.depth_along(mid) < bt) {
-                    tau *= g;
+        if !glass.is_empty() {
+            glass.retain(|&i| segments[i as usize].p1 >= hi);
+            let limit = best.map_or(f64::INFINITY, depth);
+            for &i in glass.iter() {
+                if depth(i) < limit {
+                    tau *= segments[i as usize].glass.unwrap_or(1.0);
                 }
             }
         }
         let (seen, seg) = match best {
-            Some((_, i)) => (Seen::Surface(segments[i as usize].triangle), i),
+            Some(i) => (Seen::Surface(segments[i as usize].triangle), i),
             None => (Seen::Open, u32::MAX),
         };
         match runs.last_mut() {
