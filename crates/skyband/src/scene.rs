@@ -263,16 +263,12 @@ impl Scene {
         }
         let dir = sun.position.direction();
         let origin = p + normal * crate::bands::SURFACE_OFFSET_M;
-        if self.bvh.occluded(
+        e * self.bvh.transmittance(
             &self.mesh.triangles,
             &self.materials,
             origin,
             dir,
             f64::INFINITY,
-        ) {
-            0.0
-        } else {
-            e
-        }
+        )
     }
 }

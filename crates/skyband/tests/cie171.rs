@@ -92,6 +92,24 @@ fn case_5_9_roof_openings() {
     }
 }
 
+/// Case 5.10: glazed roof openings (two Fresnel interfaces, n = 1.52,
+/// τ(0) = 0.88; the model of the recomputed reference, sheet §7). Issue 4
+/// asks for 2 %; the same acceptance as the unglazed cases holds.
+#[test]
+fn case_5_10_glazed_roof_openings() {
+    for (opening, size) in [("1x1", 1.0), ("4x4", 4.0)] {
+        let (worst, report) = check_case(
+            "5.10",
+            opening,
+            0.0,
+            0.0,
+            &|b| common::room_5_10(b, size),
+            &common::points_5_9(),
+        );
+        assert!(worst <= 1.0, "{report}");
+    }
+}
+
 #[test]
 fn case_5_11_facade_openings() {
     // The opening faces the sun: the wall y = 0 faces −Y, azimuth 180°.

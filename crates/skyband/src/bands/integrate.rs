@@ -77,6 +77,19 @@ impl<'a> LineIntegrator<'a> {
         Self { sky, rule, sun }
     }
 
+    /// `∫_{α0}^{α1} f(α) dα` by Gauss–Legendre over pieces no longer than
+    /// [`MAX_GL_PIECE_RAD`].
+    pub fn pieces(&self, alpha0: f64, alpha1: f64, mut f: impl FnMut(f64) -> f64) -> f64 {
+        let n = ((alpha1 - alpha0) / MAX_GL_PIECE_RAD).ceil().max(1.0) as usize;
+        let step = (alpha1 - alpha0) / n as f64;
+        (0..n)
+            .map(|k| {
+                let a = alpha0 + step * k as f64;
+                self.rule.integrate(a, a + step, &mut f)
+            })
+            .sum()
+    }
+
     /// `∫_{α0}^{α1} L_sky(ω(α, δ)) sin²α dα` (cd/m² · rad), for a plane that
     /// looks at the sky (V(δ)·Z ≥ 0). X is horizontal, so sin(altitude of ω) =
     /// sin α · (V·Z).

@@ -37,6 +37,7 @@ use std::sync::OnceLock;
 
 use glam::DVec3;
 
+use crate::geometry::glazing::Glazing;
 use crate::geometry::{MaterialKind, Node};
 use crate::Scene;
 use frame::Frame;
@@ -580,32 +581,60 @@ impl Kernel<'_> {
         segments: &[Segment],
     ) -> (f64, f64, f64) {
         let (mut sky, mut ground, mut surface) = (0.0, 0.0, 0.0);
+        let triangles = self.scene.triangles();
         for r in runs {
+            let (a0, a1) = (alpha_of_pseudo(r.p0), alpha_of_pseudo(r.p1));
+            // Angular transmittance of the glass in front (sheet §7), relative
+            // to the normal-incidence product already in `r.transmittance`.
+            let layers = &r.glass[..r.glass_layers as usize];
+            let glass = |w: DVec3| -> f64 {
+                layers
+                    .iter()
+                    .map(|&i| {
+                        let seg = &segments[i as usize];
+                        let t0 = seg.glass.unwrap_or(1.0);
+                        let n = triangles[seg.triangle as usize].normal();
+                        Glazing::with_normal_transmittance(t0).transmittance(w.dot(n)) / t0
+                    })
+                    .product()
+            };
             match r.seen {
+                Seen::Open if layers.is_empty() => match region {
+                    Region::Sky => {
+                        sky += r.transmittance * self.line.sky(&self.frame, delta, a0, a1)
+                    }
+                    Region::Ground => {
+                        ground += r.transmittance
+                            * self.ground_luminance
+                            * (sin2_integral(a1) - sin2_integral(a0))
+                    }
+                },
                 Seen::Open => {
-                    let (a0, a1) = (alpha_of_pseudo(r.p0), alpha_of_pseudo(r.p1));
+                    let value = r.transmittance
+                        * self.line.pieces(a0, a1, |alpha| {
+                            let w = self.frame.direction(alpha, delta);
+                            let l = match region {
+                                Region::Sky => self.scene.sky().luminance_cd_m2(w),
+                                Region::Ground => self.ground_luminance,
+                            };
+                            let sa = alpha.sin();
+                            l * glass(w) * sa * sa
+                        });
                     match region {
-                        Region::Sky => {
-                            sky += r.transmittance * self.line.sky(&self.frame, delta, a0, a1)
-                        }
-                        Region::Ground => {
-                            ground += r.transmittance
-                                * self.ground_luminance
-                                * (sin2_integral(a1) - sin2_integral(a0))
-                        }
+                        Region::Sky => sky += value,
+                        Region::Ground => ground += value,
                     }
                 }
                 Seen::Surface(tri) => {
                     if let Some(lum) = self.surfaces {
-                        let (a0, a1) = (alpha_of_pseudo(r.p0), alpha_of_pseudo(r.p1));
                         let seg = &segments[r.segment as usize];
-                        let rule = alpha_rule();
                         surface += r.transmittance
-                            * rule.integrate(a0, a1, |alpha| {
+                            * self.line.pieces(a0, a1, |alpha| {
                                 let w = self.frame.direction(alpha, delta);
                                 let t = seg.depth(alpha);
                                 let sa = alpha.sin();
-                                lum.luminance_cd_m2(tri, self.frame.origin + w * t, w) * sa * sa
+                                let g = if layers.is_empty() { 1.0 } else { glass(w) };
+                                lum.luminance_cd_m2(tri, self.frame.origin + w * t, w) * g * sa * sa
                             });
                     }
                 }

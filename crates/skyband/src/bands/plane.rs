@@ -51,6 +51,10 @@ pub fn alpha_of_pseudo(p: f64) -> f64 {
     b.atan2(a)
 }
 
+/// Most panes of glass in front of a surface that are tracked one by one
+/// (triple glazing); further panes count at normal incidence.
+pub const MAX_GLASS_LAYERS: usize = 3;
+
 /// Signature entry kinds (top two bits). A boundary entry is
 /// `triangle << 8 | edge << 1 | opens`, where `opens` is 1 when the line
 /// becomes open there.
@@ -202,8 +206,13 @@ pub struct Run {
     pub p0: f64,
     pub p1: f64,
     pub seen: Seen,
-    /// Product of the transmittances of the glass in front (1 with none).
+    /// Product of the normal-incidence transmittances of the glass in front
+    /// (1 with none); the angular transmittance comes from `glass`.
     pub transmittance: f64,
+    /// Segments (indices into the plane's list) of the glass in front, the
+    /// first `glass_layers` of them.
+    pub glass: [u32; MAX_GLASS_LAYERS],
+    pub glass_layers: u8,
     /// Index of the segment seen (into the plane's segment list), for surfaces.
     pub segment: u32,
 }
@@ -238,6 +247,8 @@ pub fn resolve(
             seen: Seen::Open,
             transmittance: 1.0,
             segment: u32::MAX,
+            glass: [0; MAX_GLASS_LAYERS],
+            glass_layers: 0,
         });
         return;
     }
@@ -307,13 +318,24 @@ pub fn resolve(
             }
         }
         let mut tau = 1.0;
+        let mut layers = [0u32; MAX_GLASS_LAYERS];
+        let mut nlayers = 0usize;
         if !glass.is_empty() {
             glass.retain(|&i| segments[i as usize].p1 >= hi);
             let limit = best.map_or(f64::INFINITY, depth);
             for &i in glass.iter() {
                 if depth(i) < limit {
-                    tau *= segments[i as usize].glass.unwrap_or(1.0);
+                    let t0 = segments[i as usize].glass.unwrap_or(1.0);
+                    if nlayers < MAX_GLASS_LAYERS {
+                        layers[nlayers] = i;
+                        nlayers += 1;
+                    } else {
+                        tau *= t0;
+                    }
                 }
+            }
+            for &i in &layers[..nlayers] {
+                tau *= segments[i as usize].glass.unwrap_or(1.0);
             }
         }
         let (seen, seg) = match best {
@@ -321,13 +343,22 @@ pub fn resolve(
             None => (Seen::Open, u32::MAX),
         };
         match runs.last_mut() {
-            Some(r) if r.seen == seen && r.transmittance == tau && r.p1 == lo => r.p1 = hi,
+            Some(r)
+                if r.seen == seen
+                    && r.transmittance == tau
+                    && r.glass[..r.glass_layers as usize] == layers[..nlayers]
+                    && r.p1 == lo =>
+            {
+                r.p1 = hi
+            }
             _ => runs.push(Run {
                 p0: lo,
                 p1: hi,
                 seen,
                 transmittance: tau,
                 segment: seg,
+                glass: layers,
+                glass_layers: nlayers as u8,
             }),
         }
     }

@@ -354,6 +354,47 @@ impl Bvh {
         blocked
     }
 
+    /// Fraction of light that passes along the ray within `t_max`: 0 when an
+    /// opaque triangle blocks it, else the product of the angular
+    /// transmittances of the glass it crosses.
+    pub fn transmittance(
+        &self,
+        triangles: &[Triangle],
+        materials: &[Material],
+        origin: DVec3,
+        dir: DVec3,
+        t_max: f64,
+    ) -> f64 {
+        let mut limit = t_max;
+        let mut tau = 1.0;
+        self.walk_ray(origin, dir, &mut limit, |i, limit| {
+            let tri = &triangles[i as usize];
+            let kind = materials[tri.material as usize].kind;
+            if matches!(kind, MaterialKind::Opening) {
+                return false;
+            }
+            match intersect_triangle(tri, origin, dir) {
+                Some((t, _, _)) if t < *limit => match kind {
+                    MaterialKind::Glass {
+                        normal_transmittance,
+                    } => {
+                        let g = super::glazing::Glazing::with_normal_transmittance(
+                            normal_transmittance,
+                        );
+                        tau *= g.transmittance(dir.dot(tri.normal()));
+                        false
+                    }
+                    _ => {
+                        tau = 0.0;
+                        true
+                    }
+                },
+                _ => false,
+            }
+        });
+        tau
+    }
+
     /// Front-to-back traversal; `visit` returns true to stop.
     fn walk_ray(
         &self,

@@ -14,6 +14,7 @@
 //! ```
 
 pub mod bvh;
+pub mod glazing;
 pub mod material;
 pub mod mesh;
 

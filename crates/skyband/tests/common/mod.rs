@@ -131,3 +131,11 @@ pub fn points_5_11() -> Vec<(String, DVec3, DVec3)> {
     }
     v
 }
+
+/// Case 5.10: the room of 5.9 with clear glass (τ(0) = 0.88) in the roof opening.
+pub fn room_5_10(b: &mut SceneBuilder, size: f64) {
+    room_5_9(b, size);
+    let g = b.material(Material::glass("clear glass", 0.88));
+    let (h0, h1) = (2.0 - size / 2.0, 2.0 + size / 2.0);
+    rect(b, DVec3::new(h0, h0, 3.0), DVec3::new(h1, h1, 3.0), g);
+}
