@@ -37,6 +37,7 @@
 //! ```
 
 pub mod bands;
+pub mod radiosity;
 pub mod geometry;
 pub mod scene;
 pub mod sky;

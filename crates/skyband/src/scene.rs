@@ -19,6 +19,7 @@ use glam::DVec3;
 
 use crate::bands::{self, BandSettings};
 use crate::geometry::{Bvh, Material, MaterialId, MaterialKind, Triangle, TriangleMesh};
+use crate::radiosity::Radiosity;
 use crate::sky::Sky;
 use crate::sun::Sun;
 
@@ -29,8 +30,11 @@ pub const DEFAULT_GROUND_REFLECTANCE: f64 = 0.2;
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Settings {
     pub bands: BandSettings,
-    /// Light reflected between surfaces (radiosity); not yet implemented.
+    /// Light reflected between surfaces (radiosity, [`crate::radiosity`]).
     pub interreflection: bool,
+    /// Patch size for interreflection, metres (default: a tenth of the
+    /// scene's bounding-box diagonal).
+    pub patch_size_m: Option<f64>,
 }
 
 #[derive(Debug, thiserror::Error, PartialEq)]
@@ -122,9 +126,16 @@ impl SceneBuilder {
             }
             kept.push(*t);
         }
+        if let Some(size) = self.settings.patch_size_m {
+            if !(size.is_finite() && size > 0.0) {
+                return Err(SceneError::Invalid(format!(
+                    "patch size {size} must be a positive length"
+                )));
+            }
+        }
         let mesh = TriangleMesh { triangles: kept };
         let bvh = Bvh::build(&mesh.triangles);
-        Ok(Scene {
+        let mut scene = Scene {
             sky: self.sky.clone(),
             sun: self.sun,
             ground_reflectance: self.ground_reflectance,
@@ -133,7 +144,16 @@ impl SceneBuilder {
             bvh,
             settings: self.settings,
             dropped_degenerate: degenerate,
-        })
+            radiosity: None,
+        };
+        if self.settings.interreflection {
+            let size = self
+                .settings
+                .patch_size_m
+                .unwrap_or_else(|| Radiosity::default_patch_size(&scene));
+            scene.radiosity = Some(std::sync::Arc::new(Radiosity::solve(&scene, size)));
+        }
+        Ok(scene)
     }
 }
 
@@ -144,6 +164,8 @@ pub struct Illuminance {
     pub sky_lux: f64,
     /// The part of `sky_lux` that comes from the ground below the horizon.
     pub ground_lux: f64,
+    /// The part of `sky_lux` reflected by the scene's surfaces (interreflection).
+    pub interreflected_lux: f64,
     /// Direct sun, after shadowing.
     pub sun_lux: f64,
     /// `sky_lux + sun_lux`.
@@ -163,6 +185,7 @@ pub struct Scene {
     bvh: Bvh,
     settings: Settings,
     dropped_degenerate: usize,
+    radiosity: Option<std::sync::Arc<Radiosity>>,
 }
 
 impl Scene {
@@ -198,6 +221,11 @@ impl Scene {
     pub fn settings(&self) -> &Settings {
         &self.settings
     }
+    /// The solved interreflection, when `settings.interreflection` is on.
+    pub fn radiosity(&self) -> Option<&Radiosity> {
+        self.radiosity.as_deref()
+    }
+
     /// How many degenerate (zero-area) triangles `build` dropped.
     pub fn dropped_degenerate(&self) -> usize {
         self.dropped_degenerate
@@ -219,10 +247,11 @@ impl Scene {
     pub fn illuminance(&self, p: DVec3, normal: DVec3) -> Illuminance {
         let diffuse = bands::diffuse_illuminance(self, p, normal);
         let sun_lux = self.direct_sun_lux(p, normal);
-        let sky_lux = diffuse.sky_lux + diffuse.ground_lux;
+        let sky_lux = diffuse.sky_lux + diffuse.ground_lux + diffuse.surface_lux;
         Illuminance {
             sky_lux,
             ground_lux: diffuse.ground_lux,
+            interreflected_lux: diffuse.surface_lux,
             sun_lux,
             total_lux: sky_lux + sun_lux,
             daylight_factor: 100.0 * sky_lux / self.sky.horizontal_illuminance_lux(),

@@ -90,6 +90,19 @@ impl<'a> LineIntegrator<'a> {
             .sum()
     }
 
+    /// The nodes and weights of [`Self::pieces`]: calls `f(α, w)` for each node.
+    pub fn for_nodes(&self, alpha0: f64, alpha1: f64, mut f: impl FnMut(f64, f64)) {
+        let n = ((alpha1 - alpha0) / MAX_GL_PIECE_RAD).ceil().max(1.0) as usize;
+        let step = (alpha1 - alpha0) / n as f64;
+        for k in 0..n {
+            let a = alpha0 + step * k as f64;
+            let (h, m) = (0.5 * step, a + 0.5 * step);
+            for (x, w) in self.rule.nodes.iter().zip(&self.rule.weights) {
+                f(m + h * x, w * h);
+            }
+        }
+    }
+
     /// `∫_{α0}^{α1} L_sky(ω(α, δ)) sin²α dα` (cd/m² · rad), for a plane that
     /// looks at the sky (V(δ)·Z ≥ 0). X is horizontal, so sin(altitude of ω) =
     /// sin α · (V·Z).

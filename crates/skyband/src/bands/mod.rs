@@ -122,7 +122,7 @@ pub struct DiffuseParts {
 }
 
 /// Luminance of the scene's surfaces as seen from outside (for interreflection).
-pub trait SurfaceLuminance: Sync {
+pub trait SurfaceLuminance: Sync + Send {
     /// Luminance (cd/m²) of triangle `triangle` at world point `point`, on the
     /// side facing direction `-towards_viewer`.
     fn luminance_cd_m2(&self, triangle: u32, point: DVec3, towards_viewer: DVec3) -> f64;
@@ -239,6 +239,11 @@ struct PlaneEval {
     /// The plane's signature: `sig_len` entries of `Scratch::signatures` from `sig_start`.
     sig_start: u32,
     sig_len: u32,
+    /// Quadrature weight of the plane once its bands are accepted.
+    weight: f64,
+    /// Recorded runs and segments (`Scratch::rec_*`), when recording.
+    rec_runs: (u32, u32),
+    rec_segs: (u32, u32),
 }
 
 #[derive(Clone, Copy, Debug)]
@@ -263,18 +268,22 @@ pub struct Scratch {
     kinks: Vec<f64>,
     /// Opaque coverage per query position, for occlusion culling.
     coverage: Vec<Coverage>,
+    rec_runs: Vec<Run>,
+    rec_segs: Vec<Segment>,
     plane_segments: Vec<Segment>,
     runs: Vec<Run>,
     resolve: ResolveScratch,
     stack: Vec<u32>,
 }
 
-/// The diffuse illuminance at `p` on a surface of unit normal `normal`.
+/// The diffuse illuminance at `p` on a surface of unit normal `normal`, with
+/// the scene's interreflection when it has one.
 pub fn diffuse_illuminance(scene: &Scene, p: DVec3, normal: DVec3) -> DiffuseParts {
     thread_local! {
         static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default());
     }
-    SCRATCH.with(|s| diffuse_illuminance_with(scene, p, normal, None, &mut s.borrow_mut()))
+    let surfaces = scene.radiosity().map(|r| r as &dyn SurfaceLuminance);
+    SCRATCH.with(|s| diffuse_illuminance_with(scene, p, normal, surfaces, &mut s.borrow_mut()))
 }
 
 /// As [`diffuse_illuminance`], with surface luminances for interreflection and
@@ -293,8 +302,76 @@ pub fn diffuse_illuminance_with(
         line: LineIntegrator::new(scene.sky(), alpha_rule()),
         ground_luminance: scene.ground_luminance_cd_m2(),
         surfaces,
+        record: false,
     };
     kernel.run(scratch)
+}
+
+/// A point on a surface seen from a calculation point, with its weight: the
+/// surface part of the illuminance is `Σ weight · L(point)` (lux per cd/m²).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SurfaceSample {
+    pub triangle: u32,
+    pub point: DVec3,
+    /// Direction of sight from the calculation point (unit).
+    pub direction: DVec3,
+    pub weight: f64,
+}
+
+/// The diffuse illuminance from sky and ground at `p`, and the surface points
+/// it sees with their quadrature weights (appended to `samples`): the form
+/// factors of interreflection, from the same band kernel.
+pub fn surface_samples(
+    scene: &Scene,
+    p: DVec3,
+    normal: DVec3,
+    samples: &mut Vec<SurfaceSample>,
+    s: &mut Scratch,
+) -> DiffuseParts {
+    let frame = Frame::at(p, normal);
+    let kernel = Kernel {
+        scene,
+        frame,
+        line: LineIntegrator::new(scene.sky(), alpha_rule()),
+        ground_luminance: scene.ground_luminance_cd_m2(),
+        surfaces: None,
+        record: true,
+    };
+    let parts = kernel.run(s);
+    let triangles = scene.triangles();
+    for plane in s.planes.iter().filter(|q| q.evaluated && q.weight != 0.0) {
+        let runs =
+            &s.rec_runs[plane.rec_runs.0 as usize..(plane.rec_runs.0 + plane.rec_runs.1) as usize];
+        let segs =
+            &s.rec_segs[plane.rec_segs.0 as usize..(plane.rec_segs.0 + plane.rec_segs.1) as usize];
+        for r in runs {
+            let Seen::Surface(tri) = r.seen else { continue };
+            let seg = &segs[r.segment as usize];
+            let (a0, a1) = (alpha_of_pseudo(r.p0), alpha_of_pseudo(r.p1));
+            let layers = &r.glass[..r.glass_layers as usize];
+            kernel.line.for_nodes(a0, a1, |alpha, node_weight| {
+                let w = frame.direction(alpha, plane.delta);
+                let g: f64 = layers
+                    .iter()
+                    .map(|&i| {
+                        let gs = &segs[i as usize];
+                        let t0 = gs.glass.unwrap_or(1.0);
+                        Glazing::with_normal_transmittance(t0)
+                            .transmittance(w.dot(triangles[gs.triangle as usize].normal()))
+                            / t0
+                    })
+                    .product();
+                let sa = alpha.sin();
+                samples.push(SurfaceSample {
+                    triangle: tri,
+                    point: frame.origin + w * seg.depth(alpha),
+                    direction: w,
+                    weight: plane.weight * node_weight * r.transmittance * g * sa * sa,
+                });
+            });
+        }
+    }
+    parts
 }
 
 struct Kernel<'a> {
@@ -303,6 +380,8 @@ struct Kernel<'a> {
     line: LineIntegrator<'a>,
     ground_luminance: f64,
     surfaces: Option<&'a dyn SurfaceLuminance>,
+    /// Keep each plane's runs so [`surface_samples`] can list what is seen.
+    record: bool,
 }
 
 impl Kernel<'_> {
@@ -310,6 +389,8 @@ impl Kernel<'_> {
         s.planes.clear();
         s.bands.clear();
         s.signatures.clear();
+        s.rec_runs.clear();
+        s.rec_segs.clear();
         let settings = self.scene.settings().bands;
         let pi = std::f64::consts::PI;
 
@@ -393,6 +474,14 @@ impl Kernel<'_> {
                 let small = error <= tolerance * scale * weight * 0.5;
                 if (!gaps && small) || band.depth >= settings.max_depth {
                     let w = band_weights(pa.delta, pb.delta);
+                    for (k, id) in [band.a, band.m, band.b].into_iter().enumerate() {
+                        s.planes[id as usize].weight += w[k];
+                    }
+                    let (pa, pm, pb) = (
+                        &s.planes[band.a as usize],
+                        &s.planes[band.m as usize],
+                        &s.planes[band.b as usize],
+                    );
                     let acc =
                         |f: &dyn Fn(&PlaneEval) -> f64| w[0] * f(pa) + w[1] * f(pm) + w[2] * f(pb);
                     parts.sky_lux += acc(&|q| q.g);
@@ -502,6 +591,9 @@ impl Kernel<'_> {
             g_surface: 0.0,
             sig_start: 0,
             sig_len: 0,
+            weight: 0.0,
+            rec_runs: (0, 0),
+            rec_segs: (0, 0),
         });
         (s.planes.len() - 1) as u32
     }
@@ -561,6 +653,12 @@ impl Kernel<'_> {
             let (g, gg, gs) =
                 self.integrate_plane(plane.delta, plane.region, &s.runs, &s.plane_segments);
             let plane = &mut s.planes[pi as usize];
+            if self.record {
+                plane.rec_runs = (s.rec_runs.len() as u32, s.runs.len() as u32);
+                plane.rec_segs = (s.rec_segs.len() as u32, s.plane_segments.len() as u32);
+                s.rec_runs.extend_from_slice(&s.runs);
+                s.rec_segs.extend_from_slice(&s.plane_segments);
+            }
             plane.sig_start = s.signatures.len() as u32;
             plane.sig_len = s.signature.len() as u32;
             s.signatures.extend_from_slice(&s.signature);

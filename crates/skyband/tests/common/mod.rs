@@ -139,3 +139,14 @@ pub fn room_5_10(b: &mut SceneBuilder, size: f64) {
     let (h0, h1) = (2.0 - size / 2.0, 2.0 + size / 2.0);
     rect(b, DVec3::new(h0, h0, 3.0), DVec3::new(h1, h1, 3.0), g);
 }
+
+/// The 5.11 room with grey surfaces of reflectance `rho` (floor, walls, ceiling).
+pub fn room_5_11_grey(b: &mut SceneBuilder, hole: [f64; 4], rho: f64) {
+    let m = b.material(Material::opaque("grey", rho));
+    rect(b, DVec3::new(0.0, 0.0, 0.0), DVec3::new(4.0, 4.0, 0.0), m);
+    rect(b, DVec3::new(0.0, 0.0, 3.0), DVec3::new(4.0, 4.0, 3.0), m);
+    rect(b, DVec3::new(0.0, 4.0, 0.0), DVec3::new(4.0, 4.0, 3.0), m);
+    rect(b, DVec3::new(0.0, 0.0, 0.0), DVec3::new(0.0, 4.0, 3.0), m);
+    rect(b, DVec3::new(4.0, 0.0, 0.0), DVec3::new(4.0, 4.0, 3.0), m);
+    rect_with_hole(b, (0, 2, 1), 0.0, [0.0, 4.0, 0.0, 3.0], hole, m);
+}
