@@ -1,0 +1,309 @@
+//! `skyband.Scene`, `skyband.load_scene` and `Scene.from_dict`: a loaded
+//! scene file and the illuminance query on numpy arrays.
+
+use std::path::{Path, PathBuf};
+
+use numpy::PyArrayDyn;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use skyband::Illuminance;
+use skyband_scene::LoadedScene;
+
+use crate::arrays::{check_finite, normalised, read_vectors, to_array};
+use crate::dict::dict_to_toml;
+use crate::errors::{input_error, path_string, scene_file_error, strip_dict_lines, DICT_FILE};
+use crate::sky::{wrap_sky, PySunPosition};
+
+/// The result columns of `Scene.illuminance`, in the order of the CLI's CSV
+/// output (`skyband points`, crates/skyband-cli/src/points.rs, design §5).
+pub const OUTPUT_COLUMNS: [&str; 5] = [
+    "sky_lux",
+    "ground_lux",
+    "sun_lux",
+    "total_lux",
+    "daylight_factor",
+];
+
+fn columns(e: &Illuminance) -> [f64; 5] {
+    [
+        e.sky_lux,
+        e.ground_lux,
+        e.sun_lux,
+        e.total_lux,
+        e.daylight_factor,
+    ]
+}
+
+/// Points computed per release of the GIL; between two such chunks Python
+/// signal handlers run, so Ctrl-C interrupts a long calculation.
+const POINTS_PER_CHUNK: usize = 1024;
+
+/// A scene ready for calculation: geometry, materials, sky, sun, ground,
+/// settings and camera, from a scene file or a dict.
+#[pyclass(module = "skyband", name = "Scene", frozen)]
+pub struct PyScene {
+    loaded: LoadedScene,
+    from_dict: bool,
+}
+
+/// Reads the scene file at `path` (TOML, docs/scene-reference.md). Raises
+/// `SceneError` (with `file`, `line` and `key`) for anything wrong in it,
+/// `SceneNotFoundError` / `SceneReadError` when it (or an OBJ file it names)
+/// cannot be read.
+#[pyfunction]
+pub fn load_scene(py: Python<'_>, path: PathBuf) -> PyResult<PyScene> {
+    let loaded = py
+        .detach(|| skyband_scene::load_scene(&path))
+        .map_err(|e| scene_file_error(py, &e, false))?;
+    Ok(PyScene {
+        loaded,
+        from_dict: false,
+    })
+}
+
+/// The TOML text that `Scene.from_dict(d)` reads (save it to run the same
+/// scene with the command line).
+#[pyfunction]
+pub fn scene_to_toml(py: Python<'_>, d: &Bound<'_, PyAny>) -> PyResult<String> {
+    dict_to_toml(py, d)
+}
+
+#[pymethods]
+impl PyScene {
+    /// A scene from a dict of the scene-file schema (what `tomllib.load`
+    /// gives for a scene file; keys whose value is None are left out).
+    /// Relative paths (OBJ files) are taken from `base_dir`, by default the
+    /// current directory. Errors are those of a file named `<dict>`, without
+    /// line numbers.
+    #[staticmethod]
+    #[pyo3(signature = (d, base_dir = None))]
+    fn from_dict(
+        py: Python<'_>,
+        d: &Bound<'_, PyAny>,
+        base_dir: Option<PathBuf>,
+    ) -> PyResult<Self> {
+        let text = dict_to_toml(py, d)?;
+        let base_dir = base_dir.unwrap_or_else(|| PathBuf::from("."));
+        let loaded = py
+            .detach(|| skyband_scene::parse_scene_str(&text, Path::new(DICT_FILE), &base_dir))
+            .map_err(|e| scene_file_error(py, &e, true))?;
+        Ok(Self {
+            loaded,
+            from_dict: true,
+        })
+    }
+
+    /// Illuminance at points on surfaces: `points` and `normals` of shape
+    /// (N, 3) (or `normals` of shape (3,), one normal for every point), in
+    /// metres, world frame (x east, y north, z up). Normals need not be unit
+    /// length (they are normalised, as the CLI does); zero or non-finite
+    /// values raise `InputError`.
+    ///
+    /// Returns a dict of float64 arrays of shape (N,), keyed as the CLI's CSV
+    /// columns: `sky_lux` (all light but direct sun: sky, ground and
+    /// interreflected), `ground_lux` (its part from the ground), `sun_lux`,
+    /// `total_lux` (lux) and `daylight_factor` (percent). The GIL is released
+    /// while computing; `threads` sets the number of worker threads (default:
+    /// all cores). Results are the same bits at any thread count.
+    #[pyo3(signature = (points, normals, *, threads = None))]
+    fn illuminance<'py>(
+        &self,
+        py: Python<'py>,
+        points: &Bound<'py, PyAny>,
+        normals: &Bound<'py, PyAny>,
+        threads: Option<usize>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let p = read_vectors(py, points, "points")?;
+        if p.shape.len() != 1 {
+            return Err(input_error(
+                py,
+                format!(
+                    "points must have shape (N, 3), got {} axes",
+                    p.shape.len() + 1
+                ),
+            ));
+        }
+        check_finite(py, &p, "points")?;
+        let n = normalised(py, read_vectors(py, normals, "normals")?, "normals")?;
+        let count = p.data.len();
+        let pairs: Vec<_> = match n.shape.as_slice() {
+            [] => p.data.iter().map(|x| (*x, n.data[0])).collect(),
+            [m] if *m == count => p.data.iter().copied().zip(n.data).collect(),
+            _ => {
+                return Err(input_error(
+                    py,
+                    format!(
+                        "normals must have shape ({count}, 3) like points, or (3,), got {:?}",
+                        n.shape.iter().chain([&3]).collect::<Vec<_>>()
+                    ),
+                ))
+            }
+        };
+        let pool = match threads {
+            None => None,
+            Some(0) => return Err(input_error(py, "threads must be at least 1")),
+            Some(t) => Some(
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(t)
+                    .build()
+                    .map_err(|e| input_error(py, format!("cannot start {t} threads: {e}")))?,
+            ),
+        };
+        let scene = &self.loaded.scene;
+        let mut out: [Vec<f64>; 5] = std::array::from_fn(|_| Vec::with_capacity(count));
+        for chunk in pairs.chunks(POINTS_PER_CHUNK) {
+            let results = py.detach(|| {
+                let run = || scene.illuminance_many(chunk, &|_| {});
+                match &pool {
+                    Some(pool) => pool.install(run),
+                    None => run(),
+                }
+            });
+            for e in &results {
+                for (column, x) in out.iter_mut().zip(columns(e)) {
+                    column.push(x);
+                }
+            }
+            py.check_signals()?;
+        }
+        let dict = PyDict::new(py);
+        for (name, values) in OUTPUT_COLUMNS.iter().zip(out) {
+            dict.set_item(*name, to_array(py, &[count], values)?)?;
+        }
+        Ok(dict)
+    }
+
+    /// The sky (a `skyband.sky` object).
+    #[getter]
+    fn sky(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
+        wrap_sky(py, self.loaded.scene.sky())
+    }
+
+    /// The position of the sun of the `[sun]` table (or of the sky), if any.
+    #[getter]
+    fn sun(&self) -> Option<PySunPosition> {
+        self.loaded
+            .scene
+            .sun()
+            .map(|s| s.position)
+            .or_else(|| self.loaded.scene.sky().sun())
+            .map(|inner| PySunPosition { inner })
+    }
+
+    /// Direct normal illuminance of the sun, lux; None without direct sun.
+    #[getter]
+    fn direct_normal_illuminance(&self) -> Option<f64> {
+        self.loaded
+            .scene
+            .sun()
+            .map(|s| s.direct_normal_illuminance_lux)
+    }
+
+    /// Reflectance of the infinite ground plane.
+    #[getter]
+    fn ground_reflectance(&self) -> f64 {
+        self.loaded.scene.ground_reflectance()
+    }
+
+    /// Unobstructed horizontal illuminance from the sky alone, lux (the
+    /// denominator of the daylight factor).
+    #[getter]
+    fn horizontal_illuminance(&self) -> f64 {
+        self.loaded.scene.sky().horizontal_illuminance_lux()
+    }
+
+    /// Unobstructed horizontal illuminance from sky and sun, lux (what
+    /// lights the ground).
+    #[getter]
+    fn global_horizontal_illuminance(&self) -> f64 {
+        self.loaded.scene.global_horizontal_illuminance_lux()
+    }
+
+    /// One line about the sky, as the CLI prints it.
+    #[getter]
+    fn sky_description(&self) -> String {
+        self.loaded.sky_description.clone()
+    }
+
+    /// Warnings from loading (degenerate triangles, empty OBJ files, ...).
+    #[getter]
+    fn warnings(&self) -> Vec<String> {
+        if self.from_dict {
+            self.loaded
+                .warnings
+                .iter()
+                .map(|w| strip_dict_lines(w))
+                .collect()
+        } else {
+            self.loaded.warnings.clone()
+        }
+    }
+
+    /// The scene file as given, or `<dict>`.
+    #[getter]
+    fn source(&self) -> String {
+        path_string(&self.loaded.source)
+    }
+
+    /// Number of triangles in the scene (openings and degenerate ones removed).
+    #[getter]
+    fn triangle_count(&self) -> usize {
+        self.loaded.scene.triangles().len()
+    }
+
+    /// The scene's triangles (openings and degenerate ones removed) as a
+    /// float64 array of shape (T, 3, 3): triangle, vertex, x/y/z in metres.
+    #[getter]
+    fn triangles<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
+        let t = self.loaded.scene.triangles();
+        let xyz: Vec<f64> = t
+            .iter()
+            .flat_map(|t| t.vertices.iter().flat_map(|v| v.to_array()))
+            .collect();
+        to_array(py, &[t.len(), 3, 3], xyz)
+    }
+
+    /// Names of the materials, in the order of their ids.
+    #[getter]
+    fn material_names(&self) -> Vec<String> {
+        self.loaded
+            .scene
+            .materials()
+            .iter()
+            .map(|m| m.name.clone())
+            .collect()
+    }
+
+    /// True when the scene computes light reflected between surfaces.
+    #[getter]
+    fn interreflection(&self) -> bool {
+        self.loaded.scene.settings().interreflection
+    }
+
+    /// The `[camera]` table as a dict (`position`, `look_at`, `up`, `fov`,
+    /// `width`, `height`, `projection`), or None.
+    #[getter]
+    fn camera<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyDict>>> {
+        let Some(c) = &self.loaded.camera else {
+            return Ok(None);
+        };
+        let d = PyDict::new(py);
+        d.set_item("position", c.position.to_vec())?;
+        d.set_item("look_at", c.look_at.to_vec())?;
+        d.set_item("up", c.up.to_vec())?;
+        d.set_item("fov", c.fov_deg)?;
+        d.set_item("width", c.width)?;
+        d.set_item("height", c.height)?;
+        d.set_item("projection", c.projection.name())?;
+        Ok(Some(d))
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "<skyband.Scene {}: {} triangles, {}>",
+            self.source(),
+            self.triangle_count(),
+            self.loaded.sky_description
+        )
+    }
+}

@@ -1,0 +1,97 @@
+"""skyband — band-source daylighting (Nishita & Nakamae 1986, generalised).
+
+Illuminance, daylight factors and sky luminance on numpy arrays, computed by
+the Rust engine with the GIL released::
+
+    import numpy as np
+    import skyband
+
+    scene = skyband.load_scene("examples/room/scene.toml")
+    points = np.array([[2.0, 1.0, 0.85], [2.0, 3.0, 0.85]])
+    result = scene.illuminance(points, [0.0, 0.0, 1.0])
+    result["daylight_factor"]        # percent, shape (2,)
+
+Conventions: right-handed world, z up, x east, y north, metres; azimuth in
+degrees clockwise from north; luminance in cd/m², illuminance in lux.
+
+* :func:`load_scene`, :meth:`Scene.from_dict`: scenes (docs/scene-reference.md);
+* :meth:`Scene.illuminance`: the columns of ``skyband points``;
+* :mod:`skyband.sky`: sky models as objects; :class:`SunPosition`;
+* :mod:`skyband.errors`: exceptions by kind;
+* :mod:`skyband.plot` (``pip install skyband[plot]``): sky fisheyes and
+  daylight-factor maps.
+"""
+
+from typing import List, TypedDict
+
+import numpy as np
+import numpy.typing as npt
+
+from skyband import _skyband, errors, sky
+from skyband._skyband import (
+    OUTPUT_COLUMNS,
+    Scene,
+    SunPosition,
+    __version__,
+    load_scene,
+    scene_to_toml,
+)
+from skyband.errors import (
+    InputError,
+    SceneError,
+    SceneNotFoundError,
+    SceneReadError,
+    SkybandError,
+    SkyError,
+)
+
+
+
+class Illuminance(TypedDict):
+    """What :meth:`Scene.illuminance` returns: float64 arrays of shape (N,),
+    keyed (in this order) as the columns of ``skyband points``."""
+
+    sky_lux: npt.NDArray[np.float64]
+    ground_lux: npt.NDArray[np.float64]
+    sun_lux: npt.NDArray[np.float64]
+    total_lux: npt.NDArray[np.float64]
+    daylight_factor: npt.NDArray[np.float64]
+
+
+class Camera(TypedDict):
+    """What :attr:`Scene.camera` returns: the scene's ``[camera]`` table."""
+
+    position: List[float]
+    look_at: List[float]
+    up: List[float]
+    fov: float
+    width: int
+    height: int
+    projection: str
+
+
+__all__ = [
+    "__version__",
+    "OUTPUT_COLUMNS",
+    "Illuminance",
+    "Camera",
+    "Scene",
+    "SunPosition",
+    "load_scene",
+    "scene_to_toml",
+    "sky",
+    "errors",
+    "SkybandError",
+    "SceneError",
+    "SceneReadError",
+    "SceneNotFoundError",
+    "SkyError",
+    "InputError",
+]
+
+# Bound as soon as the engine has them (crates/skyband-py binds them then;
+# their tests in tests/test_pending.py run when they exist):
+#   sun_position(latitude, longitude, when)   SPA solar position
+if hasattr(_skyband, "sun_position"):  # pragma: no cover - pending
+    sun_position = _skyband.sun_position
+    __all__.append("sun_position")

@@ -1,0 +1,126 @@
+# Type stub of the `skyband` package (the compiled core is skyband._skyband).
+import os
+from collections.abc import Iterator, Mapping
+from typing import Any, Optional, TypedDict, Union, final
+
+import numpy as np
+import numpy.typing as npt
+
+from skyband import errors as errors
+from skyband import sky as sky
+from skyband.errors import InputError as InputError
+from skyband.errors import SceneError as SceneError
+from skyband.errors import SceneNotFoundError as SceneNotFoundError
+from skyband.errors import SceneReadError as SceneReadError
+from skyband.errors import SkybandError as SkybandError
+from skyband.errors import SkyError as SkyError
+
+__all__ = [
+    "__version__",
+    "OUTPUT_COLUMNS",
+    "Illuminance",
+    "Camera",
+    "Scene",
+    "SunPosition",
+    "load_scene",
+    "scene_to_toml",
+    "sky",
+    "errors",
+    "SkybandError",
+    "SceneError",
+    "SceneReadError",
+    "SceneNotFoundError",
+    "SkyError",
+    "InputError",
+]
+
+__version__: str
+OUTPUT_COLUMNS: tuple[str, ...]
+"""The keys of `Scene.illuminance`, in the order of the CLI's CSV columns."""
+
+_Path = Union[str, os.PathLike[str]]
+_Vectors = npt.ArrayLike
+
+class Illuminance(TypedDict):
+    """The result of `Scene.illuminance`: float64 arrays of shape (N,)."""
+
+    sky_lux: npt.NDArray[np.float64]
+    ground_lux: npt.NDArray[np.float64]
+    sun_lux: npt.NDArray[np.float64]
+    total_lux: npt.NDArray[np.float64]
+    daylight_factor: npt.NDArray[np.float64]
+
+class Camera(TypedDict):
+    position: list[float]
+    look_at: list[float]
+    up: list[float]
+    fov: float
+    width: int
+    height: int
+    projection: str
+
+@final
+class SunPosition:
+    """Altitude in degrees above the horizon, azimuth in degrees clockwise
+    from north (0 N, 90 E, 180 S, 270 W)."""
+
+    def __new__(cls, altitude: float, azimuth: float) -> SunPosition: ...
+    @property
+    def altitude(self) -> float: ...
+    @property
+    def azimuth(self) -> float: ...
+    @property
+    def zenith(self) -> float: ...
+    @property
+    def direction(self) -> npt.NDArray[np.float64]:
+        """Unit vector towards the sun (x east, y north, z up), shape (3,)."""
+    def __iter__(self) -> Iterator[float]: ...
+    def __eq__(self, other: object, /) -> bool: ...
+
+@final
+class Scene:
+    """A scene ready for calculation, from `load_scene` or `Scene.from_dict`."""
+
+    @staticmethod
+    def from_dict(d: Mapping[str, Any], base_dir: Optional[_Path] = None) -> Scene:
+        """A scene from a dict of the scene-file schema; errors name `<dict>`."""
+    def illuminance(
+        self, points: _Vectors, normals: _Vectors, *, threads: Optional[int] = None
+    ) -> Illuminance:
+        """Illuminance at points (N, 3) with normals (N, 3) or (3,)."""
+    @property
+    def sky(self) -> sky.Sky: ...
+    @property
+    def sun(self) -> Optional[SunPosition]: ...
+    @property
+    def direct_normal_illuminance(self) -> Optional[float]: ...
+    @property
+    def ground_reflectance(self) -> float: ...
+    @property
+    def horizontal_illuminance(self) -> float:
+        """Unobstructed horizontal illuminance from the sky alone, lux."""
+    @property
+    def global_horizontal_illuminance(self) -> float: ...
+    @property
+    def sky_description(self) -> str: ...
+    @property
+    def warnings(self) -> list[str]: ...
+    @property
+    def source(self) -> str: ...
+    @property
+    def triangle_count(self) -> int: ...
+    @property
+    def triangles(self) -> npt.NDArray[np.float64]:
+        """Shape (T, 3, 3): triangle, vertex, x/y/z (metres)."""
+    @property
+    def material_names(self) -> list[str]: ...
+    @property
+    def interreflection(self) -> bool: ...
+    @property
+    def camera(self) -> Optional[Camera]: ...
+
+def load_scene(path: _Path) -> Scene:
+    """Reads a scene file (TOML, docs/scene-reference.md)."""
+
+def scene_to_toml(d: Mapping[str, Any]) -> str:
+    """The TOML text that `Scene.from_dict(d)` reads."""
