@@ -46,6 +46,7 @@ class Illuminance(TypedDict):
 
     sky_lux: npt.NDArray[np.float64]
     ground_lux: npt.NDArray[np.float64]
+    interreflected_lux: npt.NDArray[np.float64]
     sun_lux: npt.NDArray[np.float64]
     total_lux: npt.NDArray[np.float64]
     daylight_factor: npt.NDArray[np.float64]
@@ -88,6 +89,12 @@ class Scene:
         self, points: _Vectors, normals: _Vectors, *, threads: Optional[int] = None
     ) -> Illuminance:
         """Illuminance at points (N, 3) with normals (N, 3) or (3,)."""
+    @property
+    def grid_names(self) -> list[str]:
+        """Names of the scene's [[grid]] tables, in file order."""
+    def grid(self, name: str, *, thresholds: list[float] = ...) -> dict[str, Any]:
+        """Computes a [[grid]]: points, normals, the illuminance columns,
+        shape ((columns, rows) or None) and a summary of daylight factors."""
     @property
     def sky(self) -> sky.Sky: ...
     @property

@@ -47,7 +47,7 @@ def test_load_example_room():
     assert scene.horizontal_illuminance == pytest.approx(7 * np.pi / 9 * 8000.0)
     assert scene.sun is None and scene.direct_normal_illuminance is None
     assert scene.ground_reflectance == 0.2
-    assert scene.interreflection is False
+    assert scene.interreflection is True  # examples/room sets it
     assert "zenith luminance 8000" in scene.sky_description
     cam = scene.camera
     assert cam == {
@@ -202,3 +202,38 @@ def test_triangles():
     np.testing.assert_array_equal(t.reshape(-1, 3).min(axis=0), [0, 0, 0])
     np.testing.assert_array_equal(t.reshape(-1, 3).max(axis=0), [4, 4, 3])
     assert skyband.Scene.from_dict({"sky": {"model": "uniform", "zenith_luminance": 1}}).triangles.shape == (0, 3, 3)
+
+
+def test_grid_matches_illuminance_and_its_summary(tmp_path):
+    """Scene.grid gives what Scene.illuminance gives at the grid's points,
+    and a summary computed from those values."""
+    import numpy as np
+
+    scene_text = """
+[sky]
+model = "uniform"
+zenith_luminance = 1000.0
+
+[[grid]]
+name = "open"
+origin = [0.0, 0.0]
+size = [2.0, 1.0]
+height = 0.0
+spacing = 0.5
+margin = 0.0
+"""
+    path = tmp_path / "g.toml"
+    path.write_text(scene_text)
+    scene = skyband.load_scene(path)
+    assert scene.grid_names == ["open"]
+    g = scene.grid("open")
+    assert g["shape"] == (4, 2)
+    # Open ground under a uniform sky: E = πL, DF = 100 % everywhere.
+    np.testing.assert_allclose(g["daylight_factor"], 100.0, rtol=1e-9)
+    direct = scene.illuminance(g["points"], g["normals"])
+    for k in skyband.OUTPUT_COLUMNS:
+        assert np.array_equal(direct[k], g[k])
+    assert g["summary"]["min"] == g["summary"]["max"] == g["daylight_factor"][0]
+    assert g["summary"]["share_at_or_above"][5.0] == 1.0
+    with pytest.raises(skyband.InputError):
+        scene.grid("nope")

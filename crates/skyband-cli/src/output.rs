@@ -37,3 +37,13 @@ fn temp_sibling(path: &Path) -> PathBuf {
         .unwrap_or(Path::new("."));
     dir.join(format!(".{name}.{}.tmp", std::process::id()))
 }
+
+/// Encodes an 8-bit sRGB image as PNG and writes it atomically.
+pub fn write_png_rgb8(path: &Path, width: u32, height: u32, pixels: &[u8]) -> Result<()> {
+    use image::ImageEncoder;
+    let mut bytes = Vec::new();
+    image::codecs::png::PngEncoder::new(&mut bytes)
+        .write_image(pixels, width, height, image::ExtendedColorType::Rgb8)
+        .with_context(|| format!("cannot encode {}", path.display()))?;
+    write_atomic(path, &bytes)
+}

@@ -19,13 +19,26 @@ use crate::progress;
 /// Input columns that locate a point, in order.
 pub const INPUT_COLUMNS: [&str; 6] = ["x", "y", "z", "nx", "ny", "nz"];
 /// Columns the command appends.
-pub const OUTPUT_COLUMNS: [&str; 5] = [
+pub const OUTPUT_COLUMNS: [&str; 6] = [
     "sky_lux",
     "ground_lux",
+    "interreflected_lux",
     "sun_lux",
     "total_lux",
     "daylight_factor",
 ];
+
+/// The output values of one point, in the order of [`OUTPUT_COLUMNS`].
+pub fn result_values(e: &skyband::Illuminance) -> [f64; 6] {
+    [
+        e.sky_lux,
+        e.ground_lux,
+        e.interreflected_lux,
+        e.sun_lux,
+        e.total_lux,
+        e.daylight_factor,
+    ]
+}
 
 /// Points read from a CSV file, with the rows kept for pass-through.
 pub struct PointsFile {
@@ -119,13 +132,7 @@ pub fn format_results(file: &PointsFile, results: &[skyband::Illuminance]) -> Re
     w.write_record(&header)?;
     for (row, e) in file.rows.iter().zip(results) {
         let mut rec = row.clone();
-        for x in [
-            e.sky_lux,
-            e.ground_lux,
-            e.sun_lux,
-            e.total_lux,
-            e.daylight_factor,
-        ] {
+        for x in result_values(e) {
             rec.push(format!("{x}"));
         }
         w.write_record(&rec)?;

@@ -22,6 +22,20 @@ fn example_scene() -> String {
         .to_string()
 }
 
+/// The example room without interreflection (so the floor under the window
+/// receives exactly the sky component).
+fn bare_room(dir: &Path) -> String {
+    let obj = repo().join("examples/room/room.obj");
+    let text = format!(
+        "[sky]\nmodel = \"cie-overcast\"\nzenith_luminance = 8000.0\n[ground]\nreflectance = 0.2\n\
+         [materials.floor]\nreflectance = 0.3\n[materials.ceiling]\nreflectance = 0.8\n\
+         [materials.wall]\nreflectance = 0.6\n[materials.window]\nkind = \"opening\"\n\
+         [[mesh]]\nfile = {:?}\n",
+        obj.display().to_string()
+    );
+    write(dir, "bare.toml", &text)
+}
+
 fn write(dir: &Path, name: &str, text: &str) -> String {
     let p = dir.join(name);
     fs::write(&p, text).unwrap();
@@ -59,7 +73,7 @@ fn points_gives_the_contract_columns_and_the_sky_component() {
     let out = dir.path().join("out.csv").display().to_string();
     let o = skyband(&[
         "points",
-        &example_scene(),
+        &bare_room(dir.path()),
         "--points",
         &pts,
         "-o",

@@ -16,18 +16,20 @@ use crate::sky::{wrap_sky, PySunPosition};
 
 /// The result columns of `Scene.illuminance`, in the order of the CLI's CSV
 /// output (`skyband points`, crates/skyband-cli/src/points.rs, design §5).
-pub const OUTPUT_COLUMNS: [&str; 5] = [
+pub const OUTPUT_COLUMNS: [&str; 6] = [
     "sky_lux",
     "ground_lux",
+    "interreflected_lux",
     "sun_lux",
     "total_lux",
     "daylight_factor",
 ];
 
-fn columns(e: &Illuminance) -> [f64; 5] {
+fn columns(e: &Illuminance) -> [f64; 6] {
     [
         e.sky_lux,
         e.ground_lux,
+        e.interreflected_lux,
         e.sun_lux,
         e.total_lux,
         e.daylight_factor,
@@ -150,7 +152,7 @@ impl PyScene {
             ),
         };
         let scene = &self.loaded.scene;
-        let mut out: [Vec<f64>; 5] = std::array::from_fn(|_| Vec::with_capacity(count));
+        let mut out: [Vec<f64>; 6] = std::array::from_fn(|_| Vec::with_capacity(count));
         for chunk in pairs.chunks(POINTS_PER_CHUNK) {
             let results = py.detach(|| {
                 let run = || scene.illuminance_many(chunk, &|_| {});
@@ -170,6 +172,59 @@ impl PyScene {
         for (name, values) in OUTPUT_COLUMNS.iter().zip(out) {
             dict.set_item(*name, to_array(py, &[count], values)?)?;
         }
+        Ok(dict)
+    }
+
+    /// The names of the scene's `[[grid]]` tables, in file order.
+    #[getter]
+    fn grid_names(&self) -> Vec<String> {
+        self.loaded.grids.iter().map(|g| g.name.clone()).collect()
+    }
+
+    /// Computes the `[[grid]]` named `name` (as `skyband grid` does): a dict
+    /// with `points` and `normals` ((N, 3) arrays), the illuminance columns
+    /// of `illuminance()` ((N,) arrays), `shape` ((columns, rows) for a
+    /// rectangle grid, else None) and `summary` (mean, median, min, max,
+    /// uniformity and `share_at_or_above` for `thresholds`, percent).
+    #[pyo3(signature = (name, *, thresholds = vec![1.0, 2.0, 5.0]))]
+    fn grid<'py>(&self, py: Python<'py>, name: &str, thresholds: Vec<f64>) -> PyResult<Bound<'py, PyDict>> {
+        let Some(grid) = self.loaded.grids.iter().find(|g| g.name == name) else {
+            let known: Vec<&str> = self.loaded.grids.iter().map(|g| g.name.as_str()).collect();
+            return Err(input_error(py, format!("no grid named {name:?} (the scene has: {})", known.join(", "))));
+        };
+        let points = grid.points();
+        let scene = &self.loaded.scene;
+        let results = py.detach(|| scene.illuminance_many(&points, &|_| {}));
+        let count = points.len();
+        let dict = PyDict::new(py);
+        let flat = |f: &dyn Fn(&(glam::DVec3, glam::DVec3)) -> glam::DVec3| -> Vec<f64> {
+            points.iter().flat_map(|p| f(p).to_array()).collect()
+        };
+        dict.set_item("points", to_array(py, &[count, 3], flat(&|p| p.0))?)?;
+        dict.set_item("normals", to_array(py, &[count, 3], flat(&|p| p.1))?)?;
+        let mut out: [Vec<f64>; 6] = std::array::from_fn(|_| Vec::with_capacity(count));
+        for e in &results {
+            for (column, x) in out.iter_mut().zip(columns(e)) {
+                column.push(x);
+            }
+        }
+        let df = out[5].clone();
+        for (col, values) in OUTPUT_COLUMNS.iter().zip(out) {
+            dict.set_item(*col, to_array(py, &[count], values)?)?;
+        }
+        dict.set_item("shape", grid.shape())?;
+        let s = skyband::analysis::GridSummary::of(&df, &thresholds)
+            .ok_or_else(|| input_error(py, "the grid gave no finite values"))?;
+        let summary = PyDict::new(py);
+        for (k, v) in [("mean", s.mean), ("median", s.median), ("min", s.min), ("max", s.max), ("uniformity", s.uniformity)] {
+            summary.set_item(k, v)?;
+        }
+        let shares = PyDict::new(py);
+        for (t, f) in &s.shares {
+            shares.set_item(*t, *f)?;
+        }
+        summary.set_item("share_at_or_above", shares)?;
+        dict.set_item("summary", summary)?;
         Ok(dict)
     }
 

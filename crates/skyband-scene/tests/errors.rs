@@ -60,7 +60,7 @@ fn unknown_keys_in_every_table() {
     let obj = unit_square_obj(None);
     let cases: Vec<(String, &str, &str)> = vec![
         // (scene text, marker of the bad line, key path)
-        (format!("{base}[grid]\nspacing = 1\n"), "[grid]", "grid"),
+        (format!("{base}[grids]\nspacing = 1\n"), "[grids]", "grids"),
         (base.replace("zenith_luminance", "zenith_lum"), "zenith_lum", "sky.zenith_lum"),
         (base.replace("azimuth = 180", "azimuth = 180\nelevation = 3"), "elevation", "sun.elevation"),
         (base.replace("reflectance = 0.5", "reflectance = 0.5\ncolour = 1"), "colour", "materials.wall.colour"),

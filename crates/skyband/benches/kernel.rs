@@ -119,5 +119,35 @@ fn bench_city(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench_room, bench_city);
+/// Issue 4: a 96-point work-plane grid in a furnished room (222 triangles)
+/// with interreflection, including the radiosity solve (scene build).
+fn bench_interior(c: &mut Criterion) {
+    let mut g = c.benchmark_group("furnished_room");
+    g.sample_size(10);
+    g.measurement_time(Duration::from_secs(20));
+    let pts = common::furnished_grid();
+    let build = |interreflection: bool| {
+        let mut b = Scene::builder(overcast());
+        b.ground_reflectance(0.2);
+        let mut st = skyband::Settings::default();
+        st.interreflection = interreflection;
+        b.settings(st);
+        common::furnished_room(&mut b);
+        b.build().unwrap()
+    };
+    g.bench_function("grid96_interreflection_total", |bench| {
+        bench.iter(|| {
+            let scene = build(true);
+            scene.illuminance_many(&pts, &|_| {})
+        })
+    });
+    let scene = build(true);
+    g.bench_function("grid96_final_gather_only", |bench| {
+        bench.iter(|| scene.illuminance_many(&pts, &|_| {}))
+    });
+    g.bench_function("radiosity_solve_only", |bench| bench.iter(|| build(true)));
+    g.finish();
+}
+
+criterion_group!(benches, bench_room, bench_city, bench_interior);
 criterion_main!(benches);

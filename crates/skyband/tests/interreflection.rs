@@ -207,3 +207,51 @@ fn daylight_factors_converge_as_patches_shrink() {
         assert!(dfs[2][k] > bare.illuminance(*p, DVec3::Z).daylight_factor);
     }
 }
+
+/// BRE average daylight factor (Crisp & Littlefair, reference sheet §9):
+/// ADF = T·A_w·θ·M / (A (1 − R²)), the mean over the room's surfaces; for the
+/// 4 × 4 × 3 m room with the 2 × 1 m unglazed window (T = 1), θ = 90°, M = 1,
+/// R = 0.5 (the window counted in A, as the formula asks, with R over the
+/// 78 m² of grey surface and the window at 0): 2·90 / (80 · (1 − R²)).
+/// A loose sanity bound (the formula treats the room as an integrating
+/// sphere): the area-weighted mean daylight factor of the inside surfaces.
+#[test]
+fn mean_daylight_factor_is_near_the_average_daylight_factor_formula() {
+    let rho = 0.5;
+    let scene = room(rho, None);
+    let rad = scene.radiosity().unwrap();
+    let eh = scene.sky().horizontal_illuminance_lux();
+    let centre = DVec3::new(2.0, 2.0, 1.5);
+    let (mut flux, mut area) = (0.0, 0.0);
+    let tris = scene.triangles();
+    // Patch centres in the order the solver numbers them.
+    let mut p = 0;
+    for t in tris {
+        let [a, b, c] = t.vertices;
+        let longest = (b - a).length().max((c - b).length()).max((a - c).length());
+        let k = (longest / Radiosity::default_patch_size(&scene))
+            .ceil()
+            .max(1.0) as usize;
+        let n = t.normal();
+        let inside = if n.dot(centre - t.centroid()) > 0.0 {
+            0
+        } else {
+            1
+        };
+        for _ in 0..k * k {
+            let e = rad.exitance()[2 * p + inside] / rho;
+            flux += e * rad.areas()[p];
+            area += rad.areas()[p];
+            p += 1;
+        }
+    }
+    assert_eq!(p, rad.patch_count());
+    let mean_df = 100.0 * flux / area / eh;
+    let r_mean: f64 = rho * 78.0 / 80.0;
+    let adf = 2.0 * 90.0 / (80.0 * (1.0 - r_mean * r_mean));
+    eprintln!("surface-mean DF {mean_df:.3} % vs ADF {adf:.3} %");
+    assert!(
+        mean_df > 0.7 * adf && mean_df < 1.3 * adf,
+        "mean DF {mean_df} vs ADF {adf}"
+    );
+}

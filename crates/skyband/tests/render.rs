@@ -353,7 +353,7 @@ fn interpolation_stays_within_one_percent_of_exact_evaluation() {
             ),
         ),
     ];
-    let cam = street_camera(72, 48);
+    let cam = street_camera(96, 64);
     for (name, scene) in cases {
         let fast = run(&scene, &cam, &RenderSettings::default());
         let exact = run(

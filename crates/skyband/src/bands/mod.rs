@@ -128,6 +128,14 @@ pub trait SurfaceLuminance: Sync + Send {
     fn luminance_cd_m2(&self, triangle: u32, point: DVec3, towards_viewer: DVec3) -> f64;
 }
 
+/// Gauss–Legendre order along surface runs when recording form factors.
+const GL_ORDER_RECORD: usize = 4;
+
+fn record_rule() -> &'static GaussRule {
+    static RULE: OnceLock<GaussRule> = OnceLock::new();
+    RULE.get_or_init(|| GaussRule::new(GL_ORDER_RECORD))
+}
+
 fn alpha_rule() -> &'static GaussRule {
     static RULE: OnceLock<GaussRule> = OnceLock::new();
     RULE.get_or_init(|| GaussRule::new(GL_ORDER_ALPHA))
@@ -303,6 +311,7 @@ pub fn diffuse_illuminance_with(
         ground_luminance: scene.ground_luminance_cd_m2(),
         surfaces,
         record: false,
+        bands: scene.settings().bands,
     };
     kernel.run(scratch)
 }
@@ -328,6 +337,18 @@ pub fn surface_samples(
     samples: &mut Vec<SurfaceSample>,
     s: &mut Scratch,
 ) -> DiffuseParts {
+    surface_samples_with(scene, p, normal, scene.settings().bands, samples, s)
+}
+
+/// As [`surface_samples`], with explicit band settings.
+pub fn surface_samples_with(
+    scene: &Scene,
+    p: DVec3,
+    normal: DVec3,
+    bands: BandSettings,
+    samples: &mut Vec<SurfaceSample>,
+    s: &mut Scratch,
+) -> DiffuseParts {
     let frame = Frame::at(p, normal);
     let kernel = Kernel {
         scene,
@@ -336,9 +357,11 @@ pub fn surface_samples(
         ground_luminance: scene.ground_luminance_cd_m2(),
         surfaces: None,
         record: true,
+        bands,
     };
     let parts = kernel.run(s);
     let triangles = scene.triangles();
+    let record_line = LineIntegrator::new(scene.sky(), record_rule());
     for plane in s.planes.iter().filter(|q| q.evaluated && q.weight != 0.0) {
         let runs =
             &s.rec_runs[plane.rec_runs.0 as usize..(plane.rec_runs.0 + plane.rec_runs.1) as usize];
@@ -349,7 +372,7 @@ pub fn surface_samples(
             let seg = &segs[r.segment as usize];
             let (a0, a1) = (alpha_of_pseudo(r.p0), alpha_of_pseudo(r.p1));
             let layers = &r.glass[..r.glass_layers as usize];
-            kernel.line.for_nodes(a0, a1, |alpha, node_weight| {
+            record_line.for_nodes(a0, a1, |alpha, node_weight| {
                 let w = frame.direction(alpha, plane.delta);
                 let g: f64 = layers
                     .iter()
@@ -382,6 +405,7 @@ struct Kernel<'a> {
     surfaces: Option<&'a dyn SurfaceLuminance>,
     /// Keep each plane's runs so [`surface_samples`] can list what is seen.
     record: bool,
+    bands: BandSettings,
 }
 
 impl Kernel<'_> {
@@ -391,7 +415,7 @@ impl Kernel<'_> {
         s.signatures.clear();
         s.rec_runs.clear();
         s.rec_segs.clear();
-        let settings = self.scene.settings().bands;
+        let settings = self.bands;
         let pi = std::f64::consts::PI;
 
         // Region boundaries: 0, the sun's plane, the horizon, π.

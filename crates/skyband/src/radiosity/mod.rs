@@ -22,7 +22,7 @@ pub mod patches;
 use glam::DVec3;
 use rayon::prelude::*;
 
-use crate::bands::{surface_samples, Scratch, SurfaceLuminance};
+use crate::bands::{surface_samples_with, BandSettings, Scratch, SurfaceLuminance};
 use crate::geometry::MaterialKind;
 use crate::Scene;
 use patches::{barycentric, Subdivision};
@@ -34,6 +34,10 @@ pub const SOLVER_TOLERANCE: f64 = 1e-9;
 pub const SOLVER_MAX_SWEEPS: usize = 10_000;
 /// Default patch size as a fraction of the scene's bounding-box diagonal.
 pub const DEFAULT_PATCH_FRACTION_OF_DIAGONAL: f64 = 0.1;
+/// Base bands of the kernel runs that give form factors and direct light.
+const FORM_FACTOR_BASE_BANDS: u32 = 16;
+/// Refinement depth of those runs.
+const FORM_FACTOR_MAX_DEPTH: u32 = 3;
 /// Most divisions per triangle edge.
 const MAX_DIVISIONS: u32 = 64;
 
@@ -129,6 +133,13 @@ impl Radiosity {
             ..Default::default()
         };
         let patch_count = centres.len();
+        // Form factors need less precision than the final gather (they carry
+        // the interreflected part only): fewer base bands, shallow refinement.
+        let form_factor_bands = BandSettings {
+            base_bands: FORM_FACTOR_BASE_BANDS,
+            max_depth: FORM_FACTOR_MAX_DEPTH,
+            ..scene.settings().bands
+        };
         // Form factors and direct light, one kernel run per patch side.
         let rows: Vec<(f64, Row)> = (0..2 * patch_count)
             .into_par_iter()
@@ -138,7 +149,8 @@ impl Radiosity {
                     let (c, n) = centres[ps / 2];
                     let n = if ps % 2 == 0 { n } else { -n };
                     samples.clear();
-                    let parts = surface_samples(scene, c, n, samples, scratch);
+                    let parts =
+                        surface_samples_with(scene, c, n, form_factor_bands, samples, scratch);
                     let kernel = parts.sky_lux + parts.ground_lux + scene.direct_sun_lux(c, n);
                     let e0 = direct(c, n, kernel);
                     let mut row: Row = samples

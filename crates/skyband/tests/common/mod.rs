@@ -150,3 +150,79 @@ pub fn room_5_11_grey(b: &mut SceneBuilder, hole: [f64; 4], rho: f64) {
     rect(b, DVec3::new(4.0, 0.0, 0.0), DVec3::new(4.0, 4.0, 3.0), m);
     rect_with_hole(b, (0, 2, 1), 0.0, [0.0, 4.0, 0.0, 3.0], hole, m);
 }
+
+/// An axis-aligned box as 12 triangles.
+pub fn cuboid(b: &mut SceneBuilder, lo: DVec3, hi: DVec3, m: MaterialId) {
+    rect(b, DVec3::new(lo.x, lo.y, hi.z), hi, m);
+    rect(b, lo, DVec3::new(hi.x, hi.y, lo.z), m);
+    rect(b, lo, DVec3::new(hi.x, lo.y, hi.z), m);
+    rect(b, DVec3::new(lo.x, hi.y, lo.z), hi, m);
+    rect(b, lo, DVec3::new(lo.x, hi.y, hi.z), m);
+    rect(b, DVec3::new(hi.x, lo.y, lo.z), hi, m);
+}
+
+/// A furnished office, 6 × 4 × 3 m, a 3 × 1.5 m window (sill 0.9 m) in the
+/// south wall y = 0, with desks, shelves and cabinets: 222 triangles.
+pub fn furnished_room(b: &mut SceneBuilder) {
+    let wall = b.material(Material::opaque("wall", 0.6));
+    let floor = b.material(Material::opaque("floor", 0.3));
+    let ceiling = b.material(Material::opaque("ceiling", 0.8));
+    let wood = b.material(Material::opaque("wood", 0.4));
+    let (w, d, h) = (6.0, 4.0, 3.0);
+    rect(b, DVec3::new(0.0, 0.0, 0.0), DVec3::new(w, d, 0.0), floor);
+    rect(b, DVec3::new(0.0, 0.0, h), DVec3::new(w, d, h), ceiling);
+    rect(b, DVec3::new(0.0, d, 0.0), DVec3::new(w, d, h), wall);
+    rect(b, DVec3::new(0.0, 0.0, 0.0), DVec3::new(0.0, d, h), wall);
+    rect(b, DVec3::new(w, 0.0, 0.0), DVec3::new(w, d, h), wall);
+    rect_with_hole(
+        b,
+        (0, 2, 1),
+        0.0,
+        [0.0, w, 0.0, h],
+        [1.5, 4.5, 0.9, 2.4],
+        wall,
+    );
+    // Four desks (tops and legs), two shelves, two cabinets.
+    for (x, y) in [(0.8, 1.0), (3.4, 1.0), (0.8, 2.6), (3.4, 2.6)] {
+        cuboid(
+            b,
+            DVec3::new(x, y, 0.72),
+            DVec3::new(x + 1.6, y + 0.8, 0.75),
+            wood,
+        );
+        for (dx, dy) in [(0.05, 0.05), (1.5, 0.05), (0.05, 0.7), (1.5, 0.7)] {
+            cuboid(
+                b,
+                DVec3::new(x + dx, y + dy, 0.0),
+                DVec3::new(x + dx + 0.05, y + dy + 0.05, 0.72),
+                wood,
+            );
+        }
+    }
+    cuboid(
+        b,
+        DVec3::new(0.3, 3.6, 0.0),
+        DVec3::new(2.3, 3.95, 2.0),
+        wood,
+    );
+    cuboid(
+        b,
+        DVec3::new(5.6, 0.5, 0.0),
+        DVec3::new(5.95, 2.5, 1.2),
+        wood,
+    );
+}
+
+/// The 96-point work plane of [`furnished_room`] (12 × 8 at 0.85 m).
+pub fn furnished_grid() -> Vec<(DVec3, DVec3)> {
+    let mut pts = Vec::new();
+    for j in 0..8 {
+        for i in 0..12 {
+            pts.push((
+                DVec3::new(0.25 + 0.5 * i as f64, 0.25 + 0.5 * j as f64, 0.85),
+                DVec3::Z,
+            ));
+        }
+    }
+    pts
+}

@@ -1,0 +1,172 @@
+//! `skyband grid`: daylight on the sensor grids a scene defines.
+//!
+//! Writes `OUT.csv` (a `grid` column, then the columns of `skyband points`),
+//! `OUT.json` beside it (per grid: mean, median, min, max, uniformity and the
+//! share of points at or above chosen daylight factors) and, per grid, a
+//! top-view colour map `OUT.<grid>.png` with its legend.
+//!
+//! ```toml
+//! [[grid]]
+//! name = "work-plane"
+//! origin = [0.0, 0.0]
+//! size = [4.0, 4.0]
+//! height = 0.85
+//! spacing = 0.5
+//! margin = 0.5
+//! ```
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{anyhow, bail, Result};
+use serde_json::json;
+use skyband::analysis::map::grid_map;
+use skyband::analysis::{GridSummary, Palette};
+
+use crate::output::{write_atomic, write_png_rgb8};
+use crate::points::{result_values, OUTPUT_COLUMNS};
+use crate::progress;
+
+pub struct GridArgs<'a> {
+    pub scene: &'a Path,
+    pub output: &'a Path,
+    pub names: &'a [String],
+    pub shares: &'a [f64],
+    pub bands: &'a [f64],
+    pub maps: bool,
+    pub quiet: bool,
+}
+
+fn sibling(output: &Path, suffix: &str) -> PathBuf {
+    let stem = output
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "grid".into());
+    output.with_file_name(format!("{stem}{suffix}"))
+}
+
+pub fn run(a: GridArgs) -> Result<()> {
+    let palette = Palette::new(a.bands.to_vec()).map_err(|e| anyhow!("--bands: {e}"))?;
+    if a.shares.iter().any(|t| !t.is_finite()) {
+        bail!("--thresholds must be finite numbers");
+    }
+    let loaded = skyband_scene::load_scene(a.scene).map_err(|e| anyhow!("{e}"))?;
+    if !a.quiet {
+        for w in &loaded.warnings {
+            eprintln!("warning: {w}");
+        }
+    }
+    if loaded.grids.is_empty() {
+        bail!("{}: the scene defines no [[grid]]", a.scene.display());
+    }
+    for n in a.names {
+        if !loaded.grids.iter().any(|g| &g.name == n) {
+            let known: Vec<&str> = loaded.grids.iter().map(|g| g.name.as_str()).collect();
+            bail!(
+                "{}: no grid named \"{n}\" (the scene has: {})",
+                a.scene.display(),
+                known.join(", ")
+            );
+        }
+    }
+    let grids: Vec<_> = loaded
+        .grids
+        .iter()
+        .filter(|g| a.names.is_empty() || a.names.contains(&g.name))
+        .collect();
+    let total: usize = grids.iter().map(|g| g.points().len()).sum();
+    let bar = progress::bar(total as u64, "grid points", a.quiet);
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let mut header = vec!["grid".to_string()];
+    header.extend(
+        ["x", "y", "z", "nx", "ny", "nz"]
+            .iter()
+            .map(|s| s.to_string()),
+    );
+    header.extend(OUTPUT_COLUMNS.iter().map(|s| s.to_string()));
+    w.write_record(&header)?;
+    let mut summaries = Vec::new();
+    let mut maps = Vec::new();
+    for g in &grids {
+        let points = g.points();
+        let results = loaded
+            .scene
+            .illuminance_many(&points, &|n| bar.inc(n as u64));
+        for ((p, n), e) in points.iter().zip(&results) {
+            let mut rec = vec![g.name.clone()];
+            rec.extend(
+                [p.x, p.y, p.z, n.x, n.y, n.z]
+                    .iter()
+                    .map(|v| format!("{v}")),
+            );
+            rec.extend(result_values(e).iter().map(|v| format!("{v}")));
+            w.write_record(&rec)?;
+        }
+        let df: Vec<f64> = results.iter().map(|e| e.daylight_factor).collect();
+        let s = GridSummary::of(&df, a.shares)
+            .ok_or_else(|| anyhow!("grid \"{}\" gave no finite values", g.name))?;
+        let shares: serde_json::Map<String, serde_json::Value> = s
+            .shares
+            .iter()
+            .map(|(t, f)| (format!("{t}"), json!(f)))
+            .collect();
+        summaries.push(json!({
+            "name": g.name,
+            "points": s.count,
+            "daylight_factor_percent": {
+                "mean": s.mean, "median": s.median, "min": s.min, "max": s.max,
+                "uniformity_min_over_mean": s.uniformity,
+                "share_at_or_above": shares,
+            },
+        }));
+        if a.maps {
+            maps.push((
+                sibling(a.output, &format!(".{}.png", safe_name(&g.name))),
+                grid_map(&points, &df, &palette),
+            ));
+        }
+    }
+    bar.finish_and_clear();
+    let summary = json!({
+        "scene": a.scene.display().to_string(),
+        "sky": loaded.sky_description,
+        "unobstructed_horizontal_sky_illuminance_lux": loaded.scene.sky().horizontal_illuminance_lux(),
+        "interreflection": loaded.scene.settings().interreflection,
+        "grids": summaries,
+    });
+    let csv_bytes = w
+        .into_inner()
+        .map_err(|e| anyhow!("cannot format output: {e}"))?;
+    write_atomic(a.output, &csv_bytes)?;
+    let json_path = sibling(a.output, ".json");
+    write_atomic(
+        &json_path,
+        serde_json::to_string_pretty(&summary)?.as_bytes(),
+    )?;
+    for (path, img) in &maps {
+        write_png_rgb8(path, img.width, img.height, &img.pixels)?;
+    }
+    if !a.quiet {
+        eprintln!(
+            "wrote {total} points to {} and the summary to {}",
+            a.output.display(),
+            json_path.display()
+        );
+        for (path, _) in &maps {
+            eprintln!("wrote {}", path.display());
+        }
+    }
+    Ok(())
+}
+
+/// A grid name made safe for a file name.
+fn safe_name(name: &str) -> String {
+    name.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
