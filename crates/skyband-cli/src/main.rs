@@ -2,6 +2,9 @@
 //!
 //! ```text
 //! skyband points SCENE.toml --points PTS.csv -o OUT.csv   # illuminance at given points
+//! skyband render SCENE.toml -o OUT.(png|hdr|exr)          # an image of the [camera] view
+//! skyband sky SCENE.toml -o sky.(png|hdr|exr)             # the sky's luminance, fisheye
+//! skyband sun SCENE.toml | --latitude … --time …          # solar altitude and azimuth (SPA)
 //! ```
 //!
 //! The binary only reads files, shows progress and writes results; all
@@ -9,9 +12,14 @@
 //! `skyband-scene`. Outputs are written to a temporary file beside the target
 //! and renamed into place, so a failed run never leaves half a file.
 
+mod grid;
+mod image_out;
 mod output;
 mod points;
 mod progress;
+mod render;
+mod sky_cmd;
+mod sun_cmd;
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -53,6 +61,35 @@ enum Command {
         #[arg(short, long)]
         output: PathBuf,
     },
+    /// Illuminance and daylight factor on the scene's [[grid]] tables, with a
+    /// JSON summary (OUT.json) and a top-view colour map per grid (OUT.<grid>.png).
+    Grid {
+        /// Scene file (TOML).
+        scene: PathBuf,
+        /// Output CSV file.
+        #[arg(short, long)]
+        output: PathBuf,
+        /// Only these grids (repeatable; default all).
+        #[arg(long = "grid")]
+        grids: Vec<String>,
+        /// Daylight factors (%) whose share of each grid is reported.
+        #[arg(long, value_delimiter = ',', default_values_t = [1.0, 2.0, 5.0])]
+        thresholds: Vec<f64>,
+        /// Band edges (%) of the colour maps.
+        #[arg(long, value_delimiter = ',', default_values_t = [0.5, 1.0, 2.0, 3.0, 5.0, 10.0])]
+        bands: Vec<f64>,
+        /// Do not write the colour maps.
+        #[arg(long)]
+        no_maps: bool,
+    },
+    /// An image of the scene's [camera] view: PNG (tone-mapped sRGB), HDR
+    /// (Radiance RGBE, W/sr/m² at 179 lm/W) or EXR (float RGB, cd/m²).
+    Render(render::RenderArgs),
+    /// A fisheye picture of the sky's luminance (zenith at the centre, north
+    /// up, east left), with the sun marked on the PNG.
+    Sky(sky_cmd::SkyArgs),
+    /// The sun's altitude and azimuth for a site and time (NREL SPA).
+    Sun(sun_cmd::SunArgs),
 }
 
 fn main() -> ExitCode {
@@ -76,6 +113,25 @@ fn main() -> ExitCode {
             points,
             output,
         } => points::run(scene, points, output, cli.quiet),
+        Command::Grid {
+            scene,
+            output,
+            grids,
+            thresholds,
+            bands,
+            no_maps,
+        } => grid::run(grid::GridArgs {
+            scene,
+            output,
+            names: grids,
+            shares: thresholds,
+            bands,
+            maps: !no_maps,
+            quiet: cli.quiet,
+        }),
+        Command::Render(args) => render::run(args, cli.quiet),
+        Command::Sky(args) => sky_cmd::run(args, cli.quiet),
+        Command::Sun(args) => sun_cmd::run(args, cli.quiet),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -7,6 +7,7 @@ use std::path::{Path, PathBuf};
 
 use glam::DVec3;
 use serde::Deserialize;
+use skyband::analysis::{Grid, GridLayout};
 use skyband::bands::BandSettings;
 use skyband::geometry::{Material, MaterialId, MaterialKind, Triangle};
 use skyband::scene::DEFAULT_GROUND_REFLECTANCE;
@@ -20,10 +21,21 @@ use crate::error::SceneFileError;
 use crate::locate::{key_path_at, key_segment, line_col, line_of};
 use crate::obj::{read_obj, ObjData};
 use crate::schema::{
-    BoxTable, CameraTable, MaterialTable, MeshTable, PolygonTable, SceneFile, SettingsTable,
-    SkyModelKeys, SkyTable, SunTable, Vec3,
+    BoxTable, CameraTable, GridTable, MaterialTable, MeshTable, PolygonTable, SceneFile,
+    SettingsTable, SkyModelKeys, SkyTable, SunTable, Vec3,
 };
+use crate::schema::{NumberOrWord, RenderTable, SiteTable};
+use crate::site::{atmosphere, site_sun, to_utc, CivilDateTime, SiteSpec, SiteTime};
+use crate::RenderSpec;
 use crate::{CameraSpec, LoadedScene, Projection};
+use skyband::render::Exposure;
+use skyband::sun::position::{clear_sky_direct_normal_illuminance_lux, Site, SpaOptions};
+
+/// `[sun] direct_normal_illuminance = "clear-sky"`: gensky's clear-sky sun
+/// (see `skyband::sun::position::clear_sky_direct_normal_illuminance_lux`).
+const CLEAR_SKY_SUN: &str = "clear-sky";
+/// Anti-aliasing samples per axis (`[render] samples`).
+const RENDER_SAMPLES: std::ops::RangeInclusive<i64> = 1..=16;
 
 pub(crate) const SKY_MODELS: &str = "uniform, cie-overcast, cie-clear, cie-general, blend";
 const MATERIAL_KINDS: &str = "opaque, glass, opening";
@@ -35,6 +47,11 @@ const SKY_TYPES: std::ops::RangeInclusive<i64> = 1..=16;
 /// Limits of the expert band settings (far beyond any useful value; they keep
 /// a typo from asking for days of computation).
 const BANDS: std::ops::RangeInclusive<i64> = 1..=65_536;
+/// Default spacing of a rectangle grid, metres.
+const DEFAULT_GRID_SPACING_M: f64 = 0.5;
+/// Default margin of a rectangle grid from its edges (walls), metres (the
+/// 0.5 m band EN 17037 leaves out of the reference plane).
+const DEFAULT_GRID_MARGIN_M: f64 = 0.5;
 const REFINEMENT_DEPTH: std::ops::RangeInclusive<i64> = 0..=20;
 /// Image sizes, pixels.
 const IMAGE_SIZE: std::ops::RangeInclusive<i64> = 1..=65_535;
@@ -219,7 +236,8 @@ impl Ctx<'_> {
                     .to_owned(),
             });
         };
-        let sun = f.sun.as_ref().map(|s| self.sun(s)).transpose()?;
+        let site = f.site.as_ref().map(|s| self.site(s)).transpose()?;
+        let sun = self.sun(f.sun.as_ref(), site.as_ref())?;
         let (sky, sky_description) = self.sky(sky_table, sun.map(|(pos, _)| pos))?;
         let ground_reflectance = match f
             .ground
@@ -239,6 +257,13 @@ impl Ctx<'_> {
             None => Settings::default(),
         };
         let camera = f.camera.as_ref().map(|c| self.camera(c)).transpose()?;
+        let render = f
+            .render
+            .as_ref()
+            .map(|r| self.render_table(r))
+            .transpose()?
+            .unwrap_or_default();
+        let grids = self.grids(&f.grid)?;
 
         let mut builder = Scene::builder(sky);
         builder
@@ -322,6 +347,9 @@ impl Ctx<'_> {
         Ok(LoadedScene {
             scene,
             camera,
+            site,
+            render,
+            grids,
             warnings: std::mem::take(&mut self.warnings),
             source: self.file.to_path_buf(),
             base_dir: self.base_dir.to_path_buf(),
@@ -356,39 +384,243 @@ impl Ctx<'_> {
 
     // ----- sun and sky -------------------------------------------------------
 
-    fn sun(&mut self, table: &Spanned<SunTable>) -> Result<(SunPosition, Option<Sun>)> {
+    fn sun(
+        &mut self,
+        table: Option<&Spanned<SunTable>>,
+        site: Option<&SiteSpec>,
+    ) -> Result<Option<(SunPosition, Option<Sun>)>> {
+        let from_site = site.and_then(|s| s.sun).map(|a| a.position());
+        let Some(table) = table else {
+            return Ok(from_site.map(|p| (p, None)));
+        };
         let t = table.get_ref();
-        let altitude = self.number(
-            &t.altitude,
-            "sun.altitude",
-            |a| (-90.0..=90.0).contains(&a),
-            "degrees in [-90, 90]",
-        )?;
-        let azimuth = self.number(
-            &t.azimuth,
-            "sun.azimuth",
-            |_| true,
-            "degrees clockwise from north",
-        )?;
-        let position = SunPosition::new(altitude, azimuth);
+        let position = match from_site {
+            Some(p) => {
+                for (v, k) in [(&t.altitude, "sun.altitude"), (&t.azimuth, "sun.azimuth")] {
+                    if let Some(v) = v {
+                        return Err(self.invalid(
+                            &v.span(),
+                            k,
+                            "the sun's position follows from [site] date_time: remove altitude and azimuth",
+                        ));
+                    }
+                }
+                p
+            }
+            None => {
+                fn need<'v>(
+                    ctx: &Ctx<'_>,
+                    table: &Spanned<SunTable>,
+                    v: &'v Option<Spanned<f64>>,
+                    k: &str,
+                ) -> Result<&'v Spanned<f64>> {
+                    v.as_ref().ok_or_else(|| {
+                        ctx.invalid(
+                            &table.span(),
+                            k,
+                            "missing: give the sun's altitude and azimuth, or [site] with date_time",
+                        )
+                    })
+                }
+                let altitude = self.number(
+                    need(self, table, &t.altitude, "sun.altitude")?,
+                    "sun.altitude",
+                    |a| (-90.0..=90.0).contains(&a),
+                    "degrees in [-90, 90]",
+                )?;
+                let azimuth = self.number(
+                    need(self, table, &t.azimuth, "sun.azimuth")?,
+                    "sun.azimuth",
+                    |_| true,
+                    "degrees clockwise from north",
+                )?;
+                SunPosition::new(altitude, azimuth)
+            }
+        };
+        let altitude = position.altitude_deg;
         let sun = match &t.direct_normal_illuminance {
             Some(e) => {
-                let e = self.number(e, "sun.direct_normal_illuminance", |e| e >= 0.0, "lux ≥ 0")?;
-                if altitude <= 0.0 && e > 0.0 {
+                let key = "sun.direct_normal_illuminance";
+                let lux = match e.get_ref() {
+                    NumberOrWord::Number(v) => {
+                        let v = Spanned::new(e.span(), *v);
+                        self.number(&v, key, |e| e >= 0.0, "lux ≥ 0, or \"clear-sky\"")?
+                    }
+                    NumberOrWord::Word(w) if w == CLEAR_SKY_SUN => {
+                        clear_sky_direct_normal_illuminance_lux(altitude)
+                    }
+                    NumberOrWord::Word(w) => {
+                        return Err(self.invalid(
+                            &e.span(),
+                            key,
+                            format!(
+                            "unknown direct-sun model {w:?} (expected lux, or \"{CLEAR_SKY_SUN}\")"
+                        ),
+                        ))
+                    }
+                };
+                let span = t.altitude.as_ref().map_or(e.span(), |a| a.span());
+                if altitude <= 0.0 && lux > 0.0 {
                     self.warn(
-                        &t.altitude.span(),
+                        &span,
                         "sun.altitude",
                         format!("the sun is at or below the horizon (altitude {altitude}°): no direct sun"),
                     );
                 }
                 Some(Sun {
                     position,
-                    direct_normal_illuminance_lux: e,
+                    direct_normal_illuminance_lux: lux,
                 })
             }
             None => None,
         };
-        Ok((position, sun))
+        Ok(Some((position, sun)))
+    }
+
+    fn site(&self, table: &Spanned<SiteTable>) -> Result<SiteSpec> {
+        let t = table.get_ref();
+        let opt = |v: &Option<Spanned<f64>>,
+                   key: &str,
+                   ok: fn(f64) -> bool,
+                   expected: &str|
+         -> Result<Option<f64>> {
+            v.as_ref()
+                .map(|v| self.number(v, key, ok, expected))
+                .transpose()
+        };
+        let latitude = self.number(
+            &t.latitude,
+            "site.latitude",
+            |v| (-90.0..=90.0).contains(&v),
+            "degrees in [-90, 90], north positive",
+        )?;
+        let longitude = self.number(
+            &t.longitude,
+            "site.longitude",
+            |v| (-180.0..=180.0).contains(&v),
+            "degrees in [-180, 180], east positive",
+        )?;
+        let elevation = opt(
+            &t.elevation,
+            "site.elevation",
+            |v| (-1000.0..=10_000.0).contains(&v),
+            "metres above sea level, -1000..=10000",
+        )?;
+        let pressure = opt(
+            &t.pressure,
+            "site.pressure",
+            |v| v > 0.0 && v <= 2000.0,
+            "hPa in (0, 2000]",
+        )?;
+        let temperature = opt(
+            &t.temperature,
+            "site.temperature",
+            |v| v > -273.15 && v <= 100.0,
+            "°C in (-273.15, 100]",
+        )?;
+        let delta_t = opt(&t.delta_t, "site.delta_t", |_| true, "seconds")?;
+        let utc_offset = opt(
+            &t.utc_offset,
+            "site.utc_offset",
+            |v| v.abs() <= 25.0,
+            "hours in [-25, 25]",
+        )?;
+        let timezone = t.timezone.as_ref();
+        let time = match &t.date_time {
+            None => {
+                if let Some(z) = timezone {
+                    return Err(self.invalid(
+                        &z.span(),
+                        "site.timezone",
+                        "a time zone needs date_time",
+                    ));
+                }
+                if let Some(o) = &t.utc_offset {
+                    return Err(self.invalid(
+                        &o.span(),
+                        "site.utc_offset",
+                        "a UTC offset needs date_time",
+                    ));
+                }
+                None
+            }
+            Some(dt) => {
+                let at = |key: &str, span: &Range<usize>, m: String| self.invalid(span, key, m);
+                let civil = CivilDateTime::from_toml(&dt.get_ref().0)
+                    .map_err(|m| at("site.date_time", &dt.span(), m))?;
+                let (utc, local) =
+                    to_utc(&civil, timezone.map(|z| z.get_ref().as_str()), utc_offset).map_err(
+                        |m| match (timezone, m.starts_with("unknown time zone")) {
+                            (Some(z), true) => at("site.timezone", &z.span(), m),
+                            _ => at("site.date_time", &dt.span(), m),
+                        },
+                    )?;
+                Some(SiteTime { local, utc })
+            }
+        };
+        let span = t.date_time.as_ref().map_or(table.span(), |d| d.span());
+        site_sun(
+            Site {
+                latitude_deg: latitude,
+                longitude_deg: longitude,
+                elevation_m: elevation.unwrap_or(0.0),
+            },
+            time,
+            SpaOptions {
+                delta_t_s: delta_t,
+                atmosphere: Some(atmosphere(pressure, temperature)),
+            },
+        )
+        .map_err(|e| self.invalid(&span, "site.date_time", e.to_string()))
+    }
+
+    fn render_table(&self, table: &Spanned<RenderTable>) -> Result<RenderSpec> {
+        let t = table.get_ref();
+        let samples = t
+            .samples
+            .as_ref()
+            .map(|s| self.integer(s, "render.samples", RENDER_SAMPLES))
+            .transpose()?
+            .map(|s| s as u32);
+        let tolerance = t
+            .tolerance
+            .as_ref()
+            .map(|v| {
+                self.number(
+                    v,
+                    "render.tolerance",
+                    |x| x > 0.0 && x <= 1.0,
+                    "a relative tolerance in (0, 1]",
+                )
+            })
+            .transpose()?;
+        let exposure = match &t.exposure {
+            None => None,
+            Some(e) => Some(match e.get_ref() {
+                NumberOrWord::Word(w) if w == "auto" => Exposure::Auto,
+                NumberOrWord::Number(k) => {
+                    let k = Spanned::new(e.span(), *k);
+                    Exposure::Fixed(self.number(
+                        &k,
+                        "render.exposure",
+                        |k| k > 0.0,
+                        "a factor k > 0 in 1/(cd/m²), or \"auto\"",
+                    )?)
+                }
+                NumberOrWord::Word(w) => {
+                    return Err(self.invalid(
+                        &e.span(),
+                        "render.exposure",
+                        format!("unknown exposure {w:?} (expected a number k > 0 in 1/(cd/m²), or \"auto\")"),
+                    ))
+                }
+            }),
+        };
+        Ok(RenderSpec {
+            samples,
+            exposure,
+            tolerance,
+        })
     }
 
     fn sky(&self, table: &Spanned<SkyTable>, sun: Option<SunPosition>) -> Result<(Sky, String)> {
@@ -706,8 +938,182 @@ impl Ctx<'_> {
             bands.max_depth =
                 self.integer(d, "settings.refinement_depth", REFINEMENT_DEPTH)? as u32;
         }
+        if let Some(p) = &t.patch_size {
+            settings.patch_size_m = Some(self.number(
+                p,
+                "settings.patch_size",
+                |x| x > 0.0,
+                "a length in metres > 0",
+            )?);
+        }
         settings.bands = bands;
         Ok(settings)
+    }
+
+    fn grids(&self, tables: &[Spanned<GridTable>]) -> Result<Vec<Grid>> {
+        let mut grids: Vec<Grid> = Vec::new();
+        for (i, table) in tables.iter().enumerate() {
+            let key = format!("grid[{i}]");
+            let t = table.get_ref();
+            let name = t.name.get_ref().trim().to_string();
+            if name.is_empty() {
+                return Err(self.invalid(
+                    &t.name.span(),
+                    &format!("{key}.name"),
+                    "a grid needs a non-empty name",
+                ));
+            }
+            if grids.iter().any(|g| g.name == name) {
+                return Err(self.invalid(
+                    &t.name.span(),
+                    &format!("{key}.name"),
+                    format!("a grid named \"{name}\" is defined twice"),
+                ));
+            }
+            let layout = if let Some(file) = &t.points {
+                for (present, k) in [
+                    (t.origin.is_some(), "origin"),
+                    (t.size.is_some(), "size"),
+                    (t.height.is_some(), "height"),
+                    (t.spacing.is_some(), "spacing"),
+                    (t.margin.is_some(), "margin"),
+                ] {
+                    if present {
+                        return Err(self.invalid(
+                            &table.span(),
+                            &format!("{key}.{k}"),
+                            "a grid is either a points file or a rectangle, not both",
+                        ));
+                    }
+                }
+                GridLayout::Points(self.grid_points(file, &format!("{key}.points"))?)
+            } else {
+                let need = |v: &Option<Spanned<[f64; 2]>>, k: &str| {
+                    v.as_ref().map(|x| (*x.get_ref(), x.span())).ok_or_else(|| {
+                        self.invalid(&table.span(), &format!("{key}.{k}"), format!("missing: a rectangle grid needs origin, size and height (or points = \"file.csv\")"))
+                    })
+                };
+                let (origin, ospan) = need(&t.origin, "origin")?;
+                let (size, sspan) = need(&t.size, "size")?;
+                if !origin.iter().all(|v| v.is_finite()) {
+                    return Err(self.invalid(
+                        &ospan,
+                        &format!("{key}.origin"),
+                        "coordinates must be finite",
+                    ));
+                }
+                if !size.iter().all(|v| v.is_finite() && *v > 0.0) {
+                    return Err(self.invalid(
+                        &sspan,
+                        &format!("{key}.size"),
+                        "sizes must be positive lengths in metres",
+                    ));
+                }
+                let height = match &t.height {
+                    Some(h) => {
+                        self.number(h, &format!("{key}.height"), |_| true, "a height in metres")?
+                    }
+                    None => {
+                        return Err(self.invalid(
+                            &table.span(),
+                            &format!("{key}.height"),
+                            "missing: the height of the grid plane, metres",
+                        ))
+                    }
+                };
+                let spacing = match &t.spacing {
+                    Some(v) => self.number(
+                        v,
+                        &format!("{key}.spacing"),
+                        |x| x > 0.0,
+                        "a spacing in metres > 0",
+                    )?,
+                    None => DEFAULT_GRID_SPACING_M,
+                };
+                let margin = match &t.margin {
+                    Some(v) => self.number(
+                        v,
+                        &format!("{key}.margin"),
+                        |x| x >= 0.0,
+                        "a margin in metres ≥ 0",
+                    )?,
+                    None => DEFAULT_GRID_MARGIN_M,
+                };
+                GridLayout::Rectangle {
+                    origin,
+                    size,
+                    height_m: height,
+                    spacing_m: spacing,
+                    margin_m: margin,
+                }
+            };
+            let grid = Grid { name, layout };
+            if grid.points().is_empty() {
+                return Err(self.invalid(
+                    &table.span(),
+                    &key,
+                    format!(
+                        "grid \"{}\" has no points (the rectangle is smaller than its margins)",
+                        grid.name
+                    ),
+                ));
+            }
+            grids.push(grid);
+        }
+        Ok(grids)
+    }
+
+    /// Reads a grid's points file (CSV with x,y,z,nx,ny,nz; relative to the scene).
+    fn grid_points(&self, file: &Spanned<String>, key: &str) -> Result<Vec<(DVec3, DVec3)>> {
+        let path = self.base_dir.join(file.get_ref());
+        let text = std::fs::read_to_string(&path).map_err(|e| {
+            self.invalid(
+                &file.span(),
+                key,
+                format!("cannot read points file {}: {e}", path.display()),
+            )
+        })?;
+        let mut lines = text
+            .lines()
+            .enumerate()
+            .filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
+        let bad = |line: usize, msg: String| {
+            self.invalid(
+                &file.span(),
+                key,
+                format!("{}:{}: {msg}", path.display(), line + 1),
+            )
+        };
+        let Some((hl, header)) = lines.next() else {
+            return Err(bad(0, "empty points file".into()));
+        };
+        let cols: Vec<&str> = header.split(',').map(str::trim).collect();
+        let mut idx = [0usize; 6];
+        for (k, name) in ["x", "y", "z", "nx", "ny", "nz"].iter().enumerate() {
+            idx[k] = cols
+                .iter()
+                .position(|c| c == name)
+                .ok_or_else(|| bad(hl, format!("missing column `{name}` (need x,y,z,nx,ny,nz)")))?;
+        }
+        let mut pts = Vec::new();
+        for (ln, line) in lines {
+            let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+            let mut v = [0.0; 6];
+            for (k, &i) in idx.iter().enumerate() {
+                let cell = cells.get(i).copied().unwrap_or("");
+                v[k] = cell
+                    .parse::<f64>()
+                    .ok()
+                    .filter(|x| x.is_finite())
+                    .ok_or_else(|| bad(ln, format!("`{cell}` is not a finite number")))?;
+            }
+            let n = DVec3::new(v[3], v[4], v[5]);
+            if n.length() == 0.0 {
+                return Err(bad(ln, "the normal (nx, ny, nz) is zero".into()));
+            }
+            pts.push((DVec3::new(v[0], v[1], v[2]), n.normalize()));
+        }
+        Ok(pts)
     }
 
     fn camera(&self, table: &Spanned<CameraTable>) -> Result<CameraSpec> {

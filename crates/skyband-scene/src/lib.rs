@@ -75,6 +75,7 @@ mod error;
 mod locate;
 mod obj;
 mod schema;
+pub mod site;
 
 use std::path::{Path, PathBuf};
 
@@ -88,6 +89,12 @@ pub struct LoadedScene {
     pub scene: skyband::Scene,
     /// The `[camera]` table, if the file has one.
     pub camera: Option<CameraSpec>,
+    /// The `[site]` table: place, time and the sun they give, if the file has one.
+    pub site: Option<site::SiteSpec>,
+    /// The `[render]` table (all `None` when absent).
+    pub render: RenderSpec,
+    /// The `[[grid]]` tables, in file order.
+    pub grids: Vec<skyband::analysis::Grid>,
     /// Things worth telling the user that do not stop the calculation, each
     /// starting with `FILE:LINE: KEY:` where there is one.
     pub warnings: Vec<String>,
@@ -116,6 +123,18 @@ pub struct CameraSpec {
     pub width: u32,
     pub height: u32,
     pub projection: Projection,
+}
+
+/// The `[render]` table: image settings for `skyband render` (each `None`
+/// when not given, so that command-line options and defaults apply).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RenderSpec {
+    /// Anti-aliasing samples per axis at edges, 1..=16.
+    pub samples: Option<u32>,
+    /// PNG exposure: `"auto"` or a factor in 1/(cd/m²).
+    pub exposure: Option<skyband::render::Exposure>,
+    /// Relative tolerance of the interpolation's error test (expert).
+    pub tolerance: Option<f64>,
 }
 
 /// How the camera maps directions to the image.

@@ -28,6 +28,10 @@ pub(crate) struct SceneFile {
     pub boxes: Vec<Spanned<BoxTable>>,
     pub settings: Option<Spanned<SettingsTable>>,
     pub camera: Option<Spanned<CameraTable>>,
+    pub site: Option<Spanned<SiteTable>>,
+    pub render: Option<Spanned<RenderTable>>,
+    #[serde(default)]
+    pub grid: Vec<Spanned<GridTable>>,
 }
 
 /// `[sky]`: a sky model and its absolute level.
@@ -92,9 +96,9 @@ impl SkyModelTable {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct SunTable {
-    pub altitude: Spanned<f64>,
-    pub azimuth: Spanned<f64>,
-    pub direct_normal_illuminance: Option<Spanned<f64>>,
+    pub altitude: Option<Spanned<f64>>,
+    pub azimuth: Option<Spanned<f64>>,
+    pub direct_normal_illuminance: Option<Spanned<NumberOrWord>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -206,6 +210,20 @@ pub(crate) struct SettingsTable {
     pub interreflection: Option<bool>,
     pub bands: Option<Spanned<i64>>,
     pub refinement_depth: Option<Spanned<i64>>,
+    pub patch_size: Option<Spanned<f64>>,
+}
+
+/// `[[grid]]`: a named sensor grid, a rectangle or a points file.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct GridTable {
+    pub name: Spanned<String>,
+    pub origin: Option<Spanned<[f64; 2]>>,
+    pub size: Option<Spanned<[f64; 2]>>,
+    pub height: Option<Spanned<f64>>,
+    pub spacing: Option<Spanned<f64>>,
+    pub margin: Option<Spanned<f64>>,
+    pub points: Option<Spanned<String>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -218,4 +236,100 @@ pub(crate) struct CameraTable {
     pub width: Option<Spanned<i64>>,
     pub height: Option<Spanned<i64>>,
     pub projection: Option<Spanned<String>>,
+}
+
+/// `[site]`: where and when (see `site.rs` and `docs/scene-reference.md`).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct SiteTable {
+    pub latitude: Spanned<f64>,
+    pub longitude: Spanned<f64>,
+    pub elevation: Option<Spanned<f64>>,
+    pub date_time: Option<Spanned<DateTimeValue>>,
+    pub timezone: Option<Spanned<String>>,
+    pub utc_offset: Option<Spanned<f64>>,
+    pub pressure: Option<Spanned<f64>>,
+    pub temperature: Option<Spanned<f64>>,
+    pub delta_t: Option<Spanned<f64>>,
+}
+
+/// `[render]`: image settings for `skyband render`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RenderTable {
+    pub samples: Option<Spanned<i64>>,
+    pub exposure: Option<Spanned<NumberOrWord>>,
+    pub tolerance: Option<Spanned<f64>>,
+}
+
+/// A TOML date-time (`2024-06-21T14:00:00+02:00`, unquoted) or the same
+/// written as a string.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct DateTimeValue(pub toml::value::Datetime);
+
+impl<'de> Deserialize<'de> for DateTimeValue {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct DateTimeVisitor;
+
+        impl<'de> Visitor<'de> for DateTimeVisitor {
+            type Value = DateTimeValue;
+
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("a date-time such as 2024-06-21T14:00:00+02:00")
+            }
+
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<DateTimeValue, E> {
+                v.trim()
+                    .parse()
+                    .map(DateTimeValue)
+                    .map_err(|e| E::custom(format!("{v:?} is not a date-time ({e})")))
+            }
+
+            fn visit_map<A: de::MapAccess<'de>>(self, map: A) -> Result<DateTimeValue, A::Error> {
+                toml::value::Datetime::deserialize(de::value::MapAccessDeserializer::new(map))
+                    .map(DateTimeValue)
+            }
+        }
+
+        deserializer.deserialize_any(DateTimeVisitor)
+    }
+}
+
+/// A number, or a word such as `"clear-sky"` or `"auto"`.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) enum NumberOrWord {
+    Number(f64),
+    Word(String),
+}
+
+impl<'de> Deserialize<'de> for NumberOrWord {
+    fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct NumberOrWordVisitor;
+
+        impl<'de> Visitor<'de> for NumberOrWordVisitor {
+            type Value = NumberOrWord;
+
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("a number or a string")
+            }
+
+            fn visit_f64<E: de::Error>(self, v: f64) -> Result<NumberOrWord, E> {
+                Ok(NumberOrWord::Number(v))
+            }
+
+            fn visit_i64<E: de::Error>(self, v: i64) -> Result<NumberOrWord, E> {
+                Ok(NumberOrWord::Number(v as f64))
+            }
+
+            fn visit_u64<E: de::Error>(self, v: u64) -> Result<NumberOrWord, E> {
+                Ok(NumberOrWord::Number(v as f64))
+            }
+
+            fn visit_str<E: de::Error>(self, v: &str) -> Result<NumberOrWord, E> {
+                Ok(NumberOrWord::Word(v.to_owned()))
+            }
+        }
+
+        deserializer.deserialize_any(NumberOrWordVisitor)
+    }
 }

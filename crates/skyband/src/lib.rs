@@ -16,7 +16,10 @@
 //!   ([`sky`]), the ground below the horizon (a uniform infinite plane), or the
 //!   surface seen; the bands are refined where the scene changes between
 //!   neighbouring sample planes, so the result converges without user tuning;
-//! * direct sun is a parallel source with shadow rays ([`sun`]).
+//! * direct sun is a parallel source with shadow rays ([`sun`]), the sun's
+//!   position from a site and time by NREL's SPA ([`sun::position`]);
+//! * images: camera, primary rays, anti-aliasing, interpolation of the
+//!   diffuse illuminance under an error test, tone mapping ([`render`]).
 //!
 //! The engine knows nothing of files, terminals or Python: scene files live in
 //! `skyband-scene`, the command line in `skyband-cli`.
@@ -36,9 +39,11 @@
 //! assert!((e.sky_lux / (7.0 * std::f64::consts::PI / 9.0 * 1000.0) - 1.0).abs() < 1e-6);
 //! ```
 
+pub mod analysis;
 pub mod bands;
-pub mod radiosity;
 pub mod geometry;
+pub mod radiosity;
+pub mod render;
 pub mod scene;
 pub mod sky;
 pub mod sun;

@@ -11,6 +11,8 @@
 //! direct_normal_illuminance = 80000.0  # lux; omit for no direct sun
 //! ```
 
+pub mod position;
+
 use glam::DVec3;
 
 /// A direction in the sky by altitude and azimuth (design §3: azimuth in

@@ -1,0 +1,302 @@
+//! Continuous-tone images (the paper's Figs. 7–10): a camera, primary rays
+//! through the BVH, shading by the band kernel, deterministic anti-aliasing,
+//! and tone mapping. The result is a floating-point RGB buffer in cd/m²
+//! ([`film::Image`]); file formats are the command line's business.
+//!
+//! Per image sample ([`trace`]):
+//! * a surface (a triangle, or the ground: an infinite plane at z = 0 with
+//!   the scene's ground reflectance) shows `ρ/π · (E_diffuse + E_sun)`, with
+//!   the normal turned towards the camera; `E_sun` is exact per sample (a
+//!   shadow ray), `E_diffuse` is `Scene::illuminance(p, n).sky_lux` (sky,
+//!   ground and whatever else the engine adds there, such as
+//!   interreflection), exact at chosen nodes and interpolated elsewhere
+//!   under an error test ([`interpolate`]);
+//! * the sky shows its luminance, and the sun's disc (0.533°) its luminance
+//!   `E_n / Ω_sun` when there is direct sun;
+//! * glass passes what lies behind, scaled by its transmittance, plus its
+//!   reflectance times the open sky (or ground) in the mirror direction.
+//!
+//! Anti-aliasing: every pixel is first sampled at its centre; a pixel whose
+//! centre sees another surface key, or another sun/shadow state, than one
+//! of its eight neighbours is sampled again on an `n × n` stratified grid
+//! jittered by a hash of the pixel (deterministic), and shows the mean of
+//! those samples. Smooth regions keep the centre sample, which for a field
+//! that is locally linear is the pixel's mean.
+//!
+//! ```toml
+//! [render]
+//! samples = 4          # n: n × n samples in pixels at edges and shadow boundaries
+//! exposure = "auto"    # PNG only: k in 1/(cd/m²), or "auto"
+//! tolerance = 0.01     # expert: relative error allowed in the interpolation test
+//! ```
+
+pub mod camera;
+pub mod film;
+pub mod interpolate;
+pub mod sky_view;
+pub mod tonemap;
+pub mod trace;
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use glam::DVec3;
+use rayon::prelude::*;
+
+use crate::Scene;
+pub use camera::{Camera, CameraError, Projection};
+pub use film::Image;
+use interpolate::{Diffuse, SubsampleRun, FLOOR_FRACTION};
+pub use tonemap::Exposure;
+use trace::{Sample, SurfaceKeys, Tracer, KEY_NONE};
+
+/// Default anti-aliasing samples per axis at edges (4 × 4 = 16 grey levels
+/// along an edge).
+pub const DEFAULT_SAMPLES: u32 = 4;
+/// Most samples per axis.
+pub const MAX_SAMPLES: u32 = 16;
+/// Default relative tolerance of the interpolation test; with it the
+/// rendered luminance stays within 1 % RMS of exact evaluation (see the
+/// tests and benchmark notes).
+pub const DEFAULT_TOLERANCE: f64 = 0.01;
+
+/// Render settings; the defaults need no tuning.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RenderSettings {
+    /// Anti-aliasing samples per axis in edge pixels (1 = centre only).
+    pub samples: u32,
+    /// Relative tolerance of the interpolation's error test.
+    pub tolerance: f64,
+    /// Evaluate the kernel at every sample instead of interpolating (slow;
+    /// the reference the interpolation is tested against).
+    pub exact: bool,
+}
+
+impl Default for RenderSettings {
+    fn default() -> Self {
+        Self {
+            samples: DEFAULT_SAMPLES,
+            tolerance: DEFAULT_TOLERANCE,
+            exact: false,
+        }
+    }
+}
+
+/// Why an image cannot be rendered.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum RenderError {
+    #[error("samples must be 1..={MAX_SAMPLES}, got {0}")]
+    Samples(u32),
+    #[error("tolerance must be positive and finite, got {0}")]
+    Tolerance(f64),
+}
+
+/// What the renderer did (for reports and benchmarks).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RenderStats {
+    pub pixels: usize,
+    /// Pixels sampled `n × n` (edges, shadow boundaries).
+    pub antialiased_pixels: usize,
+    /// Primary rays.
+    pub samples: usize,
+    /// Exact kernel evaluations.
+    pub evaluations: usize,
+}
+
+/// A rendered image with what is needed to display it.
+#[derive(Clone, Debug)]
+pub struct Rendered {
+    /// RGB in cd/m².
+    pub image: Image,
+    /// Per pixel, the fraction of its samples that hit a surface (the
+    /// automatic exposure looks at surfaces, not at the sky).
+    pub surface_fraction: Vec<f32>,
+    pub stats: RenderStats,
+}
+
+/// Progress: the stage and a count within it (samples traced, or kernel
+/// evaluations finished). Called from worker threads.
+pub type Progress<'a> = &'a (dyn Fn(Stage, usize) + Sync);
+
+/// Stages of a render.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage {
+    /// Primary rays; the count is in pixels.
+    Trace,
+    /// Kernel evaluations.
+    Illuminance,
+}
+
+/// Renders the view of `camera`.
+pub fn render(
+    scene: &Scene,
+    camera: &Camera,
+    settings: &RenderSettings,
+    progress: Progress<'_>,
+) -> Result<Rendered, RenderError> {
+    if settings.samples == 0 || settings.samples > MAX_SAMPLES {
+        return Err(RenderError::Samples(settings.samples));
+    }
+    if !(settings.tolerance > 0.0 && settings.tolerance.is_finite()) {
+        return Err(RenderError::Tolerance(settings.tolerance));
+    }
+    let keys = SurfaceKeys::new(scene);
+    let tracer = Tracer::new(scene, &keys);
+    let (w, h) = (camera.width, camera.height);
+    let n_pix = w as usize * h as usize;
+
+    let trace_at = |x: f64, y: f64| -> Sample {
+        match camera.ray(x, y) {
+            Some(d) => tracer.trace(camera.position, d),
+            None => nothing(),
+        }
+    };
+
+    /// Pixels per parallel work item of the tracing passes.
+    const ROW_CHUNK: usize = 256;
+    let centers: Vec<Sample> = (0..n_pix)
+        .into_par_iter()
+        .with_min_len(ROW_CHUNK)
+        .map(|i| {
+            let s = trace_at((i as u32 % w) as f64 + 0.5, (i as u32 / w) as f64 + 0.5);
+            if i % ROW_CHUNK == 0 {
+                progress(Stage::Trace, ROW_CHUNK.min(n_pix - i));
+            }
+            s
+        })
+        .collect();
+
+    // Edge pixels: another key or sun state than a neighbour.
+    let state = |s: &Sample| (s.key, s.sun_lux > 0.0);
+    let n = settings.samples;
+    let edge: Vec<usize> = if n > 1 {
+        (0..n_pix)
+            .into_par_iter()
+            .filter(|&i| {
+                let (x, y) = ((i as u32 % w) as i64, (i as u32 / w) as i64);
+                let me = state(&centers[i]);
+                (-1..=1).any(|dy| {
+                    (-1..=1).any(|dx| {
+                        let (nx, ny) = (x + dx, y + dy);
+                        nx >= 0
+                            && ny >= 0
+                            && nx < w as i64
+                            && ny < h as i64
+                            && state(&centers[(ny * w as i64 + nx) as usize]) != me
+                    })
+                })
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
+
+    let per = (n * n) as usize;
+    let subsamples: Vec<((f64, f64), Sample)> = edge
+        .par_iter()
+        .flat_map_iter(|&i| {
+            let (x, y) = (i as u32 % w, i as u32 / w);
+            (0..per).map(move |k| {
+                let (a, b) = ((k as u32 % n) as f64, (k as u32 / n) as f64);
+                let (jx, jy) = jitter(x, y, k as u32);
+                let sx = x as f64 + (a + jx) / n as f64;
+                let sy = y as f64 + (b + jy) / n as f64;
+                ((sx, sy), trace_at(sx, sy))
+            })
+        })
+        .collect();
+    let runs: Vec<SubsampleRun> = edge
+        .iter()
+        .enumerate()
+        .map(|(j, &pixel)| SubsampleRun {
+            pixel,
+            start: j * per,
+            end: (j + 1) * per,
+        })
+        .collect();
+
+    let diffuse = Diffuse {
+        camera,
+        keys: &keys,
+        centers: &centers,
+        subsamples: &subsamples,
+        runs: &runs,
+        tolerance: settings.tolerance,
+        floor_lux: FLOOR_FRACTION * scene.sky().horizontal_illuminance_lux(),
+    };
+    let eval = |p: DVec3, nrm: DVec3| scene.illuminance(p, nrm).sky_lux;
+    let done = AtomicUsize::new(0);
+    let report = |k: usize| {
+        done.fetch_add(k, Ordering::Relaxed);
+        progress(Stage::Illuminance, k);
+    };
+    let (e_center, e_sub, istats) = if settings.exact {
+        diffuse.exact(&eval, &report)
+    } else {
+        diffuse.interpolated(&eval, &report)
+    };
+
+    let mut image = Image::new(w, h);
+    let mut surface_fraction = vec![0.0f32; n_pix];
+    for (i, s) in centers.iter().enumerate() {
+        let l = s.luminance(e_center[i]);
+        image.pixels[i] = [l[0] as f32, l[1] as f32, l[2] as f32];
+        surface_fraction[i] = if s.is_surface() { 1.0 } else { 0.0 };
+    }
+    for run in &runs {
+        let mut acc = [0.0f64; 3];
+        let mut surf = 0usize;
+        for k in run.start..run.end {
+            let s = &subsamples[k].1;
+            let l = s.luminance(e_sub[k]);
+            for c in 0..3 {
+                acc[c] += l[c];
+            }
+            surf += s.is_surface() as usize;
+        }
+        let m = (run.end - run.start) as f64;
+        image.pixels[run.pixel] = [
+            (acc[0] / m) as f32,
+            (acc[1] / m) as f32,
+            (acc[2] / m) as f32,
+        ];
+        surface_fraction[run.pixel] = (surf as f64 / m) as f32;
+    }
+    Ok(Rendered {
+        image,
+        surface_fraction,
+        stats: RenderStats {
+            pixels: n_pix,
+            antialiased_pixels: edge.len(),
+            samples: n_pix + subsamples.len(),
+            evaluations: istats.evaluations,
+        },
+    })
+}
+
+fn nothing() -> Sample {
+    Sample {
+        key: KEY_NONE,
+        point: DVec3::ZERO,
+        normal: DVec3::Z,
+        t: f64::INFINITY,
+        reflectance: [0.0; 3],
+        through: [1.0; 3],
+        emitted: [0.0; 3],
+        sun_lux: 0.0,
+    }
+}
+
+/// Deterministic jitter in [0, 1)² for sample `k` of pixel (x, y)
+/// (SplitMix64 finaliser, Steele, Lea & Flood 2014).
+fn jitter(x: u32, y: u32, k: u32) -> (f64, f64) {
+    let mut z = ((x as u64) << 40) ^ ((y as u64) << 16) ^ k as u64;
+    let mut next = || {
+        z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut v = z;
+        v = (v ^ (v >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        v = (v ^ (v >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        v ^= v >> 31;
+        (v >> 11) as f64 / (1u64 << 53) as f64
+    };
+    (next(), next())
+}
