@@ -1,10 +1,13 @@
 #!/usr/bin/env bash
-# Builds skyband and runs it on the example room: illuminance and daylight
-# factors at points (out/room-points.csv).
+# Builds skyband and runs it on the example room (a 2 x 1 m window, CIE
+# overcast sky, interreflection): a continuous-tone image (out/room.png) and
+# the work-plane daylight factors with their colour map
+# (out/room-grid.csv, out/room-grid.json, out/room-grid.work-plane.png).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 command -v cargo >/dev/null || { echo "cargo (Rust) is required: see https://rustup.rs" >&2; exit 1; }
 cargo build --release -p skyband-cli
 mkdir -p out
-./target/release/skyband points examples/room/scene.toml --points examples/room/points.csv -o out/room-points.csv
-column -s, -t < out/room-points.csv 2>/dev/null || cat out/room-points.csv
+./target/release/skyband render examples/room/scene.toml -o out/room.png
+./target/release/skyband grid examples/room/scene.toml -o out/room-grid.csv
+cat out/room-grid.json
