@@ -19,25 +19,11 @@ use crate::progress;
 /// Input columns that locate a point, in order.
 pub const INPUT_COLUMNS: [&str; 6] = ["x", "y", "z", "nx", "ny", "nz"];
 /// Columns the command appends.
-pub const OUTPUT_COLUMNS: [&str; 6] = [
-    "sky_lux",
-    "ground_lux",
-    "interreflected_lux",
-    "sun_lux",
-    "total_lux",
-    "daylight_factor",
-];
+pub const OUTPUT_COLUMNS: [&str; 6] = skyband::Illuminance::COLUMNS;
 
 /// The output values of one point, in the order of [`OUTPUT_COLUMNS`].
 pub fn result_values(e: &skyband::Illuminance) -> [f64; 6] {
-    [
-        e.sky_lux,
-        e.ground_lux,
-        e.interreflected_lux,
-        e.sun_lux,
-        e.total_lux,
-        e.daylight_factor,
-    ]
+    e.values()
 }
 
 /// Points read from a CSV file, with the rows kept for pass-through.

@@ -16,24 +16,10 @@ use crate::sky::{wrap_sky, PySunPosition};
 
 /// The result columns of `Scene.illuminance`, in the order of the CLI's CSV
 /// output (`skyband points`, crates/skyband-cli/src/points.rs, design §5).
-pub const OUTPUT_COLUMNS: [&str; 6] = [
-    "sky_lux",
-    "ground_lux",
-    "interreflected_lux",
-    "sun_lux",
-    "total_lux",
-    "daylight_factor",
-];
+pub const OUTPUT_COLUMNS: [&str; 6] = Illuminance::COLUMNS;
 
 fn columns(e: &Illuminance) -> [f64; 6] {
-    [
-        e.sky_lux,
-        e.ground_lux,
-        e.interreflected_lux,
-        e.sun_lux,
-        e.total_lux,
-        e.daylight_factor,
-    ]
+    e.values()
 }
 
 /// Points computed per release of the GIL; between two such chunks Python
@@ -187,10 +173,21 @@ impl PyScene {
     /// rectangle grid, else None) and `summary` (mean, median, min, max,
     /// uniformity and `share_at_or_above` for `thresholds`, percent).
     #[pyo3(signature = (name, *, thresholds = vec![1.0, 2.0, 5.0]))]
-    fn grid<'py>(&self, py: Python<'py>, name: &str, thresholds: Vec<f64>) -> PyResult<Bound<'py, PyDict>> {
+    fn grid<'py>(
+        &self,
+        py: Python<'py>,
+        name: &str,
+        thresholds: Vec<f64>,
+    ) -> PyResult<Bound<'py, PyDict>> {
         let Some(grid) = self.loaded.grids.iter().find(|g| g.name == name) else {
             let known: Vec<&str> = self.loaded.grids.iter().map(|g| g.name.as_str()).collect();
-            return Err(input_error(py, format!("no grid named {name:?} (the scene has: {})", known.join(", "))));
+            return Err(input_error(
+                py,
+                format!(
+                    "no grid named {name:?} (the scene has: {})",
+                    known.join(", ")
+                ),
+            ));
         };
         let points = grid.points();
         let scene = &self.loaded.scene;
@@ -216,7 +213,13 @@ impl PyScene {
         let s = skyband::analysis::GridSummary::of(&df, &thresholds)
             .ok_or_else(|| input_error(py, "the grid gave no finite values"))?;
         let summary = PyDict::new(py);
-        for (k, v) in [("mean", s.mean), ("median", s.median), ("min", s.min), ("max", s.max), ("uniformity", s.uniformity)] {
+        for (k, v) in [
+            ("mean", s.mean),
+            ("median", s.median),
+            ("min", s.min),
+            ("max", s.max),
+            ("uniformity", s.uniformity),
+        ] {
             summary.set_item(k, v)?;
         }
         let shares = PyDict::new(py);

@@ -990,7 +990,7 @@ impl Ctx<'_> {
             } else {
                 let need = |v: &Option<Spanned<[f64; 2]>>, k: &str| {
                     v.as_ref().map(|x| (*x.get_ref(), x.span())).ok_or_else(|| {
-                        self.invalid(&table.span(), &format!("{key}.{k}"), format!("missing: a rectangle grid needs origin, size and height (or points = \"file.csv\")"))
+                        self.invalid(&table.span(), &format!("{key}.{k}"), "missing: a rectangle grid needs origin, size and height (or points = \"file.csv\")")
                     })
                 };
                 let (origin, ospan) = need(&t.origin, "origin")?;

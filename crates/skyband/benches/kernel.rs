@@ -129,9 +129,10 @@ fn bench_interior(c: &mut Criterion) {
     let build = |interreflection: bool| {
         let mut b = Scene::builder(overcast());
         b.ground_reflectance(0.2);
-        let mut st = skyband::Settings::default();
-        st.interreflection = interreflection;
-        b.settings(st);
+        b.settings(skyband::Settings {
+            interreflection,
+            ..Default::default()
+        });
         common::furnished_room(&mut b);
         b.build().unwrap()
     };

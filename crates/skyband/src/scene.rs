@@ -174,6 +174,31 @@ pub struct Illuminance {
     pub daylight_factor: f64,
 }
 
+impl Illuminance {
+    /// Names of the result columns, in order: the CSV columns of `skyband
+    /// points` / `skyband grid` and the keys of the Python results (design §5).
+    pub const COLUMNS: [&'static str; 6] = [
+        "sky_lux",
+        "ground_lux",
+        "interreflected_lux",
+        "sun_lux",
+        "total_lux",
+        "daylight_factor",
+    ];
+
+    /// The values in the order of [`Self::COLUMNS`].
+    pub fn values(&self) -> [f64; 6] {
+        [
+            self.sky_lux,
+            self.ground_lux,
+            self.interreflected_lux,
+            self.sun_lux,
+            self.total_lux,
+            self.daylight_factor,
+        ]
+    }
+}
+
 /// A scene ready for calculation.
 #[derive(Clone, Debug)]
 pub struct Scene {

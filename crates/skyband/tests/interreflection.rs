@@ -63,14 +63,14 @@ fn closed_box_flux_balance() {
         let rad = Radiosity::solve_with(&scene, 0.5, &direct);
         let (m, e0, areas) = (rad.exitance(), rad.direct(), rad.areas());
         let (mut sum, mut area, mut direct_sum) = (0.0, 0.0, 0.0);
-        for p in 0..rad.patch_count() {
+        for (p, &patch_area) in areas.iter().enumerate().take(rad.patch_count()) {
             for side_ in 0..2 {
                 let i = 2 * p + side_;
                 // Inside sides receive the source; outside sides get nothing.
                 if e0[i] > 0.0 {
-                    sum += (m[i] / rho - e0[i]) * areas[p];
-                    direct_sum += e0[i] * areas[p];
-                    area += areas[p];
+                    sum += (m[i] / rho - e0[i]) * patch_area;
+                    direct_sum += e0[i] * patch_area;
+                    area += patch_area;
                 }
             }
         }
@@ -160,10 +160,11 @@ fn form_factors_are_reciprocal() {
 fn room(rho: f64, patch: Option<f64>) -> Scene {
     let mut b = Scene::builder(overcast());
     b.ground_reflectance(0.2);
-    let mut st = Settings::default();
-    st.interreflection = true;
-    st.patch_size_m = patch;
-    b.settings(st);
+    b.settings(Settings {
+        interreflection: true,
+        patch_size_m: patch,
+        ..Settings::default()
+    });
     common::room_5_11_grey(&mut b, [1.0, 3.0, 1.0, 2.0], rho);
     b.build().unwrap()
 }

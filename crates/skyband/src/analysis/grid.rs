@@ -76,7 +76,7 @@ impl Grid {
 /// centres, so none lies on a wall.
 fn cells(start: f64, length: f64, spacing: f64, margin: f64) -> Vec<f64> {
     let usable = length - 2.0 * margin;
-    if !(usable > 0.0) || !(spacing > 0.0) {
+    if usable.is_nan() || spacing.is_nan() || usable <= 0.0 || spacing <= 0.0 {
         return Vec::new();
     }
     let n = (usable / spacing - 1e-9).ceil().max(1.0) as usize;

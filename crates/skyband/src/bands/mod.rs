@@ -303,17 +303,14 @@ pub fn diffuse_illuminance_with(
     surfaces: Option<&dyn SurfaceLuminance>,
     scratch: &mut Scratch,
 ) -> DiffuseParts {
-    let frame = Frame::at(p, normal);
-    let kernel = Kernel {
+    Kernel::new(
         scene,
-        frame,
-        line: LineIntegrator::new(scene.sky(), alpha_rule()),
-        ground_luminance: scene.ground_luminance_cd_m2(),
+        Frame::at(p, normal),
         surfaces,
-        record: false,
-        bands: scene.settings().bands,
-    };
-    kernel.run(scratch)
+        false,
+        scene.settings().bands,
+    )
+    .run(scratch)
 }
 
 /// A point on a surface seen from a calculation point, with its weight: the
@@ -350,15 +347,7 @@ pub fn surface_samples_with(
     s: &mut Scratch,
 ) -> DiffuseParts {
     let frame = Frame::at(p, normal);
-    let kernel = Kernel {
-        scene,
-        frame,
-        line: LineIntegrator::new(scene.sky(), alpha_rule()),
-        ground_luminance: scene.ground_luminance_cd_m2(),
-        surfaces: None,
-        record: true,
-        bands,
-    };
+    let kernel = Kernel::new(scene, frame, None, true, bands);
     let parts = kernel.run(s);
     let triangles = scene.triangles();
     let record_line = LineIntegrator::new(scene.sky(), record_rule());
@@ -408,7 +397,25 @@ struct Kernel<'a> {
     bands: BandSettings,
 }
 
-impl Kernel<'_> {
+impl<'a> Kernel<'a> {
+    fn new(
+        scene: &'a Scene,
+        frame: Frame,
+        surfaces: Option<&'a dyn SurfaceLuminance>,
+        record: bool,
+        bands: BandSettings,
+    ) -> Self {
+        Kernel {
+            scene,
+            frame,
+            line: LineIntegrator::new(scene.sky(), alpha_rule()),
+            ground_luminance: scene.ground_luminance_cd_m2(),
+            surfaces,
+            record,
+            bands,
+        }
+    }
+
     fn run(&self, s: &mut Scratch) -> DiffuseParts {
         s.planes.clear();
         s.bands.clear();
