@@ -59,6 +59,16 @@ fn superpose(f: &dyn Fn(f64, f64) -> f64, u0: f64, u1: f64, v0: f64, v1: f64) ->
     g(u1, v1) - g(u0, v1) - g(u1, v0) + g(u0, v0)
 }
 
+/// Daylight factor (%) through the opening `hole` = [x0, x1, z0, z1] in the
+/// wall at distance `d`, from the closed forms by superposition.
+fn vertical_reference(model: &SkyModel, d: f64, [x0, x1, z0, z1]: [f64; 4]) -> f64 {
+    100.0
+        * match model {
+            SkyModel::Uniform => superpose(&|w, h| f_perp(w, h, d), x0, x1, z0, z1),
+            _ => superpose(&|w, h| sc_overcast_vertical(w, h, d), x0, x1, z0, z1),
+        }
+}
+
 fn sky(model: SkyModel) -> Sky {
     Sky::new(model, Normalisation::ZenithLuminance(1000.0), None).unwrap()
 }
@@ -112,19 +122,7 @@ fn vertical_openings_match_closed_forms() {
         for model in [SkyModel::uniform(), SkyModel::cie_overcast()] {
             let scene = window_scene(model.clone(), d, hole, 3.0);
             let got = scene.illuminance(DVec3::ZERO, DVec3::Z).daylight_factor;
-            let want = 100.0
-                * match model {
-                    SkyModel::Uniform => {
-                        superpose(&|w, h| f_perp(w, h, d), hole[0], hole[1], hole[2], hole[3])
-                    }
-                    _ => superpose(
-                        &|w, h| sc_overcast_vertical(w, h, d),
-                        hole[0],
-                        hole[1],
-                        hole[2],
-                        hole[3],
-                    ),
-                };
+            let want = vertical_reference(&model, d, hole);
             assert_df(got, want, &format!("{model:?} d={d} hole={hole:?}"));
         }
     }
@@ -139,24 +137,14 @@ fn low_openings_keep_the_accuracy() {
         for model in [SkyModel::uniform(), SkyModel::cie_overcast()] {
             let scene = window_scene(model.clone(), d, hole, 1.0);
             let got = scene.illuminance(DVec3::ZERO, DVec3::Z).daylight_factor;
-            let want = 100.0
-                * match model {
-                    SkyModel::Uniform => {
-                        superpose(&|w, h| f_perp(w, h, d), hole[0], hole[1], hole[2], hole[3])
-                    }
-                    _ => superpose(
-                        &|w, h| sc_overcast_vertical(w, h, d),
-                        hole[0],
-                        hole[1],
-                        hole[2],
-                        hole[3],
-                    ),
-                };
-            // Tighter than the acceptance: these are the cases plain bands miss.
-            let err = (got - want).abs();
+            let want = vertical_reference(&model, d, hole);
+            // Far tighter than the acceptance: the bands are split exactly at
+            // the window's edges, so only quadrature error remains (measured
+            // ~1e-6 relative); plain bands are off by tens of percent here.
+            assert_df(got, want, &format!("{model:?} d={d}"));
             assert!(
-                err <= (0.01 * want).max(0.002),
-                "{model:?} d={d}: got {got:.5} want {want:.5}"
+                (got - want).abs() <= 1e-4 * want,
+                "{model:?} d={d}: got {got:.6} want {want:.6}"
             );
         }
     }
