@@ -1,4 +1,5 @@
 # Type stub of the `skyband` package (the compiled core is skyband._skyband).
+import datetime
 import os
 from collections.abc import Iterator, Mapping
 from typing import Any, Optional, TypedDict, Union, final
@@ -24,6 +25,7 @@ __all__ = [
     "SunPosition",
     "load_scene",
     "scene_to_toml",
+    "sun_position",
     "sky",
     "errors",
     "SkybandError",
@@ -128,6 +130,11 @@ class Scene:
 
 def load_scene(path: _Path) -> Scene:
     """Reads a scene file (TOML, docs/scene-reference.md)."""
+
+def sun_position(
+    latitude: float, longitude: float, when: datetime.datetime, *, elevation: float = 0.0
+) -> SunPosition:
+    """Apparent solar altitude and azimuth by NREL SPA for a timezone-aware datetime."""
 
 def scene_to_toml(d: Mapping[str, Any]) -> str:
     """The TOML text that `Scene.from_dict(d)` reads."""

@@ -31,6 +31,7 @@ pub mod dict;
 pub mod errors;
 pub mod scene;
 pub mod sky;
+mod sun;
 
 /// The compiled core of the `skyband` package; import `skyband` instead.
 #[pymodule]
@@ -42,6 +43,7 @@ fn _skyband(m: &Bound<'_, PyModule>) -> PyResult<()> {
     )?;
     m.add_class::<scene::PyScene>()?;
     m.add_function(wrap_pyfunction!(scene::load_scene, m)?)?;
+    m.add_function(wrap_pyfunction!(sun::sun_position, m)?)?;
     m.add_function(wrap_pyfunction!(scene::scene_to_toml, m)?)?;
     m.add_class::<sky::PySunPosition>()?;
     m.add_class::<sky::PySky>()?;
