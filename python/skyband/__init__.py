@@ -11,11 +11,17 @@ the Rust engine with the GIL released::
     result = scene.illuminance(points, [0.0, 0.0, 1.0])
     result["daylight_factor"]        # percent, shape (2,)
 
+    image = scene.render(width=240, height=160)        # (160, 240, 3) float32, cd/m²
+    scene.render(output="view.hdr")                    # and the file `skyband render` writes
+    skyband.write_image("view.exr", image, scene=scene)
+
 Conventions: right-handed world, z up, x east, y north, metres; azimuth in
 degrees clockwise from north; luminance in cd/m², illuminance in lux.
 
 * :func:`load_scene`, :meth:`Scene.from_dict`: scenes (docs/scene-reference.md);
 * :meth:`Scene.illuminance`: the columns of ``skyband points``;
+* :meth:`Scene.render`, :func:`write_image`: images of the scene's camera in
+  cd/m², and the ``.hdr``/``.exr``/``.png`` files of ``skyband render``;
 * :mod:`skyband.sky`: sky models as objects; :class:`SunPosition`;
 * :mod:`skyband.errors`: exceptions by kind;
 * :mod:`skyband.plot` (``pip install skyband[plot]``): sky fisheyes and
@@ -35,9 +41,11 @@ from skyband._skyband import (
     __version__,
     load_scene,
     scene_to_toml,
+    write_image,
 )
 from skyband.errors import (
     InputError,
+    OutputError,
     SceneError,
     SceneNotFoundError,
     SceneReadError,
@@ -46,13 +54,13 @@ from skyband.errors import (
 )
 
 
-
 class Illuminance(TypedDict):
     """What :meth:`Scene.illuminance` returns: float64 arrays of shape (N,),
     keyed (in this order) as the columns of ``skyband points``."""
 
     sky_lux: npt.NDArray[np.float64]
     ground_lux: npt.NDArray[np.float64]
+    interreflected_lux: npt.NDArray[np.float64]
     sun_lux: npt.NDArray[np.float64]
     total_lux: npt.NDArray[np.float64]
     daylight_factor: npt.NDArray[np.float64]
@@ -79,6 +87,7 @@ __all__ = [
     "SunPosition",
     "load_scene",
     "scene_to_toml",
+    "write_image",
     "sky",
     "errors",
     "SkybandError",
@@ -87,6 +96,7 @@ __all__ = [
     "SceneNotFoundError",
     "SkyError",
     "InputError",
+    "OutputError",
 ]
 
 # Bound as soon as the engine has them (crates/skyband-py binds them then;

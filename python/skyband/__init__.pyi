@@ -2,7 +2,7 @@
 import datetime
 import os
 from collections.abc import Iterator, Mapping
-from typing import Any, Optional, TypedDict, Union, final
+from typing import Any, Literal, Optional, TypedDict, Union, final
 
 import numpy as np
 import numpy.typing as npt
@@ -10,6 +10,7 @@ import numpy.typing as npt
 from skyband import errors as errors
 from skyband import sky as sky
 from skyband.errors import InputError as InputError
+from skyband.errors import OutputError as OutputError
 from skyband.errors import SceneError as SceneError
 from skyband.errors import SceneNotFoundError as SceneNotFoundError
 from skyband.errors import SceneReadError as SceneReadError
@@ -26,6 +27,7 @@ __all__ = [
     "load_scene",
     "scene_to_toml",
     "sun_position",
+    "write_image",
     "sky",
     "errors",
     "SkybandError",
@@ -34,6 +36,7 @@ __all__ = [
     "SceneNotFoundError",
     "SkyError",
     "InputError",
+    "OutputError",
 ]
 
 __version__: str
@@ -42,6 +45,7 @@ OUTPUT_COLUMNS: tuple[str, ...]
 
 _Path = Union[str, os.PathLike[str]]
 _Vectors = npt.ArrayLike
+_Exposure = Union[Literal["auto"], float]
 
 class Illuminance(TypedDict):
     """The result of `Scene.illuminance`: float64 arrays of shape (N,)."""
@@ -91,6 +95,28 @@ class Scene:
         self, points: _Vectors, normals: _Vectors, *, threads: Optional[int] = None
     ) -> Illuminance:
         """Illuminance at points (N, 3) with normals (N, 3) or (3,)."""
+    def render(
+        self,
+        *,
+        width: Optional[int] = None,
+        height: Optional[int] = None,
+        samples: Optional[int] = None,
+        tolerance: Optional[float] = None,
+        exact: bool = False,
+        threads: Optional[int] = None,
+        output: Optional[_Path] = None,
+        exposure: Optional[_Exposure] = None,
+    ) -> npt.NDArray[np.float32]:
+        """The view of the scene's [camera]: shape (height, width, 3), RGB in
+        cd/m², rows from the top; the pixels of `skyband render`, bit for bit.
+
+        `width`/`height` override the camera's size (same horizontal fov),
+        `samples` (1..=16), `tolerance` and `exposure` the [render] table;
+        `exact` evaluates the kernel at every sample (slow). With `output`
+        (.png, .hdr or .exr) the image is also written as `skyband render -o`
+        writes it. The GIL is released; `threads` sets the worker threads.
+        Raises SceneError without a camera, InputError for bad options,
+        OutputError when the file cannot be written."""
     @property
     def grid_names(self) -> list[str]:
         """Names of the scene's [[grid]] tables, in file order."""
@@ -138,3 +164,18 @@ def sun_position(
 
 def scene_to_toml(d: Mapping[str, Any]) -> str:
     """The TOML text that `Scene.from_dict(d)` reads."""
+
+def write_image(
+    path: _Path,
+    image: npt.ArrayLike,
+    *,
+    exposure: Optional[_Exposure] = None,
+    scene: Optional[Scene] = None,
+) -> None:
+    """Writes an (H, W, 3) image in cd/m² as `skyband render` does: .hdr
+    (Radiance RGBE, W/sr/m² at 179 lm/W), .exr (float RGB, cd/m²) or .png
+    (sRGB tone-mapped with `exposure`: "auto" or k in 1/(cd/m²); default the
+    scene's [render] exposure, else "auto" over all pixels). `scene` puts its
+    sky, sun and camera (at the image's size) in the header. Atomic: a
+    failed write leaves nothing behind. Raises InputError (extension, shape,
+    non-finite values, exposure) or OutputError."""

@@ -8,7 +8,9 @@ fits it, so ``except ValueError`` or ``except FileNotFoundError`` work too::
     │   └── SceneReadError (OSError)    the scene file or an OBJ file cannot be read
     │       └── SceneNotFoundError (FileNotFoundError)
     ├── SkyError (ValueError)           a sky object the engine refuses
-    └── InputError (ValueError)         bad arrays: shapes, non-finite values, zero normals
+    ├── InputError (ValueError)         bad arrays and options: shapes, non-finite values,
+    │                                   zero normals, image file extensions
+    └── OutputError (OSError)           an output file (an image) cannot be written
 """
 
 from __future__ import annotations
@@ -22,6 +24,7 @@ __all__ = [
     "SceneNotFoundError",
     "SkyError",
     "InputError",
+    "OutputError",
 ]
 
 
@@ -67,13 +70,21 @@ class SceneError(SkybandError, ValueError):
         return self.message
 
     def __reduce__(self):  # keeps the attributes through pickling
-        return (_rebuild, (type(self), self.message, self.__dict__.copy()))
+        return (_rebuild, (type(self), self.message, _state(self)))
+
+
+def _state(e):
+    state = e.__dict__.copy()
+    if isinstance(e, OSError):  # errno, strerror and filename are slots, not in __dict__
+        state.update(errno=e.errno, strerror=e.strerror, filename=e.filename)
+    return state
 
 
 def _rebuild(cls, message, state):
     e = cls.__new__(cls)
     Exception.__init__(e, message)
-    e.__dict__.update(state)
+    for name, value in state.items():
+        setattr(e, name, value)
     return e
 
 
@@ -114,4 +125,43 @@ class SkyError(SkybandError, ValueError):
 
 class InputError(SkybandError, ValueError):
     """Bad input arrays or options: wrong shape, non-finite values, zero
-    normals or directions, a thread count of 0."""
+    normals or directions, a thread count of 0, an image size or exposure
+    out of range, an image file name that is not .png, .hdr or .exr."""
+
+
+class OutputError(SkybandError, OSError):
+    """An output file (an image from :meth:`Scene.render` or
+    :func:`write_image`) cannot be written: its folder is missing or not
+    writable, the disk is full, ... Files are written to a temporary sibling
+    and renamed into place, so nothing is left behind and an existing file
+    of that name is as it was.
+
+    ``str(error)`` is the message the command line prints, e.g.
+    ``cannot create out/.view.hdr.4242.tmp: No such file or directory (os
+    error 2)``.
+
+    Attributes:
+        message: the same as ``str(error)``.
+        filename: the file that was to be written.
+        errno, strerror: those of the failed operation, or None.
+    """
+
+    def __init__(
+        self,
+        message: str,
+        *,
+        errno: Optional[int] = None,
+        strerror: Optional[str] = None,
+        filename: Optional[str] = None,
+    ) -> None:
+        super().__init__(message)
+        self.message = message
+        self.errno = errno  # type: ignore[assignment]
+        self.strerror = strerror  # type: ignore[assignment]
+        self.filename = filename
+
+    def __str__(self) -> str:
+        return self.message
+
+    def __reduce__(self):  # keeps the attributes through pickling
+        return (_rebuild, (type(self), self.message, _state(self)))

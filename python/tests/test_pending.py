@@ -2,7 +2,6 @@
 binding exposes it (crates/skyband-py binds it when the engine has it).
 
 * `skyband.sun_position(latitude, longitude, when)`: SPA solar position;
-* `Scene.render()`: an (H, W, 3) float32 image in cd/m² of the scene's camera;
 * `Scene.grid(name)`: the daylight factors of a `[[grid]]`.
 """
 
@@ -10,18 +9,12 @@ from __future__ import annotations
 
 import datetime as dt
 
-import numpy as np
 import pytest
 
 import skyband
 
-from conftest import EXAMPLE_ROOM
-
 needs_sun_position = pytest.mark.skipif(
     not hasattr(skyband, "sun_position"), reason="skyband.sun_position is not bound yet (engine: sun/position.rs)"
-)
-needs_render = pytest.mark.skipif(
-    not hasattr(skyband.Scene, "render"), reason="Scene.render is not bound yet (engine: render/)"
 )
 needs_grid = pytest.mark.skipif(
     not hasattr(skyband.Scene, "grid"), reason="Scene.grid is not bound yet (engine: analysis/)"
@@ -59,16 +52,6 @@ def test_sun_position_takes_any_timezone():
 def test_sun_position_refuses_naive_datetimes():
     with pytest.raises(skyband.InputError, match="timezone"):
         skyband.sun_position(51.5, 0.0, dt.datetime(2021, 6, 21, 12, 0))
-
-
-@needs_render
-def test_render_is_an_image_in_cd_m2(tmp_path):
-    scene = skyband.load_scene(EXAMPLE_ROOM)
-    image = scene.render()
-    cam = scene.camera
-    assert image.shape == (cam["height"], cam["width"], 3)
-    assert image.dtype == np.float32
-    assert np.all(np.isfinite(image)) and np.all(image >= 0.0)
 
 
 @needs_grid

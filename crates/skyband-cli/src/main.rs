@@ -13,7 +13,6 @@
 //! and renamed into place, so a failed run never leaves half a file.
 
 mod grid;
-mod image_out;
 mod output;
 mod points;
 mod progress;

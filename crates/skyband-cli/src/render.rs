@@ -7,8 +7,9 @@
 //! ```
 //!
 //! Settings come from the command line, else the scene's `[render]` table,
-//! else the defaults of `skyband::render`. The image formats and how
-//! luminance maps to them are described in [`crate::image_out`].
+//! else the defaults of `skyband::render` (`skyband_image::render_view`,
+//! shared with the Python package). The image formats and how luminance
+//! maps to them are described in `skyband_image::encode`.
 //!
 //! ```toml
 //! [camera]
@@ -21,17 +22,13 @@
 //! samples = 4
 //! ```
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Instant;
 
-use anyhow::{anyhow, Context, Result};
+use anyhow::{anyhow, Result};
 use clap::Args;
-use glam::DVec3;
-use skyband::render::{self, tonemap, Camera, Exposure, Projection, RenderSettings, Stage};
-use skyband_scene::LoadedScene;
-
-use crate::image_out::{self, Format, Provenance};
-use crate::output::write_atomic;
+use skyband::render::{self, Exposure, Stage};
+use skyband_image::{render_view, write_image, Format, Provenance, RenderOptions, ViewError};
 
 #[derive(Args, Debug)]
 pub struct RenderArgs {
@@ -105,59 +102,6 @@ pub fn command_line() -> String {
         .join(" ")
 }
 
-/// One line about the sun of a loaded scene (and its site and time).
-pub fn sun_description(loaded: &LoadedScene) -> String {
-    let scene = &loaded.scene;
-    let mut parts = Vec::new();
-    if let Some(site) = &loaded.site {
-        let s = site.site;
-        parts.push(format!(
-            "site {:.4}° {}, {:.4}° {}",
-            s.latitude_deg.abs(),
-            if s.latitude_deg >= 0.0 { "N" } else { "S" },
-            s.longitude_deg.abs(),
-            if s.longitude_deg >= 0.0 { "E" } else { "W" },
-        ));
-        if let Some(t) = &site.time {
-            parts.push(format!("{} ({})", t.local, t.utc));
-        }
-    }
-    match (scene.sun(), scene.sky().sun()) {
-        (Some(sun), _) => parts.push(format!(
-            "sun altitude {:.3}°, azimuth {:.3}°, direct normal illuminance {:.0} lux",
-            sun.position.altitude_deg, sun.position.azimuth_deg, sun.direct_normal_illuminance_lux
-        )),
-        (None, Some(p)) => parts.push(format!(
-            "sun altitude {:.3}°, azimuth {:.3}°, no direct sun",
-            p.altitude_deg, p.azimuth_deg
-        )),
-        (None, None) => parts.push("no sun".to_owned()),
-    }
-    parts.join("; ")
-}
-
-/// Writes `image` to `path` in the format its extension names.
-pub fn write_image(
-    path: &Path,
-    image: &render::Image,
-    surface: Option<&[f32]>,
-    exposure: Exposure,
-    prov: &Provenance,
-    overlay: impl FnOnce(&mut [u8]),
-) -> Result<()> {
-    let bytes = match Format::of(path)? {
-        Format::Hdr => image_out::hdr_bytes(image, prov),
-        Format::Exr => image_out::exr_bytes(image, prov)?,
-        Format::Png => {
-            let k = tonemap::exposure_factor(image, surface, exposure);
-            let mut rgb = tonemap::to_srgb8(image, k);
-            overlay(&mut rgb);
-            image_out::png_bytes(&rgb, image.width, image.height)?
-        }
-    };
-    write_atomic(path, &bytes)
-}
-
 pub fn run(args: &RenderArgs, quiet: bool) -> Result<()> {
     // Check the output name before any work.
     Format::of(&args.output)?;
@@ -167,49 +111,24 @@ pub fn run(args: &RenderArgs, quiet: bool) -> Result<()> {
             eprintln!("warning: {w}");
         }
     }
-    let spec = loaded.camera.ok_or_else(|| {
-        anyhow!(
-            "{}: no [camera] table: `skyband render` needs one (position, look_at, fov, width, height)",
-            args.scene.display()
-        )
+    let options = RenderOptions {
+        width: args.width,
+        height: args.height,
+        samples: args.samples,
+        tolerance: args.tolerance,
+        exact: args.exact,
+        exposure: args.exposure.as_deref().map(parse_exposure).transpose()?,
+    };
+    let view = render_view(&loaded, &options).map_err(|e| match e {
+        // Overrides of the size are the command line's options.
+        ViewError::TooSmall { .. } | ViewError::TooLarge { .. } => anyhow!("--{e}"),
+        e => anyhow!(e),
     })?;
-    let size = |v: Option<u32>, default: u32, what: &str| -> Result<u32> {
-        match v {
-            Some(0) => Err(anyhow!("--{what} must be at least 1")),
-            Some(v) if v > 65_535 => Err(anyhow!("--{what} must be at most 65535")),
-            Some(v) => Ok(v),
-            None => Ok(default),
-        }
-    };
-    let camera = Camera::new(
-        DVec3::from_array(spec.position),
-        DVec3::from_array(spec.look_at),
-        DVec3::from_array(spec.up),
-        spec.fov_deg,
-        size(args.width, spec.width, "width")?,
-        size(args.height, spec.height, "height")?,
-        match spec.projection {
-            skyband_scene::Projection::Perspective => Projection::Perspective,
-            skyband_scene::Projection::Fisheye => Projection::Fisheye,
-        },
-    )
-    .with_context(|| format!("{}: camera", args.scene.display()))?;
-    let mut settings = RenderSettings::default();
-    if let Some(s) = args.samples.or(loaded.render.samples) {
-        settings.samples = s;
-    }
-    if let Some(t) = args.tolerance.or(loaded.render.tolerance) {
-        settings.tolerance = t;
-    }
-    settings.exact = args.exact;
-    let exposure = match &args.exposure {
-        Some(e) => parse_exposure(e)?,
-        None => loaded.render.exposure.unwrap_or_default(),
-    };
+    let camera = view.camera;
 
     let spinner = spinner("rendering: kernel evaluations", quiet);
     let started = Instant::now();
-    let rendered = render::render(&loaded.scene, &camera, &settings, &|stage, n| {
+    let rendered = render::render(&loaded.scene, &camera, &view.settings, &|stage, n| {
         if stage == Stage::Illuminance {
             spinner.inc(n as u64);
         }
@@ -217,17 +136,12 @@ pub fn run(args: &RenderArgs, quiet: bool) -> Result<()> {
     .map_err(|e| anyhow!("{e}"))?;
     spinner.finish_and_clear();
 
-    let prov = Provenance {
-        command_line: command_line(),
-        sky: loaded.sky_description.clone(),
-        sun: sun_description(&loaded),
-        view: Some(image_out::radiance_view(&camera)),
-    };
+    let prov = Provenance::of_scene(&loaded, command_line(), Some(&camera));
     write_image(
         &args.output,
         &rendered.image,
         Some(&rendered.surface_fraction),
-        exposure,
+        view.exposure,
         &prov,
         |_| {},
     )?;

@@ -3,7 +3,7 @@
 //! circle, north up, east left: the dome seen from below), with the sun
 //! marked by a red ring on the PNG. Only the sky is drawn, no geometry and
 //! no sun disc; the HDR and EXR files hold the luminance (see
-//! [`crate::image_out`]), with the sun's position in their headers.
+//! `skyband_image::encode`), with the sun's position in their headers.
 //!
 //! ```text
 //! skyband sky examples/fig7/d_clear.toml -o clear-sky.png --size 600
@@ -23,8 +23,9 @@ use anyhow::{anyhow, Result};
 use clap::Args;
 use skyband::render::sky_view::{mark_sun, sky_view};
 
-use crate::image_out::{self, Format, Provenance};
-use crate::render::{command_line, parse_exposure, sun_description, write_image};
+use skyband_image::{write_image, Format, Provenance};
+
+use crate::render::{command_line, parse_exposure};
 
 /// Default picture size, pixels.
 const DEFAULT_SIZE: u32 = 512;
@@ -65,12 +66,7 @@ pub fn run(args: &SkyArgs, quiet: bool) -> Result<()> {
         None => loaded.render.exposure.unwrap_or_default(),
     };
     let view = sky_view(&loaded.scene, args.size);
-    let prov = Provenance {
-        command_line: command_line(),
-        sky: loaded.sky_description.clone(),
-        sun: sun_description(&loaded),
-        view: Some(image_out::radiance_view(&view.camera)),
-    };
+    let prov = Provenance::of_scene(&loaded, command_line(), Some(&view.camera));
     let (w, h) = (view.image.width, view.image.height);
     let radius = (args.size as f64 * MARK_RADIUS_FRACTION).max(MIN_MARK_RADIUS_PX);
     write_image(&args.output, &view.image, None, exposure, &prov, |rgb| {

@@ -7,10 +7,13 @@
 //! | `SceneFileError::Read`, `ObjRead` (not found) | `SceneNotFoundError`        |
 //! | `SceneFileError::Read`, `ObjRead` (other)     | `SceneReadError`            |
 //! | every other `SceneFileError`                  | `SceneError`                |
+//! | no `[camera]` to render, a camera it refuses  | `SceneError` (key `camera`) |
 //! | `SkyError` (sky objects)                      | `SkyError`                  |
-//! | bad arrays, shapes, thread counts             | `InputError`                |
+//! | bad arrays, shapes, thread counts, options, image file extensions | `InputError` |
+//! | `ImageError` (an image file cannot be written) | `OutputError`              |
 //!
-//! A `SceneError` carries `file`, `line`, `key`, `obj_file` and `obj_line`.
+//! A `SceneError` carries `file`, `line`, `key`, `obj_file` and `obj_line`;
+//! an `OutputError` `errno`, `strerror` and `filename` (the file asked for).
 
 use std::path::Path;
 
@@ -18,6 +21,7 @@ use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::{PyDict, PyType};
 use skyband::sky::SkyError;
+use skyband_image::ImageError;
 use skyband_scene::SceneFileError;
 
 /// The name `Scene.from_dict` gives its scene in messages.
@@ -37,6 +41,7 @@ exception_class!(scene_read_error_class, "SceneReadError");
 exception_class!(scene_not_found_class, "SceneNotFoundError");
 exception_class!(sky_error_class, "SkyError");
 exception_class!(input_error_class, "InputError");
+exception_class!(output_error_class, "OutputError");
 
 /// Builds an exception of `class` with `message` and keyword attributes.
 fn make(class: &Bound<'_, PyType>, message: String, kwargs: &Bound<'_, PyDict>) -> PyErr {
@@ -65,6 +70,49 @@ pub fn sky_error_message(py: Python<'_>, message: impl Into<String>) -> PyErr {
         Ok(class) => make(class, message.into(), &PyDict::new(py)),
         Err(e) => e,
     }
+}
+
+/// `e` and its sources, joined by ": " (as the command line prints errors).
+pub fn error_chain(e: &dyn std::error::Error) -> String {
+    let mut out = e.to_string();
+    let mut next = e.source();
+    while let Some(s) = next {
+        out.push_str(": ");
+        out.push_str(&s.to_string());
+        next = s.source();
+    }
+    out
+}
+
+/// `SceneError(message)` about the table `key` of the loaded scene `file`
+/// (no line: the table was read, it just cannot serve).
+pub fn scene_key_error(py: Python<'_>, e: &dyn std::error::Error, file: &Path, key: &str) -> PyErr {
+    let build = || -> PyResult<PyErr> {
+        let kwargs = PyDict::new(py);
+        kwargs.set_item("file", path_string(file))?;
+        kwargs.set_item("line", None::<usize>)?;
+        kwargs.set_item("key", key)?;
+        Ok(make(scene_error_class(py)?, error_chain(e), &kwargs))
+    };
+    build().unwrap_or_else(|err| err)
+}
+
+/// The exception for an image file that cannot be written: `InputError`
+/// for an unknown extension, else `OutputError` (an `OSError`).
+pub fn image_error(py: Python<'_>, e: &ImageError) -> PyErr {
+    if let ImageError::UnknownFormat { .. } = e {
+        return input_error(py, e.to_string());
+    }
+    let build = || -> PyResult<PyErr> {
+        let kwargs = PyDict::new(py);
+        kwargs.set_item("filename", path_string(e.path()))?;
+        if let Some(io) = e.io_error() {
+            kwargs.set_item("errno", io.raw_os_error())?;
+            kwargs.set_item("strerror", io.to_string())?;
+        }
+        Ok(make(output_error_class(py)?, error_chain(e), &kwargs))
+    };
+    build().unwrap_or_else(|err| err)
 }
 
 /// Replaces `<dict>:LINE` and `<dict>:LINE:COLUMN` by `<dict>`, and drops

@@ -1,9 +1,10 @@
 //! `skyband.Scene`, `skyband.load_scene` and `Scene.from_dict`: a loaded
-//! scene file and the illuminance query on numpy arrays.
+//! scene file and the illuminance query on numpy arrays (`Scene.render` is
+//! in [`crate::image`]).
 
 use std::path::{Path, PathBuf};
 
-use numpy::PyArrayDyn;
+use numpy::{PyArray3, PyArrayDyn};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use skyband::Illuminance;
@@ -12,6 +13,7 @@ use skyband_scene::LoadedScene;
 use crate::arrays::{check_finite, normalised, read_vectors, to_array};
 use crate::dict::dict_to_toml;
 use crate::errors::{input_error, path_string, scene_file_error, strip_dict_lines, DICT_FILE};
+use crate::image::{render, RenderArgs};
 use crate::sky::{wrap_sky, PySunPosition};
 
 /// The result columns of `Scene.illuminance`, in the order of the CLI's CSV
@@ -32,6 +34,27 @@ const POINTS_PER_CHUNK: usize = 1024;
 pub struct PyScene {
     loaded: LoadedScene,
     from_dict: bool,
+}
+
+impl PyScene {
+    /// The scene as read.
+    pub fn loaded(&self) -> &LoadedScene {
+        &self.loaded
+    }
+}
+
+/// A pool of `threads` workers, or None for rayon's global pool (all
+/// cores); 0 raises `InputError`.
+pub fn thread_pool(py: Python<'_>, threads: Option<usize>) -> PyResult<Option<rayon::ThreadPool>> {
+    match threads {
+        None => Ok(None),
+        Some(0) => Err(input_error(py, "threads must be at least 1")),
+        Some(t) => rayon::ThreadPoolBuilder::new()
+            .num_threads(t)
+            .build()
+            .map(Some)
+            .map_err(|e| input_error(py, format!("cannot start {t} threads: {e}"))),
+    }
 }
 
 /// Reads the scene file at `path` (TOML, docs/scene-reference.md). Raises
@@ -127,16 +150,7 @@ impl PyScene {
                 ))
             }
         };
-        let pool = match threads {
-            None => None,
-            Some(0) => return Err(input_error(py, "threads must be at least 1")),
-            Some(t) => Some(
-                rayon::ThreadPoolBuilder::new()
-                    .num_threads(t)
-                    .build()
-                    .map_err(|e| input_error(py, format!("cannot start {t} threads: {e}")))?,
-            ),
-        };
+        let pool = thread_pool(py, threads)?;
         let scene = &self.loaded.scene;
         let mut out: [Vec<f64>; 6] = std::array::from_fn(|_| Vec::with_capacity(count));
         for chunk in pairs.chunks(POINTS_PER_CHUNK) {
@@ -159,6 +173,46 @@ impl PyScene {
             dict.set_item(*name, to_array(py, &[count], values)?)?;
         }
         Ok(dict)
+    }
+
+    /// The view of the scene's `[camera]`: a float32 array of shape
+    /// (height, width, 3), RGB in cd/m², rows from the top, the pixels that
+    /// `skyband render` computes for the same scene and options, bit for
+    /// bit. `width` and `height` override the camera's size (the horizontal
+    /// field of view stays), `samples` (anti-aliasing, 1..=16), `tolerance`
+    /// and `exposure` the `[render]` table; `exact` evaluates the kernel at
+    /// every sample (slow, for checking). With `output` (a `.png`, `.hdr` or
+    /// `.exr` path) the image is also written as `skyband render -o` writes
+    /// it (PNG tone-mapped with `exposure`, default `[render] exposure`,
+    /// else automatic on the surface pixels). The GIL is released while
+    /// rendering; `threads` sets the worker threads (default: all cores),
+    /// and the pixels are the same bits at any count. Raises `SceneError`
+    /// when the scene has no camera, `InputError` for bad options and
+    /// `OutputError` when the file cannot be written.
+    #[pyo3(signature = (*, width = None, height = None, samples = None, tolerance = None, exact = false, threads = None, output = None, exposure = None))]
+    fn render<'py>(
+        &self,
+        py: Python<'py>,
+        width: Option<i64>,
+        height: Option<i64>,
+        samples: Option<i64>,
+        tolerance: Option<f64>,
+        exact: bool,
+        threads: Option<usize>,
+        output: Option<PathBuf>,
+        exposure: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArray3<f32>>> {
+        let args = RenderArgs {
+            width,
+            height,
+            samples,
+            tolerance,
+            exact,
+            threads,
+            output,
+            exposure,
+        };
+        render(py, &self.loaded, args)
     }
 
     /// The names of the scene's `[[grid]]` tables, in file order.

@@ -1,5 +1,6 @@
-//! Image files: Radiance HDR (RGBE), OpenEXR and PNG, chosen by the output
-//! file's extension, written through [`crate::output::write_atomic`].
+//! The file formats: Radiance HDR (RGBE), OpenEXR and PNG, chosen by the
+//! output file's extension ([`Format::of`]), and their encoders (bytes in
+//! memory; [`crate::write_image`] writes them atomically).
 //!
 //! How luminance maps to the files (the engine's buffer holds RGB in cd/m²,
 //! see `skyband::render::film`):
@@ -27,8 +28,10 @@
 use std::io::Cursor;
 use std::path::Path;
 
-use anyhow::{anyhow, bail, Result};
-use skyband::render::{Camera, Image, Projection};
+use skyband::render::Image;
+
+use crate::provenance::{line, Provenance};
+use crate::ImageError;
 
 /// Luminous efficacy of Radiance's white light, lm/W (`color.h` WHTEFFICACY).
 pub const WHITE_EFFICACY_LM_PER_W: f64 = 179.0;
@@ -42,8 +45,9 @@ pub enum Format {
 }
 
 impl Format {
-    /// The format named by `path`'s extension.
-    pub fn of(path: &Path) -> Result<Format> {
+    /// The format named by `path`'s extension (`.png`; `.hdr` or `.pic`;
+    /// `.exr`; any case).
+    pub fn of(path: &Path) -> Result<Format, ImageError> {
         let ext = path
             .extension()
             .and_then(|e| e.to_str())
@@ -52,53 +56,28 @@ impl Format {
             Some("png") => Ok(Format::Png),
             Some("hdr") | Some("pic") => Ok(Format::Hdr),
             Some("exr") => Ok(Format::Exr),
-            _ => bail!(
-                "{}: unknown image format (use a .png, .hdr or .exr file name)",
-                path.display()
-            ),
+            _ => Err(ImageError::UnknownFormat {
+                path: path.to_path_buf(),
+            }),
+        }
+    }
+
+    /// The format's name, for messages.
+    pub fn name(self) -> &'static str {
+        match self {
+            Format::Png => "PNG",
+            Format::Hdr => "Radiance HDR",
+            Format::Exr => "OpenEXR",
         }
     }
 }
 
-/// Where an image came from, for the file headers.
-#[derive(Clone, Debug, Default)]
-pub struct Provenance {
-    /// The command line that made it.
-    pub command_line: String,
-    /// One line about the sky.
-    pub sky: String,
-    /// One line about the sun.
-    pub sun: String,
-    /// The camera, as a Radiance view line.
-    pub view: Option<String>,
-}
-
-/// The camera as Radiance view options (`-vtv …` or `-vta …`).
-pub fn radiance_view(camera: &Camera) -> String {
-    let t = match camera.projection {
-        Projection::Perspective => "-vtv",
-        Projection::Fisheye => "-vta",
-    };
-    let (p, d, u) = (camera.position, camera.forward, camera.up);
-    format!(
-        "{t} -vp {} {} {} -vd {} {} {} -vu {} {} {} -vh {} -vv {}",
-        p.x,
-        p.y,
-        p.z,
-        d.x,
-        d.y,
-        d.z,
-        u.x,
-        u.y,
-        u.z,
-        camera.fov_deg,
-        camera.vertical_fov_deg()
-    )
-}
-
-/// One header line: no newlines inside.
-fn line(s: &str) -> String {
-    s.replace(['\n', '\r'], " ")
+/// An encoder's failure (the format and the encoder's message).
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("{} encoder: {message}", format.name())]
+pub struct EncodeError {
+    pub format: Format,
+    pub message: String,
 }
 
 /// Radiance's float-to-RGBE conversion (`color.c` setcolr): a shared
@@ -163,7 +142,7 @@ pub fn hdr_bytes(image: &Image, prov: &Provenance) -> Vec<u8> {
 }
 
 /// The image as OpenEXR, RGB 32-bit float in cd/m².
-pub fn exr_bytes(image: &Image, prov: &Provenance) -> Result<Vec<u8>> {
+pub fn exr_bytes(image: &Image, prov: &Provenance) -> Result<Vec<u8>, EncodeError> {
     use exr::prelude::*;
     let (w, h) = (image.width as usize, image.height as usize);
     let mut attributes = LayerAttributes::named("");
@@ -199,17 +178,23 @@ pub fn exr_bytes(image: &Image, prov: &Provenance) -> Result<Vec<u8>> {
     img.write()
         .non_parallel()
         .to_buffered(&mut cursor)
-        .map_err(|e| anyhow!("cannot encode OpenEXR: {e}"))?;
+        .map_err(|e| EncodeError {
+            format: Format::Exr,
+            message: e.to_string(),
+        })?;
     Ok(cursor.into_inner())
 }
 
 /// 8-bit RGB as PNG.
-pub fn png_bytes(rgb: &[u8], width: u32, height: u32) -> Result<Vec<u8>> {
+pub fn png_bytes(rgb: &[u8], width: u32, height: u32) -> Result<Vec<u8>, EncodeError> {
     use image::ImageEncoder;
     let mut out = Vec::new();
     image::codecs::png::PngEncoder::new(&mut out)
         .write_image(rgb, width, height, image::ExtendedColorType::Rgb8)
-        .map_err(|e| anyhow!("cannot encode PNG: {e}"))?;
+        .map_err(|e| EncodeError {
+            format: Format::Png,
+            message: e.to_string(),
+        })?;
     Ok(out)
 }
 

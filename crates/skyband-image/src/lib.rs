@@ -1,0 +1,107 @@
+//! # skyband-image — image files for skyband
+//!
+//! What `skyband render` and `skyband sky` write, and what the Python
+//! package writes the same way: Radiance HDR (RGBE), OpenEXR and PNG files
+//! of the engine's images ([`skyband::render::Image`], RGB in cd/m²), with
+//! their provenance (command line, sky, sun, camera) in the headers, written
+//! atomically (a temporary sibling file renamed into place, so a failed
+//! write never leaves half a file or touches an existing one). Also the one
+//! place where a scene's `[camera]` and `[render]` tables and the caller's
+//! overrides become the engine's [`Camera`](skyband::render::Camera) and
+//! [`RenderSettings`](skyband::render::RenderSettings) ([`view::render_view`]).
+//!
+//! The crate knows nothing of the terminal or of Python; errors are
+//! [`ImageError`] (naming the file) and [`ViewError`].
+//!
+//! * [`encode`]: the file formats, how luminance maps to them, the encoders;
+//! * [`provenance`]: the header lines ([`Provenance`], Radiance view lines);
+//! * [`output`]: atomic writes and [`write_image`];
+//! * [`view`]: camera and render settings from a loaded scene.
+//!
+//! ```no_run
+//! use std::path::Path;
+//! use skyband_image::{render_view, write_image, Provenance, RenderOptions};
+//!
+//! let loaded = skyband_scene::load_scene(Path::new("scene.toml"))?;
+//! let options = RenderOptions { width: Some(480), ..RenderOptions::default() };
+//! let view = render_view(&loaded, &options)?;
+//! let rendered = skyband::render::render(&loaded.scene, &view.camera, &view.settings, &|_, _| {})?;
+//! let prov = Provenance::of_scene(&loaded, "my-program scene.toml", Some(&view.camera));
+//! let out = Path::new("view.hdr"); // or .exr (cd/m²) or .png (tone-mapped sRGB)
+//! write_image(out, &rendered.image, Some(&rendered.surface_fraction), view.exposure, &prov, |_| {})?;
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+pub mod encode;
+pub mod output;
+pub mod provenance;
+pub mod view;
+
+use std::io;
+use std::path::{Path, PathBuf};
+
+pub use encode::{
+    exr_bytes, hdr_bytes, png_bytes, rgbe, EncodeError, Format, WHITE_EFFICACY_LM_PER_W,
+};
+pub use output::{write_atomic, write_image, write_png_rgb8};
+pub use provenance::{radiance_view, sun_description, Provenance};
+pub use view::{render_view, RenderOptions, RenderView, ViewError, MAX_IMAGE_SIZE};
+
+/// Why an image file cannot be written. Every variant names the file asked
+/// for (`path`); the temporary file is the target's sibling
+/// `.NAME.PID.tmp`, removed again on failure.
+#[derive(Debug, thiserror::Error)]
+pub enum ImageError {
+    #[error("{}: unknown image format (use a .png, .hdr or .exr file name)", path.display())]
+    UnknownFormat { path: PathBuf },
+    #[error("{}: cannot encode the image", path.display())]
+    Encode {
+        path: PathBuf,
+        #[source]
+        source: EncodeError,
+    },
+    #[error("cannot create {}", temp.display())]
+    Create {
+        path: PathBuf,
+        temp: PathBuf,
+        #[source]
+        source: io::Error,
+    },
+    #[error("cannot write {}", temp.display())]
+    Write {
+        path: PathBuf,
+        temp: PathBuf,
+        #[source]
+        source: io::Error,
+    },
+    #[error("cannot rename {} to {}", temp.display(), path.display())]
+    Rename {
+        path: PathBuf,
+        temp: PathBuf,
+        #[source]
+        source: io::Error,
+    },
+}
+
+impl ImageError {
+    /// The file that was to be written.
+    pub fn path(&self) -> &Path {
+        match self {
+            Self::UnknownFormat { path }
+            | Self::Encode { path, .. }
+            | Self::Create { path, .. }
+            | Self::Write { path, .. }
+            | Self::Rename { path, .. } => path,
+        }
+    }
+
+    /// The operating system's error, for the variants that have one.
+    pub fn io_error(&self) -> Option<&io::Error> {
+        match self {
+            Self::Create { source, .. }
+            | Self::Write { source, .. }
+            | Self::Rename { source, .. } => Some(source),
+            Self::UnknownFormat { .. } | Self::Encode { .. } => None,
+        }
+    }
+}

@@ -1,0 +1,218 @@
+//! Writing output files atomically: into a temporary file in the target's
+//! directory (`.NAME.PID.tmp`), renamed into place only when complete. A
+//! failed write removes the temporary file and leaves an existing target
+//! as it was.
+//!
+//! ```no_run
+//! # use std::path::Path;
+//! skyband_image::write_atomic(Path::new("out/result.csv"), b"x,y\n1,2\n")?;
+//! # Ok::<(), skyband_image::ImageError>(())
+//! ```
+
+use std::fs;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use skyband::render::{tonemap, Exposure, Image};
+
+use crate::encode::{exr_bytes, hdr_bytes, png_bytes, Format};
+use crate::provenance::Provenance;
+use crate::ImageError;
+
+/// Writes `bytes` to `path` via a temporary sibling file and a rename.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ImageError> {
+    let temp = temp_sibling(path);
+    let result = (|| -> Result<(), ImageError> {
+        let mut f = fs::File::create(&temp).map_err(|source| ImageError::Create {
+            path: path.to_path_buf(),
+            temp: temp.clone(),
+            source,
+        })?;
+        f.write_all(bytes).map_err(|source| ImageError::Write {
+            path: path.to_path_buf(),
+            temp: temp.clone(),
+            source,
+        })?;
+        f.sync_all().ok();
+        fs::rename(&temp, path).map_err(|source| ImageError::Rename {
+            path: path.to_path_buf(),
+            temp: temp.clone(),
+            source,
+        })?;
+        Ok(())
+    })();
+    if result.is_err() {
+        let _ = fs::remove_file(&temp);
+    }
+    result
+}
+
+fn temp_sibling(path: &Path) -> PathBuf {
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    dir.join(format!(".{name}.{}.tmp", std::process::id()))
+}
+
+/// Encodes an 8-bit sRGB image (`width × height × 3` bytes, rows from the
+/// top) as PNG and writes it atomically.
+pub fn write_png_rgb8(
+    path: &Path,
+    width: u32,
+    height: u32,
+    pixels: &[u8],
+) -> Result<(), ImageError> {
+    let bytes = png_bytes(pixels, width, height).map_err(|source| ImageError::Encode {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    write_atomic(path, &bytes)
+}
+
+/// Writes `image` (RGB in cd/m²) to `path` in the format its extension
+/// names. `.hdr` and `.exr` hold the luminance with `prov` in their headers;
+/// `.png` is tone-mapped with `exposure` (`Auto` looks at the pixels whose
+/// `surface_fraction` is at least ½, or at all pixels when it is `None`),
+/// and `overlay` may then draw on its 8-bit RGB pixels (not called for
+/// HDR and EXR).
+pub fn write_image(
+    path: &Path,
+    image: &Image,
+    surface_fraction: Option<&[f32]>,
+    exposure: Exposure,
+    prov: &Provenance,
+    overlay: impl FnOnce(&mut [u8]),
+) -> Result<(), ImageError> {
+    let encoded = match Format::of(path)? {
+        Format::Hdr => Ok(hdr_bytes(image, prov)),
+        Format::Exr => exr_bytes(image, prov),
+        Format::Png => {
+            let k = tonemap::exposure_factor(image, surface_fraction, exposure);
+            let mut rgb = tonemap::to_srgb8(image, k);
+            overlay(&mut rgb);
+            png_bytes(&rgb, image.width, image.height)
+        }
+    };
+    let bytes = encoded.map_err(|source| ImageError::Encode {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    write_atomic(path, &bytes)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn grey(w: u32, h: u32, v: f32) -> Image {
+        let mut img = Image::new(w, h);
+        img.pixels.fill([v; 3]);
+        img
+    }
+
+    #[test]
+    fn writes_each_format_and_leaves_no_temporary_file() {
+        let dir = tempfile::tempdir().unwrap();
+        let img = grey(5, 4, 250.0);
+        for name in ["a.hdr", "a.exr", "a.png"] {
+            let p = dir.path().join(name);
+            write_image(
+                &p,
+                &img,
+                None,
+                Exposure::Fixed(0.002),
+                &Provenance::default(),
+                |_| {},
+            )
+            .unwrap();
+        }
+        let png = image::open(dir.path().join("a.png")).unwrap().into_rgb8();
+        // k·L = 0.5 linear is sRGB 188.
+        assert!(png.pixels().all(|p| p.0 == [188, 188, 188]));
+        let mut names: Vec<_> = fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        assert_eq!(names, ["a.exr", "a.hdr", "a.png"]);
+    }
+
+    #[test]
+    fn the_overlay_draws_on_the_png_only() {
+        let dir = tempfile::tempdir().unwrap();
+        let img = grey(2, 1, 0.0);
+        let p = dir.path().join("o.png");
+        let prov = Provenance::default();
+        write_image(&p, &img, None, Exposure::Auto, &prov, |rgb| rgb[0] = 255).unwrap();
+        let png = image::open(&p).unwrap().into_rgb8();
+        assert_eq!(png.get_pixel(0, 0).0, [255, 0, 0]);
+        assert_eq!(png.get_pixel(1, 0).0, [0, 0, 0]);
+        let mut called = false;
+        write_image(
+            &dir.path().join("o.hdr"),
+            &img,
+            None,
+            Exposure::Auto,
+            &prov,
+            |_| called = true,
+        )
+        .unwrap();
+        assert!(!called);
+    }
+
+    #[test]
+    fn a_failed_write_leaves_the_target_alone() {
+        let dir = tempfile::tempdir().unwrap();
+        // A directory where the file should go: the rename fails.
+        let target = dir.path().join("x.exr");
+        fs::create_dir(&target).unwrap();
+        fs::write(target.join("keep"), b"kept").unwrap();
+        let e = write_image(
+            &target,
+            &grey(3, 2, 1.0),
+            None,
+            Exposure::Auto,
+            &Provenance::default(),
+            |_| {},
+        )
+        .unwrap_err();
+        assert!(matches!(e, ImageError::Rename { .. }), "{e:?}");
+        assert_eq!(e.path(), target);
+        assert!(e.io_error().is_some());
+        assert_eq!(fs::read(target.join("keep")).unwrap(), b"kept");
+        let names: Vec<_> = fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(names, ["x.exr"]);
+
+        // An unknown extension fails before anything is written.
+        let existing = dir.path().join("x.jpg");
+        fs::write(&existing, b"old").unwrap();
+        let e = write_image(
+            &existing,
+            &grey(1, 1, 1.0),
+            None,
+            Exposure::Auto,
+            &Provenance::default(),
+            |_| {},
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("unknown image format"), "{e}");
+        assert_eq!(fs::read(&existing).unwrap(), b"old");
+
+        // A missing folder: the temporary file cannot be created.
+        let e = write_atomic(&dir.path().join("no/such/dir/x.png"), b"").unwrap_err();
+        assert!(matches!(e, ImageError::Create { .. }), "{e:?}");
+        assert_eq!(
+            e.io_error().unwrap().kind(),
+            std::io::ErrorKind::NotFound,
+            "{e:?}"
+        );
+    }
+}
