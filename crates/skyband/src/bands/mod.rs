@@ -61,7 +61,7 @@ const GAP_FEATURE_FRACTION: f64 = 1.0 / 16.0;
 /// ground light on a horizontal plane), pro rata to the band's share of the
 /// hemisphere: the estimated total error stays below 1e-5 of that scale,
 /// 0.001 percentage points of daylight factor.
-const REFINE_TOLERANCE: f64 = 1e-5;
+pub const REFINE_TOLERANCE: f64 = 1e-5;
 
 /// A band whose planes all see the same edges is still bisected while the
 /// middle plane departs from the chord of its neighbours by more than this
@@ -93,6 +93,11 @@ pub struct BandSettings {
     /// Skip geometry hidden behind nearer surfaces on each sample line (an
     /// optimisation only: results are the same with it off).
     pub occlusion_culling: bool,
+    /// Estimated quadrature error allowed per band where its planes see
+    /// different edges, as a fraction of the illuminance scale pro rata to
+    /// the band's share of the hemisphere ([`REFINE_TOLERANCE`] by default;
+    /// looser for uses that need less, such as form factors and images).
+    pub tolerance: f64,
 }
 
 /// Default base band count: with bisection this meets the 1 % / 0.02 pp
@@ -107,6 +112,7 @@ impl Default for BandSettings {
             base_bands: DEFAULT_BASE_BANDS,
             max_depth: DEFAULT_MAX_DEPTH,
             occlusion_culling: true,
+            tolerance: REFINE_TOLERANCE,
         }
     }
 }
@@ -270,7 +276,8 @@ pub struct Scratch {
     next_bands: Vec<Band>,
     query: Vec<u32>,
     query_pseudo: Vec<f64>,
-    cut: Vec<(u32, Segment)>,
+    /// Segments found per query position, in traversal order.
+    buckets: Vec<Vec<Segment>>,
     signatures: Vec<u64>,
     signature: Vec<u64>,
     kinks: Vec<f64>,
@@ -287,30 +294,34 @@ pub struct Scratch {
 /// The diffuse illuminance at `p` on a surface of unit normal `normal`, with
 /// the scene's interreflection when it has one.
 pub fn diffuse_illuminance(scene: &Scene, p: DVec3, normal: DVec3) -> DiffuseParts {
-    thread_local! {
-        static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default());
-    }
-    let surfaces = scene.radiosity().map(|r| r as &dyn SurfaceLuminance);
-    SCRATCH.with(|s| diffuse_illuminance_with(scene, p, normal, surfaces, &mut s.borrow_mut()))
+    diffuse_illuminance_banded(scene, p, normal, scene.settings().bands)
 }
 
-/// As [`diffuse_illuminance`], with surface luminances for interreflection and
-/// explicit scratch buffers.
-pub fn diffuse_illuminance_with(
+/// As [`diffuse_illuminance`], with explicit band settings (per-thread
+/// scratch buffers).
+pub fn diffuse_illuminance_banded(
     scene: &Scene,
     p: DVec3,
     normal: DVec3,
-    surfaces: Option<&dyn SurfaceLuminance>,
+    bands: BandSettings,
+) -> DiffuseParts {
+    thread_local! {
+        static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default());
+    }
+    SCRATCH.with(|s| diffuse_illuminance_with_bands(scene, p, normal, bands, &mut s.borrow_mut()))
+}
+
+/// As [`diffuse_illuminance`] (with the scene's interreflection), with
+/// explicit band settings and scratch buffers.
+pub fn diffuse_illuminance_with_bands(
+    scene: &Scene,
+    p: DVec3,
+    normal: DVec3,
+    bands: BandSettings,
     scratch: &mut Scratch,
 ) -> DiffuseParts {
-    Kernel::new(
-        scene,
-        Frame::at(p, normal),
-        surfaces,
-        false,
-        scene.settings().bands,
-    )
-    .run(scratch)
+    let surfaces = scene.radiosity().map(|r| r as &dyn SurfaceLuminance);
+    Kernel::new(scene, Frame::at(p, normal), surfaces, false, bands).run(scratch)
 }
 
 /// A point on a surface seen from a calculation point, with its weight: the
@@ -498,9 +509,9 @@ impl<'a> Kernel<'a> {
                 let error =
                     (total(pm) - 0.5 * (total(pa) + total(pb))).abs() * weight * (2.0 / 3.0);
                 let tolerance = if same {
-                    CURVATURE_TOLERANCE
+                    CURVATURE_TOLERANCE.max(settings.tolerance)
                 } else {
-                    REFINE_TOLERANCE
+                    settings.tolerance
                 };
                 let small = error <= tolerance * scale * weight * 0.5;
                 if (!gaps && small) || band.depth >= settings.max_depth {
@@ -531,6 +542,8 @@ impl<'a> Kernel<'a> {
                 s.kinks.clear();
                 let (mut start_kink, mut end_kink) = (false, false);
                 if !gaps && !same {
+                    let margin = 4.0 * KINK_MERGE_RAD;
+                    let (pseudo_lo, pseudo_hi) = (pa.pseudo - margin, pb.pseudo + margin);
                     for q in [pa, pm, pb] {
                         for &entry in sig(q) {
                             let Some(t) = signature_triangle(entry) else {
@@ -539,6 +552,13 @@ impl<'a> Kernel<'a> {
                             for v in self.scene.triangles()[t as usize].vertices {
                                 let l = self.frame.local(v);
                                 if l.z <= COPLANAR_EPS_M {
+                                    continue;
+                                }
+                                // Cheap rejection of tilts well outside the band
+                                // (the pseudo tilt is monotone, within a factor
+                                // of 2 of radians).
+                                let pv = pseudo_angle(l.y, l.z);
+                                if pv < pseudo_lo || pv > pseudo_hi {
                                     continue;
                                 }
                                 let d = l.z.atan2(l.y);
@@ -640,7 +660,7 @@ impl<'a> Kernel<'a> {
         s.query.dedup();
         {
             let planes = &s.planes;
-            s.query.sort_by(|&i, &j| {
+            s.query.sort_unstable_by(|&i, &j| {
                 planes[i as usize]
                     .pseudo
                     .total_cmp(&planes[j as usize].pseudo)
@@ -653,27 +673,26 @@ impl<'a> Kernel<'a> {
         for &i in &s.query {
             s.planes[i as usize].gap_after = false;
         }
-        s.cut.clear();
+        let nq = s.query.len();
+        if s.buckets.len() < nq {
+            s.buckets.resize_with(nq, Vec::new);
+        }
+        for b in &mut s.buckets[..nq] {
+            b.clear();
+        }
         self.traverse(s);
-        // Group segments by plane (stable: traversal order is deterministic).
-        s.cut.sort_by_key(|c| c.0);
-        let mut k = 0;
+        // Planes in index order (each bucket holds its plane's segments in
+        // traversal order: deterministic).
         let query = std::mem::take(&mut s.query);
-        let mut plane_ids: Vec<u32> = query
+        let mut plane_ids: Vec<(u32, usize)> = query
             .iter()
-            .copied()
-            .filter(|&i| !s.planes[i as usize].evaluated)
+            .enumerate()
+            .filter(|&(_, &i)| !s.planes[i as usize].evaluated)
+            .map(|(q, &i)| (i, q))
             .collect();
         plane_ids.sort_unstable();
-        for &pi in &plane_ids {
-            s.plane_segments.clear();
-            while k < s.cut.len() && s.cut[k].0 < pi {
-                k += 1;
-            }
-            while k < s.cut.len() && s.cut[k].0 == pi {
-                s.plane_segments.push(s.cut[k].1);
-                k += 1;
-            }
+        for &(pi, q) in &plane_ids {
+            std::mem::swap(&mut s.plane_segments, &mut s.buckets[q]);
             resolve(
                 &s.plane_segments,
                 &mut s.resolve,
@@ -871,7 +890,7 @@ impl<'a> Kernel<'a> {
                     };
                     let cover = &mut s.coverage[q];
                     if !cull {
-                        s.cut.push((pi, seg));
+                        s.buckets[q].push(seg);
                         continue;
                     }
                     if cover.hides(seg.p0, seg.p1, segment_min_distance(seg.q0, seg.q1)) {
@@ -880,31 +899,30 @@ impl<'a> Kernel<'a> {
                     if glass.is_none() {
                         // Cover in pieces, so a segment seen at a grazing
                         // angle bounds the depth tightly near its near end.
+                        // Along a line the angle is monotone: the pieces
+                        // come sorted and disjoint.
+                        let mut pieces = [(0.0, 0.0, 0.0); COVERAGE_PIECES];
                         let mut prev = (seg.q0, seg.p0);
-                        for k in 1..=COVERAGE_PIECES {
-                            let t = k as f64 / COVERAGE_PIECES as f64;
+                        for (k, piece) in pieces.iter_mut().enumerate() {
+                            let t = (k + 1) as f64 / COVERAGE_PIECES as f64;
                             let q = [
                                 seg.q0[0] + (seg.q1[0] - seg.q0[0]) * t,
                                 seg.q0[1] + (seg.q1[1] - seg.q0[1]) * t,
                             ];
-                            let p = if k == COVERAGE_PIECES {
+                            let p = if k + 1 == COVERAGE_PIECES {
                                 seg.p1
                             } else {
-                                pseudo_alpha(q[0], q[1])
+                                pseudo_alpha(q[0], q[1]).clamp(prev.1, seg.p1)
                             };
                             let far = (prev.0[0] * prev.0[0] + prev.0[1] * prev.0[1])
                                 .max(q[0] * q[0] + q[1] * q[1])
                                 .sqrt();
-                            let (lo, hi) = if prev.1 <= p {
-                                (prev.1, p)
-                            } else {
-                                (p, prev.1)
-                            };
-                            cover.add(lo, hi, far);
+                            *piece = (prev.1, p, far);
                             prev = (q, p);
                         }
+                        cover.add_pieces(&pieces);
                     }
-                    s.cut.push((pi, seg));
+                    s.buckets[q].push(seg);
                 }
             }
         }

@@ -265,7 +265,9 @@ pub fn resolve(
     let order = &mut scratch.order;
     order.clear();
     order.extend(0..segments.len() as u32);
-    order.sort_by(|&i, &j| {
+    // Keys are unique (one segment per triangle), so an unstable sort is
+    // deterministic.
+    order.sort_unstable_by(|&i, &j| {
         let (a, b) = (&segments[i as usize], &segments[j as usize]);
         a.p0.total_cmp(&b.p0).then(a.triangle.cmp(&b.triangle))
     });

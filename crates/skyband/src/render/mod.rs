@@ -42,6 +42,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use glam::DVec3;
 use rayon::prelude::*;
 
+use crate::bands::{diffuse_illuminance_banded, BandSettings};
 use crate::Scene;
 pub use camera::{Camera, CameraError, Projection};
 pub use film::Image;
@@ -58,6 +59,14 @@ pub const MAX_SAMPLES: u32 = 16;
 /// rendered luminance stays within 1 % RMS of exact evaluation (see the
 /// tests and benchmark notes).
 pub const DEFAULT_TOLERANCE: f64 = 0.01;
+
+/// Band refinement tolerance of the kernel evaluations of an image
+/// ([`BandSettings::tolerance`]): the estimated error stays below 0.15 % of
+/// the unobstructed illuminance, a tenth of what the interpolation's test
+/// allows, and the kernel needs 2–3× fewer sample planes on a building
+/// exterior than at the default, which is set for 0.001 pp daylight factors
+/// (measured on the fig8 exterior: 0.03 % RMS, 0.25 % worst point).
+pub const RENDER_BAND_TOLERANCE: f64 = 3e-3;
 
 /// Render settings; the defaults need no tuning.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -100,6 +109,8 @@ pub struct RenderStats {
     pub samples: usize,
     /// Exact kernel evaluations.
     pub evaluations: usize,
+    /// Of these, at anti-aliasing samples no interpolation node could serve.
+    pub orphan_evaluations: usize,
 }
 
 /// A rendered image with what is needed to display it.
@@ -223,7 +234,14 @@ pub fn render(
         tolerance: settings.tolerance,
         floor_lux: FLOOR_FRACTION * scene.sky().horizontal_illuminance_lux(),
     };
-    let eval = |p: DVec3, nrm: DVec3| scene.illuminance(p, nrm).sky_lux;
+    let bands = BandSettings {
+        tolerance: RENDER_BAND_TOLERANCE,
+        ..scene.settings().bands
+    };
+    let eval = |p: DVec3, nrm: DVec3| {
+        let d = diffuse_illuminance_banded(scene, p, nrm, bands);
+        d.sky_lux + d.ground_lux + d.surface_lux
+    };
     let done = AtomicUsize::new(0);
     let report = |k: usize| {
         done.fetch_add(k, Ordering::Relaxed);
@@ -269,6 +287,7 @@ pub fn render(
             antialiased_pixels: edge.len(),
             samples: n_pix + subsamples.len(),
             evaluations: istats.evaluations,
+            orphan_evaluations: istats.orphans,
         },
     })
 }
