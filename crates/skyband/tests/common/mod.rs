@@ -226,3 +226,52 @@ pub fn furnished_grid() -> Vec<(DVec3, DVec3)> {
     }
     pts
 }
+
+/// The exterior of `examples/fig8` (84 boxes, 1,008 triangles, written by
+/// `make_building.py`), read from its OBJ text (`v`, triangular `f` and
+/// `usemtl` lines, which is all that script writes). Trees reflect 0.2,
+/// everything else 0.55.
+pub fn fig8_exterior(b: &mut SceneBuilder) {
+    const BUILDING_OBJ: &str = include_str!("../../../../examples/fig8/building.obj");
+    let mut vertices = Vec::new();
+    let mut materials = std::collections::BTreeMap::new();
+    let mut current = None;
+    for line in BUILDING_OBJ.lines() {
+        let mut it = line.split_whitespace();
+        match it.next() {
+            Some("v") => {
+                let c: Vec<f64> = it.map(|s| s.parse().expect("number")).collect();
+                vertices.push(DVec3::new(c[0], c[1], c[2]));
+            }
+            Some("usemtl") => {
+                let name = it.next().expect("material name").to_owned();
+                let rho = if name == "tree" { 0.2 } else { 0.55 };
+                let id = *materials
+                    .entry(name.clone())
+                    .or_insert_with(|| b.material(Material::opaque(name, rho)));
+                current = Some(id);
+            }
+            Some("f") => {
+                let v: Vec<DVec3> = it
+                    .map(|s| vertices[s.parse::<usize>().expect("index") - 1])
+                    .collect();
+                b.triangle([v[0], v[1], v[2]], current.expect("usemtl first"));
+            }
+            _ => {}
+        }
+    }
+}
+
+/// The camera of `examples/fig8` at the given size.
+pub fn fig8_camera(width: u32, height: u32) -> skyband::render::Camera {
+    skyband::render::Camera::new(
+        DVec3::new(-22.0, -48.0, 10.0),
+        DVec3::new(10.0, 4.0, 5.0),
+        DVec3::Z,
+        50.0,
+        width,
+        height,
+        skyband::render::Projection::Perspective,
+    )
+    .expect("valid camera")
+}
