@@ -106,6 +106,8 @@ class Scene:
         threads: Optional[int] = None,
         output: Optional[_Path] = None,
         exposure: Optional[_Exposure] = None,
+        belts: Optional[bool] = None,
+        belt_thresholds: Optional[list[float]] = None,
     ) -> npt.NDArray[np.float32]:
         """The view of the scene's [camera]: shape (height, width, 3), RGB in
         cd/m², rows from the top; the pixels of `skyband render`, bit for bit.
@@ -114,7 +116,10 @@ class Scene:
         `samples` (1..=16), `tolerance` and `exposure` the [render] table;
         `exact` evaluates the kernel at every sample (slow). With `output`
         (.png, .hdr or .exr) the image is also written as `skyband render -o`
-        writes it. The GIL is released; `threads` sets the worker threads.
+        writes it; a PNG gets daylight-factor colour belts with `belts=True`
+        or `belt_thresholds` (percent; default [render] belts /
+        belt_thresholds, else 0.5, 1, 2, 3, 5, 10). The GIL is released;
+        `threads` sets the worker threads.
         Raises SceneError without a camera, InputError for bad options,
         OutputError when the file cannot be written."""
     @property

@@ -28,7 +28,7 @@ use std::time::Instant;
 use anyhow::{anyhow, Result};
 use clap::Args;
 use skyband::render::{self, Exposure, Stage};
-use skyband_image::{render_view, write_image, Format, Provenance, RenderOptions, ViewError};
+use skyband_image::{render_view, write_rendered, Format, Provenance, RenderOptions, ViewError};
 
 #[derive(Args, Debug)]
 pub struct RenderArgs {
@@ -57,6 +57,14 @@ pub struct RenderArgs {
     /// for checking).
     #[arg(long)]
     pub exact: bool,
+    /// Draw daylight-factor colour belts over the image, with contour lines
+    /// and a legend (PNG only; default [render] belts).
+    #[arg(long)]
+    pub belts: bool,
+    /// Band edges of the belts, percent (default [render] belt_thresholds,
+    /// else 0.5,1,2,3,5,10).
+    #[arg(long, value_delimiter = ',')]
+    pub bands: Option<Vec<f64>>,
 }
 
 /// A counter on standard error (only on a terminal, not when quiet).
@@ -104,7 +112,13 @@ pub fn command_line() -> String {
 
 pub fn run(args: &RenderArgs, quiet: bool) -> Result<()> {
     // Check the output name before any work.
-    Format::of(&args.output)?;
+    let format = Format::of(&args.output)?;
+    if (args.belts || args.bands.is_some()) && format != Format::Png {
+        return Err(anyhow!(
+            "{}: colour belts are drawn on PNG images only (HDR and EXR hold luminance)",
+            args.output.display()
+        ));
+    }
     let loaded = skyband_scene::load_scene(&args.scene).map_err(|e| anyhow!("{e}"))?;
     if !quiet {
         for w in &loaded.warnings {
@@ -118,10 +132,15 @@ pub fn run(args: &RenderArgs, quiet: bool) -> Result<()> {
         tolerance: args.tolerance,
         exact: args.exact,
         exposure: args.exposure.as_deref().map(parse_exposure).transpose()?,
+        belts: (args.belts || args.bands.is_some()).then_some(true),
+        belt_thresholds: args.bands.clone(),
     };
     let view = render_view(&loaded, &options).map_err(|e| match e {
         // Overrides of the size are the command line's options.
         ViewError::TooSmall { .. } | ViewError::TooLarge { .. } => anyhow!("--{e}"),
+        ViewError::BeltThresholds { message } if args.bands.is_some() => {
+            anyhow!("--bands: {message}")
+        }
         e => anyhow!(e),
     })?;
     let camera = view.camera;
@@ -137,14 +156,7 @@ pub fn run(args: &RenderArgs, quiet: bool) -> Result<()> {
     spinner.finish_and_clear();
 
     let prov = Provenance::of_scene(&loaded, command_line(), Some(&camera));
-    write_image(
-        &args.output,
-        &rendered.image,
-        Some(&rendered.surface_fraction),
-        view.exposure,
-        &prov,
-        |_| {},
-    )?;
+    write_rendered(&args.output, &rendered, &view, &prov)?;
     if !quiet {
         let s = rendered.stats;
         eprintln!(

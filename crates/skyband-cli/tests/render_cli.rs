@@ -294,3 +294,83 @@ direct_normal_illuminance = "clear-sky"
     let p = img.get_pixel(cx as u32, cy as u32).0;
     assert_eq!(p, [255, 32, 32], "sun dot at ({cx:.1}, {cy:.1})");
 }
+
+/// Reads a PNG as 8-bit RGB: (width, height, pixels).
+fn read_rgb8(path: &Path) -> (u32, u32, Vec<u8>) {
+    let img = image::open(path).unwrap().into_rgb8();
+    (img.width(), img.height(), img.into_raw())
+}
+
+#[test]
+fn belts_tint_by_the_daylight_factor_band_and_add_a_legend() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = write_scene(dir.path(), "plain.toml", PLAIN);
+    let plain = dir.path().join("plain.png");
+    let belted = dir.path().join("belts.png");
+    let fixed = ["--exposure", "0.001"];
+    let o = skyband(&[&["render", &scene, "-o", plain.to_str().unwrap()], &fixed[..]].concat());
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = skyband(
+        &[
+            &["render", &scene, "-o", belted.to_str().unwrap(), "--belts"],
+            &fixed[..],
+        ]
+        .concat(),
+    );
+    assert!(o.status.success(), "{}", stderr(&o));
+    let (w0, h0, p0) = read_rgb8(&plain);
+    let (w1, h1, p1) = read_rgb8(&belted);
+    // A legend panel to the right, at least as tall as the legend.
+    assert!(w1 > w0 + 60 && h1 >= h0, "{w1} × {h1}");
+    // Open ground under a uniform sky: E = πL on a horizontal surface, the
+    // daylight factor is 100 %, the top band (≥ 10 %) of the default palette,
+    // at every pixel, tinted over the shading, with no contour anywhere.
+    let palette = skyband::analysis::Palette::default();
+    let top = palette.colour(palette.band(100.0));
+    let a = skyband::analysis::belts::BELT_OPACITY;
+    for y in 0..h0 {
+        for x in 0..w0 {
+            let i0 = ((y * w0 + x) * 3) as usize;
+            let i1 = ((y * w1 + x) * 3) as usize;
+            for c in 0..3 {
+                let want = ((1.0 - a) * p0[i0 + c] as f64 + a * top[c] as f64).round() as u8;
+                assert_eq!(p1[i1 + c], want, "pixel ({x}, {y}) channel {c}");
+            }
+        }
+    }
+    // The legend shows every band's swatch.
+    for k in 0..palette.band_count() {
+        let c = palette.colour(k);
+        assert!(
+            p1.chunks(3).any(|p| p == c),
+            "no swatch of band {k} ({c:?})"
+        );
+    }
+}
+
+#[test]
+fn belts_refuse_luminance_files_and_bad_thresholds() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = write_scene(dir.path(), "plain.toml", PLAIN);
+    let hdr = dir.path().join("x.hdr");
+    let o = skyband(&["render", &scene, "-o", hdr.to_str().unwrap(), "--belts"]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("PNG images only"), "{}", stderr(&o));
+    assert!(!hdr.exists());
+    let png = dir.path().join("x.png");
+    let o = skyband(&["render", &scene, "-o", png.to_str().unwrap(), "--bands", "2,1"]);
+    assert!(!o.status.success());
+    assert!(stderr(&o).contains("--bands"), "{}", stderr(&o));
+    assert!(!png.exists());
+    // In the scene file: the error names the file, line and key.
+    let bad = write_scene(
+        dir.path(),
+        "bad.toml",
+        &format!("{PLAIN}\n[render]\nbelts = true\nbelt_thresholds = [1.0, 1.0]\n"),
+    );
+    let o = skyband(&["render", &bad, "-o", png.to_str().unwrap()]);
+    assert!(!o.status.success());
+    let e = stderr(&o);
+    assert!(e.contains("bad.toml:") && e.contains("render.belt_thresholds"), "{e}");
+    assert!(!png.exists());
+}

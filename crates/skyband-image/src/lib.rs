@@ -43,7 +43,7 @@ use std::path::{Path, PathBuf};
 pub use encode::{
     exr_bytes, hdr_bytes, png_bytes, rgbe, EncodeError, Format, WHITE_EFFICACY_LM_PER_W,
 };
-pub use output::{write_atomic, write_image, write_png_rgb8};
+pub use output::{write_atomic, write_image, write_png_rgb8, write_rendered};
 pub use provenance::{radiance_view, sun_description, Provenance};
 pub use view::{render_view, RenderOptions, RenderView, ViewError, MAX_IMAGE_SIZE};
 

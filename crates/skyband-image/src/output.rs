@@ -13,10 +13,12 @@ use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use skyband::render::{tonemap, Exposure, Image};
+use skyband::analysis::belts::draw_belts;
+use skyband::render::{tonemap, Exposure, Image, Rendered};
 
 use crate::encode::{exr_bytes, hdr_bytes, png_bytes, Format};
 use crate::provenance::Provenance;
+use crate::view::RenderView;
 use crate::ImageError;
 
 /// Writes `bytes` to `path` via a temporary sibling file and a rename.
@@ -103,6 +105,43 @@ pub fn write_image(
         source,
     })?;
     write_atomic(path, &bytes)
+}
+
+/// Writes a rendered image as [`write_image`] does; a PNG gets the
+/// daylight-factor belts of `view.belts` when it has them
+/// (`skyband::analysis::belts`: the tone-mapped image, tinted by band, with
+/// contour lines and a legend panel to its right). HDR and EXR files hold
+/// luminance only.
+pub fn write_rendered(
+    path: &Path,
+    rendered: &Rendered,
+    view: &RenderView,
+    prov: &Provenance,
+) -> Result<(), ImageError> {
+    let image = &rendered.image;
+    match (Format::of(path)?, &view.belts) {
+        (Format::Png, Some(palette)) => {
+            let k =
+                tonemap::exposure_factor(image, Some(&rendered.surface_fraction), view.exposure);
+            let rgb = tonemap::to_srgb8(image, k);
+            let belted = draw_belts(
+                &rgb,
+                image.width,
+                image.height,
+                &rendered.daylight_factor_percent,
+                palette,
+            );
+            write_png_rgb8(path, belted.width, belted.height, &belted.pixels)
+        }
+        _ => write_image(
+            path,
+            image,
+            Some(&rendered.surface_fraction),
+            view.exposure,
+            prov,
+            |_| {},
+        ),
+    }
 }
 
 #[cfg(test)]

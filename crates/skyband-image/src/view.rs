@@ -15,11 +15,14 @@
 //! samples = 4
 //! exposure = "auto"
 //! tolerance = 0.01
+//! belts = true         # daylight-factor colour belts over PNG images
+//! belt_thresholds = [0.5, 1.0, 2.0, 3.0, 5.0, 10.0]
 //! ```
 
 use std::path::PathBuf;
 
 use glam::DVec3;
+use skyband::analysis::{Palette, DEFAULT_DF_THRESHOLDS};
 use skyband::render::{Camera, CameraError, Exposure, Projection, RenderSettings};
 use skyband_scene::LoadedScene;
 
@@ -28,7 +31,7 @@ pub const MAX_IMAGE_SIZE: u32 = 65_535;
 
 /// What the caller sets instead of the scene's tables (`None`: the scene's
 /// value, else the default).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct RenderOptions {
     /// Image width, pixels (default: the `[camera]` width).
     pub width: Option<u32>,
@@ -42,14 +45,22 @@ pub struct RenderOptions {
     pub exact: bool,
     /// PNG exposure (default `[render] exposure`, else automatic).
     pub exposure: Option<Exposure>,
+    /// Daylight-factor belts over PNG images (default `[render] belts`,
+    /// else off).
+    pub belts: Option<bool>,
+    /// Band edges of the belts, percent (default `[render]
+    /// belt_thresholds`, else [`DEFAULT_DF_THRESHOLDS`]).
+    pub belt_thresholds: Option<Vec<f64>>,
 }
 
 /// A camera, settings and PNG exposure, ready for `skyband::render::render`.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct RenderView {
     pub camera: Camera,
     pub settings: RenderSettings,
     pub exposure: Exposure,
+    /// The palette of the daylight-factor belts, when PNG images get them.
+    pub belts: Option<Palette>,
 }
 
 /// Why a scene's view cannot be rendered.
@@ -66,6 +77,8 @@ pub enum ViewError {
     /// An override of the width or height (`what`) above [`MAX_IMAGE_SIZE`].
     #[error("{what} must be at most {MAX_IMAGE_SIZE}")]
     TooLarge { what: &'static str },
+    #[error("belt thresholds: {message}")]
+    BeltThresholds { message: String },
     #[error("{}: camera", scene.display())]
     Camera {
         scene: PathBuf,
@@ -114,10 +127,22 @@ pub fn render_view(loaded: &LoadedScene, options: &RenderOptions) -> Result<Rend
         .exposure
         .or(loaded.render.exposure)
         .unwrap_or_default();
+    let belts = match options.belts.or(loaded.render.belts).unwrap_or(false) {
+        false => None,
+        true => {
+            let edges = options
+                .belt_thresholds
+                .clone()
+                .or_else(|| loaded.render.belt_thresholds.clone())
+                .unwrap_or_else(|| DEFAULT_DF_THRESHOLDS.to_vec());
+            Some(Palette::new(edges).map_err(|message| ViewError::BeltThresholds { message })?)
+        }
+    };
     Ok(RenderView {
         camera,
         settings,
         exposure,
+        belts,
     })
 }
 
@@ -155,6 +180,7 @@ mod tests {
             tolerance: Some(0.2),
             exact: true,
             exposure: Some(Exposure::Auto),
+            ..RenderOptions::default()
         };
         let v = render_view(&tuned, &o).unwrap();
         assert_eq!((v.camera.width, v.camera.height), (10, 7));

@@ -20,8 +20,8 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyFloat, PyInt, PyString};
 use skyband::render::{self, Exposure, Image, MAX_SAMPLES};
 use skyband_image::{
-    render_view, write_image as write_file, Format, Provenance, RenderOptions, ViewError,
-    MAX_IMAGE_SIZE,
+    render_view, write_image as write_file, write_rendered, Format, Provenance, RenderOptions,
+    ViewError, MAX_IMAGE_SIZE,
 };
 use skyband_scene::LoadedScene;
 
@@ -38,6 +38,8 @@ pub struct RenderArgs<'a, 'py> {
     pub threads: Option<usize>,
     pub output: Option<PathBuf>,
     pub exposure: Option<&'a Bound<'py, PyAny>>,
+    pub belts: Option<bool>,
+    pub belt_thresholds: Option<Vec<f64>>,
 }
 
 /// A width or height for `render_view`, which refuses 0 and sizes above
@@ -83,7 +85,9 @@ fn view_error(py: Python<'_>, e: ViewError) -> PyErr {
         ViewError::NoCamera { scene } | ViewError::Camera { scene, .. } => {
             scene_key_error(py, &e, scene, "camera")
         }
-        ViewError::TooSmall { .. } | ViewError::TooLarge { .. } => input_error(py, e.to_string()),
+        ViewError::TooSmall { .. }
+        | ViewError::TooLarge { .. }
+        | ViewError::BeltThresholds { .. } => input_error(py, e.to_string()),
     }
 }
 
@@ -108,8 +112,17 @@ pub fn render<'py>(
     loaded: &LoadedScene,
     args: RenderArgs<'_, 'py>,
 ) -> PyResult<Bound<'py, PyArray3<f32>>> {
+    let explicit_belts = args.belts == Some(true) || args.belt_thresholds.is_some();
     if let Some(path) = &args.output {
-        check_format(py, path)?;
+        if check_format(py, path)? != Format::Png && explicit_belts {
+            return Err(input_error(
+                py,
+                format!(
+                    "{}: colour belts are drawn on PNG images only (HDR and EXR hold luminance)",
+                    path.display()
+                ),
+            ));
+        }
     }
     let samples = match args.samples {
         None => None,
@@ -128,6 +141,10 @@ pub fn render<'py>(
         tolerance: args.tolerance,
         exact: args.exact,
         exposure: parse_exposure(py, args.exposure)?,
+        belts: args
+            .belts
+            .or(args.belt_thresholds.is_some().then_some(true)),
+        belt_thresholds: args.belt_thresholds,
     };
     let view = render_view(loaded, &options).map_err(|e| view_error(py, e))?;
     let pool = thread_pool(py, args.threads)?;
@@ -146,17 +163,8 @@ pub fn render<'py>(
             made_by("Scene.render", Some(loaded)),
             Some(&view.camera),
         );
-        py.detach(|| {
-            write_file(
-                path,
-                &rendered.image,
-                Some(&rendered.surface_fraction),
-                view.exposure,
-                &prov,
-                |_| {},
-            )
-        })
-        .map_err(|e| image_error(py, &e))?;
+        py.detach(|| write_rendered(path, &rendered, &view, &prov))
+            .map_err(|e| image_error(py, &e))?;
     }
     to_array(py, &rendered.image)
 }

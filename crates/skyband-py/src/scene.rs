@@ -184,12 +184,15 @@ impl PyScene {
     /// every sample (slow, for checking). With `output` (a `.png`, `.hdr` or
     /// `.exr` path) the image is also written as `skyband render -o` writes
     /// it (PNG tone-mapped with `exposure`, default `[render] exposure`,
-    /// else automatic on the surface pixels). The GIL is released while
+    /// else automatic on the surface pixels; with daylight-factor colour
+    /// belts, contour lines and a legend when `belts` is true or
+    /// `belt_thresholds` (percent) is given, else as `[render] belts` says).
+    /// The GIL is released while
     /// rendering; `threads` sets the worker threads (default: all cores),
     /// and the pixels are the same bits at any count. Raises `SceneError`
     /// when the scene has no camera, `InputError` for bad options and
     /// `OutputError` when the file cannot be written.
-    #[pyo3(signature = (*, width = None, height = None, samples = None, tolerance = None, exact = false, threads = None, output = None, exposure = None))]
+    #[pyo3(signature = (*, width = None, height = None, samples = None, tolerance = None, exact = false, threads = None, output = None, exposure = None, belts = None, belt_thresholds = None))]
     fn render<'py>(
         &self,
         py: Python<'py>,
@@ -201,8 +204,12 @@ impl PyScene {
         threads: Option<usize>,
         output: Option<PathBuf>,
         exposure: Option<&Bound<'py, PyAny>>,
+        belts: Option<bool>,
+        belt_thresholds: Option<Vec<f64>>,
     ) -> PyResult<Bound<'py, PyArray3<f32>>> {
         let args = RenderArgs {
+            belts,
+            belt_thresholds,
             width,
             height,
             samples,

@@ -616,10 +616,21 @@ impl Ctx<'_> {
                 }
             }),
         };
+        let belt_thresholds = match &t.belt_thresholds {
+            None => None,
+            Some(v) => {
+                let edges = v.get_ref().clone();
+                skyband::analysis::Palette::new(edges.clone())
+                    .map_err(|e| self.invalid(&v.span(), "render.belt_thresholds", e))?;
+                Some(edges)
+            }
+        };
         Ok(RenderSpec {
             samples,
             exposure,
             tolerance,
+            belts: t.belts,
+            belt_thresholds,
         })
     }
 

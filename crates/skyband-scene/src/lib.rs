@@ -127,7 +127,7 @@ pub struct CameraSpec {
 
 /// The `[render]` table: image settings for `skyband render` (each `None`
 /// when not given, so that command-line options and defaults apply).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+#[derive(Clone, Debug, Default, PartialEq)]
 pub struct RenderSpec {
     /// Anti-aliasing samples per axis at edges, 1..=16.
     pub samples: Option<u32>,
@@ -135,6 +135,10 @@ pub struct RenderSpec {
     pub exposure: Option<skyband::render::Exposure>,
     /// Relative tolerance of the interpolation's error test (expert).
     pub tolerance: Option<f64>,
+    /// Draw daylight-factor colour belts over PNG images.
+    pub belts: Option<bool>,
+    /// Band edges of the belts, percent, increasing.
+    pub belt_thresholds: Option<Vec<f64>>,
 }
 
 /// How the camera maps directions to the image.

@@ -260,6 +260,8 @@ pub(crate) struct RenderTable {
     pub samples: Option<Spanned<i64>>,
     pub exposure: Option<Spanned<NumberOrWord>>,
     pub tolerance: Option<Spanned<f64>>,
+    pub belts: Option<bool>,
+    pub belt_thresholds: Option<Spanned<Vec<f64>>>,
 }
 
 /// A TOML date-time (`2024-06-21T14:00:00+02:00`, unquoted) or the same

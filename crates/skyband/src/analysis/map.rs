@@ -122,6 +122,14 @@ pub fn legend_width(palette: &Palette) -> u32 {
     20 + 24 + 8 + longest * (GLYPH_W + 1) * TEXT_SCALE
 }
 
+/// Height of one legend row, pixels.
+const LEGEND_LINE_PX: u32 = GLYPH_H * TEXT_SCALE + 10;
+
+/// Height in pixels of the legend drawn by [`draw_legend`].
+pub fn legend_height(palette: &Palette) -> u32 {
+    LEGEND_LINE_PX * (palette.band_count() as u32 + 1) + 10
+}
+
 /// Draws the legend (title "DF (%)", a swatch and a label per band, highest
 /// on top) with its top-left corner at (x, y); returns its height.
 pub fn draw_legend(
@@ -131,8 +139,8 @@ pub fn draw_legend(
     palette: &Palette,
     background: [u8; 3],
 ) -> u32 {
-    let line = GLYPH_H * TEXT_SCALE + 10;
-    let height = line * (palette.band_count() as u32 + 1) + 10;
+    let line = LEGEND_LINE_PX;
+    let height = legend_height(palette);
     img.fill_rect(x, y, legend_width(palette), height, background);
     let ink = if background.iter().map(|&c| c as u32).sum::<u32>() > 3 * 128 {
         [0, 0, 0]
@@ -180,8 +188,7 @@ pub fn grid_map(points: &[(DVec3, DVec3)], values: &[f64], palette: &Palette) ->
         (h_m * scale).ceil() as u32 + 20,
     );
     let legend = legend_width(palette);
-    let line = GLYPH_H * TEXT_SCALE + 10;
-    let legend_h = line * (palette.band_count() as u32 + 1) + 10;
+    let legend_h = legend_height(palette);
     let mut img = RgbImage::new(w + legend + 10, h.max(legend_h + 20), MAP_BACKGROUND);
     let cell_px = (cell_m * scale).ceil().max(1.0) as u32;
     for ((p, _), &v) in points.iter().zip(values) {

@@ -1,4 +1,5 @@
-//! Sensor grids, daylight-factor statistics and colour scales.
+//! Sensor grids, daylight-factor statistics, colour scales, grid maps and
+//! colour belts over rendered images.
 //!
 //! ```toml
 //! [[grid]]
@@ -10,6 +11,7 @@
 //! margin = 0.5             # keep this far from the rectangle's edges (walls)
 //! ```
 
+pub mod belts;
 pub mod grid;
 pub mod map;
 pub mod palette;

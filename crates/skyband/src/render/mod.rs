@@ -121,6 +121,12 @@ pub struct Rendered {
     /// Per pixel, the fraction of its samples that hit a surface (the
     /// automatic exposure looks at surfaces, not at the sky).
     pub surface_fraction: Vec<f32>,
+    /// Per pixel, the daylight factor (percent) of the surface seen: the
+    /// diffuse illuminance on it (sky, ground and interreflection, no direct
+    /// sun) over the unobstructed horizontal sky illuminance, averaged over
+    /// the pixel's surface samples; NaN where it shows no surface. The
+    /// colour belts ([`crate::analysis::belts`]) are drawn from it.
+    pub daylight_factor_percent: Vec<f32>,
     pub stats: RenderStats,
 }
 
@@ -255,22 +261,36 @@ pub fn render(
 
     let mut image = Image::new(w, h);
     let mut surface_fraction = vec![0.0f32; n_pix];
+    let mut daylight_factor_percent = vec![f32::NAN; n_pix];
+    let df_per_lux = 100.0 / scene.sky().horizontal_illuminance_lux();
     for (i, s) in centers.iter().enumerate() {
         let l = s.luminance(e_center[i]);
         image.pixels[i] = [l[0] as f32, l[1] as f32, l[2] as f32];
-        surface_fraction[i] = if s.is_surface() { 1.0 } else { 0.0 };
+        if s.is_surface() {
+            surface_fraction[i] = 1.0;
+            daylight_factor_percent[i] = (e_center[i] * df_per_lux) as f32;
+        }
     }
     for run in &runs {
         let mut acc = [0.0f64; 3];
         let mut surf = 0usize;
+        let mut e_surf = 0.0;
         for k in run.start..run.end {
             let s = &subsamples[k].1;
             let l = s.luminance(e_sub[k]);
             for c in 0..3 {
                 acc[c] += l[c];
             }
-            surf += s.is_surface() as usize;
+            if s.is_surface() {
+                surf += 1;
+                e_surf += e_sub[k];
+            }
         }
+        daylight_factor_percent[run.pixel] = if surf > 0 {
+            (e_surf / surf as f64 * df_per_lux) as f32
+        } else {
+            f32::NAN
+        };
         let m = (run.end - run.start) as f64;
         image.pixels[run.pixel] = [
             (acc[0] / m) as f32,
@@ -282,6 +302,7 @@ pub fn render(
     Ok(Rendered {
         image,
         surface_fraction,
+        daylight_factor_percent,
         stats: RenderStats {
             pixels: n_pix,
             antialiased_pixels: edge.len(),
