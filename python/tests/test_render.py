@@ -425,3 +425,23 @@ def test_a_failed_write_leaves_what_was_there(box, tmp_path):
 
     # Nothing else was left behind, not even a temporary file.
     assert sorted(p.name for p in out.iterdir()) == ["view.exr"]
+
+
+def test_belts_png_equals_the_cli_and_refuses_luminance_files(cli, box, tmp_path):
+    path, scene = box
+    ours, theirs = tmp_path / "ours.png", tmp_path / "cli.png"
+    image = scene.render(output=ours, exposure=0.002, belts=True, belt_thresholds=[10, 20, 40])
+    run_cli(cli, path, theirs, "--exposure", "0.002", "--bands", "10,20,40")
+    assert ours.read_bytes() == theirs.read_bytes()
+    # The belts go on the PNG only: the returned luminance is the plain image,
+    # and the legend panel widens the file.
+    assert same_bits(image, scene.render())
+    with open(ours, "rb") as f:
+        head = f.read(24)
+    width, height = struct.unpack(">II", head[16:24])
+    assert width > image.shape[1] and height >= image.shape[0]
+    with pytest.raises(skyband.InputError, match="PNG images only"):
+        scene.render(output=tmp_path / "x.hdr", belts=True)
+    with pytest.raises(skyband.InputError, match="increasing"):
+        scene.render(output=tmp_path / "y.png", belt_thresholds=[2.0, 1.0])
+    assert not (tmp_path / "x.hdr").exists() and not (tmp_path / "y.png").exists()
