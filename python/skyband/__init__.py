@@ -41,6 +41,7 @@ from skyband._skyband import (
     __version__,
     load_scene,
     scene_to_toml,
+    sun_position,
     write_image,
 )
 from skyband.errors import (
@@ -87,6 +88,7 @@ __all__ = [
     "SunPosition",
     "load_scene",
     "scene_to_toml",
+    "sun_position",
     "write_image",
     "sky",
     "errors",
@@ -98,10 +100,3 @@ __all__ = [
     "InputError",
     "OutputError",
 ]
-
-# Bound as soon as the engine has them (crates/skyband-py binds them then;
-# their tests in tests/test_pending.py run when they exist):
-#   sun_position(latitude, longitude, when)   SPA solar position
-if hasattr(_skyband, "sun_position"):  # pragma: no cover - pending
-    sun_position = _skyband.sun_position
-    __all__.append("sun_position")

@@ -1,9 +1,6 @@
-"""Tests of what the engine does not have yet: they run as soon as the
-binding exposes it (crates/skyband-py binds it when the engine has it).
-
-* `skyband.sun_position(latitude, longitude, when)`: SPA solar position;
-* `Scene.grid(name)`: the daylight factors of a `[[grid]]`.
-"""
+"""`skyband.sun_position(latitude, longitude, when)`: NREL SPA solar
+position for a timezone-aware datetime, against the pvlib vectors of the
+reference sheet §5."""
 
 from __future__ import annotations
 
@@ -12,13 +9,6 @@ import datetime as dt
 import pytest
 
 import skyband
-
-needs_sun_position = pytest.mark.skipif(
-    not hasattr(skyband, "sun_position"), reason="skyband.sun_position is not bound yet (engine: sun/position.rs)"
-)
-needs_grid = pytest.mark.skipif(
-    not hasattr(skyband.Scene, "grid"), reason="Scene.grid is not bound yet (engine: analysis/)"
-)
 
 UTC = dt.timezone.utc
 
@@ -31,7 +21,6 @@ SPA_VECTORS = [
 ]
 
 
-@needs_sun_position
 @pytest.mark.parametrize("when, lat, lon, zenith, apparent, azimuth", SPA_VECTORS)
 def test_sun_position_matches_spa(when, lat, lon, zenith, apparent, azimuth):
     sun = skyband.sun_position(lat, lon, when)
@@ -41,19 +30,12 @@ def test_sun_position_matches_spa(when, lat, lon, zenith, apparent, azimuth):
     assert sun.azimuth == pytest.approx(azimuth, abs=0.01)
 
 
-@needs_sun_position
 def test_sun_position_takes_any_timezone():
     when, lat, lon = SPA_VECTORS[1][:3]
     tokyo = when.astimezone(dt.timezone(dt.timedelta(hours=9)))
     assert skyband.sun_position(lat, lon, tokyo) == skyband.sun_position(lat, lon, when)
 
 
-@needs_sun_position
 def test_sun_position_refuses_naive_datetimes():
     with pytest.raises(skyband.InputError, match="timezone"):
         skyband.sun_position(51.5, 0.0, dt.datetime(2021, 6, 21, 12, 0))
-
-
-@needs_grid
-def test_grid_daylight_factors():  # pragma: no cover - pending
-    pytest.skip("no example scene with a [[grid]] yet")
