@@ -308,7 +308,13 @@ fn belts_tint_by_the_daylight_factor_band_and_add_a_legend() {
     let plain = dir.path().join("plain.png");
     let belted = dir.path().join("belts.png");
     let fixed = ["--exposure", "0.001"];
-    let o = skyband(&[&["render", &scene, "-o", plain.to_str().unwrap()], &fixed[..]].concat());
+    let o = skyband(
+        &[
+            &["render", &scene, "-o", plain.to_str().unwrap()],
+            &fixed[..],
+        ]
+        .concat(),
+    );
     assert!(o.status.success(), "{}", stderr(&o));
     let o = skyband(
         &[
@@ -358,7 +364,14 @@ fn belts_refuse_luminance_files_and_bad_thresholds() {
     assert!(stderr(&o).contains("PNG images only"), "{}", stderr(&o));
     assert!(!hdr.exists());
     let png = dir.path().join("x.png");
-    let o = skyband(&["render", &scene, "-o", png.to_str().unwrap(), "--bands", "2,1"]);
+    let o = skyband(&[
+        "render",
+        &scene,
+        "-o",
+        png.to_str().unwrap(),
+        "--bands",
+        "2,1",
+    ]);
     assert!(!o.status.success());
     assert!(stderr(&o).contains("--bands"), "{}", stderr(&o));
     assert!(!png.exists());
@@ -371,6 +384,9 @@ fn belts_refuse_luminance_files_and_bad_thresholds() {
     let o = skyband(&["render", &bad, "-o", png.to_str().unwrap()]);
     assert!(!o.status.success());
     let e = stderr(&o);
-    assert!(e.contains("bad.toml:") && e.contains("render.belt_thresholds"), "{e}");
+    assert!(
+        e.contains("bad.toml:") && e.contains("render.belt_thresholds"),
+        "{e}"
+    );
     assert!(!png.exists());
 }
