@@ -6,6 +6,9 @@
 //!   of boxes of varied heights), 64 points at street level and on façades,
 //!   so that the cost's growth with scene size is visible.
 //!
+//! * the surface points an image of the `examples/fig8` exterior (1,008
+//!   triangles) evaluates, at the default and the image band tolerance.
+//!
 //! All runs use the rayon pool (all cores), as `skyband points` does.
 
 #[path = "../tests/common/mod.rs"]
@@ -119,8 +122,9 @@ fn bench_city(c: &mut Criterion) {
     g.finish();
 }
 
-/// Issue 4: a 96-point work-plane grid in a furnished room (222 triangles)
-/// with interreflection, including the radiosity solve (scene build).
+/// Issue 4: a 96-point work-plane grid in a furnished room (282 triangles)
+/// with interreflection, including the radiosity solve (scene build), which
+/// is the bulk of it; target under 2 s on 2 cores.
 fn bench_interior(c: &mut Criterion) {
     let mut g = c.benchmark_group("furnished_room");
     g.sample_size(10);
@@ -150,5 +154,67 @@ fn bench_interior(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, bench_room, bench_city, bench_interior);
+/// The points an image of the fig8 exterior evaluates (surface points seen
+/// through a 24 × 16 grid of its camera's pixels), at the default band
+/// tolerance and at the one images use.
+fn bench_exterior(c: &mut Criterion) {
+    use skyband::bands::{diffuse_illuminance_banded, BandSettings};
+    use skyband::render::trace::{SurfaceKeys, Tracer};
+    let mut b = Scene::builder(
+        Sky::new(
+            SkyModel::cie_overcast(),
+            Normalisation::ZenithLuminance(6000.0),
+            None,
+        )
+        .unwrap(),
+    );
+    b.ground_reflectance(0.25);
+    common::fig8_exterior(&mut b);
+    let scene = b.build().unwrap();
+    let cam = common::fig8_camera(480, 320);
+    let keys = SurfaceKeys::new(&scene);
+    let tracer = Tracer::new(&scene, &keys);
+    let mut pts = Vec::new();
+    for j in 0..16 {
+        for i in 0..24 {
+            let d = cam
+                .ray(i as f64 * 20.0 + 10.0, j as f64 * 20.0 + 10.0)
+                .unwrap();
+            let s = tracer.trace(cam.position, d);
+            if s.is_surface() {
+                pts.push((s.point, s.normal));
+            }
+        }
+    }
+    let mut g = c.benchmark_group("fig8_exterior_points");
+    g.sample_size(10);
+    g.measurement_time(Duration::from_secs(10));
+    g.throughput(Throughput::Elements(pts.len() as u64));
+    for (name, tolerance) in [
+        ("default_tolerance", skyband::bands::REFINE_TOLERANCE),
+        ("image_tolerance", skyband::render::RENDER_BAND_TOLERANCE),
+    ] {
+        let bands = BandSettings {
+            tolerance,
+            ..Default::default()
+        };
+        g.bench_function(name, |bench| {
+            bench.iter(|| {
+                use rayon::prelude::*;
+                pts.par_iter()
+                    .map(|&(p, n)| diffuse_illuminance_banded(&scene, p, n, bands).sky_lux)
+                    .sum::<f64>()
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(
+    benches,
+    bench_room,
+    bench_city,
+    bench_interior,
+    bench_exterior
+);
 criterion_main!(benches);

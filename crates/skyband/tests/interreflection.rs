@@ -9,7 +9,7 @@ mod common;
 use std::f64::consts::PI;
 
 use glam::DVec3;
-use skyband::bands::{surface_samples, Scratch};
+use skyband::bands::{surface_samples, BandSettings, Scratch};
 use skyband::geometry::Material;
 use skyband::radiosity::Radiosity;
 use skyband::sky::{Normalisation, Sky, SkyModel};
@@ -61,9 +61,10 @@ fn closed_box_flux_balance() {
     for (rho, want) in [(0.2, 26.0), (0.5, 104.0), (0.8, 417.0)] {
         let scene = cube(side, rho);
         let rad = Radiosity::solve_with(&scene, 0.5, &direct);
-        let (m, e0, areas) = (rad.exitance(), rad.direct(), rad.areas());
+        let (m, e0) = (rad.exitance(), rad.direct());
         let (mut sum, mut area, mut direct_sum) = (0.0, 0.0, 0.0);
-        for (p, &patch_area) in areas.iter().enumerate().take(rad.patch_count()) {
+        for (p, node) in rad.nodes().iter().enumerate() {
+            let patch_area = node.area_m2;
             for side_ in 0..2 {
                 let i = 2 * p + side_;
                 // Inside sides receive the source; outside sides get nothing.
@@ -224,29 +225,17 @@ fn mean_daylight_factor_is_near_the_average_daylight_factor_formula() {
     let eh = scene.sky().horizontal_illuminance_lux();
     let centre = DVec3::new(2.0, 2.0, 1.5);
     let (mut flux, mut area) = (0.0, 0.0);
-    let tris = scene.triangles();
-    // Patch centres in the order the solver numbers them.
-    let mut p = 0;
-    for t in tris {
-        let [a, b, c] = t.vertices;
-        let longest = (b - a).length().max((c - b).length()).max((a - c).length());
-        let k = (longest / Radiosity::default_patch_size(&scene))
-            .ceil()
-            .max(1.0) as usize;
-        let n = t.normal();
-        let inside = if n.dot(centre - t.centroid()) > 0.0 {
+    for (p, node) in rad.nodes().iter().enumerate() {
+        let inside = if node.normal.dot(centre - node.point) > 0.0 {
             0
         } else {
             1
         };
-        for _ in 0..k * k {
-            let e = rad.exitance()[2 * p + inside] / rho;
-            flux += e * rad.areas()[p];
-            area += rad.areas()[p];
-            p += 1;
-        }
+        let e = rad.exitance()[2 * p + inside] / rho;
+        flux += e * node.area_m2;
+        area += node.area_m2;
     }
-    assert_eq!(p, rad.patch_count());
+    assert!((area - 78.0).abs() < 1e-9, "surface area {area}");
     let mean_df = 100.0 * flux / area / eh;
     let r_mean: f64 = rho * 78.0 / 80.0;
     let adf = 2.0 * 90.0 / (80.0 * (1.0 - r_mean * r_mean));
@@ -255,4 +244,127 @@ fn mean_daylight_factor_is_near_the_average_daylight_factor_formula() {
         mean_df > 0.7 * adf && mean_df < 1.3 * adf,
         "mean DF {mean_df} vs ADF {adf}"
     );
+}
+
+/// The furnished office of the issue-4 benchmark, with or without explicit
+/// patch size and band settings.
+fn office(patch: Option<f64>, bands: Option<BandSettings>) -> Scene {
+    let mut b = Scene::builder(overcast());
+    b.ground_reflectance(0.2);
+    b.settings(Settings {
+        interreflection: true,
+        patch_size_m: patch,
+        bands: bands.unwrap_or_default(),
+    });
+    common::furnished_room(&mut b);
+    b.build().unwrap()
+}
+
+/// The work-plane points of the office that are out in the room: not inside
+/// the shelf or the cabinet, nor within 10 cm of them.
+fn office_points() -> Vec<(DVec3, DVec3)> {
+    let clear = |p: DVec3, lo: DVec3, hi: DVec3| {
+        p.x < lo.x - 0.1 || p.x > hi.x + 0.1 || p.y < lo.y - 0.1 || p.y > hi.y + 0.1
+    };
+    common::furnished_grid()
+        .into_iter()
+        .filter(|&(p, _)| {
+            clear(p, DVec3::new(0.3, 3.6, 0.0), DVec3::new(2.3, 3.95, 2.0))
+                && clear(p, DVec3::new(5.6, 0.5, 0.0), DVec3::new(5.95, 2.5, 1.2))
+        })
+        .collect()
+}
+
+/// Issue 4: with default settings the work-plane daylight factors of the
+/// furnished office (an opening, grey surfaces, furniture) are converged to
+/// better than 1 % — against a solution with half the patch size, half again
+/// as many bands in the final gather and the form factors, and one more
+/// bisection, computed here.
+#[test]
+fn default_daylight_factors_are_within_one_percent_of_a_much_finer_solution() {
+    let pts = office_points();
+    assert_eq!(pts.len(), 87);
+    let t0 = std::time::Instant::now();
+    let default = office(None, None);
+    let h = Radiosity::default_patch_size(&default);
+    let fine_bands = BandSettings {
+        base_bands: 48,
+        max_depth: 9,
+        ..BandSettings::default()
+    };
+    let fine = office(Some(h / 2.0), Some(fine_bands));
+    eprintln!(
+        "default: {} nodes; reference: {} nodes ({:.1} s)",
+        default.radiosity().unwrap().node_count(),
+        fine.radiosity().unwrap().node_count(),
+        t0.elapsed().as_secs_f64()
+    );
+    let a = default.illuminance_many(&pts, &|_| {});
+    let b = fine.illuminance_many(&pts, &|_| {});
+    let mut worst: f64 = 0.0;
+    for (k, (x, y)) in a.iter().zip(&b).enumerate() {
+        let e = x.daylight_factor / y.daylight_factor - 1.0;
+        worst = worst.max(e.abs());
+        assert!(
+            e.abs() < 0.01,
+            "{:?}: DF {} vs {} ({:+.2} %)",
+            pts[k].0,
+            x.daylight_factor,
+            y.daylight_factor,
+            100.0 * e
+        );
+    }
+    eprintln!("worst difference {:.2} %", 100.0 * worst);
+    // The corner point next to the window wall the issue measured.
+    let e0 = a[0].daylight_factor / b[0].daylight_factor - 1.0;
+    assert!(
+        e0.abs() < 0.01,
+        "{} vs {}",
+        a[0].daylight_factor,
+        b[0].daylight_factor
+    );
+}
+
+/// The solve is the same bits on one thread as on several.
+#[test]
+fn the_solution_does_not_depend_on_the_thread_count() {
+    let solve = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| {
+                let scene = office(Some(1.2), None);
+                let rad = scene.radiosity().unwrap();
+                let df: Vec<u64> = scene
+                    .illuminance_many(&common::furnished_grid(), &|_| {})
+                    .iter()
+                    .map(|e| e.daylight_factor.to_bits())
+                    .collect();
+                let m: Vec<u64> = rad.exitance().iter().map(|x| x.to_bits()).collect();
+                (m, df)
+            })
+    };
+    let one = solve(1);
+    assert!(one.0.iter().any(|&x| x != 0));
+    assert_eq!(one, solve(3));
+}
+
+/// The insides of closed shells (the cabinet, the shelf, the desk legs) get
+/// no daylight: they are left dark, and a point inside one sees nothing.
+#[test]
+fn closed_shells_are_dark_inside() {
+    let scene = office(Some(1.2), None);
+    let rad = scene.radiosity().unwrap();
+    let inside = rad.nodes().iter().filter(|n| n.inside.is_some()).count();
+    assert!(inside > 100, "{inside} nodes on closed shells");
+    for (p, node) in rad.nodes().iter().enumerate() {
+        if let Some(side) = node.inside {
+            assert_eq!(rad.exitance()[2 * p + side as usize], 0.0);
+            assert_eq!(rad.direct()[2 * p + side as usize], 0.0);
+        }
+    }
+    // Inside the cabinet.
+    let e = scene.illuminance(DVec3::new(5.8, 1.5, 0.6), DVec3::Z);
+    assert_eq!(e.sky_lux, 0.0);
 }

@@ -1,15 +1,32 @@
 //! Interreflection between surfaces (design §1, "Interreflection").
 //!
-//! Surfaces are cut into patches ([`patches`]), each with one exitance per
-//! side (surfaces are two-sided). The form factors come from the same band
-//! kernel: at a patch centre, [`crate::bands::surface_samples`] lists the
-//! surface points seen with their quadrature weights, which are summed per
-//! patch side seen. The system `M = ρ (E₀ + F M / π)` — E₀ the direct
-//! illuminance from sky, ground and sun — is solved by Gauss–Seidel until the
-//! largest change is below [`SOLVER_TOLERANCE`] of the largest exitance (not a
-//! fixed number of bounces). A final gather at any point then reads the
-//! exitance of the surface seen, at the position seen, interpolated smoothly
-//! over the patch grid, so images show no patch facets.
+//! Surfaces are cut into elements ([`patches`]) on which the exitance is a
+//! continuous piecewise quadratic, with one value per node and side
+//! (surfaces are two-sided). The form factors come from the same band
+//! kernel: at a node, [`crate::bands::surface_samples`] lists the surface
+//! points seen with their quadrature weights, which are spread over the
+//! nodes whose shape functions are non-zero there. The system
+//! `M = ρ (E₀ + F M / π)` — E₀ the direct illuminance from sky, ground and
+//! sun — is solved by Gauss–Seidel until the largest change is below
+//! [`SOLVER_TOLERANCE`] of the largest exitance (not a fixed number of
+//! bounces). A final gather at any point then reads the exitance of the
+//! surface seen, at the position seen, from the same quadratics, so images
+//! show no patch facets.
+//!
+//! Element sizes follow the geometry rather than one size for everything:
+//! a rectangle gets a grid of cells matched to its sides (a window strip is
+//! one cell high), small pieces (a desk leg's faces) are one value each, and
+//! a cell is split in four, up to [`MAX_REFINEMENT`] times, while the
+//! outline of another surface passes in front of it closer than
+//! [`PROXIMITY_FRACTION`] of its size — where a wall meets the floor or the
+//! ceiling (once), and where a cabinet standing a few centimetres from a
+//! wall or a shelf's edge cuts the light off ([`proximity`]). The insides of
+//! closed shells (a cabinet, a desk leg) get no daylight and are not
+//! computed ([`closed`]).
+//!
+//! Results are the same bits at any thread count: every kernel run and its
+//! row are computed on their own, collected in order, and the solve is
+//! sequential.
 //!
 //! ```toml
 //! [settings]
@@ -17,53 +34,86 @@
 //! patch_size = 0.5        # metres, optional (default: scene diagonal / 10)
 //! ```
 
+pub mod closed;
 pub mod patches;
+pub mod proximity;
 
 use glam::DVec3;
 use rayon::prelude::*;
 
-use crate::bands::{surface_samples_with, BandSettings, Scratch, SurfaceLuminance};
+use crate::bands::{surface_samples_with, BandSettings, Scratch, SurfaceLuminance, SurfaceSample};
 use crate::geometry::MaterialKind;
 use crate::Scene;
-use patches::{barycentric, Subdivision};
+use patches::{Elements, Node, Sizing, CONSTANT_BIT};
 
 /// Gauss–Seidel stops when no exitance changes by more than this fraction
 /// of the largest exitance.
 pub const SOLVER_TOLERANCE: f64 = 1e-9;
 /// Safety limit on solver sweeps (reached only with reflectances near 1).
 pub const SOLVER_MAX_SWEEPS: usize = 10_000;
-/// Default patch size as a fraction of the scene's bounding-box diagonal.
+/// Default patch size (the node spacing of the base cells) as a fraction of
+/// the scene's bounding-box diagonal: 0.78 m in the 6 × 4 × 3 m furnished
+/// office, where it keeps the work-plane daylight factors within 1 % of the
+/// converged values (`tests/interreflection.rs`).
 pub const DEFAULT_PATCH_FRACTION_OF_DIAGONAL: f64 = 0.1;
-/// Base bands of the kernel runs that give form factors and direct light.
-const FORM_FACTOR_BASE_BANDS: u32 = 16;
-/// Refinement depth of those runs.
-const FORM_FACTOR_MAX_DEPTH: u32 = 3;
-/// Most divisions per triangle edge.
+/// The kernel runs that give form factors and direct light use this
+/// fraction of the scene's base bands (12 of the default 32) ...
+const FORM_FACTOR_BAND_FRACTION: f64 = 0.375;
+/// ... and this many fewer bisections (2 of the default 8). They carry the
+/// interreflected part only; finer settings change the work-plane daylight
+/// factors of the furnished office by less than 0.2 %.
+const FORM_FACTOR_DEPTH_REDUCTION: u32 = 6;
+/// Most base cells along a side of an element.
 const MAX_DIVISIONS: u32 = 64;
+/// Most times a base cell is split in four.
+pub const MAX_REFINEMENT: u32 = 2;
+/// Splits where another surface merely touches a cell (a wall meeting the
+/// floor: the light changes there, but smoothly).
+const TOUCH_REFINEMENT: u32 = 1;
+/// A cell is split while the outline of another surface comes closer in
+/// front of it than this fraction of its size.
+pub const PROXIMITY_FRACTION: f64 = 0.3;
+/// Surfaces narrower than this fraction of a cell's size do not split it
+/// (a desk leg's shadow is smaller than any cell could follow).
+const PROXIMITY_MIN_WIDTH: f64 = 0.5;
+/// Pieces smaller than this fraction of the squared patch size are one
+/// constant element.
+const CONSTANT_AREA_FRACTION: f64 = 0.125;
 
-/// A solved interreflection: exitance (lm/m²) per patch side.
+/// A solved interreflection: exitance (lm/m²) per node side.
 #[derive(Clone, Debug, Default)]
 pub struct Radiosity {
-    subdivisions: Vec<Subdivision>,
-    /// Luminous reflectance per triangle (0 for glass).
-    reflectance: Vec<f64>,
-    /// Exitance per patch side: index 2·patch + side (0 front, 1 back).
+    elements: Elements,
+    /// Exitance per node side: index 2·node + side (0 towards the node's
+    /// canonical normal, 1 away from it).
     exitance: Vec<f64>,
-    /// Direct illuminance E₀ per patch side.
+    /// Direct illuminance E₀ per node side.
     direct: Vec<f64>,
-    /// Interpolation nodes per triangle side: offset into `node_values`.
-    node_offsets: Vec<u32>,
-    node_values: Vec<f64>,
-    /// Patch areas (m²), per patch.
-    areas: Vec<f64>,
-    /// The scene's triangles, to locate points seen on them.
-    triangles: Vec<crate::geometry::Triangle>,
+    /// (b − a) × (c − a) per scene triangle: which side a direction sees.
+    crosses: Vec<DVec3>,
+    /// Gauss–Seidel sweeps the solve took.
     pub sweeps: usize,
+    /// Kernel runs made (node sides not inside a closed shell).
+    pub kernel_runs: usize,
 }
 
-/// One row of the form-factor matrix: (patch side, weight) with
+/// One row of the form-factor matrix: (node side, weight) with
 /// `E_i = Σ weight · M_j / π`.
 type Row = Vec<(u32, f64)>;
+
+/// Per-thread buffers of the form-factor rows.
+struct RowWork {
+    scratch: Scratch,
+    samples: Vec<SurfaceSample>,
+    /// Shape-weighted sample sums per leaf cell side, and per constant side.
+    cell_acc: Vec<[f64; 9]>,
+    const_acc: Vec<f64>,
+    touched_cells: Vec<u32>,
+    touched_consts: Vec<u32>,
+    /// Row entries per node side.
+    acc: Vec<f64>,
+    touched: Vec<u32>,
+}
 
 impl Radiosity {
     /// The patch size used when the scene sets none.
@@ -82,112 +132,110 @@ impl Radiosity {
     /// Solves the interreflection of `scene` with direct light from its sky,
     /// ground and sun.
     pub fn solve(scene: &Scene, patch_size_m: f64) -> Radiosity {
-        Self::solve_with(scene, patch_size_m, &|_, _, parts_lux| parts_lux)
+        Self::solve_lit(scene, patch_size_m, &|_, _, parts_lux| parts_lux, true)
     }
 
     /// Solves with the direct illuminance given by `direct(point, normal,
     /// kernel_lux)`, where `kernel_lux` is what sky, ground and sun give there
-    /// (used by tests to light a room by a point source instead).
+    /// (used by tests to light a room by a point source instead; the insides
+    /// of closed shells are then computed too).
     pub fn solve_with(
         scene: &Scene,
         patch_size_m: f64,
         direct: &(dyn Fn(DVec3, DVec3, f64) -> f64 + Sync),
     ) -> Radiosity {
+        Self::solve_lit(scene, patch_size_m, direct, false)
+    }
+
+    /// The band settings of the form-factor runs, from the scene's.
+    pub fn form_factor_bands(scene: &Scene) -> BandSettings {
+        let bands = scene.settings().bands;
+        BandSettings {
+            base_bands: ((bands.base_bands as f64 * FORM_FACTOR_BAND_FRACTION).ceil() as u32)
+                .max(1),
+            max_depth: bands.max_depth.saturating_sub(FORM_FACTOR_DEPTH_REDUCTION),
+            ..bands
+        }
+    }
+
+    /// With `daylight`, the insides of closed shells are known to be dark
+    /// (the light comes from outside) and are not computed.
+    fn solve_lit(
+        scene: &Scene,
+        patch_size_m: f64,
+        direct: &(dyn Fn(DVec3, DVec3, f64) -> f64 + Sync),
+        daylight: bool,
+    ) -> Radiosity {
         let tris = scene.triangles();
         let materials = scene.materials();
-        let mut subdivisions = Vec::with_capacity(tris.len());
-        let mut reflectance = Vec::with_capacity(tris.len());
-        let mut first = 0u32;
-        let mut centres = Vec::new();
-        let mut areas = Vec::new();
-        for t in tris {
-            let m = &materials[t.material as usize];
-            let opaque = matches!(m.kind, MaterialKind::Opaque);
-            let [a, b, c] = t.vertices;
-            let longest = (b - a).length().max((c - b).length()).max((a - c).length());
-            let k = if opaque {
-                ((longest / patch_size_m).ceil() as u32).clamp(1, MAX_DIVISIONS)
-            } else {
-                0
-            };
-            let sub = Subdivision { k, first };
-            first += sub.patch_count();
-            if k > 0 {
-                for (c, area) in sub.geometry(t) {
-                    centres.push((c, t.normal()));
-                    areas.push(area);
-                }
-            }
-            subdivisions.push(sub);
-            reflectance.push(if opaque {
-                m.reflectance_luminous()
-            } else {
-                0.0
-            });
-        }
+        let opaque: Vec<bool> = tris
+            .iter()
+            .map(|t| matches!(materials[t.material as usize].kind, MaterialKind::Opaque))
+            .collect();
+        let inside = if daylight {
+            closed::inside_sides(tris, &opaque)
+        } else {
+            vec![None; tris.len()]
+        };
+        let sizing = Sizing {
+            patch_size_m,
+            max_level: MAX_REFINEMENT,
+            constant_area_fraction: CONSTANT_AREA_FRACTION,
+            max_cells: MAX_DIVISIONS,
+        };
+        let mut elements = Elements::new(tris, &opaque, &inside, sizing);
+        Self::refine(scene, &mut elements);
+        elements.finish();
         let mut rad = Radiosity {
-            subdivisions,
-            reflectance,
-            areas,
-            triangles: tris.to_vec(),
+            elements,
+            crosses: tris.iter().map(|t| t.cross()).collect(),
             ..Default::default()
         };
-        let patch_count = centres.len();
-        // Form factors need less precision than the final gather (they carry
-        // the interreflected part only): fewer base bands, shallow refinement.
-        let form_factor_bands = BandSettings {
-            base_bands: FORM_FACTOR_BASE_BANDS,
-            max_depth: FORM_FACTOR_MAX_DEPTH,
-            ..scene.settings().bands
-        };
-        // Form factors and direct light, one kernel run per patch side.
-        let rows: Vec<(f64, Row)> = (0..2 * patch_count)
+        let unknowns = 2 * rad.elements.nodes.len();
+        let form_factor_bands = Self::form_factor_bands(scene);
+        let (n_cells, n_points) = (rad.elements.cells.len(), rad.elements.points.len());
+        let rows: Vec<(f64, Row)> = (0..unknowns)
             .into_par_iter()
             .map_init(
-                || (Scratch::default(), Vec::new()),
-                |(scratch, samples), ps| {
-                    let (c, n) = centres[ps / 2];
-                    let n = if ps % 2 == 0 { n } else { -n };
-                    samples.clear();
-                    let parts =
-                        surface_samples_with(scene, c, n, form_factor_bands, samples, scratch);
-                    let kernel = parts.sky_lux + parts.ground_lux + scene.direct_sun_lux(c, n);
-                    let e0 = direct(c, n, kernel);
-                    let mut row: Row = samples
-                        .iter()
-                        .filter_map(|s| {
-                            rad.patch_side_at(s.triangle, s.point, s.direction)
-                                .map(|j| (j, s.weight))
-                        })
-                        .collect();
-                    row.sort_by_key(|e| e.0);
-                    row.dedup_by(|a, b| {
-                        if a.0 == b.0 {
-                            b.1 += a.1;
-                            true
-                        } else {
-                            false
-                        }
-                    });
-                    (e0, row)
+                || RowWork {
+                    scratch: Scratch::default(),
+                    samples: Vec::new(),
+                    cell_acc: vec![[0.0; 9]; 2 * n_cells],
+                    const_acc: vec![0.0; 2 * n_points],
+                    touched_cells: Vec::new(),
+                    touched_consts: Vec::new(),
+                    acc: vec![0.0; unknowns],
+                    touched: Vec::new(),
                 },
+                |w, r| rad.row(scene, r, form_factor_bands, direct, w),
             )
             .collect();
+        rad.kernel_runs = rows
+            .iter()
+            .filter(|r| r.0 != 0.0 || !r.1.is_empty())
+            .count();
         rad.direct = rows.iter().map(|r| r.0).collect();
-        let rho: Vec<f64> = (0..2 * patch_count)
-            .map(|ps| rad.reflectance_of_patch(ps / 2))
+        let rho: Vec<f64> = rad
+            .elements
+            .nodes
+            .iter()
+            .flat_map(|node| {
+                let t = &tris[node.triangle as usize];
+                let rho = materials[t.material as usize].reflectance_luminous();
+                [rho, rho]
+            })
             .collect();
         // Gauss–Seidel on M = ρ (E₀ + Σ F M / π).
-        let mut m: Vec<f64> = (0..2 * patch_count)
-            .map(|i| rho[i] * rad.direct[i])
-            .collect();
+        let mut m: Vec<f64> = (0..unknowns).map(|i| rho[i] * rad.direct[i]).collect();
         let inv_pi = 1.0 / std::f64::consts::PI;
         for sweep in 0..SOLVER_MAX_SWEEPS {
             let mut change: f64 = 0.0;
             let mut largest: f64 = 0.0;
-            for i in 0..2 * patch_count {
+            for i in 0..unknowns {
                 let gathered: f64 = rows[i].1.iter().map(|&(j, w)| w * m[j as usize]).sum();
-                let new = rho[i] * (rad.direct[i] + gathered * inv_pi);
+                // Exitance is never negative; the quadratics' negative lobes
+                // next to a sharp sun patch could otherwise make it so.
+                let new = (rho[i] * (rad.direct[i] + gathered * inv_pi)).max(0.0);
                 change = change.max((new - m[i]).abs());
                 largest = largest.max(new.abs());
                 m[i] = new;
@@ -198,99 +246,181 @@ impl Radiosity {
             }
         }
         rad.exitance = m;
-        rad.build_nodes();
         rad
     }
 
-    fn reflectance_of_patch(&self, patch: usize) -> f64 {
-        let t = self
-            .subdivisions
-            .partition_point(|s| (s.first + s.patch_count()) as usize <= patch);
-        self.reflectance[t]
-    }
-
-    /// The patch side of triangle `tri` seen at `point` along `direction`.
-    fn patch_side_at(&self, tri: u32, point: DVec3, direction: DVec3) -> Option<u32> {
-        let sub = self.subdivisions[tri as usize];
-        if sub.k == 0 {
-            return None;
-        }
-        let t = &self.triangles[tri as usize];
-        let (u, v) = barycentric(t, point);
-        let (local, _, _) = sub.locate(u, v);
-        let side = (direction.dot(t.normal()) > 0.0) as u32;
-        Some(2 * (sub.first + local) + side)
-    }
-
-    fn build_nodes(&mut self) {
-        self.node_offsets.clear();
-        self.node_values.clear();
-        for sub in self.subdivisions.clone() {
-            self.node_offsets.push(self.node_values.len() as u32);
-            if sub.k == 0 {
-                continue;
-            }
-            let nodes = ((sub.k + 1) * (sub.k + 2) / 2) as usize;
-            for side in 0..2 {
-                let mut sum = vec![0.0; nodes];
-                let mut count = vec![0u32; nodes];
-                for (local, corners) in sub.patches().iter().enumerate() {
-                    let value = self.exitance[(2 * (sub.first as usize + local)) + side];
-                    for &(i, j) in corners {
-                        let n = node_slot(sub.k, i, j);
-                        sum[n] += value;
-                        count[n] += 1;
+    /// Splits cells, level by level, while another surface's outline comes
+    /// close in front of them (see the module docs). Each cell's test is
+    /// independent, and the splits are made in cell order.
+    fn refine(scene: &Scene, elements: &mut Elements) {
+        let boundary = proximity::boundary_edges(scene.triangles());
+        let mut candidates = elements.leaves();
+        while !candidates.is_empty() {
+            let split: Vec<bool> = candidates
+                .par_iter()
+                .map(|&cell| {
+                    let c = &elements.cells[cell as usize];
+                    if c.level >= elements.domains[c.domain as usize].max_level {
+                        return false;
                     }
+                    let (parts, normal, lit) = elements.cell_geometry(cell);
+                    let size = parts
+                        .iter()
+                        .flat_map(|t| (0..3).map(move |k| (t[(k + 1) % 3] - t[k]).length()))
+                        .fold(0.0, f64::max);
+                    let own = elements.domain_triangles(c.domain);
+                    let (mut touching, mut near) = (false, false);
+                    for &part in &parts {
+                        let (t, n) = proximity::neighbours_within(
+                            scene,
+                            &boundary,
+                            own,
+                            part,
+                            normal,
+                            lit,
+                            PROXIMITY_FRACTION * size,
+                            PROXIMITY_MIN_WIDTH * size,
+                        );
+                        touching |= t;
+                        near |= n;
+                    }
+                    near || (touching && c.level < TOUCH_REFINEMENT)
+                })
+                .collect();
+            let mut next = Vec::new();
+            for (&cell, s) in candidates.iter().zip(split) {
+                if s {
+                    let first = elements.split(cell);
+                    next.extend(first..first + 4);
                 }
-                self.node_values
-                    .extend(sum.iter().zip(&count).map(|(s, &c)| s / c.max(1) as f64));
             }
+            candidates = next;
         }
     }
 
-    /// Exitance (lm/m²) of patch side `index` (2·patch + side).
+    /// Direct light and form-factor row of node side `r`.
+    fn row(
+        &self,
+        scene: &Scene,
+        r: usize,
+        bands: BandSettings,
+        direct: &(dyn Fn(DVec3, DVec3, f64) -> f64 + Sync),
+        w: &mut RowWork,
+    ) -> (f64, Row) {
+        let node = &self.elements.nodes[r / 2];
+        if node.inside == Some((r % 2) as u8) {
+            return (0.0, Row::new());
+        }
+        let (c, n) = (
+            node.point,
+            if r.is_multiple_of(2) {
+                node.normal
+            } else {
+                -node.normal
+            },
+        );
+        w.samples.clear();
+        let parts = surface_samples_with(scene, c, n, bands, &mut w.samples, &mut w.scratch);
+        let kernel = parts.sky_lux + parts.ground_lux + scene.direct_sun_lux(c, n);
+        let e0 = direct(c, n, kernel);
+        // Samples → shape-weighted sums per leaf cell (and constant) side ...
+        for s in &w.samples {
+            let Some((leaf, shape)) = self.elements.shape_at(s.triangle as usize, s.point) else {
+                continue;
+            };
+            let side = self.side_seen(s.triangle, s.direction) as usize;
+            if leaf & CONSTANT_BIT != 0 {
+                let k = 2 * (leaf & !CONSTANT_BIT) as usize + side;
+                if w.const_acc[k] == 0.0 {
+                    w.touched_consts.push(k as u32);
+                }
+                w.const_acc[k] += s.weight;
+            } else {
+                let k = 2 * leaf as usize + side;
+                let a = &mut w.cell_acc[k];
+                if a.iter().all(|&x| x == 0.0) {
+                    w.touched_cells.push(k as u32);
+                }
+                for (x, y) in a.iter_mut().zip(shape) {
+                    *x += s.weight * y;
+                }
+            }
+        }
+        // ... → node sides. Everything in order of first touch (the same at
+        // any thread count); a sum that came back to exactly 0 may be listed
+        // twice, harmlessly.
+        let elements = &self.elements;
+        let (acc, touched) = (&mut w.acc, &mut w.touched);
+        let mut add = |point: u32, side: u32, value: f64| {
+            if value == 0.0 {
+                return;
+            }
+            elements.for_each_unknown_of(point, |u, wu| {
+                let j = (2 * u + side) as usize;
+                if acc[j] == 0.0 {
+                    touched.push(j as u32);
+                }
+                acc[j] += wu * value;
+            })
+        };
+        for &k in &w.touched_consts {
+            let v = std::mem::take(&mut w.const_acc[k as usize]);
+            add(k / 2, k % 2, v);
+        }
+        w.touched_consts.clear();
+        for &k in &w.touched_cells {
+            let a = std::mem::take(&mut w.cell_acc[k as usize]);
+            elements.for_each_point(k / 2, &a, |p, v| add(p, k % 2, v));
+        }
+        w.touched_cells.clear();
+        let row: Row = w
+            .touched
+            .iter()
+            .map(|&j| (j, std::mem::take(&mut w.acc[j as usize])))
+            .filter(|e| e.1 != 0.0)
+            .collect();
+        w.touched.clear();
+        (e0, row)
+    }
+
+    /// The side (canonical numbering) of scene triangle `tri` seen along
+    /// `direction`.
+    #[inline]
+    fn side_seen(&self, tri: u32, direction: DVec3) -> u32 {
+        ((direction.dot(self.crosses[tri as usize]) > 0.0) != self.elements.flipped[tri as usize])
+            as u32
+    }
+
+    /// Exitance (lm/m²) per node side (index 2·node + side).
     pub fn exitance(&self) -> &[f64] {
         &self.exitance
     }
 
-    /// Direct illuminance (lux) of each patch side.
+    /// Direct illuminance (lux) per node side.
     pub fn direct(&self) -> &[f64] {
         &self.direct
     }
 
-    /// Patch areas, m² (per patch, both sides share it).
-    pub fn areas(&self) -> &[f64] {
-        &self.areas
+    /// The nodes (unknowns): where each was solved, its canonical normal
+    /// (side 0 faces it) and the area it stands for.
+    pub fn nodes(&self) -> &[Node] {
+        &self.elements.nodes
     }
 
-    pub fn patch_count(&self) -> usize {
-        self.areas.len()
+    pub fn node_count(&self) -> usize {
+        self.elements.nodes.len()
     }
-}
-
-/// Position of grid node (i, j) in a triangle's node list (row i has k + 1 − i nodes).
-fn node_slot(k: u32, i: u32, j: u32) -> usize {
-    let row_start: u32 = (0..i).map(|r| k + 1 - r).sum();
-    (row_start + j) as usize
 }
 
 impl SurfaceLuminance for Radiosity {
     fn luminance_cd_m2(&self, triangle: u32, point: DVec3, towards_viewer: DVec3) -> f64 {
-        let sub = self.subdivisions[triangle as usize];
-        if sub.k == 0 {
-            return 0.0;
-        }
-        let t = &self.triangles[triangle as usize];
-        let (u, v) = barycentric(t, point);
-        let (_, nodes, w) = sub.locate(u, v);
-        let side = (towards_viewer.dot(t.normal()) > 0.0) as usize;
-        let count = ((sub.k + 1) * (sub.k + 2) / 2) as usize;
-        let base = self.node_offsets[triangle as usize] as usize + side * count;
-        let m: f64 = nodes
-            .iter()
-            .zip(w)
-            .map(|(&(i, j), w)| w * self.node_values[base + node_slot(sub.k, i, j)])
-            .sum();
-        m / std::f64::consts::PI
+        let side = self.side_seen(triangle, towards_viewer);
+        let mut m = 0.0;
+        self.elements
+            .for_each_unknown(triangle as usize, point, |n, w| {
+                m += w * self.exitance[(2 * n + side) as usize]
+            });
+        // Quadratics may undershoot a little next to a sharp change.
+        m.max(0.0) / std::f64::consts::PI
     }
 }

@@ -1,50 +1,58 @@
-//! Patches: each triangle is cut into k² similar sub-triangles on a regular
-//! barycentric grid (k from the patch size), each with one radiosity per side.
-//! Values are read back smoothly: at the grid nodes as the mean of the patches
-//! around them, then interpolated linearly over the sub-triangle.
+//! Elements: how the exitance of the surfaces is represented.
+//!
+//! Each surface piece is an affine *domain* `p = origin + s·e₁ + t·e₂`: a
+//! triangle (s, t ≥ 0, s + t ≤ 1) or a parallelogram (s, t ∈ [0, 1]) made of
+//! two coplanar triangles of one material that share a diagonal — the usual
+//! way a rectangle (a wall, a window strip, a desk top) comes. A domain small
+//! against the patch size is one *constant* value. Any other is cut into a
+//! regular grid of base cells (about twice the patch size across; a long
+//! thin strip gets few cells across it), each of which may be split in four
+//! again where the light changes fast (see [`super::proximity`]).
+//!
+//! The exitance is quadratic on each leaf cell — through the six corners and
+//! edge midpoints of a triangular cell, or the nine nodes of a parallelogram
+//! cell (biquadratic) — and continuous: a node that lies inside the edge of a
+//! coarser neighbour is not an unknown but follows that edge's quadratic, and
+//! nodes on an edge or corner shared by coplanar domains of the same material
+//! are one unknown. Quadratics keep the error second order in the cell size
+//! even where the light is curved (a corner of a room, a wall next to a
+//! window: the value at the edge is the value there, not a mean of patches
+//! around it), and their area integrals (Simpson weights) are exact for
+//! quadratics.
+
+use std::collections::HashMap;
 
 use glam::DVec3;
 
 use crate::geometry::Triangle;
 
-/// The regular subdivision of one triangle.
+/// Integer grid coordinates (i, j) at a domain's finest resolution:
+/// (s, t) = (i / rᵢ, j / rⱼ).
+pub type Coord = (u32, u32);
+
+/// The regular barycentric grid of k × k cells on a triangle.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Subdivision {
     /// Divisions per edge.
     pub k: u32,
-    /// Index of the triangle's first patch in the scene-wide patch list.
-    pub first: u32,
 }
 
 impl Subdivision {
-    pub fn patch_count(&self) -> u32 {
-        self.k * self.k
-    }
-
-    /// Local patch index of the up triangle at grid cell (i, j), i + j < k.
+    /// Index of the up cell at grid cell (i, j), i + j < k (row i holds
+    /// k − i up cells and k − i − 1 down cells; the down cell follows).
     fn up(&self, i: u32, j: u32) -> u32 {
-        // Row i holds k − i up triangles and k − i − 1 down triangles.
-        let row_start: u32 = (0..i).map(|r| 2 * (self.k - r) - 1).sum();
-        row_start + 2 * j
+        // Σ_{r<i} (2 (k − r) − 1) = i (2k − i).
+        i * (2 * self.k - i) + 2 * j
     }
 
-    /// Local patch index of the down triangle at grid cell (i, j), i + j < k − 1.
-    fn down(&self, i: u32, j: u32) -> u32 {
-        self.up(i, j) + 1
-    }
-
-    /// Barycentric coordinates (u, v) of grid node (i, j).
-    fn node(&self, i: u32, j: u32) -> (f64, f64) {
-        (i as f64 / self.k as f64, j as f64 / self.k as f64)
-    }
-
-    /// The three grid nodes of every local patch, in local patch order.
-    pub fn patches(&self) -> Vec<[(u32, u32); 3]> {
-        let mut out = Vec::with_capacity(self.patch_count() as usize);
-        for i in 0..self.k {
-            for j in 0..self.k - i {
+    /// Corners of every cell, in cell order, in grid coordinates.
+    pub fn cells(&self) -> Vec<[Coord; 3]> {
+        let k = self.k;
+        let mut out = Vec::with_capacity((k * k) as usize);
+        for i in 0..k {
+            for j in 0..k - i {
                 out.push([(i, j), (i + 1, j), (i, j + 1)]);
-                if i + j + 1 < self.k {
+                if i + j + 1 < k {
                     out.push([(i + 1, j), (i + 1, j + 1), (i, j + 1)]);
                 }
             }
@@ -52,30 +60,9 @@ impl Subdivision {
         out
     }
 
-    /// Centre (world) and area of each local patch.
-    pub fn geometry(&self, t: &Triangle) -> Vec<(DVec3, f64)> {
-        let area = t.area_m2() / self.patch_count() as f64;
-        self.patches()
-            .iter()
-            .map(|nodes| {
-                let c = nodes
-                    .iter()
-                    .fold(DVec3::ZERO, |acc, &(i, j)| acc + self.world(t, i, j))
-                    / 3.0;
-                (c, area)
-            })
-            .collect()
-    }
-
-    fn world(&self, t: &Triangle, i: u32, j: u32) -> DVec3 {
-        let (u, v) = self.node(i, j);
-        let [a, b, c] = t.vertices;
-        a + (b - a) * u + (c - a) * v
-    }
-
-    /// The local patch containing barycentric (u, v), with the point's
-    /// barycentric weights over that patch's three nodes.
-    pub fn locate(&self, u: f64, v: f64) -> (u32, [(u32, u32); 3], [f64; 3]) {
+    /// The cell containing barycentric (u, v), with the point's barycentric
+    /// weights over that cell's corners (in the order of [`Self::cells`]).
+    pub fn locate(&self, u: f64, v: f64) -> (u32, [f64; 3]) {
         let k = self.k as f64;
         let (x, y) = ((u * k).clamp(0.0, k), (v * k).clamp(0.0, k));
         let mut i = (x.floor() as u32).min(self.k - 1);
@@ -90,52 +77,1023 @@ impl Subdivision {
         }
         let (fx, fy) = (x - i as f64, y - j as f64);
         if fx + fy <= 1.0 || i + j + 1 >= self.k {
-            let w = [1.0 - fx - fy, fx, fy];
-            (self.up(i, j), [(i, j), (i + 1, j), (i, j + 1)], w)
+            (self.up(i, j), [1.0 - fx - fy, fx, fy])
         } else {
-            // Down triangle with corners (i+1, j), (i+1, j+1), (i, j+1).
-            let w = [1.0 - fy, fx + fy - 1.0, 1.0 - fx];
-            (self.down(i, j), [(i + 1, j), (i + 1, j + 1), (i, j + 1)], w)
+            // Down cell with corners (i+1, j), (i+1, j+1), (i, j+1).
+            (self.up(i, j) + 1, [1.0 - fy, fx + fy - 1.0, 1.0 - fx])
         }
     }
 }
 
-/// Barycentric (u, v) of `p` on triangle `t` (weights of vertices 1 and 2).
-pub fn barycentric(t: &Triangle, p: DVec3) -> (f64, f64) {
-    let [a, b, c] = t.vertices;
-    let (e1, e2, d) = (b - a, c - a, p - a);
-    let (d11, d12, d22) = (e1.dot(e1), e1.dot(e2), e2.dot(e2));
-    let (d1, d2) = (d.dot(e1), d.dot(e2));
-    let den = d11 * d22 - d12 * d12;
-    if den <= 0.0 {
-        return (0.0, 0.0);
-    }
-    ((d22 * d1 - d12 * d2) / den, (d11 * d2 - d12 * d1) / den)
+/// The shape of a domain and its base grid.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Shape {
+    /// A triangle with k₀ × k₀ base cells.
+    Triangle { k0: u32 },
+    /// A parallelogram with nₛ × nₜ base cells.
+    Parallelogram { ns: u32, nt: u32 },
 }
+
+/// One affine surface piece (see the module docs).
+#[derive(Clone, Copy, Debug)]
+pub struct Domain {
+    pub shape: Shape,
+    /// Corners: a triangle's vertices a, b, c (s along b − a, t along
+    /// c − a), or a parallelogram's a, b, d, c (d = b + c − a), exactly as
+    /// the scene gives them.
+    corners: [DVec3; 4],
+    origin: DVec3,
+    e1: DVec3,
+    e2: DVec3,
+    /// Rows of the map from p − origin to (s, t).
+    to_s: DVec3,
+    to_t: DVec3,
+    /// Finest grid resolution along s and t.
+    ri: u32,
+    rj: u32,
+    pub max_level: u32,
+    first_cell: u32,
+    material: u32,
+    /// Canonical unit normal; side 0 faces it.
+    pub normal: DVec3,
+    /// The side (canonical numbering) inside a closed shell, if any.
+    inside: Option<u8>,
+    triangle: u32,
+    /// The scene triangles of the domain (the second `u32::MAX` for a
+    /// triangle domain).
+    pub triangles: [u32; 2],
+    pub area_m2: f64,
+}
+
+impl Domain {
+    #[inline]
+    fn st(&self, p: DVec3) -> (f64, f64) {
+        let d = p - self.origin;
+        (d.dot(self.to_s), d.dot(self.to_t))
+    }
+
+    fn is_parallelogram(&self) -> bool {
+        matches!(self.shape, Shape::Parallelogram { .. })
+    }
+
+    /// World position of grid point `c`, and whether it lies on the boundary.
+    fn position(&self, (i, j): Coord) -> (DVec3, bool) {
+        let [a, b, x, y] = self.corners;
+        let (ri, rj) = (self.ri, self.rj);
+        match self.shape {
+            Shape::Triangle { .. } => {
+                // Corners a, b, c = x.
+                if j == 0 {
+                    return (edge_point(a, b, i, ri), true);
+                }
+                if i == 0 {
+                    return (edge_point(a, x, j, rj), true);
+                }
+                if i + j == ri {
+                    return (edge_point(b, x, j, ri), true);
+                }
+            }
+            Shape::Parallelogram { .. } => {
+                // Corners a, b, d = x, c = y.
+                if j == 0 {
+                    return (edge_point(a, b, i, ri), true);
+                }
+                if j == rj {
+                    return (edge_point(y, x, i, ri), true);
+                }
+                if i == 0 {
+                    return (edge_point(a, y, j, rj), true);
+                }
+                if i == ri {
+                    return (edge_point(b, x, j, rj), true);
+                }
+            }
+        }
+        let (s, t) = (i as f64 / ri as f64, j as f64 / rj as f64);
+        (self.origin + self.e1 * s + self.e2 * t, false)
+    }
+
+    fn centroid(&self) -> DVec3 {
+        if self.is_parallelogram() {
+            self.origin + (self.e1 + self.e2) * 0.5
+        } else {
+            self.origin + (self.e1 + self.e2) / 3.0
+        }
+    }
+}
+
+/// How one scene triangle's exitance is represented.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Element {
+    /// Never lit (glass): luminance 0.
+    None,
+    /// One value for the whole triangle (or its parallelogram): `point`.
+    Constant { point: u32 },
+    /// Quadratic on the leaf cells of `domain`.
+    Cells { domain: u32 },
+}
+
+/// One cell of a domain's tree: a triangle (corners 0–2; nodes 0–2 corners,
+/// 3–5 edge midpoints 01, 12, 20) or a parallelogram (corners 0–3 around;
+/// nodes 0–3 corners, 4–7 edge midpoints 01, 12, 23, 30, 8 centre).
+#[derive(Clone, Copy, Debug)]
+pub struct Cell {
+    pub corners: [Coord; 4],
+    pub level: u32,
+    pub domain: u32,
+    /// First of the four children, or `NO_CHILD`.
+    pub children: u32,
+    pub points: [u32; 9],
+}
+
+pub const NO_CHILD: u32 = u32::MAX;
+
+impl Cell {
+    fn quad(&self) -> bool {
+        self.points[8] != u32::MAX
+    }
+
+    fn corner_count(&self) -> usize {
+        if self.quad() {
+            4
+        } else {
+            3
+        }
+    }
+
+    /// Edge `e`: its end corners and the node indices of (end, midpoint, end).
+    fn edge(&self, e: usize) -> (Coord, Coord, [u32; 3]) {
+        let n = self.corner_count();
+        let (a, b) = (e, (e + 1) % n);
+        (
+            self.corners[a],
+            self.corners[b],
+            [self.points[a], self.points[n + e], self.points[b]],
+        )
+    }
+}
+
+/// A surface point where the exitance is defined (a grid node).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Node {
+    /// Where the kernel is run (the grid node, moved a hair into its domain
+    /// when it lies on an edge, so that it is never exactly on the plane of
+    /// the surface across that edge).
+    pub point: DVec3,
+    /// The canonical unit normal of the node's plane: side 0 faces it.
+    pub normal: DVec3,
+    /// The integral of the node's basis function over its surface (m²): the
+    /// area integral of a field is Σ value · area.
+    pub area_m2: f64,
+    /// Index of the (first) scene triangle the node belongs to.
+    pub triangle: u32,
+    /// The side (0 or 1) that faces the inside of a closed shell, when every
+    /// triangle of the node belongs to one (see [`super::closed`]).
+    pub inside: Option<u8>,
+}
+
+/// All elements of a scene, while they are being refined and once done.
+#[derive(Clone, Debug, Default)]
+pub struct Elements {
+    /// Per scene triangle.
+    pub elements: Vec<Element>,
+    /// Per scene triangle: its normal points against the canonical normal of
+    /// its plane (then its front is side 1 of its nodes).
+    pub flipped: Vec<bool>,
+    pub domains: Vec<Domain>,
+    pub cells: Vec<Cell>,
+    /// Every grid point made so far (refinement may leave some hanging).
+    pub points: Vec<Node>,
+    /// Per point, once finished: its value as a combination of unknowns,
+    /// `combos[combo_start[p]..combo_start[p + 1]]`.
+    combo_start: Vec<u32>,
+    combos: Vec<(u32, f64)>,
+    /// The unknowns: points that are not hanging.
+    pub nodes: Vec<Node>,
+    /// (position, material) → points there (coplanar ones weld).
+    registry: HashMap<([u64; 3], u32), Vec<u32>>,
+    /// Constant elements: (point, area).
+    constants: Vec<(u32, f64)>,
+    /// Per point: the domain that made it, and whether it is on its boundary.
+    owners: Vec<(u32, bool)>,
+}
+
+/// Fraction of the way to the domain's centroid by which a node on an edge
+/// is moved for its kernel run.
+const EDGE_INSET: f64 = 1e-4;
+/// Coplanar triangles share nodes when their unit normals agree this closely.
+const WELD_NORMAL_DOT: f64 = 1.0 - 1e-9;
+/// Two triangles form a parallelogram when the far vertices' sum matches the
+/// shared edge's within this fraction of the size.
+const PARALLELOGRAM_TOLERANCE: f64 = 1e-6;
+
+/// The normal up to sign, made unique: its largest component positive.
+pub fn canonical_normal(n: DVec3) -> DVec3 {
+    let a = n.abs();
+    let c = if a.x >= a.y && a.x >= a.z {
+        n.x
+    } else if a.y >= a.z {
+        n.y
+    } else {
+        n.z
+    };
+    if c < 0.0 {
+        -n
+    } else {
+        n
+    }
+}
+
+fn position_key(p: DVec3) -> [u64; 3] {
+    // +0.0 turns −0.0 into 0.0, so the two spellings of zero weld.
+    [
+        (p.x + 0.0).to_bits(),
+        (p.y + 0.0).to_bits(),
+        (p.z + 0.0).to_bits(),
+    ]
+}
+
+fn lex_less(a: DVec3, b: DVec3) -> bool {
+    a.x.total_cmp(&b.x)
+        .then(a.y.total_cmp(&b.y))
+        .then(a.z.total_cmp(&b.z))
+        .is_lt()
+}
+
+/// Point `t` of `k` steps along the edge p → q, computed the same way from
+/// both domains that share the edge (so that shared nodes weld exactly).
+fn edge_point(p: DVec3, q: DVec3, t: u32, k: u32) -> DVec3 {
+    let (lo, hi, s) = if lex_less(p, q) {
+        (p, q, t)
+    } else {
+        (q, p, k - t)
+    };
+    if s == 0 {
+        lo
+    } else if s == k {
+        hi
+    } else {
+        lo + (hi - lo) * (s as f64 / k as f64)
+    }
+}
+
+fn mid(a: Coord, b: Coord) -> Coord {
+    ((a.0 + b.0) / 2, (a.1 + b.1) / 2)
+}
+
+/// Quadratic Lagrange basis on nodes 0, ½, 1.
+#[inline]
+fn lagrange(x: f64) -> [f64; 3] {
+    [
+        (1.0 - x) * (1.0 - 2.0 * x),
+        4.0 * x * (1.0 - x),
+        x * (2.0 * x - 1.0),
+    ]
+}
+
+/// How a domain is represented at patch size h.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sizing {
+    /// Node spacing of the base cells (m).
+    pub patch_size_m: f64,
+    /// Most splits of a base cell.
+    pub max_level: u32,
+    /// Domains smaller than this fraction of h² (a desk leg's side, the edge
+    /// of a desk top) are one constant value.
+    pub constant_area_fraction: f64,
+    /// Most base cells along a side.
+    pub max_cells: u32,
+}
+
+fn longest_edge(t: &Triangle) -> f64 {
+    let [a, b, c] = t.vertices;
+    (b - a).length().max((c - b).length()).max((a - c).length())
+}
+
+/// Pairs of triangles that form parallelograms (same material, coplanar,
+/// sharing the diagonal): per triangle, its partner and the corners
+/// [a, b, c, d], a the far vertex of the first of the pair, b–c the
+/// diagonal and d = b + c − a the far vertex of the second.
+fn parallelograms(triangles: &[Triangle], usable: &[bool]) -> Vec<Option<(u32, [DVec3; 4])>> {
+    let mut partner: Vec<Option<(u32, [DVec3; 4])>> = vec![None; triangles.len()];
+    let mut by_edge: HashMap<([u64; 3], [u64; 3]), Vec<u32>> = HashMap::new();
+    let edge_key = |p: DVec3, q: DVec3| {
+        let (kp, kq) = (position_key(p), position_key(q));
+        if kp < kq {
+            (kp, kq)
+        } else {
+            (kq, kp)
+        }
+    };
+    for (ti, t) in triangles.iter().enumerate() {
+        if !usable[ti] {
+            continue;
+        }
+        let v = t.vertices;
+        for e in 0..3 {
+            by_edge
+                .entry(edge_key(v[e], v[(e + 1) % 3]))
+                .or_default()
+                .push(ti as u32);
+        }
+    }
+    for (ti, t) in triangles.iter().enumerate() {
+        if !usable[ti] || partner[ti].is_some() {
+            continue;
+        }
+        let v = t.vertices;
+        // Edges longest first: a rectangle's diagonal is its longest edge.
+        let mut order = [0usize, 1, 2];
+        order.sort_by(|&x, &y| {
+            let lx = (v[(x + 1) % 3] - v[x]).length();
+            let ly = (v[(y + 1) % 3] - v[y]).length();
+            ly.total_cmp(&lx).then(x.cmp(&y))
+        });
+        let n = t.normal();
+        let size = longest_edge(t);
+        'edges: for e in order {
+            let (b, c, a) = (v[e], v[(e + 1) % 3], v[(e + 2) % 3]);
+            let Some(list) = by_edge.get(&edge_key(b, c)) else {
+                continue;
+            };
+            for &u in list {
+                let u = u as usize;
+                if u == ti
+                    || partner[u].is_some()
+                    || triangles[u].material != t.material
+                    || triangles[u].normal().dot(n).abs() <= WELD_NORMAL_DOT
+                {
+                    continue;
+                }
+                let Some(&d) = triangles[u].vertices.iter().find(|&&p| {
+                    position_key(p) != position_key(b) && position_key(p) != position_key(c)
+                }) else {
+                    continue;
+                };
+                if (a + d - b - c).length() > PARALLELOGRAM_TOLERANCE * size {
+                    continue;
+                }
+                partner[ti] = Some((u as u32, [a, b, c, d]));
+                partner[u] = Some((ti as u32, [a, b, c, d]));
+                break 'edges;
+            }
+        }
+    }
+    partner
+}
+
+impl Elements {
+    /// Lays out the base elements. `opaque[t]` marks the triangles that
+    /// reflect; `inside[t]` is `Some(front_is_inside)` for triangles of
+    /// closed shells.
+    pub fn new(
+        triangles: &[Triangle],
+        opaque: &[bool],
+        inside: &[Option<bool>],
+        sizing: Sizing,
+    ) -> Elements {
+        let mut out = Elements::default();
+        let h = sizing.patch_size_m;
+        let pairs = parallelograms(triangles, opaque);
+        out.elements = vec![Element::None; triangles.len()];
+        for t in triangles {
+            let n = t.normal();
+            out.flipped.push(n.dot(canonical_normal(n)) < 0.0);
+        }
+        for (ti, t) in triangles.iter().enumerate() {
+            if !opaque[ti] || out.elements[ti] != Element::None {
+                continue;
+            }
+            let canon = canonical_normal(t.normal());
+            let inside_of = |k: usize| inside[k].map(|front| (front == out.flipped[k]) as u8);
+            let (corners, shape, members, inside_side) = match pairs[ti] {
+                Some((u, [a, b, c, d])) => {
+                    let (e1, e2) = (b - a, c - a);
+                    let ns = ((e1.length() / (2.0 * h)).ceil() as u32).clamp(1, sizing.max_cells);
+                    let nt = ((e2.length() / (2.0 * h)).ceil() as u32).clamp(1, sizing.max_cells);
+                    let (si, su) = (inside_of(ti), inside_of(u as usize));
+                    (
+                        [a, b, d, c],
+                        Shape::Parallelogram { ns, nt },
+                        vec![ti, u as usize],
+                        if si == su { si } else { None },
+                    )
+                }
+                None => {
+                    let [a, b, c] = t.vertices;
+                    let k0 =
+                        ((longest_edge(t) / (2.0 * h)).ceil() as u32).clamp(1, sizing.max_cells);
+                    (
+                        [a, b, c, c],
+                        Shape::Triangle { k0 },
+                        vec![ti],
+                        inside_of(ti),
+                    )
+                }
+            };
+            let origin = corners[0];
+            let (e1, e2) = match shape {
+                Shape::Triangle { .. } => (corners[1] - origin, corners[2] - origin),
+                Shape::Parallelogram { .. } => (corners[1] - origin, corners[3] - origin),
+            };
+            let area = match shape {
+                Shape::Triangle { .. } => 0.5 * e1.cross(e2).length(),
+                Shape::Parallelogram { .. } => e1.cross(e2).length(),
+            };
+            if area < sizing.constant_area_fraction * h * h {
+                let point = out.points.len() as u32;
+                let centre = members
+                    .iter()
+                    .fold(DVec3::ZERO, |acc, &k| acc + triangles[k].centroid())
+                    / members.len() as f64;
+                out.points.push(Node {
+                    point: centre,
+                    normal: canon,
+                    area_m2: 0.0,
+                    triangle: ti as u32,
+                    inside: inside_side,
+                });
+                out.owners.push((u32::MAX, false));
+                for &k in &members {
+                    out.elements[k] = Element::Constant { point };
+                }
+                out.constants.push((point, area));
+                continue;
+            }
+            let (d11, d12, d22) = (e1.dot(e1), e1.dot(e2), e2.dot(e2));
+            let inv = 1.0 / (d11 * d22 - d12 * d12);
+            let scale = 1u32 << (sizing.max_level + 1);
+            let (ri, rj) = match shape {
+                Shape::Triangle { k0 } => (k0 * scale, k0 * scale),
+                Shape::Parallelogram { ns, nt } => (ns * scale, nt * scale),
+            };
+            let domain = Domain {
+                shape,
+                corners,
+                origin,
+                e1,
+                e2,
+                to_s: (e1 * d22 - e2 * d12) * inv,
+                to_t: (e2 * d11 - e1 * d12) * inv,
+                ri,
+                rj,
+                max_level: sizing.max_level,
+                first_cell: out.cells.len() as u32,
+                material: t.material,
+                normal: canon,
+                inside: inside_side,
+                triangle: ti as u32,
+                triangles: [
+                    members[0] as u32,
+                    members.get(1).map_or(u32::MAX, |&m| m as u32),
+                ],
+                area_m2: area,
+            };
+            let di = out.domains.len() as u32;
+            out.domains.push(domain);
+            for &k in &members {
+                out.elements[k] = Element::Cells { domain: di };
+            }
+            match shape {
+                Shape::Triangle { k0 } => {
+                    for c in (Subdivision { k: k0 }).cells() {
+                        let c = c.map(|(i, j)| (i * scale, j * scale));
+                        out.push_cell(di, [c[0], c[1], c[2], c[2]], false, 0);
+                    }
+                }
+                Shape::Parallelogram { ns, nt } => {
+                    for j in 0..nt {
+                        for i in 0..ns {
+                            let (i0, j0, i1, j1) =
+                                (i * scale, j * scale, (i + 1) * scale, (j + 1) * scale);
+                            out.push_cell(di, [(i0, j0), (i1, j0), (i1, j1), (i0, j1)], true, 0);
+                        }
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// The point at grid coordinate `c` of domain `di`, made if new. Points
+    /// of other domains weld only on both boundaries, between coplanar
+    /// domains of one material with the same inside (never where coplanar
+    /// faces overlap, as a desk leg's top on the desk's underside).
+    fn point_at(&mut self, di: u32, c: Coord) -> u32 {
+        let d = &self.domains[di as usize];
+        let (p, edge) = d.position(c);
+        let (canon, inside, triangle) = (d.normal, d.inside, d.triangle);
+        let list = self
+            .registry
+            .entry((position_key(p), d.material))
+            .or_default();
+        if let Some(&u) = list.iter().find(|&&u| {
+            let (owner, boundary) = self.owners[u as usize];
+            let node = &self.points[u as usize];
+            owner == di
+                || (edge
+                    && boundary
+                    && node.inside == inside
+                    && node.normal.dot(canon) > WELD_NORMAL_DOT)
+        }) {
+            return u;
+        }
+        let id = self.points.len() as u32;
+        list.push(id);
+        let point = if edge {
+            p + (d.centroid() - p) * EDGE_INSET
+        } else {
+            p
+        };
+        self.points.push(Node {
+            point,
+            normal: canon,
+            area_m2: 0.0,
+            triangle,
+            inside,
+        });
+        self.owners.push((di, edge));
+        id
+    }
+
+    fn push_cell(&mut self, domain: u32, corners: [Coord; 4], quad: bool, level: u32) -> u32 {
+        let mut points = [u32::MAX; 9];
+        if quad {
+            let [c0, c1, c2, c3] = corners;
+            let coords = [
+                c0,
+                c1,
+                c2,
+                c3,
+                mid(c0, c1),
+                mid(c1, c2),
+                mid(c2, c3),
+                mid(c3, c0),
+                mid(c0, c2),
+            ];
+            for (k, c) in coords.into_iter().enumerate() {
+                points[k] = self.point_at(domain, c);
+            }
+        } else {
+            let [c0, c1, c2, _] = corners;
+            let coords = [c0, c1, c2, mid(c0, c1), mid(c1, c2), mid(c2, c0)];
+            for (k, c) in coords.into_iter().enumerate() {
+                points[k] = self.point_at(domain, c);
+            }
+        }
+        self.cells.push(Cell {
+            corners,
+            level,
+            domain,
+            children: NO_CHILD,
+            points,
+        });
+        (self.cells.len() - 1) as u32
+    }
+
+    /// Splits leaf `cell` into four; returns the first child.
+    pub fn split(&mut self, cell: u32) -> u32 {
+        let c = self.cells[cell as usize];
+        let level = c.level + 1;
+        let first = if c.quad() {
+            let [c0, c1, c2, c3] = c.corners;
+            let (m01, m12, m23, m30, m) = (
+                mid(c0, c1),
+                mid(c1, c2),
+                mid(c2, c3),
+                mid(c3, c0),
+                mid(c0, c2),
+            );
+            let first = self.push_cell(c.domain, [c0, m01, m, m30], true, level);
+            self.push_cell(c.domain, [m01, c1, m12, m], true, level);
+            self.push_cell(c.domain, [m30, m, m23, c3], true, level);
+            self.push_cell(c.domain, [m, m12, c2, m23], true, level);
+            first
+        } else {
+            let [c0, c1, c2, _] = c.corners;
+            let (m01, m12, m20) = (mid(c0, c1), mid(c1, c2), mid(c2, c0));
+            let first = self.push_cell(c.domain, [c0, m01, m20, m20], false, level);
+            self.push_cell(c.domain, [m01, c1, m12, m12], false, level);
+            self.push_cell(c.domain, [m20, m12, c2, c2], false, level);
+            self.push_cell(c.domain, [m12, m20, m01, m01], false, level);
+            first
+        };
+        self.cells[cell as usize].children = first;
+        first
+    }
+
+    /// The scene triangles of domain `d`.
+    pub fn domain_triangles(&self, d: u32) -> [u32; 2] {
+        self.domains[d as usize].triangles
+    }
+
+    /// All leaf cells, domain by domain.
+    pub fn leaves(&self) -> Vec<u32> {
+        (0..self.domains.len())
+            .flat_map(|d| self.leaves_of(d))
+            .collect()
+    }
+
+    fn leaves_of(&self, di: usize) -> Vec<u32> {
+        let d = &self.domains[di];
+        let base = match d.shape {
+            Shape::Triangle { k0 } => k0 * k0,
+            Shape::Parallelogram { ns, nt } => ns * nt,
+        };
+        let mut out = Vec::new();
+        let mut stack: Vec<u32> = (d.first_cell..d.first_cell + base).rev().collect();
+        while let Some(c) = stack.pop() {
+            let ch = self.cells[c as usize].children;
+            if ch == NO_CHILD {
+                out.push(c);
+            } else {
+                stack.extend((ch..ch + 4).rev());
+            }
+        }
+        out
+    }
+
+    /// The cell as world triangles (one, or two for a parallelogram), its
+    /// canonical normal and the sides (canonical numbering) not inside a
+    /// closed shell.
+    pub fn cell_geometry(&self, cell: u32) -> (Vec<[DVec3; 3]>, DVec3, [bool; 2]) {
+        let c = &self.cells[cell as usize];
+        let d = &self.domains[c.domain as usize];
+        let p = |k: usize| d.position(c.corners[k]).0;
+        let tris = if c.quad() {
+            vec![[p(0), p(1), p(2)], [p(0), p(2), p(3)]]
+        } else {
+            vec![[p(0), p(1), p(2)]]
+        };
+        (tris, d.normal, [d.inside != Some(0), d.inside != Some(1)])
+    }
+
+    /// Decides which points are unknowns and which follow the edge of a
+    /// coarser neighbour, and computes the unknowns' areas.
+    pub fn finish(&mut self) {
+        // A point strictly inside a leaf's edge, other than its midpoint,
+        // follows that edge's quadratic (the coarsest such edge wins):
+        // (level, [end, midpoint, end], t along the edge).
+        let mut hanging: Vec<Option<(u32, [u32; 3], f64)>> = vec![None; self.points.len()];
+        for leaf in self.leaves() {
+            let cell = self.cells[leaf as usize];
+            let d = self.domains[cell.domain as usize];
+            for e in 0..cell.corner_count() {
+                let (a, b, ends) = cell.edge(e);
+                // Edge length in grid units (a power of two).
+                let len = a.0.abs_diff(b.0).max(a.1.abs_diff(b.1));
+                let mut step = len / 4;
+                while step >= 1 {
+                    let n = len / step;
+                    for q in (1..n).step_by(2) {
+                        let c = ((a.0 * (n - q) + b.0 * q) / n, (a.1 * (n - q) + b.1 * q) / n);
+                        let (p, _) = d.position(c);
+                        let Some(list) = self.registry.get(&(position_key(p), d.material)) else {
+                            continue;
+                        };
+                        for &u in list {
+                            // Only points of the same domain hang on its edges
+                            // (across domains the grids need not nest).
+                            if self.owners[u as usize].0 != cell.domain {
+                                continue;
+                            }
+                            let slot = &mut hanging[u as usize];
+                            if slot.is_none_or(|h| h.0 > cell.level) {
+                                *slot = Some((cell.level, ends, q as f64 / n as f64));
+                            }
+                        }
+                    }
+                    step /= 2;
+                }
+            }
+        }
+        let mut unknown = vec![u32::MAX; self.points.len()];
+        self.nodes.clear();
+        for (p, h) in hanging.iter().enumerate() {
+            if h.is_none() {
+                unknown[p] = self.nodes.len() as u32;
+                self.nodes.push(self.points[p]);
+            }
+        }
+        // Combinations, expanding hanging points recursively (each refers to
+        // a coarser edge; the depth guard only stops pathological meshes).
+        fn expand(
+            p: u32,
+            hanging: &[Option<(u32, [u32; 3], f64)>],
+            unknown: &[u32],
+            weight: f64,
+            depth: u32,
+            out: &mut Vec<(u32, f64)>,
+        ) {
+            match hanging[p as usize] {
+                Some((_, ends, t)) if depth < 32 => {
+                    for (q, wq) in ends.into_iter().zip(lagrange(t)) {
+                        expand(q, hanging, unknown, weight * wq, depth + 1, out);
+                    }
+                }
+                _ if unknown[p as usize] != u32::MAX => out.push((unknown[p as usize], weight)),
+                _ => {}
+            }
+        }
+        self.combo_start.clear();
+        self.combos.clear();
+        let mut scratch = Vec::new();
+        for p in 0..self.points.len() as u32 {
+            self.combo_start.push(self.combos.len() as u32);
+            scratch.clear();
+            expand(p, &hanging, &unknown, 1.0, 0, &mut scratch);
+            scratch.sort_by_key(|e| e.0);
+            let begin = self.combos.len();
+            for &(u, w) in &scratch {
+                if self.combos.len() > begin && self.combos[self.combos.len() - 1].0 == u {
+                    self.combos.last_mut().unwrap().1 += w;
+                } else {
+                    self.combos.push((u, w));
+                }
+            }
+        }
+        self.combo_start.push(self.combos.len() as u32);
+        // Areas: the integral of each unknown's basis function (Simpson).
+        for (point, area) in self.constants.clone() {
+            self.add_area(point, area);
+        }
+        for leaf in self.leaves() {
+            let cell = self.cells[leaf as usize];
+            let d = &self.domains[cell.domain as usize];
+            let base = match d.shape {
+                Shape::Triangle { k0 } => d.area_m2 / (k0 * k0) as f64,
+                Shape::Parallelogram { ns, nt } => d.area_m2 / (ns * nt) as f64,
+            };
+            let a = base / (1u64 << (2 * cell.level)) as f64;
+            if cell.quad() {
+                for k in 0..9 {
+                    let w = match k {
+                        0..=3 => 1.0 / 36.0,
+                        4..=7 => 4.0 / 36.0,
+                        _ => 16.0 / 36.0,
+                    };
+                    self.add_area(cell.points[k], w * a);
+                }
+            } else {
+                // Corners integrate to 0, midpoints to a third.
+                for k in 3..6 {
+                    self.add_area(cell.points[k], a / 3.0);
+                }
+            }
+        }
+    }
+
+    fn add_area(&mut self, point: u32, area: f64) {
+        let (s, e) = (
+            self.combo_start[point as usize] as usize,
+            self.combo_start[point as usize + 1] as usize,
+        );
+        for k in s..e {
+            let (u, w) = self.combos[k];
+            self.nodes[u as usize].area_m2 += w * area;
+        }
+    }
+
+    /// The leaf containing `p` on scene triangle `tri`, with the values of its
+    /// nodes' shape functions there (`None` for unlit triangles).
+    #[inline]
+    pub fn shape_at(&self, tri: usize, p: DVec3) -> Option<(u32, [f64; 9])> {
+        match self.elements[tri] {
+            Element::None => None,
+            Element::Constant { point } => {
+                let mut w = [0.0; 9];
+                w[0] = 1.0;
+                Some((point | CONSTANT_BIT, w))
+            }
+            Element::Cells { domain } => {
+                let d = &self.domains[domain as usize];
+                let (s, t) = d.st(p);
+                Some(self.shape_in(d, s, t))
+            }
+        }
+    }
+
+    #[inline]
+    fn shape_in(&self, d: &Domain, s: f64, t: f64) -> (u32, [f64; 9]) {
+        let mut w = [0.0; 9];
+        match d.shape {
+            Shape::Triangle { k0 } => {
+                let (base, mut l) = Subdivision { k: k0 }.locate(s, t);
+                let mut cell = d.first_cell + base;
+                loop {
+                    let ch = self.cells[cell as usize].children;
+                    if ch == NO_CHILD {
+                        break;
+                    }
+                    let [l0, l1, l2] = l;
+                    (cell, l) = if l0 >= 0.5 {
+                        (ch, [2.0 * l0 - 1.0, 2.0 * l1, 2.0 * l2])
+                    } else if l1 >= 0.5 {
+                        (ch + 1, [2.0 * l0, 2.0 * l1 - 1.0, 2.0 * l2])
+                    } else if l2 >= 0.5 {
+                        (ch + 2, [2.0 * l0, 2.0 * l1, 2.0 * l2 - 1.0])
+                    } else {
+                        (ch + 3, [1.0 - 2.0 * l0, 1.0 - 2.0 * l1, 1.0 - 2.0 * l2])
+                    };
+                }
+                w[..6].copy_from_slice(&[
+                    l[0] * (2.0 * l[0] - 1.0),
+                    l[1] * (2.0 * l[1] - 1.0),
+                    l[2] * (2.0 * l[2] - 1.0),
+                    4.0 * l[0] * l[1],
+                    4.0 * l[1] * l[2],
+                    4.0 * l[2] * l[0],
+                ]);
+                (cell, w)
+            }
+            Shape::Parallelogram { ns, nt } => {
+                let (x, y) = (
+                    (s * ns as f64).clamp(0.0, ns as f64),
+                    (t * nt as f64).clamp(0.0, nt as f64),
+                );
+                let (i, j) = ((x as u32).min(ns - 1), (y as u32).min(nt - 1));
+                let (mut x, mut y) = (x - i as f64, y - j as f64);
+                let mut cell = d.first_cell + j * ns + i;
+                loop {
+                    let ch = self.cells[cell as usize].children;
+                    if ch == NO_CHILD {
+                        break;
+                    }
+                    let (right, up) = (x >= 0.5, y >= 0.5);
+                    cell = ch + [[0, 1], [2, 3]][up as usize][right as usize];
+                    x = if right { 2.0 * x - 1.0 } else { 2.0 * x };
+                    y = if up { 2.0 * y - 1.0 } else { 2.0 * y };
+                }
+                let (a, b) = (lagrange(x), lagrange(y));
+                // Nodes: corners (0,0) (1,0) (1,1) (0,1), midpoints of the
+                // edges along them, centre.
+                w = [
+                    a[0] * b[0],
+                    a[2] * b[0],
+                    a[2] * b[2],
+                    a[0] * b[2],
+                    a[1] * b[0],
+                    a[2] * b[1],
+                    a[1] * b[2],
+                    a[0] * b[1],
+                    a[1] * b[1],
+                ];
+                (cell, w)
+            }
+        }
+    }
+
+    /// Calls `f(point, weight)` for every point of `leaf` (from
+    /// [`Self::shape_at`]) with weight `w[k]`.
+    #[inline]
+    pub fn for_each_point(&self, leaf: u32, w: &[f64; 9], mut f: impl FnMut(u32, f64)) {
+        if leaf & CONSTANT_BIT != 0 {
+            f(leaf & !CONSTANT_BIT, w[0]);
+            return;
+        }
+        let c = &self.cells[leaf as usize];
+        let n = if c.quad() { 9 } else { 6 };
+        for (&p, &wk) in c.points.iter().zip(w).take(n) {
+            f(p, wk);
+        }
+    }
+
+    /// Calls `f(unknown, weight)` for the unknowns that make up the value of
+    /// `point` (after [`Self::finish`]).
+    #[inline]
+    pub fn for_each_unknown_of(&self, point: u32, mut f: impl FnMut(u32, f64)) {
+        let (s, e) = (
+            self.combo_start[point as usize] as usize,
+            self.combo_start[point as usize + 1] as usize,
+        );
+        for &(n, w) in &self.combos[s..e] {
+            f(n, w);
+        }
+    }
+
+    /// Calls `f(unknown, weight)` for the unknowns whose values make up the
+    /// field of scene triangle `tri` at `p` (after [`Self::finish`]).
+    #[inline]
+    pub fn for_each_unknown(&self, tri: usize, p: DVec3, mut f: impl FnMut(u32, f64)) {
+        if let Some((leaf, w)) = self.shape_at(tri, p) {
+            self.for_each_point(leaf, &w, |q, wq| {
+                self.for_each_unknown_of(q, |n, wn| f(n, wq * wn))
+            });
+        }
+    }
+}
+
+/// Marks a constant element's point in place of a leaf index.
+pub const CONSTANT_BIT: u32 = 1 << 31;
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
     #[test]
-    fn locate_finds_the_patch_whose_nodes_contain_the_point() {
-        let s = Subdivision { k: 4, first: 0 };
-        let patches = s.patches();
-        assert_eq!(patches.len(), 16);
+    fn locate_finds_the_cell_whose_corners_contain_the_point() {
+        let s = Subdivision { k: 4 };
+        let cells = s.cells();
+        assert_eq!(cells.len(), 16);
         for a in 0..40 {
             for b in 0..40 - a {
                 let (u, v) = (a as f64 / 40.0 + 0.003, b as f64 / 40.0 + 0.001);
                 if u + v > 1.0 {
                     continue;
                 }
-                let (idx, nodes, w) = s.locate(u, v);
-                assert_eq!(patches[idx as usize], nodes);
-                let (pu, pv) = nodes.iter().zip(w).fold((0.0, 0.0), |acc, (&(i, j), w)| {
+                let (idx, w) = s.locate(u, v);
+                let corners = cells[idx as usize];
+                let (pu, pv) = corners.iter().zip(w).fold((0.0, 0.0), |acc, (&(i, j), w)| {
                     (acc.0 + w * i as f64 / 4.0, acc.1 + w * j as f64 / 4.0)
                 });
                 assert!((pu - u).abs() < 1e-12 && (pv - v).abs() < 1e-12, "{u} {v}");
                 assert!(w.iter().all(|&x| x >= -1e-12));
             }
         }
+    }
+
+    fn rectangle() -> [Triangle; 2] {
+        let (p0, p1, p2, p3) = (
+            DVec3::ZERO,
+            DVec3::new(2.0, 0.0, 0.0),
+            DVec3::new(2.0, 1.0, 0.0),
+            DVec3::new(0.0, 1.0, 0.0),
+        );
+        // Opposite windings: the second triangle's normal points down.
+        [Triangle::new(p0, p1, p2, 0), Triangle::new(p0, p3, p2, 0)]
+    }
+
+    fn sizing(h: f64, max_level: u32) -> Sizing {
+        Sizing {
+            patch_size_m: h,
+            max_level,
+            constant_area_fraction: 0.0,
+            max_cells: 64,
+        }
+    }
+
+    #[test]
+    fn a_rectangle_is_one_parallelogram_with_a_grid_of_nodes() {
+        let tris = rectangle();
+        let mut e = Elements::new(&tris, &[true, true], &[None, None], sizing(0.25, 1));
+        e.finish();
+        assert_eq!(e.domains.len(), 1);
+        // 4 × 2 base cells of 0.5 m: a 9 × 5 grid of nodes.
+        assert_eq!(e.nodes.len(), 45);
+        assert_eq!(e.flipped, vec![false, true]);
+        let area: f64 = e.nodes.iter().map(|n| n.area_m2).sum();
+        assert!((area - 2.0).abs() < 1e-12);
+    }
+
+    /// A quadratic field is reproduced exactly, refined or not, on both
+    /// triangles and on a lone triangle; the area weights integrate it.
+    #[test]
+    fn refined_cells_keep_quadratics_exact_and_the_field_continuous() {
+        let mut tris = rectangle().to_vec();
+        // A lone triangle next to the rectangle.
+        tris.push(Triangle::new(
+            DVec3::new(2.0, 0.0, 0.0),
+            DVec3::new(3.0, 0.0, 0.0),
+            DVec3::new(2.0, 1.0, 0.0),
+            0,
+        ));
+        let mut e = Elements::new(&tris, &[true; 3], &[None; 3], sizing(0.25, 2));
+        assert_eq!(e.domains.len(), 2);
+        // Split a cell of each domain, then one of each's children.
+        for d in 0..2 {
+            let first_leaf = e.leaves_of(d)[0];
+            let first = e.split(first_leaf);
+            e.split(first + 3);
+        }
+        e.finish();
+        let f = |p: DVec3| 1.0 + 0.5 * p.x - 0.3 * p.y + 0.2 * p.x * p.x + 0.1 * p.x * p.y;
+        let values: Vec<f64> = e.nodes.iter().map(|n| f(n.point)).collect();
+        for a in 0..=75 {
+            for b in 0..=25 {
+                let p = DVec3::new(a as f64 / 25.0, b as f64 / 25.0, 0.0);
+                for (ti, t) in tris.iter().enumerate() {
+                    let (u, v) = barycentric(t, p);
+                    if u < -1e-12 || v < -1e-12 || u + v > 1.0 + 1e-12 {
+                        continue;
+                    }
+                    let mut value = 0.0;
+                    e.for_each_unknown(ti, p, |n, w| value += w * values[n as usize]);
+                    // Node points sit a hair inside for the kernel: 1e-4 of
+                    // the way to the centroid.
+                    assert!((value - f(p)).abs() < 1e-3, "{p}: {value} vs {}", f(p));
+                }
+            }
+        }
+        let area: f64 = e.nodes.iter().map(|n| n.area_m2).sum();
+        assert!((area - 2.5).abs() < 1e-12, "{area}");
+    }
+
+    fn barycentric(t: &Triangle, p: DVec3) -> (f64, f64) {
+        let [a, b, c] = t.vertices;
+        let (e1, e2, d) = (b - a, c - a, p - a);
+        let (d11, d12, d22) = (e1.dot(e1), e1.dot(e2), e2.dot(e2));
+        let (d1, d2) = (d.dot(e1), d.dot(e2));
+        let den = d11 * d22 - d12 * d12;
+        ((d22 * d1 - d12 * d2) / den, (d11 * d2 - d12 * d1) / den)
     }
 }

@@ -1,0 +1,189 @@
+//! Closed opaque shells (a cabinet, a desk leg, a box): no daylight reaches
+//! their inside, so the inward sides of their triangles stay dark whatever
+//! the sky, and need no kernel run.
+//!
+//! A shell is a set of opaque triangles joined along edges (shared vertex
+//! positions) in which every edge belongs to exactly two triangles and the
+//! windings can be made consistent (a closed orientable surface). Its inside
+//! is told by the sign of the enclosed volume.
+
+use std::collections::HashMap;
+
+use crate::geometry::Triangle;
+
+type Key = [u64; 3];
+
+fn key(p: glam::DVec3) -> Key {
+    [
+        (p.x + 0.0).to_bits(),
+        (p.y + 0.0).to_bits(),
+        (p.z + 0.0).to_bits(),
+    ]
+}
+
+/// For each triangle, `Some(front_is_inside)` when it belongs to a closed
+/// shell of triangles with `opaque[i]` set, `None` otherwise.
+pub fn inside_sides(triangles: &[Triangle], opaque: &[bool]) -> Vec<Option<bool>> {
+    let n = triangles.len();
+    let mut out = vec![None; n];
+    // Edge → (triangle, winding runs from the smaller key to the larger).
+    let mut edges: HashMap<(Key, Key), Vec<(u32, bool)>> = HashMap::new();
+    for (ti, t) in triangles.iter().enumerate() {
+        if !opaque[ti] {
+            continue;
+        }
+        let k = t.vertices.map(key);
+        for e in 0..3 {
+            let (a, b) = (k[e], k[(e + 1) % 3]);
+            if a == b {
+                continue;
+            }
+            let forward = a < b;
+            let edge = if forward { (a, b) } else { (b, a) };
+            edges.entry(edge).or_default().push((ti as u32, forward));
+        }
+    }
+    // Neighbours across manifold edges; triangles on any other edge are open.
+    let mut open = vec![false; n];
+    let mut neighbours: Vec<Vec<(u32, bool)>> = vec![Vec::new(); n];
+    for list in edges.values() {
+        if list.len() == 2 {
+            let ((t0, f0), (t1, f1)) = (list[0], list[1]);
+            // Consistent windings run a shared edge in opposite directions:
+            // `same` marks a pair whose windings disagree.
+            let same = f0 == f1;
+            neighbours[t0 as usize].push((t1, same));
+            neighbours[t1 as usize].push((t0, same));
+        } else {
+            for &(t, _) in list {
+                open[t as usize] = true;
+            }
+        }
+    }
+    // Walk each component, orienting its triangles (flip[t]).
+    let mut seen = vec![false; n];
+    let mut flip = vec![false; n];
+    let mut stack = Vec::new();
+    let mut component = Vec::new();
+    for start in 0..n {
+        if seen[start] || !opaque[start] {
+            continue;
+        }
+        seen[start] = true;
+        stack.push(start as u32);
+        component.clear();
+        let mut closed = true;
+        while let Some(t) = stack.pop() {
+            component.push(t);
+            closed &= !open[t as usize] && neighbours[t as usize].len() == 3;
+            for &(u, same) in &neighbours[t as usize] {
+                let want = flip[t as usize] ^ same;
+                if seen[u as usize] {
+                    closed &= flip[u as usize] == want;
+                } else {
+                    seen[u as usize] = true;
+                    flip[u as usize] = want;
+                    stack.push(u);
+                }
+            }
+        }
+        if !closed {
+            continue;
+        }
+        // Signed volume with the consistent orientation, relative to the
+        // component's first vertex (for precision).
+        let o = triangles[component[0] as usize].vertices[0];
+        let (mut volume, mut scale) = (0.0, 0.0f64);
+        for &t in &component {
+            let [a, b, c] = triangles[t as usize].vertices.map(|v| v - o);
+            let v = a.dot(b.cross(c));
+            volume += if flip[t as usize] { -v } else { v };
+            scale = scale.max(a.length()).max(b.length()).max(c.length());
+        }
+        if volume.abs() <= 1e-9 * scale * scale * scale {
+            continue;
+        }
+        for &t in &component {
+            // The oriented normals point out when the volume is positive.
+            out[t as usize] = Some(flip[t as usize] == (volume > 0.0));
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::DVec3;
+
+    fn quad(out: &mut Vec<Triangle>, p: [DVec3; 4], flip_second: bool) {
+        out.push(Triangle::new(p[0], p[1], p[2], 0));
+        if flip_second {
+            out.push(Triangle::new(p[0], p[3], p[2], 0));
+        } else {
+            out.push(Triangle::new(p[0], p[2], p[3], 0));
+        }
+    }
+
+    fn cube(open_top: bool) -> Vec<Triangle> {
+        let v = |x: f64, y: f64, z: f64| DVec3::new(x, y, z);
+        let mut t = Vec::new();
+        // Mixed windings on purpose.
+        quad(
+            &mut t,
+            [v(0., 0., 0.), v(1., 0., 0.), v(1., 1., 0.), v(0., 1., 0.)],
+            false,
+        );
+        if !open_top {
+            quad(
+                &mut t,
+                [v(0., 0., 1.), v(1., 0., 1.), v(1., 1., 1.), v(0., 1., 1.)],
+                true,
+            );
+        }
+        quad(
+            &mut t,
+            [v(0., 0., 0.), v(1., 0., 0.), v(1., 0., 1.), v(0., 0., 1.)],
+            false,
+        );
+        quad(
+            &mut t,
+            [v(0., 1., 0.), v(0., 1., 1.), v(1., 1., 1.), v(1., 1., 0.)],
+            true,
+        );
+        quad(
+            &mut t,
+            [v(0., 0., 0.), v(0., 1., 0.), v(0., 1., 1.), v(0., 0., 1.)],
+            false,
+        );
+        quad(
+            &mut t,
+            [v(1., 0., 0.), v(1., 0., 1.), v(1., 1., 1.), v(1., 1., 0.)],
+            false,
+        );
+        t
+    }
+
+    #[test]
+    fn a_closed_cube_knows_its_inside_whatever_the_windings() {
+        let t = cube(false);
+        let sides = inside_sides(&t, &vec![true; t.len()]);
+        let centre = DVec3::splat(0.5);
+        for (tri, s) in t.iter().zip(&sides) {
+            let front_faces_centre = tri.normal().dot(centre - tri.centroid()) > 0.0;
+            assert_eq!(*s, Some(front_faces_centre));
+        }
+    }
+
+    #[test]
+    fn an_open_box_or_a_glass_lid_is_not_closed() {
+        let t = cube(true);
+        assert!(inside_sides(&t, &vec![true; t.len()])
+            .iter()
+            .all(|s| s.is_none()));
+        let t = cube(false);
+        let mut opaque = vec![true; t.len()];
+        opaque[2] = false;
+        assert!(inside_sides(&t, &opaque).iter().all(|s| s.is_none()));
+    }
+}

@@ -1,0 +1,297 @@
+//! Which cells have other surfaces close in front of them: a wall meeting
+//! the floor, a cabinet standing a few centimetres from a wall, a desk leg on
+//! the floor. The exitance there changes over the distance to that surface
+//! (the light is cut off), so such cells are split until they are small
+//! against it.
+
+use glam::DVec3;
+
+use crate::geometry::{MaterialKind, Triangle};
+use crate::Scene;
+
+/// Closest distance from `p` to triangle `t` (Ericson, *Real-Time Collision
+/// Detection*, §5.1.5).
+pub fn point_triangle_distance(p: DVec3, [a, b, c]: [DVec3; 3]) -> f64 {
+    let (ab, ac, ap) = (b - a, c - a, p - a);
+    let (d1, d2) = (ab.dot(ap), ac.dot(ap));
+    if d1 <= 0.0 && d2 <= 0.0 {
+        return ap.length();
+    }
+    let bp = p - b;
+    let (d3, d4) = (ab.dot(bp), ac.dot(bp));
+    if d3 >= 0.0 && d4 <= d3 {
+        return bp.length();
+    }
+    let vc = d1 * d4 - d3 * d2;
+    if vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0 {
+        let v = d1 / (d1 - d3);
+        return (p - (a + ab * v)).length();
+    }
+    let cp = p - c;
+    let (d5, d6) = (ab.dot(cp), ac.dot(cp));
+    if d6 >= 0.0 && d5 <= d6 {
+        return cp.length();
+    }
+    let vb = d5 * d2 - d1 * d6;
+    if vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0 {
+        let w = d2 / (d2 - d6);
+        return (p - (a + ac * w)).length();
+    }
+    let va = d3 * d6 - d5 * d4;
+    if va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0 {
+        let w = (d4 - d3) / ((d4 - d3) + (d5 - d6));
+        return (p - (b + (c - b) * w)).length();
+    }
+    let denom = 1.0 / (va + vb + vc);
+    let (v, w) = (vb * denom, vc * denom);
+    (p - (a + ab * v + ac * w)).length()
+}
+
+/// Closest distance between segments p1q1 and p2q2 (Ericson §5.1.9).
+pub fn segment_distance(p1: DVec3, q1: DVec3, p2: DVec3, q2: DVec3) -> f64 {
+    let (d1, d2, r) = (q1 - p1, q2 - p2, p1 - p2);
+    let (a, e, f) = (d1.dot(d1), d2.dot(d2), d2.dot(r));
+    let eps = 1e-30;
+    let (s, t);
+    if a <= eps && e <= eps {
+        return r.length();
+    }
+    if a <= eps {
+        s = 0.0;
+        t = (f / e).clamp(0.0, 1.0);
+    } else {
+        let c = d1.dot(r);
+        if e <= eps {
+            t = 0.0;
+            s = (-c / a).clamp(0.0, 1.0);
+        } else {
+            let b = d1.dot(d2);
+            let denom = a * e - b * b;
+            let s0 = if denom > eps {
+                ((b * f - c * e) / denom).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let t0 = (b * s0 + f) / e;
+            if t0 < 0.0 {
+                t = 0.0;
+                s = (-c / a).clamp(0.0, 1.0);
+            } else if t0 > 1.0 {
+                t = 1.0;
+                s = ((b - c) / a).clamp(0.0, 1.0);
+            } else {
+                t = t0;
+                s = s0;
+            }
+        }
+    }
+    ((p1 + d1 * s) - (p2 + d2 * t)).length()
+}
+
+/// Whether segment pq crosses the interior of triangle t.
+fn segment_crosses(p: DVec3, q: DVec3, t: [DVec3; 3]) -> bool {
+    let n = (t[1] - t[0]).cross(t[2] - t[0]);
+    let (dp, dq) = (n.dot(p - t[0]), n.dot(q - t[0]));
+    if (dp > 0.0 && dq > 0.0) || (dp < 0.0 && dq < 0.0) || dp == dq {
+        return false;
+    }
+    let x = p + (q - p) * (dp / (dp - dq));
+    let inside = |a: DVec3, b: DVec3| n.dot((b - a).cross(x - a)) >= 0.0;
+    inside(t[0], t[1]) && inside(t[1], t[2]) && inside(t[2], t[0])
+}
+
+/// Closest distance between segment pq and triangle t.
+pub fn segment_triangle_distance(p: DVec3, q: DVec3, t: [DVec3; 3]) -> f64 {
+    if segment_crosses(p, q, t) {
+        return 0.0;
+    }
+    let mut d = point_triangle_distance(p, t).min(point_triangle_distance(q, t));
+    for k in 0..3 {
+        d = d.min(segment_distance(p, q, t[k], t[(k + 1) % 3]));
+    }
+    d
+}
+
+/// Closest distance between two triangles (0 when they touch or cross).
+pub fn triangle_distance(a: [DVec3; 3], b: [DVec3; 3]) -> f64 {
+    for k in 0..3 {
+        if segment_crosses(a[k], a[(k + 1) % 3], b) || segment_crosses(b[k], b[(k + 1) % 3], a) {
+            return 0.0;
+        }
+    }
+    let mut d = f64::INFINITY;
+    for k in 0..3 {
+        d = d
+            .min(point_triangle_distance(a[k], b))
+            .min(point_triangle_distance(b[k], a));
+        for l in 0..3 {
+            d = d.min(segment_distance(a[k], a[(k + 1) % 3], b[l], b[(l + 1) % 3]));
+        }
+    }
+    d
+}
+
+/// Opaque triangles other than `own`, off the cell's plane and at least
+/// `min_width` wide, whose outline comes within `radius` of the cell `cell`
+/// (normal `normal`) on one of its `lit` sides (0: towards `normal`, 1: away
+/// from it): (one touches the cell, one is near without touching).
+///
+/// The outline is a triangle's `boundary` edges (bit k: edge k → k + 1 is
+/// not shared with a coplanar triangle of the same surface) and the line
+/// where it crosses the cell: the light changes across those, not across
+/// the middle of a cabinet standing in front of a wall.
+pub fn neighbours_within(
+    scene: &Scene,
+    boundary: &[u8],
+    own: [u32; 2],
+    cell: [DVec3; 3],
+    normal: DVec3,
+    lit: [bool; 2],
+    radius: f64,
+    min_width: f64,
+) -> (bool, bool) {
+    let bvh = scene.bvh();
+    let (mut touching, mut near) = (false, false);
+    if bvh.nodes.is_empty() {
+        return (touching, near);
+    }
+    let tris: &[Triangle] = scene.triangles();
+    let materials = scene.materials();
+    let lo = cell[0].min(cell[1]).min(cell[2]) - DVec3::splat(radius);
+    let hi = cell[0].max(cell[1]).max(cell[2]) + DVec3::splat(radius);
+    let origin = cell[0];
+    // Off the plane by more than this counts as in front (metres).
+    let eps = 1e-7;
+    let mut stack = vec![0u32];
+    while let Some(ni) = stack.pop() {
+        let node = &bvh.nodes[ni as usize];
+        if node.bounds.max.cmplt(lo).any() || node.bounds.min.cmpgt(hi).any() {
+            continue;
+        }
+        if !node.is_leaf() {
+            stack.push(node.first);
+            stack.push(node.first + 1);
+            continue;
+        }
+        for &ti in bvh.leaf_triangles(node) {
+            let t = &tris[ti as usize];
+            if own.contains(&ti)
+                || !matches!(materials[t.material as usize].kind, MaterialKind::Opaque)
+            {
+                continue;
+            }
+            let v = t.vertices;
+            let longest = (v[1] - v[0])
+                .length()
+                .max((v[2] - v[1]).length())
+                .max((v[0] - v[2]).length());
+            if 2.0 * t.area_m2() / longest < min_width {
+                continue;
+            }
+            let heights = v.map(|p| normal.dot(p - origin));
+            let front = (lit[0] && heights.iter().any(|&h| h > eps))
+                || (lit[1] && heights.iter().any(|&h| h < -eps));
+            if !front {
+                continue;
+            }
+            let mut d = f64::INFINITY;
+            for k in 0..3 {
+                if segment_crosses(cell[k], cell[(k + 1) % 3], v) {
+                    d = 0.0;
+                    break;
+                }
+                if boundary[ti as usize] & (1 << k) != 0 {
+                    d = d.min(segment_triangle_distance(v[k], v[(k + 1) % 3], cell));
+                }
+            }
+            if d < radius {
+                if d <= TOUCH_M {
+                    touching = true;
+                } else {
+                    near = true;
+                    return (touching, near);
+                }
+            }
+        }
+    }
+    (touching, near)
+}
+
+/// Per triangle, bit k set when edge k → k + 1 is not shared with a
+/// coplanar triangle of the same material (a rectangle's diagonal is not an
+/// outline).
+pub fn boundary_edges(triangles: &[Triangle]) -> Vec<u8> {
+    use std::collections::HashMap;
+    let key = |p: DVec3| {
+        [
+            (p.x + 0.0).to_bits(),
+            (p.y + 0.0).to_bits(),
+            (p.z + 0.0).to_bits(),
+        ]
+    };
+    type Key = [u64; 3];
+    let mut edges: HashMap<(Key, Key), Vec<(u32, u8)>> = HashMap::new();
+    for (ti, t) in triangles.iter().enumerate() {
+        for k in 0..3 {
+            let (a, b) = (key(t.vertices[k]), key(t.vertices[(k + 1) % 3]));
+            let e = if a < b { (a, b) } else { (b, a) };
+            edges.entry(e).or_default().push((ti as u32, k as u8));
+        }
+    }
+    let mut out = vec![0b111u8; triangles.len()];
+    for list in edges.values() {
+        for &(t, k) in list {
+            let (ta, na) = (&triangles[t as usize], triangles[t as usize].normal());
+            let shared = list.iter().any(|&(u, _)| {
+                u != t
+                    && triangles[u as usize].material == ta.material
+                    && triangles[u as usize].normal().dot(na).abs() > 1.0 - 1e-9
+            });
+            if shared {
+                out[t as usize] &= !(1 << k);
+            }
+        }
+    }
+    out
+}
+
+/// Triangles closer than this touch (metres).
+const TOUCH_M: f64 = 1e-6;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn distances_between_simple_triangles() {
+        let floor = [
+            DVec3::ZERO,
+            DVec3::new(1.0, 0.0, 0.0),
+            DVec3::new(0.0, 1.0, 0.0),
+        ];
+        // Parallel, 0.3 above.
+        let above = floor.map(|p| p + DVec3::new(0.0, 0.0, 0.3));
+        assert!((triangle_distance(floor, above) - 0.3).abs() < 1e-12);
+        // A wall standing on the floor's hypotenuse edge... touches it.
+        let wall = [
+            DVec3::new(1.0, 0.0, 0.0),
+            DVec3::new(0.0, 1.0, 0.0),
+            DVec3::new(0.5, 0.5, 2.0),
+        ];
+        assert_eq!(triangle_distance(floor, wall), 0.0);
+        // A post through the middle of the floor crosses it.
+        let post = [
+            DVec3::new(0.2, 0.2, -1.0),
+            DVec3::new(0.3, 0.2, -1.0),
+            DVec3::new(0.25, 0.2, 1.0),
+        ];
+        assert_eq!(triangle_distance(floor, post), 0.0);
+        // Edge to edge, skew: 0.5 apart.
+        let skew = [
+            DVec3::new(2.0, -1.0, 0.5),
+            DVec3::new(2.0, 1.0, 0.5),
+            DVec3::new(3.0, 0.0, 0.5),
+        ];
+        assert!((triangle_distance(floor, skew) - (1.0f64 + 0.25).sqrt()).abs() < 1e-12);
+    }
+}
