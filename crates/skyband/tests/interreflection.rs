@@ -2,7 +2,9 @@
 //! balance of a closed box (CIE 171:2006 case 5.8, reference sheet §7),
 //! closure and reciprocity of the kernel's form factors, convergence as
 //! patches shrink, and the split-flux average daylight factor (sheet §9) as a
-//! loose bound.
+//! loose bound. Then the claim of issue 4 — default settings give work-plane
+//! daylight factors within 1 % of a much finer solution computed here — the
+//! same bits at any thread count, and dark insides of closed shells.
 
 mod common;
 
