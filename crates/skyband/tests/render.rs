@@ -4,6 +4,8 @@
 //! geometry, the interpolation against exact evaluation at every sample,
 //! and the same bits at any thread count.
 
+mod common;
+
 use std::f64::consts::PI;
 
 use glam::DVec3;
@@ -32,24 +34,8 @@ fn overcast(lz: f64) -> Sky {
 
 /// The 12 triangles of the box [lo, hi].
 fn add_box(b: &mut SceneBuilder, lo: DVec3, hi: DVec3, m: u32) {
-    let c = |i: usize| {
-        DVec3::new(
-            if i & 1 == 0 { lo.x } else { hi.x },
-            if i & 2 == 0 { lo.y } else { hi.y },
-            if i & 4 == 0 { lo.z } else { hi.z },
-        )
-    };
-    const FACES: [[usize; 4]; 6] = [
-        [0, 2, 3, 1],
-        [4, 5, 7, 6],
-        [0, 1, 5, 4],
-        [2, 6, 7, 3],
-        [0, 4, 6, 2],
-        [1, 3, 7, 5],
-    ];
-    for q in FACES {
-        b.triangle([c(q[0]), c(q[1]), c(q[2])], m);
-        b.triangle([c(q[0]), c(q[2]), c(q[3])], m);
+    for t in common::box_triangles(lo, hi) {
+        b.triangle(t, m);
     }
 }
 

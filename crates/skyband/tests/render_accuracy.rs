@@ -7,6 +7,8 @@
 //! interreflection). The renderer's pixels — band kernel, interpolation,
 //! anti-aliasing — must agree within 1 % RMS over building and ground.
 
+mod common;
+
 use std::f64::consts::PI;
 
 use glam::DVec3;
@@ -28,28 +30,6 @@ fn boxes() -> Vec<(DVec3, DVec3, f64)> {
         (DVec3::new(-2.8, -1.4, 3.0), DVec3::new(1.0, 1.4, 3.3), 0.5),
         (DVec3::new(3.5, 2.0, 0.0), DVec3::new(6.0, 5.0, 4.0), 0.4),
     ]
-}
-
-fn box_triangles(lo: DVec3, hi: DVec3) -> Vec<[DVec3; 3]> {
-    let c = |i: usize| {
-        DVec3::new(
-            if i & 1 == 0 { lo.x } else { hi.x },
-            if i & 2 == 0 { lo.y } else { hi.y },
-            if i & 4 == 0 { lo.z } else { hi.z },
-        )
-    };
-    const FACES: [[usize; 4]; 6] = [
-        [0, 2, 3, 1],
-        [4, 5, 7, 6],
-        [0, 1, 5, 4],
-        [2, 6, 7, 3],
-        [0, 4, 6, 2],
-        [1, 3, 7, 5],
-    ];
-    FACES
-        .iter()
-        .flat_map(|q| [[c(q[0]), c(q[1]), c(q[2])], [c(q[0]), c(q[2]), c(q[3])]])
-        .collect()
 }
 
 /// Nearest hit (t, triangle index) of a ray, by testing every triangle
@@ -124,7 +104,7 @@ fn overcast_exterior_within_one_percent_rms_of_brute_force() {
     let mut rho = Vec::new();
     for (lo, hi, r) in boxes() {
         let m = b.material(Material::opaque(format!("m{r}"), r));
-        for t in box_triangles(lo, hi) {
+        for t in common::box_triangles(lo, hi) {
             b.triangle(t, m);
             tris.push(t);
             rho.push(r);
