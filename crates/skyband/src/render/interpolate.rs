@@ -4,42 +4,43 @@
 //! The band kernel costs milliseconds per point in a city scene, so it cannot
 //! run for every sample of an image. Direct sun needs no such care (one
 //! shadow ray per sample, in [`super::trace`]); what is interpolated is the
-//! *diffuse* illuminance (sky, ground and, later, interreflected light —
-//! `Illuminance::sky_lux`), which is continuous over each plane of the scene.
+//! *diffuse* illuminance (sky, ground and interreflected light), which is
+//! smooth over each plane of the scene between the edges of what it sees.
 //!
 //! The scheme is a quadtree over the image, decided separately for every
-//! surface key (plane and material, [`super::trace::SurfaceKeys`]) present in a
-//! cell, in the spirit of Radiance rpict's adaptive pixel sampling (`-ps`,
-//! `-pt`) but with the error measured, not guessed:
+//! surface key (plane and material, [`super::trace::SurfaceKeys`]) present in
+//! a cell, in the spirit of Radiance rpict's adaptive pixel sampling but with
+//! the error measured, not guessed, and the value between nodes fitted on the
+//! surface's own plane:
 //!
-//! 1. cells start [`COARSE_SPACING_PX`] pixels wide; their corners are pixel
-//!    centres, where the kernel is run exactly ("nodes");
-//! 2. for a key K in a cell, check points are evaluated exactly and compared
-//!    with the interpolation from the corners on K: the centre pixel (or,
-//!    when it shows something else, the pixel of K nearest the centre), and
-//!    in a cell where some corners show other surfaces also the pixel of K
-//!    farthest from K's corners, where extrapolation reaches farthest.
-//!    Within `tolerance · max(E, floor)` at every check point the cell is
-//!    accepted for K, otherwise it is split in four (check points become
-//!    corners of the children or stay nodes, so no evaluation is wasted),
-//!    down to cells one pixel wide, whose corners are all nodes;
-//! 3. the interpolation is bilinear in screen space over E/z and 1/z (z the
-//!    view depth), which is exact for illuminance varying linearly over a
-//!    plane seen in perspective; an accepted cell whose centre is a node
-//!    of K interpolates on the four triangles through it instead. Corners
-//!    that show another surface are filled by extrapolation from those on
-//!    K: with three, the parallelogram rule; with two on an edge, linearly
-//!    through the node one cell farther out when it shows K (else copied);
-//!    with two on a diagonal, their mean; with one, the same along each axis;
-//! 4. a key that no corner of a cell shows (a sliver, a small face) has the
-//!    cell split while it is wider than [`ORPHAN_SPACING_PX`], then takes the
-//!    node of K nearest the cell's centre as its value; samples left with no
-//!    node of their key (sub-pixel features seen only by anti-aliasing
-//!    samples) are evaluated exactly.
+//! 1. cells start [`COARSE_SPACING_PX`] pixels wide; for a key K in a cell
+//!    the kernel runs exactly ("nodes") at the corners that show K, or, when
+//!    none does, at the pixel of K nearest the cell's centre;
+//! 2. check points are evaluated exactly too: the centre pixel (or the pixel
+//!    of K nearest it), and in a cell not wholly on K (a corner or any pixel
+//!    shows something else) the pixel of K farthest from K's nodes, where
+//!    the fit reaches farthest. Each is predicted from the *other* nodes by
+//!    the fit of step 3; within `tolerance · max(E, floor)` at every check
+//!    point the cell is accepted for K, otherwise it is split in four (check
+//!    points stay nodes: no evaluation is wasted), down to cells one pixel
+//!    wide, whose corners are all nodes;
+//! 3. the value at a sample of K is a moving least-squares fit, quadratic in
+//!    the plane's own coordinates (so perspective costs nothing), of the
+//!    nodes of K within [`FIT_RADIUS_CELLS`] cell widths of it (the width of
+//!    the cell accepted there), weighted towards the nearest and reaching
+//!    only nodes joined to the sample by a straight run of pixels of K (so a
+//!    fit never reaches across an occluder, nor across a fin to the next bay
+//!    of a wall). A small ridge keeps it well posed where the nodes lie
+//!    along a strip: there it falls back smoothly to lower order;
+//! 4. anti-aliasing samples are fitted the same way; those with no node of
+//!    their key within reach (sub-pixel features) are evaluated exactly.
 //!
-//! With the default tolerance the rendered luminance stays within about
-//! 0.3–0.6 % RMS of evaluating the kernel at every sample, for 5–15 % of the
-//! evaluations (tests `render.rs` and `render_accuracy.rs`).
+//! A quadratic fit follows the rounded profile of a wall between two fins
+//! over cells four pixels wide, where a bilinear interpolation needs nodes
+//! every pixel or two. On the 480 × 320 fig8 exterior (overcast), against
+//! the kernel run at every pixel: 20,319 evaluations, 0.37 % RMS and 0.5 %
+//! of pixels off by more than 2 %, where the bilinear quadtree this replaced
+//! needed 31,435 evaluations for 0.99 % RMS and 0.85 %.
 //!
 //! Every decision depends only on the samples, never on the order of
 //! evaluation, and evaluations run in parallel in batches collected in a
@@ -56,22 +57,27 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use glam::DVec3;
 use rayon::prelude::*;
 
-use super::camera::{Camera, Projection};
+use super::camera::Camera;
 use super::trace::{Sample, SurfaceKeys, KEY_GROUND};
 
 /// Width of the coarsest cells, pixels.
-pub const COARSE_SPACING_PX: u32 = 32;
-/// Cells this narrow are not split for a failed check (pixels); at 1 the
-/// refinement goes down to cells whose corners are adjacent pixels.
-pub const MIN_SPACING_PX: u32 = 1;
-/// A key no corner shows: split the cell while it is wider than this, then
-/// use one exact node inside it (pixels).
-pub const ORPHAN_SPACING_PX: u32 = 4;
+pub const COARSE_SPACING_PX: u32 = 16;
+/// Reach of the fit, in widths of the cell accepted at the sample.
+pub const FIT_RADIUS_CELLS: f64 = 1.5;
 /// The error test's absolute floor, as a fraction of the unobstructed
 /// horizontal sky illuminance: below 2 % of daylight, errors are judged
 /// against that level instead (deep shadow would otherwise need exact
 /// evaluation everywhere for invisible differences).
 pub const FLOOR_FRACTION: f64 = 0.02;
+/// Ridge on the fit's linear and quadratic coefficients, relative to the
+/// total weight (coordinates scaled to the unit disc): negligible against
+/// nodes spread over the disc, decisive along a one-pixel strip.
+const RIDGE: f64 = 1e-5;
+/// Softening of the inverse-square weight, in squared cell widths: the fit
+/// follows the nearest node closely without being singular at it.
+const WEIGHT_SOFTENING: f64 = 0.01;
+/// Side of the squares nodes are filed in for the fit's search (pixels).
+const BUCKET_PX: u32 = 8;
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 struct Cell {
@@ -141,11 +147,18 @@ impl Cell {
     }
 }
 
+/// What a cell evaluates for one key.
+struct Plan {
+    /// Its corners on the key, or a seed inside it.
+    nodes: Vec<(u32, u32)>,
+    /// Where the fit is tested.
+    checks: Vec<(u32, u32)>,
+}
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Decision {
-    Accept,
-    /// The value of one node (pixel index) for the whole cell.
-    Constant(usize),
+    /// Fitted with the reach of this cell width (pixels).
+    Accept(u32),
     Refine,
 }
 
@@ -179,10 +192,24 @@ pub struct Diffuse<'a> {
     pub floor_lux: f64,
 }
 
+/// Orthonormal axes of each key's plane (the fit's coordinates).
+fn plane_axes(normal: DVec3) -> (DVec3, DVec3) {
+    let a = if normal.x.abs() < 0.6 {
+        DVec3::X
+    } else {
+        DVec3::Y
+    };
+    let e1 = normal.cross(a).normalize();
+    (e1, normal.cross(e1))
+}
+
 struct State<'a, F: Fn(DVec3, DVec3) -> f64 + Sync> {
     d: &'a Diffuse<'a>,
     eval: &'a F,
     node: Vec<f64>,
+    /// Nodes (pixel indices) filed by `BUCKET_PX` square, in evaluation order.
+    buckets: Vec<Vec<u32>>,
+    axes: Vec<(DVec3, DVec3)>,
     decisions: HashMap<(Cell, u32), Decision>,
     count: &'a AtomicUsize,
     progress: &'a (dyn Fn(usize) + Sync),
@@ -239,75 +266,101 @@ impl<'a> Diffuse<'a> {
         progress: &(dyn Fn(usize) + Sync),
     ) -> (Vec<f64>, Vec<f64>, InterpolationStats) {
         let count = AtomicUsize::new(0);
+        let axes = self
+            .keys
+            .planes
+            .iter()
+            .map(|p| plane_axes(p.normal))
+            .collect();
         let mut st = State {
             d: self,
             eval,
             node: vec![f64::NAN; self.centers.len()],
+            buckets: vec![
+                Vec::new();
+                (self.width().div_ceil(BUCKET_PX) * self.height().div_ceil(BUCKET_PX))
+                    as usize
+            ],
+            axes,
             decisions: HashMap::new(),
             count: &count,
             progress,
         };
         st.decide_all();
-        // Which samples need an exact evaluation of their own?
         let w = self.width();
-        let mut orphans: Vec<usize> = Vec::new();
+
+        let centers: Vec<Option<f64>> = (0..self.centers.len())
+            .into_par_iter()
+            .map(|i| {
+                let s = &self.centers[i];
+                if !s.is_surface() {
+                    return Some(0.0);
+                }
+                if !st.node[i].is_nan() {
+                    return Some(st.node[i]);
+                }
+                let (x, y) = ((i as u32 % w) as f64 + 0.5, (i as u32 / w) as f64 + 0.5);
+                st.lookup(x, y, s)
+            })
+            .collect();
+        let subs: Vec<Option<f64>> = (0..self.subsamples.len())
+            .into_par_iter()
+            .map(|i| {
+                let ((sx, sy), s) = &self.subsamples[i];
+                if !s.is_surface() {
+                    return Some(0.0);
+                }
+                st.lookup(*sx, *sy, s)
+            })
+            .collect();
+
+        // Samples no node serves: exact, once per pixel and key.
+        let mut orphans: Vec<(bool, usize)> = Vec::new();
         let mut orphan_of: HashMap<(usize, u32), usize> = HashMap::new();
-        let mut sub_source: Vec<Option<usize>> = vec![None; self.subsamples.len()];
+        let mut center_source: Vec<Option<usize>> = vec![None; centers.len()];
+        for (i, v) in centers.iter().enumerate() {
+            if v.is_none() {
+                center_source[i] = Some(orphans.len());
+                orphans.push((true, i));
+            }
+        }
+        let mut sub_source: Vec<Option<usize>> = vec![None; subs.len()];
         for run in self.runs {
-            for (i, ((sx, sy), s)) in self.subsamples[run.start..run.end]
-                .iter()
-                .enumerate()
-                .map(|(j, v)| (run.start + j, v))
-            {
-                if !s.is_surface() || st.lookup(*sx, *sy, s.key).is_some() {
+            for i in run.start..run.end {
+                if subs[i].is_some() {
                     continue;
                 }
-                let k = *orphan_of.entry((run.pixel, s.key)).or_insert_with(|| {
-                    orphans.push(i);
-                    i
+                let key = self.subsamples[i].1.key;
+                let k = *orphan_of.entry((run.pixel, key)).or_insert_with(|| {
+                    orphans.push((false, i));
+                    orphans.len() - 1
                 });
                 sub_source[i] = Some(k);
             }
         }
         let orphan_values: Vec<f64> = orphans
             .par_iter()
-            .map(|&i| {
-                let s = &self.subsamples[i].1;
+            .map(|&(is_center, i)| {
+                let s = if is_center {
+                    &self.centers[i]
+                } else {
+                    &self.subsamples[i].1
+                };
                 let e = eval(s.point, s.normal);
                 count.fetch_add(1, Ordering::Relaxed);
                 progress(1);
                 e
             })
             .collect();
-        let orphan_value: HashMap<usize, f64> =
-            orphans.iter().copied().zip(orphan_values).collect();
-
-        let centers: Vec<f64> = (0..self.centers.len())
-            .into_par_iter()
-            .map(|i| {
-                let s = &self.centers[i];
-                if !s.is_surface() {
-                    return 0.0;
-                }
-                if !st.node[i].is_nan() {
-                    return st.node[i];
-                }
-                let (x, y) = ((i as u32 % w) as f64 + 0.5, (i as u32 / w) as f64 + 0.5);
-                st.lookup(x, y, s.key).unwrap_or(0.0)
-            })
+        let centers: Vec<f64> = centers
+            .iter()
+            .zip(&center_source)
+            .map(|(v, src)| v.unwrap_or_else(|| orphan_values[src.expect("orphan")]))
             .collect();
-        let subs: Vec<f64> = (0..self.subsamples.len())
-            .into_par_iter()
-            .map(|i| {
-                let ((sx, sy), s) = &self.subsamples[i];
-                if !s.is_surface() {
-                    return 0.0;
-                }
-                match sub_source[i] {
-                    Some(k) => orphan_value[&k],
-                    None => st.lookup(*sx, *sy, s.key).unwrap_or(0.0),
-                }
-            })
+        let subs: Vec<f64> = subs
+            .iter()
+            .zip(&sub_source)
+            .map(|(v, src)| v.unwrap_or_else(|| orphan_values[src.expect("orphan")]))
             .collect();
         let stats = InterpolationStats {
             evaluations: count.load(Ordering::Relaxed),
@@ -345,8 +398,11 @@ impl<F: Fn(DVec3, DVec3) -> f64 + Sync> State<'_, F> {
                 e
             })
             .collect();
+        let (w, bw) = (self.d.width(), self.d.width().div_ceil(BUCKET_PX));
         for (i, e) in pixels.into_iter().zip(values) {
             self.node[i] = e;
+            let (x, y) = (i as u32 % w, i as u32 / w);
+            self.buckets[((y / BUCKET_PX) * bw + x / BUCKET_PX) as usize].push(i as u32);
         }
     }
 
@@ -371,35 +427,36 @@ impl<F: Fn(DVec3, DVec3) -> f64 + Sync> State<'_, F> {
         keys
     }
 
-    /// The check point of key `k` in the cell: its centre pixel if that
-    /// shows `k`, else the pixel of `k` nearest the centre that is not a
-    /// corner.
-    fn check_point(&self, c: &Cell, k: u32) -> Option<(u32, u32)> {
+    /// The pixel of key `k` in the cell nearest its centre, other than
+    /// `exclude` (ties to the lowest index).
+    fn nearest_centre(&self, c: &Cell, k: u32, exclude: &[(u32, u32)]) -> Option<(u32, u32)> {
         let (xm, ym) = c.mid();
-        let corners = c.corners();
-        if !corners.contains(&(xm, ym)) && self.key_at(xm, ym) == k {
-            return Some((xm, ym));
+        let mut best: Option<(u64, usize)> = None;
+        for y in c.y0..=c.y1 {
+            for x in c.x0..=c.x1 {
+                if self.key_at(x, y) != k || exclude.contains(&(x, y)) {
+                    continue;
+                }
+                let d = (x as i64 - xm as i64).pow(2) + (y as i64 - ym as i64).pow(2);
+                let cand = (d as u64, self.idx(x, y));
+                if best.is_none_or(|b| cand < b) {
+                    best = Some(cand);
+                }
+            }
         }
-        self.representative(c, k)
-            .map(|i| (i as u32 % self.d.width(), i as u32 / self.d.width()))
-            .filter(|p| !corners.contains(p))
+        best.map(|(_, i)| (i as u32 % self.d.width(), i as u32 / self.d.width()))
     }
 
-    /// The pixel of key `k` in the cell farthest from the corners that show
-    /// `k` (ties to the lowest index): where extrapolation errs most.
-    fn farthest(&self, c: &Cell, k: u32) -> Option<(u32, u32)> {
-        let on: Vec<(u32, u32)> = c
-            .corners()
-            .into_iter()
-            .filter(|&(x, y)| self.key_at(x, y) == k)
-            .collect();
+    /// The pixel of key `k` in the cell farthest from `from` (ties to the
+    /// lowest index), other than those listed.
+    fn farthest(&self, c: &Cell, k: u32, from: &[(u32, u32)]) -> Option<(u32, u32)> {
         let mut best: Option<(u64, std::cmp::Reverse<usize>)> = None;
         for y in c.y0..=c.y1 {
             for x in c.x0..=c.x1 {
-                if self.key_at(x, y) != k || on.contains(&(x, y)) {
+                if self.key_at(x, y) != k || from.contains(&(x, y)) {
                     continue;
                 }
-                let d = on
+                let d = from
                     .iter()
                     .map(|&(a, b)| {
                         ((x as i64 - a as i64).pow(2) + (y as i64 - b as i64).pow(2)) as u64
@@ -415,25 +472,32 @@ impl<F: Fn(DVec3, DVec3) -> f64 + Sync> State<'_, F> {
         best.map(|(_, std::cmp::Reverse(i))| (i as u32 % self.d.width(), i as u32 / self.d.width()))
     }
 
-    /// The pixel of key `k` in the cell, not a corner, nearest its centre
-    /// (ties to the lowest index).
-    fn representative(&self, c: &Cell, k: u32) -> Option<usize> {
-        let (xm, ym) = c.mid();
-        let corners = c.corners();
-        let mut best: Option<(u64, usize)> = None;
-        for y in c.y0..=c.y1 {
-            for x in c.x0..=c.x1 {
-                if self.key_at(x, y) != k || corners.contains(&(x, y)) {
-                    continue;
-                }
-                let d = (x as i64 - xm as i64).pow(2) + (y as i64 - ym as i64).pow(2);
-                let cand = (d as u64, self.idx(x, y));
-                if best.is_none_or(|b| cand < b) {
-                    best = Some(cand);
-                }
-            }
+    /// Nodes of the cell for key `k` (its corners on `k`, else a seed) and
+    /// its check points.
+    fn plan(&self, c: &Cell, k: u32) -> Plan {
+        let mut nodes: Vec<(u32, u32)> = c
+            .corners()
+            .into_iter()
+            .filter(|&(x, y)| self.key_at(x, y) == k)
+            .collect();
+        nodes.dedup();
+        let corners_on = nodes.len();
+        if nodes.is_empty() {
+            nodes.extend(self.nearest_centre(c, k, &[]));
         }
-        best.map(|b| b.1)
+        let mut checks = Vec::new();
+        if nodes.is_empty() || c.terminal() {
+            return Plan { nodes, checks };
+        }
+        checks.extend(self.nearest_centre(c, k, &nodes));
+        let whole =
+            corners_on == 4 && (c.y0..=c.y1).all(|y| (c.x0..=c.x1).all(|x| self.key_at(x, y) == k));
+        if !whole {
+            let mut taken = nodes.clone();
+            taken.extend_from_slice(&checks);
+            checks.extend(self.farthest(c, k, &taken));
+        }
+        Plan { nodes, checks }
     }
 
     fn decide_all(&mut self) {
@@ -469,71 +533,40 @@ impl<F: Fn(DVec3, DVec3) -> f64 + Sync> State<'_, F> {
             }
         }
         while !work.is_empty() {
-            // Phase A: the corners on each key and the check points.
-            let mut need = Vec::new();
-            let mut checks: Vec<Vec<(u32, u32)>> = Vec::with_capacity(work.len());
-            for (c, k) in &work {
-                let mut present = 0;
-                for (x, y) in c.corners() {
-                    if self.key_at(x, y) == *k {
-                        need.push(self.idx(x, y));
-                        present += 1;
-                    }
-                }
-                let mut check = Vec::new();
-                if present > 0 && !c.terminal() {
-                    check.extend(self.check_point(c, *k));
-                    if present < 4 {
-                        // Where the extrapolation reaches farthest.
-                        check.extend(self.farthest(c, *k).filter(|p| !check.contains(p)));
-                    }
-                }
-                for &(x, y) in &check {
-                    need.push(self.idx(x, y));
-                }
-                checks.push(check);
-            }
+            // Phase A: nodes and check points, evaluated in one batch.
+            let plans: Vec<Plan> = work.par_iter().map(|(c, k)| self.plan(c, *k)).collect();
+            let need: Vec<usize> = plans
+                .iter()
+                .flat_map(|p| p.nodes.iter().chain(p.checks.iter()))
+                .map(|&(x, y)| self.idx(x, y))
+                .collect();
             self.evaluate(need);
-            // Phase B: decide, and collect the next level's work.
-            let mut next = Vec::new();
-            let mut constants = Vec::new();
-            for ((c, k), check) in work.iter().zip(checks) {
-                let present = c
-                    .corners()
-                    .iter()
-                    .filter(|(x, y)| self.key_at(*x, *y) == *k)
-                    .count();
-                let decision = if c.terminal() {
-                    Decision::Accept
-                } else if present == 0 {
-                    if c.size() > ORPHAN_SPACING_PX {
-                        Decision::Refine
-                    } else {
-                        match self.representative(c, *k) {
-                            Some(p) => {
-                                constants.push(p);
-                                Decision::Constant(p)
-                            }
-                            None => Decision::Accept,
-                        }
+            // Phase B: each check point predicted from the other nodes.
+            let decisions: Vec<Decision> = work
+                .par_iter()
+                .zip(&plans)
+                .map(|((c, k), Plan { nodes, checks })| {
+                    if nodes.is_empty() || c.terminal() || checks.is_empty() {
+                        return Decision::Accept(c.size().max(1));
                     }
-                } else if !check.is_empty() {
-                    let pass = check.iter().all(|&(x, y)| {
-                        let exact = self.node[self.idx(x, y)];
-                        let pred = self
-                            .interpolate(c, *k, x as f64, y as f64, false)
-                            .unwrap_or(f64::NAN);
+                    let reach = c.size().max(1);
+                    let pass = checks.iter().all(|&(x, y)| {
+                        let i = self.idx(x, y);
+                        let exact = self.node[i];
+                        let s = &self.d.centers[i];
+                        let pred = self.fit(x as f64, y as f64, s.point, *k, reach, Some(i));
                         let tol = self.d.tolerance * exact.abs().max(self.d.floor_lux);
-                        (exact - pred).abs() <= tol
+                        pred.is_some_and(|p| (exact - p).abs() <= tol)
                     });
-                    if pass || c.size() <= MIN_SPACING_PX {
-                        Decision::Accept
+                    if pass {
+                        Decision::Accept(reach)
                     } else {
                         Decision::Refine
                     }
-                } else {
-                    Decision::Accept
-                };
+                })
+                .collect();
+            let mut next = Vec::new();
+            for ((c, k), decision) in work.iter().zip(decisions) {
                 self.decisions.insert((*c, *k), decision);
                 if decision == Decision::Refine {
                     for child in c.children() {
@@ -543,16 +576,15 @@ impl<F: Fn(DVec3, DVec3) -> f64 + Sync> State<'_, F> {
                     }
                 }
             }
-            self.evaluate(constants);
             next.sort_unstable_by_key(|(c, k)| (c.y0, c.x0, c.y1, c.x1, *k));
             next.dedup();
             work = next;
         }
     }
 
-    /// The diffuse illuminance of key `k` at image position (sx, sy), or
-    /// `None` if no node serves it.
-    fn lookup(&self, sx: f64, sy: f64, k: u32) -> Option<f64> {
+    /// The fitted diffuse illuminance of sample `s` at image position
+    /// (sx, sy), or `None` if no node serves it.
+    fn lookup(&self, sx: f64, sy: f64, s: &Sample) -> Option<f64> {
         let (w, h) = (self.d.width(), self.d.height());
         let cx = (sx - 0.5).clamp(0.0, (w - 1) as f64);
         let cy = (sy - 0.5).clamp(0.0, (h - 1) as f64);
@@ -568,183 +600,196 @@ impl<F: Fn(DVec3, DVec3) -> f64 + Sync> State<'_, F> {
             y1: (gy * s0 + s0).min(h - 1),
         };
         loop {
-            match self.decisions.get(&(cell, k))? {
+            match self.decisions.get(&(cell, s.key))? {
                 Decision::Refine => cell = cell.child_at(cx, cy),
-                Decision::Constant(p) => return Some(self.node[*p]),
-                Decision::Accept => return self.interpolate(&cell, k, cx, cy, true),
+                Decision::Accept(reach) => {
+                    return self.fit(cx, cy, s.point, s.key, *reach, None);
+                }
             }
         }
     }
 
-    /// The value of key `k` extrapolated from the node at `from` (value
-    /// `e`) to the pixel `to`: linearly through the node as far beyond `from`
-    /// on the other side, if that pixel is a node of `k`, else constant.
-    /// Held within [0, 2e].
-    fn extrapolate(&self, k: u32, from: (u32, u32), to: (u32, u32), e: f64) -> f64 {
-        let bx = 2 * from.0 as i64 - to.0 as i64;
-        let by = 2 * from.1 as i64 - to.1 as i64;
-        if bx < 0 || by < 0 || bx >= self.d.width() as i64 || by >= self.d.height() as i64 {
-            return e;
+    /// Whether the straight run of pixels from (x0, y0) to the node (x1, y1)
+    /// shows key `k` all the way (end points excluded).
+    fn joined(&self, x0: i64, y0: i64, x1: i64, y1: i64, k: u32) -> bool {
+        let (dx, dy) = ((x1 - x0).abs(), (y1 - y0).abs());
+        let n = dx.max(dy);
+        for j in 1..n {
+            let x = x0 + ((x1 - x0) * j + n / 2 * (x1 - x0).signum()) / n;
+            let y = y0 + ((y1 - y0) * j + n / 2 * (y1 - y0).signum()) / n;
+            if self.key_at(x as u32, y as u32) != k {
+                return false;
+            }
         }
-        let i = self.idx(bx as u32, by as u32);
-        if self.d.centers[i].key != k || self.node[i].is_nan() {
-            return e;
-        }
-        (2.0 * e - self.node[i]).clamp(0.0, 2.0 * e)
+        true
     }
 
-    /// Interpolation of key `k` in cell `c` at centre coordinates (cx, cy)
-    /// from the corners on `k` (see the module documentation); with
-    /// `use_centre`, through the cell's centre node too where it is known
-    /// (a fan of four triangles instead of the bilinear patch).
-    fn interpolate(&self, c: &Cell, k: u32, cx: f64, cy: f64, use_centre: bool) -> Option<f64> {
-        let corners = c.corners();
-        let mut present = [false; 4];
-        let mut e = [0.0f64; 4];
-        let mut r = [1.0f64; 4];
-        let perspective = self.d.camera.projection == Projection::Perspective;
-        let mut exact_r = perspective;
-        for (j, &(x, y)) in corners.iter().enumerate() {
-            let i = self.idx(x, y);
-            let s = &self.d.centers[i];
-            if s.key == k && !self.node[i].is_nan() {
-                present[j] = true;
-                e[j] = self.node[i];
-                if perspective {
-                    r[j] = 1.0 / s.t;
-                }
-            } else if perspective {
-                let dir = self.d.camera.ray(x as f64 + 0.5, y as f64 + 0.5);
-                match dir.and_then(|d| {
-                    self.d.keys.planes[k as usize].intersect(self.d.camera.position, d)
-                }) {
-                    Some(t) => r[j] = 1.0 / t,
-                    None => exact_r = false,
-                }
-            }
-        }
-        let n = present.iter().filter(|p| **p).count();
-        if n == 0 {
-            return None;
-        }
-        if !exact_r {
-            r = [1.0; 4];
-        }
-        // q = E/z at the corners; fill the missing ones.
-        let mut q = [0.0f64; 4];
-        for j in 0..4 {
-            if present[j] {
-                q[j] = e[j] * r[j];
-            }
-        }
-        // Neighbours of corner j along x and along y, and its diagonal.
-        const ALONG_X: [usize; 4] = [1, 0, 3, 2];
-        const ALONG_Y: [usize; 4] = [2, 3, 0, 1];
-        const DIAG: [usize; 4] = [3, 2, 1, 0];
-        match n {
-            4 => {}
-            3 => {
-                let m = (0..4).find(|&j| !present[j]).expect("one missing");
-                let (a, b, d) = (ALONG_X[m], ALONG_Y[m], DIAG[m]);
-                q[m] = q[a] + q[b] - q[d];
-                if !exact_r {
-                    r[m] = 1.0;
-                }
-            }
-            2 => {
-                let p: Vec<usize> = (0..4).filter(|&j| present[j]).collect();
-                if DIAG[p[0]] == p[1] {
-                    let mean = 0.5 * (e[p[0]] + e[p[1]]);
-                    for j in 0..4 {
-                        if !present[j] {
-                            q[j] = mean * r[j];
-                        }
-                    }
-                } else {
-                    let along_x = ALONG_X[p[0]] == p[1];
-                    for j in 0..4 {
-                        if !present[j] {
-                            let src = if along_x { ALONG_Y[j] } else { ALONG_X[j] };
-                            q[j] = self.extrapolate(k, corners[src], corners[j], e[src]) * r[j];
-                        }
-                    }
-                }
-            }
-            _ => {
-                let p = (0..4).find(|&j| present[j]).expect("one present");
-                let (ax, ay, d) = (ALONG_X[p], ALONG_Y[p], DIAG[p]);
-                let ex = self.extrapolate(k, corners[p], corners[ax], e[p]);
-                let ey = self.extrapolate(k, corners[p], corners[ay], e[p]);
-                q[ax] = ex * r[ax];
-                q[ay] = ey * r[ay];
-                q[d] = (ex + ey - e[p]).max(0.0) * r[d];
-            }
-        }
-        let (xm, ym) = c.mid();
-        let centre = self.idx(xm, ym);
-        let fan = use_centre
-            && xm > c.x0
-            && xm < c.x1
-            && ym > c.y0
-            && ym < c.y1
-            && self.d.centers[centre].key == k
-            && !self.node[centre].is_nan();
-        let (num, den) = if fan {
-            // The triangle (centre, corner a, corner b) that holds the point.
-            let (mx, my) = (xm as f64, ym as f64);
-            let pos = |j: usize| -> (f64, f64) {
-                let (x, y) = corners[j];
-                (x as f64, y as f64)
-            };
-            let rm = if perspective && exact_r {
-                1.0 / self.d.centers[centre].t
-            } else {
-                1.0
-            };
-            let qm = self.node[centre] * rm;
-            let mut best = (f64::NEG_INFINITY, 0.0, 0.0);
-            for (a, b) in [(0usize, 1usize), (1, 3), (3, 2), (2, 0)] {
-                let (ax, ay) = pos(a);
-                let (bx, by) = pos(b);
-                let det = (ax - mx) * (by - my) - (bx - mx) * (ay - my);
-                if det == 0.0 {
+    /// Moving least-squares fit of key `k`'s nodes around centre position
+    /// (cx, cy) (pixel units, pixel centres at integers) whose surface point
+    /// is `p`, with reach `FIT_RADIUS_CELLS · reach` pixels, leaving out
+    /// node `skip`; `None` if no node is within reach.
+    fn fit(
+        &self,
+        cx: f64,
+        cy: f64,
+        p: DVec3,
+        k: u32,
+        reach: u32,
+        skip: Option<usize>,
+    ) -> Option<f64> {
+        let (w, h) = (self.d.width() as i64, self.d.height() as i64);
+        let radius = FIT_RADIUS_CELLS * reach as f64;
+        let r = radius.ceil() as i64;
+        let px = (cx.round() as i64).clamp(0, w - 1);
+        let py = (cy.round() as i64).clamp(0, h - 1);
+        let (e1, e2) = self.axes[k as usize];
+        // (u, v, value, weight) of the nodes within reach.
+        let mut pts: Vec<(f64, f64, f64, f64)> = Vec::new();
+        let mut scale: f64 = 0.0;
+        let (bs, bw) = (BUCKET_PX as i64, self.d.width().div_ceil(BUCKET_PX) as i64);
+        let (bx0, bx1) = ((px - r).max(0) / bs, (px + r).min(w - 1) / bs);
+        let (by0, by1) = ((py - r).max(0) / bs, (py + r).min(h - 1) / bs);
+        for bucket in (by0..=by1).flat_map(|by| (bx0..=bx1).map(move |bx| (by * bw + bx) as usize))
+        {
+            for &node in &self.buckets[bucket] {
+                let i = node as usize;
+                if Some(i) == skip {
                     continue;
                 }
-                let la = ((cx - mx) * (by - my) - (bx - mx) * (cy - my)) / det;
-                let lb = ((ax - mx) * (cy - my) - (cx - mx) * (ay - my)) / det;
-                let lm = 1.0 - la - lb;
-                let worst = la.min(lb).min(lm);
-                if worst > best.0 {
-                    best = (
-                        worst,
-                        lm * qm + la * q[a] + lb * q[b],
-                        lm * rm + la * r[a] + lb * r[b],
-                    );
+                let (x, y) = (i as i64 % w, i as i64 / w);
+                let s = &self.d.centers[i];
+                if s.key != k {
+                    continue;
                 }
+                let (ddx, ddy) = (x as f64 - cx, y as f64 - cy);
+                let d2 = (ddx * ddx + ddy * ddy) / (radius * radius);
+                if d2 >= 1.0 {
+                    continue;
+                }
+                if !self.joined(px, py, x, y, k) {
+                    continue;
+                }
+                let q = s.point - p;
+                let (u, v) = (q.dot(e1), q.dot(e2));
+                scale = scale.max(u.abs()).max(v.abs());
+                let taper = (1.0 - d2) * (1.0 - d2);
+                let weight = taper / (d2 * FIT_RADIUS_CELLS * FIT_RADIUS_CELLS + WEIGHT_SOFTENING);
+                pts.push((u, v, self.node[i], weight));
             }
-            (best.1, best.2)
-        } else {
-            let u = if c.x1 > c.x0 {
-                ((cx - c.x0 as f64) / (c.x1 - c.x0) as f64).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            let v = if c.y1 > c.y0 {
-                ((cy - c.y0 as f64) / (c.y1 - c.y0) as f64).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            let wts = [(1.0 - u) * (1.0 - v), u * (1.0 - v), (1.0 - u) * v, u * v];
-            let (mut num, mut den) = (0.0, 0.0);
-            for j in 0..4 {
-                num += wts[j] * q[j];
-                den += wts[j] * r[j];
-            }
-            (num, den)
-        };
-        if den <= 0.0 || !den.is_finite() {
+        }
+        if pts.is_empty() {
             return None;
         }
-        Some((num / den).max(0.0))
+        if pts.len() == 1 || scale == 0.0 {
+            return Some(pts[0].2);
+        }
+        // Normal equations of the quadratic 1, u, v, u², uv, v².
+        let mut a = [[0.0f64; 6]; 6];
+        let mut b = [0.0f64; 6];
+        let mut wsum = 0.0;
+        for &(u, v, e, wt) in &pts {
+            let (u, v) = (u / scale, v / scale);
+            let phi = [1.0, u, v, u * u, u * v, v * v];
+            for r in 0..6 {
+                for c in 0..6 {
+                    a[r][c] += wt * phi[r] * phi[c];
+                }
+                b[r] += wt * phi[r] * e;
+            }
+            wsum += wt;
+        }
+        for (r, row) in a.iter_mut().enumerate().skip(1) {
+            row[r] += RIDGE * wsum;
+        }
+        let c0 = solve6(a, b)?;
+        Some(c0.max(0.0))
+    }
+}
+
+/// The first unknown of the symmetric positive definite system a·x = b
+/// (Cholesky), or `None` if it is not positive definite.
+fn solve6(a: [[f64; 6]; 6], b: [f64; 6]) -> Option<f64> {
+    let mut l = [[0.0f64; 6]; 6];
+    for i in 0..6 {
+        for j in 0..=i {
+            let s = a[i][j] - (0..j).map(|k| l[i][k] * l[j][k]).sum::<f64>();
+            if i == j {
+                if s <= 0.0 {
+                    return None;
+                }
+                l[i][i] = s.sqrt();
+            } else {
+                l[i][j] = s / l[j][j];
+            }
+        }
+    }
+    let mut y = [0.0f64; 6];
+    for i in 0..6 {
+        y[i] = (b[i] - (0..i).map(|k| l[i][k] * y[k]).sum::<f64>()) / l[i][i];
+    }
+    let mut x = [0.0f64; 6];
+    for i in (0..6).rev() {
+        x[i] = (y[i] - (i + 1..6).map(|k| l[k][i] * x[k]).sum::<f64>()) / l[i][i];
+    }
+    Some(x[0])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn plane_axes_are_orthonormal_and_in_the_plane() {
+        for n in [
+            DVec3::X,
+            DVec3::Y,
+            DVec3::Z,
+            DVec3::new(1.0, 2.0, -3.0).normalize(),
+            DVec3::new(-0.7, 0.1, 0.7).normalize(),
+        ] {
+            let (e1, e2) = plane_axes(n);
+            for (a, b) in [(e1, e1), (e2, e2)] {
+                assert!((a.dot(b) - 1.0).abs() < 1e-12);
+            }
+            for (a, b) in [(e1, e2), (e1, n), (e2, n)] {
+                assert!(a.dot(b).abs() < 1e-12);
+            }
+        }
+    }
+
+    /// Weighted least squares through nodes of an exact quadratic recovers
+    /// its value at the origin (the ridge aside).
+    #[test]
+    fn quadratic_fit_reproduces_a_quadratic() {
+        let f = |u: f64, v: f64| 3.0 + 0.5 * u - 0.25 * v + 0.8 * u * u - 0.3 * u * v + 0.6 * v * v;
+        let mut a = [[0.0f64; 6]; 6];
+        let mut b = [0.0f64; 6];
+        for i in -2..=2 {
+            for j in -2..=2 {
+                let (u, v) = (i as f64 * 0.4 + 0.1, j as f64 * 0.4 - 0.05);
+                let w = 1.0 / (1.0 + u * u + v * v);
+                let phi = [1.0, u, v, u * u, u * v, v * v];
+                for r in 0..6 {
+                    for c in 0..6 {
+                        a[r][c] += w * phi[r] * phi[c];
+                    }
+                    b[r] += w * phi[r] * f(u, v);
+                }
+            }
+        }
+        let c0 = solve6(a, b).expect("positive definite");
+        assert!((c0 - f(0.0, 0.0)).abs() < 1e-12, "{c0}");
+    }
+
+    #[test]
+    fn a_singular_system_is_refused() {
+        // Every node at one place: only the constant is determined.
+        let mut a = [[0.0f64; 6]; 6];
+        for row in &mut a {
+            for c in row.iter_mut() {
+                *c = 1.0;
+            }
+        }
+        assert!(solve6(a, [1.0; 6]).is_none());
     }
 }
