@@ -10,7 +10,7 @@
 //!   `forward + sx · tan(fov/2) · right + sy · tan(fov/2) · up` with
 //!   `sx = 2x/width − 1`, `sy = (height − 2y)/width`, not normalised: its
 //!   forward component is 1, so the ray parameter of a hit is its depth
-//!   along the view axis (which the interpolation of [`super`] relies on).
+//!   along the view axis.
 //! * Angular (equidistant) fisheye: the angle from the view axis grows
 //!   linearly with the distance from the image centre, reaching `fov/2` at
 //!   the left and right edges (Radiance's `-vta`); the rays are unit vectors
