@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Renders Fig. 8 (a)-(c) into out/fig8/ (one `skyband render` per picture).
-# The building has 1008 triangles; each image takes minutes at 480 × 320
+# The building has 1008 triangles; each image takes about a minute at 480 × 320
 # with the current band kernel. Pass e.g. `--width 240 --height 160` for a preview.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
