@@ -32,13 +32,14 @@
 //!    fit never reaches across an occluder, nor across a fin to the next bay
 //!    of a wall). A small ridge keeps it well posed where the nodes lie
 //!    along a strip: there it falls back smoothly to lower order;
-//! 4. anti-aliasing samples are fitted the same way; those with no node of
-//!    their key within reach (sub-pixel features) are evaluated exactly.
+//! 4. anti-aliasing samples are fitted the same way; a sample with no node
+//!    of its key within reach (a sub-pixel feature) is evaluated exactly,
+//!    once per pixel and key.
 //!
 //! A quadratic fit follows the rounded profile of a wall between two fins
 //! over cells four pixels wide, where a bilinear interpolation needs nodes
 //! every pixel or two. On the 480 × 320 fig8 exterior (overcast), against
-//! the kernel run at every pixel: 20,319 evaluations, 0.37 % RMS and 0.5 %
+//! the kernel run at every pixel: 20,264 evaluations, 0.39 % RMS and 0.6 %
 //! of pixels off by more than 2 %, where the bilinear quadtree this replaced
 //! needed 31,435 evaluations for 0.99 % RMS and 0.85 %.
 //!
