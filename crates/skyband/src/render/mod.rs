@@ -319,7 +319,6 @@ fn nothing() -> Sample {
         key: KEY_NONE,
         point: DVec3::ZERO,
         normal: DVec3::Z,
-        t: f64::INFINITY,
         reflectance: [0.0; 3],
         through: [1.0; 3],
         emitted: [0.0; 3],

@@ -54,19 +54,6 @@ pub struct Plane {
     pub offset: f64,
 }
 
-impl Plane {
-    /// Ray parameter where `origin + t·dir` meets the plane, if in front.
-    #[inline]
-    pub fn intersect(&self, origin: DVec3, dir: DVec3) -> Option<f64> {
-        let den = self.normal.dot(dir);
-        if den == 0.0 {
-            return None;
-        }
-        let t = (self.offset - self.normal.dot(origin)) / den;
-        (t > 0.0 && t.is_finite()).then_some(t)
-    }
-}
-
 /// Surface keys of the scene's triangles.
 #[derive(Clone, Debug)]
 pub struct SurfaceKeys {
@@ -133,9 +120,6 @@ pub struct Sample {
     pub point: DVec3,
     /// Its normal, facing the camera.
     pub normal: DVec3,
-    /// Ray parameter of the hit (depth along the view axis for a
-    /// perspective camera).
-    pub t: f64,
     /// Reflectance of the surface, per channel.
     pub reflectance: [f64; 3],
     /// Transmittance of the glass passed on the way, per channel.
@@ -221,7 +205,6 @@ impl<'a> Tracer<'a> {
         let mut through = [1.0f64; 3];
         let mut emitted = [0.0f64; 3];
         let mut o = origin;
-        let mut t_base = 0.0;
         for _ in 0..MAX_GLASS_LAYERS {
             let hit = scene
                 .bvh()
@@ -240,7 +223,6 @@ impl<'a> Tracer<'a> {
                     key: KEY_GROUND,
                     point: p,
                     normal: DVec3::Z,
-                    t: t_base + g,
                     reflectance: [scene.ground_reflectance(); 3],
                     through,
                     emitted,
@@ -262,7 +244,6 @@ impl<'a> Tracer<'a> {
                     key,
                     point: DVec3::ZERO,
                     normal: DVec3::Z,
-                    t: f64::INFINITY,
                     reflectance: [0.0; 3],
                     through,
                     emitted,
@@ -292,7 +273,6 @@ impl<'a> Tracer<'a> {
                         emitted[c] += through[c] * material.reflectance_rgb[c] * env;
                         through[c] *= normal_transmittance;
                     }
-                    t_base += h.t + GLASS_STEP;
                     o = p + dir * GLASS_STEP;
                     continue;
                 }
@@ -301,7 +281,6 @@ impl<'a> Tracer<'a> {
                         key: self.keys.triangle_key[h.triangle as usize],
                         point: p,
                         normal: n,
-                        t: t_base + h.t,
                         reflectance: material.reflectance_rgb,
                         through,
                         emitted,
@@ -314,7 +293,6 @@ impl<'a> Tracer<'a> {
             key: KEY_NONE,
             point: DVec3::ZERO,
             normal: DVec3::Z,
-            t: f64::INFINITY,
             reflectance: [0.0; 3],
             through,
             emitted,
