@@ -6,6 +6,8 @@ from __future__ import annotations
 import json
 import os
 import shutil
+import threading
+import time
 from pathlib import Path
 
 import pytest
@@ -23,6 +25,20 @@ def root() -> Path:
 @pytest.fixture(scope="session")
 def cie171() -> dict:
     return json.loads(CIE171_JSON.read_text(encoding="utf-8"))
+
+
+def ticks_while(work) -> int:
+    """Runs `work()` on another thread and counts the turns a pure-Python
+    loop gets meanwhile: many only if `work` releases the GIL."""
+    done = threading.Event()
+    worker = threading.Thread(target=lambda: (work(), done.set()))
+    ticks = 0
+    worker.start()
+    while not done.is_set():
+        ticks += 1
+        time.sleep(0.001)
+    worker.join()
+    return ticks
 
 
 def rect(lo, hi):

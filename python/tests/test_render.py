@@ -11,8 +11,6 @@ import os
 import pickle
 import struct
 import subprocess
-import threading
-import time
 from pathlib import Path
 
 import numpy as np
@@ -20,7 +18,7 @@ import pytest
 
 import skyband
 
-from conftest import EXAMPLE_ROOM
+from conftest import EXAMPLE_ROOM, ticks_while
 
 L = 1234.0  # cd/m², the uniform sky
 RHO_G = 0.3
@@ -145,14 +143,7 @@ def test_same_bits_at_any_thread_count(box):
 
 def test_the_gil_is_released_while_rendering():
     room = skyband.load_scene(EXAMPLE_ROOM)
-    done = threading.Event()
-    worker = threading.Thread(target=lambda: (room.render(width=W, height=H, threads=1), done.set()))
-    ticks = 0
-    worker.start()
-    while not done.is_set():
-        ticks += 1  # pure Python: runs only while the worker does not hold the GIL
-        time.sleep(0.001)
-    worker.join()
+    ticks = ticks_while(lambda: room.render(width=W, height=H, threads=1))
     assert ticks > 20, ticks
 
 

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import pickle
 import sys
-import threading
 import time
 from pathlib import Path
 
@@ -14,7 +13,7 @@ import pytest
 import skyband
 from skyband.sky import CIEOvercast
 
-from conftest import EXAMPLE_ROOM, points_5_11, room_5_11
+from conftest import EXAMPLE_ROOM, points_5_11, room_5_11, ticks_while
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -148,16 +147,7 @@ def test_the_gil_is_released_during_computation():
     # Enough points for about half a second of work on one thread.
     n = int(min(200_000, max(200, 200 * 0.5 / max(per_call, 1e-6))))
     points, normals = room_points(n, seed=2)
-    done = threading.Event()
-    worker = threading.Thread(
-        target=lambda: (scene.illuminance(points, normals, threads=1), done.set())
-    )
-    ticks = 0
-    worker.start()
-    while not done.is_set():
-        ticks += 1  # pure Python: runs only while the worker does not hold the GIL
-        time.sleep(0.001)
-    worker.join()
+    ticks = ticks_while(lambda: scene.illuminance(points, normals, threads=1))
     # Holding the GIL, the worker would let this loop run once per chunk of
     # 1024 points at most.
     assert ticks > max(20, 3 * (n // 1024 + 1)), (ticks, n)
