@@ -6,6 +6,7 @@ mod common;
 use std::f64::consts::PI;
 
 use glam::{DMat3, DVec3};
+use skyband::bands::{diffuse_illuminance, diffuse_illuminance_banded, BandSettings};
 use skyband::geometry::Material;
 use skyband::sky::{Normalisation, Sky, SkyModel};
 use skyband::sun::{Sun, SunPosition};
@@ -289,4 +290,43 @@ fn occlusion_culling_changes_nothing_beyond_the_tolerance() {
         let diff = (a.sky_lux - b.sky_lux).abs();
         assert!(diff <= 1e-4 * eh, "{p}: {a:?} vs {b:?}");
     }
+}
+
+/// Band settings passed explicitly (as images and form factors do) are the
+/// ones used, occlusion culling included: the kernel with culling switched
+/// off that way gives the same bits as a scene whose settings switch it off.
+#[test]
+fn explicit_band_settings_switch_occlusion_culling() {
+    let sun = SunPosition::new(30.0, 200.0);
+    let build = |cull: bool| {
+        let mut b = Scene::builder(sky(SkyModel::cie_general(12, sun).unwrap()));
+        b.ground_reflectance(0.2);
+        obstacles(&mut b);
+        let mut st = Settings::default();
+        st.bands.occlusion_culling = cull;
+        b.settings(st);
+        b.build().unwrap()
+    };
+    let (on, off) = (build(true), build(false));
+    let explicit_off = BandSettings {
+        occlusion_culling: false,
+        ..on.settings().bands
+    };
+    let mut differs = 0;
+    for k in 0..40 {
+        let f = k as f64;
+        let p = DVec3::new(
+            (f * 0.71).sin() * 18.0,
+            (f * 0.37).cos() * 18.0,
+            (k % 4) as f64,
+        );
+        let n = DVec3::new((f * 1.1).sin(), (f * 0.7).cos(), 0.6).normalize();
+        let want = diffuse_illuminance(&off, p, n);
+        let got = diffuse_illuminance_banded(&on, p, n, explicit_off);
+        assert_eq!(got, want, "{p}");
+        if diffuse_illuminance(&on, p, n) != want {
+            differs += 1;
+        }
+    }
+    assert!(differs > 0, "culling changes the refinement somewhere");
 }

@@ -805,8 +805,7 @@ impl<'a> Kernel<'a> {
         for c in &mut s.coverage[..nq] {
             c.clear();
         }
-        let cull =
-            self.scene.settings().bands.occlusion_culling && tris.len() >= OCCLUSION_MIN_TRIANGLES;
+        let cull = self.bands.occlusion_culling && tris.len() >= OCCLUSION_MIN_TRIANGLES;
         let origin = self.frame.origin;
         let distance = |n: &Node| {
             (n.bounds.min - origin)
