@@ -18,10 +18,9 @@ use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use glam::DVec3;
-use skyband::geometry::Material;
 use skyband::sky::{Normalisation, Sky, SkyModel};
 use skyband::sun::SunPosition;
-use skyband::{Scene, SceneBuilder};
+use skyband::Scene;
 
 fn overcast() -> Sky {
     Sky::new(
@@ -42,25 +41,6 @@ fn room_grid() -> Vec<(DVec3, DVec3)> {
         }
     }
     pts
-}
-
-/// A city of `n × n` boxes on a 12 m pitch, 8 m footprint, heights 6–30 m.
-fn city(b: &mut SceneBuilder, n: usize) {
-    let m = b.material(Material::opaque("facade", 0.3));
-    for i in 0..n {
-        for j in 0..n {
-            let x0 = (i as f64 - n as f64 / 2.0) * 12.0 + 2.0;
-            let y0 = (j as f64 - n as f64 / 2.0) * 12.0 + 2.0;
-            let h = 6.0 + ((i * 7 + j * 13) % 9) as f64 * 3.0;
-            let (lo, hi) = (DVec3::new(x0, y0, 0.0), DVec3::new(x0 + 8.0, y0 + 8.0, h));
-            common::rect(b, DVec3::new(lo.x, lo.y, hi.z), hi, m);
-            common::rect(b, lo, DVec3::new(hi.x, lo.y, hi.z), m);
-            common::rect(b, DVec3::new(lo.x, hi.y, lo.z), hi, m);
-            common::rect(b, lo, DVec3::new(lo.x, hi.y, hi.z), m);
-            common::rect(b, DVec3::new(hi.x, lo.y, lo.z), hi, m);
-            common::rect(b, lo, DVec3::new(hi.x, hi.y, lo.z), m);
-        }
-    }
 }
 
 fn city_points() -> Vec<(DVec3, DVec3)> {
@@ -112,7 +92,7 @@ fn bench_city(c: &mut Criterion) {
     g.throughput(Throughput::Elements(pts.len() as u64));
     for n in [9usize, 29, 91, 289] {
         let mut b = Scene::builder(overcast());
-        city(&mut b, n);
+        common::block_city(&mut b, n);
         let scene = b.build().unwrap();
         let tris = scene.triangles().len();
         g.bench_function(format!("{tris}_triangles"), |bench| {

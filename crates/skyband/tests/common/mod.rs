@@ -276,6 +276,39 @@ pub fn fig8_camera(width: u32, height: u32) -> skyband::render::Camera {
     .expect("valid camera")
 }
 
+/// A city of `n × n` boxes on a 12 m pitch, 8 m footprint, heights 6–30 m
+/// (12 triangles each: `n = 9` gives 972), with 4 m streets between them.
+pub fn block_city(b: &mut SceneBuilder, n: usize) {
+    let m = b.material(Material::opaque("facade", 0.3));
+    for i in 0..n {
+        for j in 0..n {
+            let x0 = (i as f64 - n as f64 / 2.0) * 12.0 + 2.0;
+            let y0 = (j as f64 - n as f64 / 2.0) * 12.0 + 2.0;
+            let h = 6.0 + ((i * 7 + j * 13) % 9) as f64 * 3.0;
+            cuboid(
+                b,
+                DVec3::new(x0, y0, 0.0),
+                DVec3::new(x0 + 8.0, y0 + 8.0, h),
+                m,
+            );
+        }
+    }
+}
+
+/// A view over [`block_city`] from a corner, 25 m up, 60° wide.
+pub fn block_city_camera(width: u32, height: u32) -> skyband::render::Camera {
+    skyband::render::Camera::new(
+        DVec3::new(-70.0, -75.0, 25.0),
+        DVec3::new(0.0, 0.0, 5.0),
+        DVec3::Z,
+        60.0,
+        width,
+        height,
+        skyband::render::Projection::Perspective,
+    )
+    .expect("valid camera")
+}
+
 /// The 12 triangles of the axis-aligned box [lo, hi], outward-wound.
 pub fn box_triangles(lo: DVec3, hi: DVec3) -> Vec<[DVec3; 3]> {
     let c = |i: usize| {
