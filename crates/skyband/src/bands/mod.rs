@@ -45,7 +45,7 @@ use integrate::{band_weights, sin2_integral, GaussRule, LineIntegrator, GL_ORDER
 use occlusion::{segment_min_distance, Coverage};
 use plane::{
     alpha_of_pseudo, cut_triangle, pseudo_alpha, resolve, signature_triangle, ResolveScratch, Run,
-    Seen, Segment,
+    Seen, Segment, PSEUDO_ALPHA_MAX, PSEUDO_ALPHA_MIN,
 };
 
 /// Offset along the normal for rays leaving a surface point (metres).
@@ -198,6 +198,50 @@ fn box_range(corners: &[DVec3; 8]) -> Option<(f64, f64)> {
     Some((lo, hi))
 }
 
+/// Range of pseudo angle α on the sample plane of tilt (cos δ, sin δ) that
+/// a node's box (corners in the point's frame) can occupy in front of the
+/// surface (b > 0), or `None` when it has no part there. `x_range` is the
+/// corners' range along the tilt axis X (the same on every plane).
+///
+/// Conservative: the box's section lies inside the projection of its
+/// corners; where that projection crosses b = 0 wholly on one side of P it
+/// reaches α = 0 (or π) there and nowhere else, and where it crosses b = 0
+/// on both sides it may cover every direction.
+fn box_alpha_range(
+    corners: &[DVec3; 8],
+    (x_min, x_max): (f64, f64),
+    cos_d: f64,
+    sin_d: f64,
+) -> Option<(f64, f64)> {
+    let straddles = x_min <= 0.0 && x_max >= 0.0;
+    let (mut alo, mut ahi) = (f64::MAX, f64::MIN);
+    let mut behind = false;
+    for c in corners {
+        let b = c.y * cos_d + c.z * sin_d;
+        if b <= 0.0 {
+            if straddles {
+                return Some((PSEUDO_ALPHA_MIN, PSEUDO_ALPHA_MAX));
+            }
+            behind = true;
+            continue;
+        }
+        let p = pseudo_alpha(c.x, b);
+        alo = alo.min(p);
+        ahi = ahi.max(p);
+    }
+    if ahi < alo {
+        return None; // wholly behind
+    }
+    if behind {
+        if x_min > 0.0 {
+            alo = PSEUDO_ALPHA_MIN;
+        } else {
+            ahi = PSEUDO_ALPHA_MAX;
+        }
+    }
+    Some((alo, ahi))
+}
+
 /// Range of pseudo tilt covered by a triangle (local coordinates), or `None`
 /// when it cannot be seen from the surface.
 fn triangle_range(v: &[DVec3; 3]) -> Option<(f64, f64)> {
@@ -288,7 +332,8 @@ pub struct Scratch {
     plane_segments: Vec<Segment>,
     runs: Vec<Run>,
     resolve: ResolveScratch,
-    stack: Vec<u32>,
+    /// BVH nodes to visit, with the query positions they may serve.
+    stack: Vec<(u32, u32, u32)>,
 }
 
 /// The diffuse illuminance at `p` on a surface of unit normal `normal`, with
@@ -814,8 +859,8 @@ impl<'a> Kernel<'a> {
                 .length()
         };
         s.stack.clear();
-        s.stack.push(0);
-        while let Some(ni) = s.stack.pop() {
+        s.stack.push((0, 0, nq.saturating_sub(1) as u32));
+        while let Some((ni, qlo, qhi)) = s.stack.pop() {
             let node = &bvh.nodes[ni as usize];
             let corners = node.bounds.corners().map(|c| self.frame.local(c));
             let Some((lo, hi)) = box_range(&corners) else {
@@ -824,38 +869,44 @@ impl<'a> Kernel<'a> {
             let Some((i0, i1)) = self.planes_in(s, lo, hi) else {
                 continue;
             };
-            // Occlusion: is the node hidden on every plane that needs it?
-            let near = distance(node);
-            let visible = !cull
-                || (i0..=i1).any(|q| {
-                    let plane = &s.planes[s.query[q] as usize];
-                    if plane.evaluated {
-                        return false;
-                    }
-                    let (mut alo, mut ahi) = (f64::MAX, f64::MIN);
-                    for c in &corners {
-                        let b = c.y * plane.cos_d + c.z * plane.sin_d;
-                        if b <= 0.0 {
-                            return true;
-                        }
-                        let p = pseudo_alpha(c.x, b);
-                        alo = alo.min(p);
-                        ahi = ahi.max(p);
-                    }
-                    !s.coverage[q].hides(alo, ahi, near)
-                });
-            if !visible {
+            // Only the planes the parent may be seen on.
+            let (i0, i1) = (i0.max(qlo as usize), i1.min(qhi as usize));
+            if i0 > i1 {
                 continue;
             }
+            // Occlusion: the first of those planes on which the node is not
+            // hidden; its children and triangles need none before it.
+            let near = distance(node);
+            let x_range = corners.iter().fold((f64::MAX, f64::MIN), |(lo, hi), c| {
+                (lo.min(c.x), hi.max(c.x))
+            });
+            let needs = |q: usize| -> bool {
+                let plane = &s.planes[s.query[q] as usize];
+                if plane.evaluated {
+                    return false;
+                }
+                if !cull {
+                    return true;
+                }
+                let Some((alo, ahi)) = box_alpha_range(&corners, x_range, plane.cos_d, plane.sin_d)
+                else {
+                    return false;
+                };
+                !s.coverage[q].hides(alo, ahi, near)
+            };
+            let Some(first) = (i0..=i1).find(|&q| needs(q)) else {
+                continue;
+            };
+            let (qlo, qhi) = (first as u32, i1 as u32);
             if !node.is_leaf() {
                 // Front to back: the nearer child is popped first.
                 let (l, r) = (node.first, node.first + 1);
                 if distance(&bvh.nodes[l as usize]) <= distance(&bvh.nodes[r as usize]) {
-                    s.stack.push(r);
-                    s.stack.push(l);
+                    s.stack.push((r, qlo, qhi));
+                    s.stack.push((l, qlo, qhi));
                 } else {
-                    s.stack.push(l);
-                    s.stack.push(r);
+                    s.stack.push((l, qlo, qhi));
+                    s.stack.push((r, qlo, qhi));
                 }
                 continue;
             }
@@ -872,6 +923,7 @@ impl<'a> Kernel<'a> {
                 let Some((j0, j1)) = self.planes_in(s, lo, hi) else {
                     continue;
                 };
+                let (j0, j1) = (j0.max(qlo as usize), j1.min(qhi as usize));
                 let glass = match materials[tri.material as usize].kind {
                     MaterialKind::Glass {
                         normal_transmittance,
@@ -945,5 +997,85 @@ impl<'a> Kernel<'a> {
             }
         }
         None
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// Every point of a box's section by a sample plane that lies in
+        /// front of the surface (b > 0) has its pseudo angle inside the
+        /// range `box_alpha_range` gives, and there is no such point when
+        /// it gives none. The points are sampled on a grid over the box and
+        /// projected onto the plane, a superset of the section.
+        #[test]
+        fn box_alpha_range_bounds_the_section(
+            lo in prop::array::uniform3(-5.0f64..5.0),
+            size in prop::array::uniform3(0.01f64..4.0),
+            delta in 0.0f64..std::f64::consts::PI,
+        ) {
+            let lo = DVec3::from_array(lo);
+            let hi = lo + DVec3::from_array(size);
+            let corners: [DVec3; 8] = std::array::from_fn(|i| {
+                DVec3::new(
+                    if i & 1 == 0 { lo.x } else { hi.x },
+                    if i & 2 == 0 { lo.y } else { hi.y },
+                    if i & 4 == 0 { lo.z } else { hi.z },
+                )
+            });
+            let (cos_d, sin_d) = (delta.cos(), delta.sin());
+            let x_range = (lo.x, hi.x);
+            let range = box_alpha_range(&corners, x_range, cos_d, sin_d);
+            const STEPS: usize = 12;
+            for i in 0..=STEPS {
+                for j in 0..=STEPS {
+                    for k in 0..=STEPS {
+                        let t = DVec3::new(i as f64, j as f64, k as f64) / STEPS as f64;
+                        let p = lo + (hi - lo) * t;
+                        let b = p.y * cos_d + p.z * sin_d;
+                        if b <= 0.0 {
+                            continue;
+                        }
+                        let alpha = pseudo_alpha(p.x, b);
+                        let (alo, ahi) = range.expect("a point in front, so a range");
+                        prop_assert!(
+                            alo - 1e-12 <= alpha && alpha <= ahi + 1e-12,
+                            "{alpha} outside [{alo}, {ahi}] at {p}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    /// A box beside P on the +X side, reaching behind the sample plane,
+    /// extends to α = 0 and no further than its front corners allow.
+    #[test]
+    fn a_box_beside_the_point_reaches_alpha_zero_only() {
+        let lo = DVec3::new(2.0, -1.0, 0.0);
+        let hi = DVec3::new(3.0, 1.0, 1.0);
+        let corners: [DVec3; 8] = std::array::from_fn(|i| {
+            DVec3::new(
+                if i & 1 == 0 { lo.x } else { hi.x },
+                if i & 2 == 0 { lo.y } else { hi.y },
+                if i & 4 == 0 { lo.z } else { hi.z },
+            )
+        });
+        // δ = 0: b = y, so the corners with y = −1 are behind.
+        let (alo, ahi) = box_alpha_range(&corners, (2.0, 3.0), 1.0, 0.0).expect("in front");
+        assert_eq!(alo, PSEUDO_ALPHA_MIN);
+        assert!((ahi - pseudo_alpha(2.0, 1.0)).abs() < 1e-15, "{ahi}");
+        // Straddling P along X: every direction.
+        let wide = corners.map(|c| c - DVec3::new(2.5, 0.0, 0.0));
+        assert_eq!(
+            box_alpha_range(&wide, (-0.5, 0.5), 1.0, 0.0),
+            Some((PSEUDO_ALPHA_MIN, PSEUDO_ALPHA_MAX))
+        );
+        // Wholly behind: nothing.
+        let below = corners.map(|c| c - DVec3::new(0.0, 2.0, 0.0));
+        assert_eq!(box_alpha_range(&below, (2.0, 3.0), 1.0, 0.0), None);
     }
 }

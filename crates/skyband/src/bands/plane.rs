@@ -22,6 +22,10 @@ const MIN_SEGMENT_SPAN: f64 = 1e-13;
 /// Shortest elementary interval that is resolved (pseudo angle).
 const MIN_INTERVAL: f64 = 1e-13;
 
+/// [`pseudo_alpha`] along +X (α = 0) and along −X (α = π).
+pub const PSEUDO_ALPHA_MIN: f64 = 0.0;
+pub const PSEUDO_ALPHA_MAX: f64 = 2.0;
+
 /// Monotone stand-in for α = atan2(b, a) ∈ [0, π] with b ≥ 0, free of
 /// trigonometry: 0 along +X, 1 along V, 2 along −X.
 #[inline]
