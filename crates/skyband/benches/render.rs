@@ -9,7 +9,7 @@
 //!   5,000 kernel evaluations an image;
 //! * `fig8`: the building of `examples/fig8` (1,008 triangles, read from its
 //!   OBJ file), a façade of fins and slabs every few pixels, with trees:
-//!   about 20,000 evaluations, each some 3× dearer than the city's.
+//!   about 20,000 evaluations, each some 3–4× dearer than the city's.
 //!
 //! All cores (the rayon pool). Each image runs the band kernel at thousands
 //! of points, so a run takes as long as that many kernel evaluations on the
