@@ -257,24 +257,22 @@ fn sun_shadow_of_a_box_falls_where_the_geometry_says() {
     );
 }
 
-#[test]
-fn occlusion_culling_changes_nothing_beyond_the_tolerance() {
+/// The obstacle scene under a CIE general sky, with occlusion culling on or
+/// off in its settings.
+fn culling_scene(cull: bool) -> Scene {
     let sun = SunPosition::new(30.0, 200.0);
-    let build = |cull: bool| {
-        let mut b = Scene::builder(sky(SkyModel::cie_general(12, sun).unwrap()));
-        b.ground_reflectance(0.2);
-        obstacles(&mut b);
-        let mut st = Settings::default();
-        st.bands.occlusion_culling = cull;
-        b.settings(st);
-        b.build().unwrap()
-    };
-    let (on, off) = (build(true), build(false));
-    assert!(
-        on.triangles().len() >= 64,
-        "culling must be active for this test"
-    );
-    for k in 0..40 {
+    let mut b = Scene::builder(sky(SkyModel::cie_general(12, sun).unwrap()));
+    b.ground_reflectance(0.2);
+    obstacles(&mut b);
+    let mut st = Settings::default();
+    st.bands.occlusion_culling = cull;
+    b.settings(st);
+    b.build().unwrap()
+}
+
+/// 40 points among the obstacles, at four heights, with varied normals.
+fn culling_points() -> impl Iterator<Item = (DVec3, DVec3)> {
+    (0..40).map(|k| {
         let f = k as f64;
         let p = DVec3::new(
             (f * 0.71).sin() * 18.0,
@@ -282,6 +280,18 @@ fn occlusion_culling_changes_nothing_beyond_the_tolerance() {
             (k % 4) as f64,
         );
         let n = DVec3::new((f * 1.1).sin(), (f * 0.7).cos(), 0.6).normalize();
+        (p, n)
+    })
+}
+
+#[test]
+fn occlusion_culling_changes_nothing_beyond_the_tolerance() {
+    let (on, off) = (culling_scene(true), culling_scene(false));
+    assert!(
+        on.triangles().len() >= 64,
+        "culling must be active for this test"
+    );
+    for (p, n) in culling_points() {
         let (a, b) = (on.illuminance(p, n), off.illuminance(p, n));
         // Hidden geometry no longer asks for extra bands, so the refinement
         // can differ; both stay within half the 0.02-percentage-point
@@ -297,30 +307,13 @@ fn occlusion_culling_changes_nothing_beyond_the_tolerance() {
 /// off that way gives the same bits as a scene whose settings switch it off.
 #[test]
 fn explicit_band_settings_switch_occlusion_culling() {
-    let sun = SunPosition::new(30.0, 200.0);
-    let build = |cull: bool| {
-        let mut b = Scene::builder(sky(SkyModel::cie_general(12, sun).unwrap()));
-        b.ground_reflectance(0.2);
-        obstacles(&mut b);
-        let mut st = Settings::default();
-        st.bands.occlusion_culling = cull;
-        b.settings(st);
-        b.build().unwrap()
-    };
-    let (on, off) = (build(true), build(false));
+    let (on, off) = (culling_scene(true), culling_scene(false));
     let explicit_off = BandSettings {
         occlusion_culling: false,
         ..on.settings().bands
     };
     let mut differs = 0;
-    for k in 0..40 {
-        let f = k as f64;
-        let p = DVec3::new(
-            (f * 0.71).sin() * 18.0,
-            (f * 0.37).cos() * 18.0,
-            (k % 4) as f64,
-        );
-        let n = DVec3::new((f * 1.1).sin(), (f * 0.7).cos(), 0.6).normalize();
+    for (p, n) in culling_points() {
         let want = diffuse_illuminance(&off, p, n);
         let got = diffuse_illuminance_banded(&on, p, n, explicit_off);
         assert_eq!(got, want, "{p}");

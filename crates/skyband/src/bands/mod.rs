@@ -1003,6 +1003,7 @@ impl<'a> Kernel<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::geometry::bvh::Aabb;
     use proptest::prelude::*;
 
     proptest! {
@@ -1019,13 +1020,7 @@ mod tests {
         ) {
             let lo = DVec3::from_array(lo);
             let hi = lo + DVec3::from_array(size);
-            let corners: [DVec3; 8] = std::array::from_fn(|i| {
-                DVec3::new(
-                    if i & 1 == 0 { lo.x } else { hi.x },
-                    if i & 2 == 0 { lo.y } else { hi.y },
-                    if i & 4 == 0 { lo.z } else { hi.z },
-                )
-            });
+            let corners = Aabb { min: lo, max: hi }.corners();
             let (cos_d, sin_d) = (delta.cos(), delta.sin());
             let x_range = (lo.x, hi.x);
             let range = box_alpha_range(&corners, x_range, cos_d, sin_d);
@@ -1055,15 +1050,11 @@ mod tests {
     /// extends to α = 0 and no further than its front corners allow.
     #[test]
     fn a_box_beside_the_point_reaches_alpha_zero_only() {
-        let lo = DVec3::new(2.0, -1.0, 0.0);
-        let hi = DVec3::new(3.0, 1.0, 1.0);
-        let corners: [DVec3; 8] = std::array::from_fn(|i| {
-            DVec3::new(
-                if i & 1 == 0 { lo.x } else { hi.x },
-                if i & 2 == 0 { lo.y } else { hi.y },
-                if i & 4 == 0 { lo.z } else { hi.z },
-            )
-        });
+        let corners = Aabb {
+            min: DVec3::new(2.0, -1.0, 0.0),
+            max: DVec3::new(3.0, 1.0, 1.0),
+        }
+        .corners();
         // δ = 0: b = y, so the corners with y = −1 are behind.
         let (alo, ahi) = box_alpha_range(&corners, (2.0, 3.0), 1.0, 0.0).expect("in front");
         assert_eq!(alo, PSEUDO_ALPHA_MIN);
