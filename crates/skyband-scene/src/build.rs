@@ -9,7 +9,7 @@ use glam::DVec3;
 use serde::Deserialize;
 use skyband::analysis::{Grid, GridLayout};
 use skyband::bands::BandSettings;
-use skyband::geometry::{Material, MaterialId, MaterialKind, Triangle};
+use skyband::geometry::{Aabb, Material, MaterialId, MaterialKind, Triangle};
 use skyband::scene::DEFAULT_GROUND_REFLECTANCE;
 use skyband::sky::{Normalisation, Sky, SkyModel};
 use skyband::sun::{Sun, SunPosition};
@@ -1441,37 +1441,12 @@ impl Ctx<'_> {
                 ),
             ));
         }
-        Ok(box_triangles(lo, hi).into_iter().map(|t| (t, id)).collect())
+        Ok(Aabb { min: lo, max: hi }
+            .triangles()
+            .into_iter()
+            .map(|t| (t, id))
+            .collect())
     }
-}
-
-/// The 12 triangles of the axis-aligned box [lo, hi], wound outwards.
-pub(crate) fn box_triangles(lo: DVec3, hi: DVec3) -> Vec<[DVec3; 3]> {
-    let corner = |i: usize| {
-        DVec3::new(
-            if i & 1 == 0 { lo.x } else { hi.x },
-            if i & 2 == 0 { lo.y } else { hi.y },
-            if i & 4 == 0 { lo.z } else { hi.z },
-        )
-    };
-    // Each face as a quad of corner indices, counter-clockwise seen from outside.
-    const FACES: [[usize; 4]; 6] = [
-        [0, 2, 3, 1], // z = lo
-        [4, 5, 7, 6], // z = hi
-        [0, 1, 5, 4], // y = lo
-        [2, 6, 7, 3], // y = hi
-        [0, 4, 6, 2], // x = lo
-        [1, 3, 7, 5], // x = hi
-    ];
-    FACES
-        .iter()
-        .flat_map(|q| {
-            [
-                [corner(q[0]), corner(q[1]), corner(q[2])],
-                [corner(q[0]), corner(q[2]), corner(q[3])],
-            ]
-        })
-        .collect()
 }
 
 /// The scene's materials by name.
@@ -1494,27 +1469,5 @@ impl Materials {
                 defined.join(", ")
             )
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn box_faces_point_outwards() {
-        let lo = DVec3::new(-1.0, -2.0, 0.0);
-        let hi = DVec3::new(1.0, 2.0, 3.0);
-        let centre = (lo + hi) / 2.0;
-        let tris = box_triangles(lo, hi);
-        assert_eq!(tris.len(), 12);
-        let mut area = 0.0;
-        for t in &tris {
-            let n = (t[1] - t[0]).cross(t[2] - t[0]);
-            let c = (t[0] + t[1] + t[2]) / 3.0;
-            assert!(n.dot(c - centre) > 0.0, "{t:?}");
-            area += n.length() / 2.0;
-        }
-        assert!((area - 2.0 * (2.0 * 4.0 + 2.0 * 3.0 + 4.0 * 3.0)).abs() < 1e-12);
     }
 }

@@ -1003,7 +1003,7 @@ impl<'a> Kernel<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::geometry::bvh::Aabb;
+    use crate::geometry::Aabb;
     use proptest::prelude::*;
 
     proptest! {

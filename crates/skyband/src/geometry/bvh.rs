@@ -67,6 +67,30 @@ impl Aabb {
         ]
     }
 
+    /// The box's surface as 12 triangles, wound outwards (counter-clockwise
+    /// seen from outside), two per face.
+    pub fn triangles(&self) -> [[DVec3; 3]; 12] {
+        // Each face as a quad of `corners` indices, counter-clockwise seen
+        // from outside.
+        const FACES: [[usize; 4]; 6] = [
+            [0, 2, 3, 1], // z = min
+            [4, 5, 7, 6], // z = max
+            [0, 1, 5, 4], // y = min
+            [2, 6, 7, 3], // y = max
+            [0, 4, 6, 2], // x = min
+            [1, 3, 7, 5], // x = max
+        ];
+        let c = self.corners();
+        std::array::from_fn(|k| {
+            let q = FACES[k / 2];
+            if k % 2 == 0 {
+                [c[q[0]], c[q[1]], c[q[2]]]
+            } else {
+                [c[q[0]], c[q[2]], c[q[3]]]
+            }
+        })
+    }
+
     /// Ray–box slab test; returns the entry distance if the ray hits within
     /// `t_max`. Axes along which the ray does not move are tested directly, so
     /// rays starting on a slab face are handled exactly.
@@ -447,6 +471,20 @@ impl Bvh {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn box_faces_point_outwards() {
+        let (lo, hi) = (DVec3::new(-1.0, -2.0, 0.0), DVec3::new(1.0, 2.0, 3.0));
+        let centre = (lo + hi) / 2.0;
+        let mut area = 0.0;
+        for t in &(Aabb { min: lo, max: hi }).triangles() {
+            let n = (t[1] - t[0]).cross(t[2] - t[0]);
+            let c = (t[0] + t[1] + t[2]) / 3.0;
+            assert!(n.dot(c - centre) > 0.0, "{t:?}");
+            area += n.length() / 2.0;
+        }
+        assert!((area - 2.0 * (2.0 * 4.0 + 2.0 * 3.0 + 4.0 * 3.0)).abs() < 1e-12);
+    }
 
     fn grid(n: usize) -> Vec<Triangle> {
         let mut tris = Vec::new();

@@ -264,11 +264,26 @@ pub fn fig8_exterior(b: &mut SceneBuilder) {
 
 /// The camera of `examples/fig8` at the given size.
 pub fn fig8_camera(width: u32, height: u32) -> skyband::render::Camera {
-    skyband::render::Camera::new(
+    upright_perspective(
         DVec3::new(-22.0, -48.0, 10.0),
         DVec3::new(10.0, 4.0, 5.0),
-        DVec3::Z,
         50.0,
+        (width, height),
+    )
+}
+
+/// A perspective camera with +Z up and a horizontal field of view in degrees.
+fn upright_perspective(
+    position: DVec3,
+    look_at: DVec3,
+    fov_deg: f64,
+    (width, height): (u32, u32),
+) -> skyband::render::Camera {
+    skyband::render::Camera::new(
+        position,
+        look_at,
+        DVec3::Z,
+        fov_deg,
         width,
         height,
         skyband::render::Projection::Perspective,
@@ -297,37 +312,15 @@ pub fn block_city(b: &mut SceneBuilder, n: usize) {
 
 /// A view over [`block_city`] from a corner, 25 m up, 60° wide.
 pub fn block_city_camera(width: u32, height: u32) -> skyband::render::Camera {
-    skyband::render::Camera::new(
+    upright_perspective(
         DVec3::new(-70.0, -75.0, 25.0),
         DVec3::new(0.0, 0.0, 5.0),
-        DVec3::Z,
         60.0,
-        width,
-        height,
-        skyband::render::Projection::Perspective,
+        (width, height),
     )
-    .expect("valid camera")
 }
 
 /// The 12 triangles of the axis-aligned box [lo, hi], outward-wound.
-pub fn box_triangles(lo: DVec3, hi: DVec3) -> Vec<[DVec3; 3]> {
-    let c = |i: usize| {
-        DVec3::new(
-            if i & 1 == 0 { lo.x } else { hi.x },
-            if i & 2 == 0 { lo.y } else { hi.y },
-            if i & 4 == 0 { lo.z } else { hi.z },
-        )
-    };
-    const FACES: [[usize; 4]; 6] = [
-        [0, 2, 3, 1],
-        [4, 5, 7, 6],
-        [0, 1, 5, 4],
-        [2, 6, 7, 3],
-        [0, 4, 6, 2],
-        [1, 3, 7, 5],
-    ];
-    FACES
-        .iter()
-        .flat_map(|q| [[c(q[0]), c(q[1]), c(q[2])], [c(q[0]), c(q[2]), c(q[3])]])
-        .collect()
+pub fn box_triangles(lo: DVec3, hi: DVec3) -> [[DVec3; 3]; 12] {
+    skyband::geometry::Aabb { min: lo, max: hi }.triangles()
 }
