@@ -128,6 +128,12 @@ class Scene:
     def grid(self, name: str, *, thresholds: list[float] = ...) -> dict[str, Any]:
         """Computes a [[grid]]: points, normals, the illuminance columns,
         shape ((columns, rows) or None) and a summary of daylight factors."""
+    def with_sky(
+        self, sky: sky.Sky, *, direct_normal_illuminance: Optional[float] = None
+    ) -> Scene:
+        """The same geometry, settings, camera and grids under another sky
+        (with a direct sun of `direct_normal_illuminance` lux at the sky's
+        sun, if given); interreflection is solved anew on first use."""
     @property
     def sky(self) -> sky.Sky: ...
     @property

@@ -53,7 +53,7 @@ def rect(lo, hi):
 
 
 def room_5_11(hole, *, sky, sun=None, ground=0.30, material="black", reflectance=0.0):
-    """CIE 171:2006 case 5.11 (reference sheet §7): a 4 × 4 × 3 m room, all
+    """CIE 171:2006 case 5.11 (docs/formulas.md §7.1): a 4 × 4 × 3 m room, all
     internal reflectances 0, an unglazed opening hole = [x0, x1, z0, z1] in
     the wall y = 0 (which faces the sun, azimuth 180°), ground 0.30."""
     x0, x1, z0, z1 = hole

@@ -1,5 +1,5 @@
 """The engine through Python against references it did not produce
-(reference sheet §1, §2.2, §7): closed forms, published test vectors and the
+(docs/formulas.md §1, §2.2, §2.3, §7): closed forms, published test vectors and the
 recomputed CIE 171:2006 values."""
 
 from __future__ import annotations
@@ -42,7 +42,7 @@ def test_unobstructed_horizontal_illuminance():
 
 
 def test_sky_objects_know_their_horizontal_illuminance():
-    # E_h = πL (uniform) and 7π/9·Lz (overcast), sheet §1.
+    # E_h = πL (uniform) and 7π/9·Lz (overcast), docs/formulas.md §1.2.
     assert Uniform(zenith_luminance=LZ).horizontal_illuminance() == pytest.approx(math.pi * LZ, rel=1e-15)
     o = CIEOvercast(zenith_luminance=LZ)
     assert o.horizontal_illuminance() == pytest.approx(7.0 * math.pi / 9.0 * LZ, rel=1e-15)
@@ -70,7 +70,7 @@ def test_tilted_planes_match_the_sheet_table(model):
 
 
 def test_tilted_planes_match_the_closed_form():
-    # Overcast: E(β) = Lz [π(1 + cos β)/6 + 4((π − β) cos β + sin β)/9], sheet §1.
+    # Overcast: E(β) = Lz [π(1 + cos β)/6 + 4((π − β) cos β + sin β)/9], docs/formulas.md §1.2.
     betas = np.array([7.0, 37.0, 81.0, 100.0, 163.0, 179.0])
     b = np.radians(betas)
     want = LZ * (np.pi * (1 + np.cos(b)) / 6 + 4 * ((np.pi - b) * np.cos(b) + np.sin(b)) / 9)
@@ -80,7 +80,7 @@ def test_tilted_planes_match_the_closed_form():
 
 
 def test_ground_light_on_tilted_planes():
-    # E_g = ρ_g E_gh (1 − cos β)/2 for an infinite uniform ground (sheet §1).
+    # E_g = ρ_g E_gh (1 − cos β)/2 for an infinite uniform ground (docs/formulas.md §11).
     rho = 0.3
     for model in ["uniform", "cie-overcast"]:
         scene = open_scene(model, ground=rho)
@@ -125,14 +125,14 @@ def test_overcast_luminance_is_moon_spencer():
 
 @pytest.mark.parametrize("sky_type, want", [(1, 0.8325846), (12, 0.4544524), (5, 1.0), (15, 0.2869260), (16, 0.8047379)])
 def test_general_sky_published_vectors(sky_type, want):
-    # colour-science docstrings (sheet §2.2): Z = 45°, Az = 180°, sun Zs = 30°, Az_s = 0°.
+    # colour-science docstrings (docs/formulas.md §2.2): Z = 45°, Az = 180°, sun Zs = 30°, Az_s = 0°.
     sky = CIEGeneral(sky_type, sun=(60.0, 0.0))
     got = sky.relative_luminance(direction(45.0, 180.0))
     assert got.shape == ()
     assert float(got) == pytest.approx(want, abs=5e-8)
 
 
-# Eh/Lz of the ISO 15469 skies at solar altitude 30° and 60° (sheet §2.2).
+# Eh/Lz of the ISO 15469 skies at solar altitude 30° and 60° (docs/formulas.md §2.3).
 EH_OVER_LZ = {
     1: (2.4495, 2.4495), 2: (2.5566, 2.0860), 5: (3.1416, 3.1416), 7: (3.6730, 2.4212),
     9: (4.5528, 3.4593), 12: (6.3941, 3.1906), 13: (6.9952, 3.0259), 15: (8.1160, 3.0159),

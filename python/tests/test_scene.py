@@ -227,3 +227,33 @@ margin = 0.0
     assert g["summary"]["share_at_or_above"][5.0] == 1.0
     with pytest.raises(skyband.InputError):
         scene.grid("nope")
+
+
+def test_with_sky_equals_a_scene_loaded_with_that_sky():
+    """A scene's geometry under another sky gives what a scene file with that
+    sky and sun gives, bit for bit (the sky is an input of the evaluation,
+    not part of the geometry), with and without interreflection."""
+    from skyband.sky import CIEGeneral
+
+    with open(EXAMPLE_ROOM, "rb") as f:
+        d = tomllib.load(f)
+    base = skyband.load_scene(EXAMPLE_ROOM)
+    points, normals = room_points(12)
+    points[:, 2] = np.minimum(points[:, 2], 2.5)
+    for interreflection in (False, True):
+        d["settings"] = {"interreflection": interreflection}
+        d["sky"] = {"model": "cie-overcast", "zenith_luminance": 8000.0}
+        d.pop("sun", None)
+        start = skyband.Scene.from_dict(d, base_dir=EXAMPLE_ROOM.parent)
+        sky = CIEGeneral(12, sun=(35.0, 200.0), zenith_luminance=6000.0)
+        moved = start.with_sky(sky, direct_normal_illuminance=70000.0)
+        d["sky"] = {"model": "cie-general", "type": 12, "zenith_luminance": 6000.0}
+        d["sun"] = {"altitude": 35.0, "azimuth": 200.0, "direct_normal_illuminance": 70000.0}
+        want = skyband.Scene.from_dict(d, base_dir=EXAMPLE_ROOM.parent)
+        results_equal(moved.illuminance(points, normals), want.illuminance(points, normals))
+        assert moved.sun == want.sun and moved.direct_normal_illuminance == 70000.0
+        # The original scene keeps its sky.
+        assert start.sky.name == "cie-overcast"
+    assert base.with_sky(CIEOvercast(zenith_luminance=1.0)).triangle_count == base.triangle_count
+    with pytest.raises(skyband.InputError):
+        base.with_sky(CIEOvercast(zenith_luminance=1.0), direct_normal_illuminance=1000.0)

@@ -20,7 +20,7 @@ def test_classes():
 
 
 def test_level_from_the_solar_altitude():
-    # Krochmann–Seidl (gensky): Lz = 123 + 8600 sin αs cd/m² (sheet §1, §4).
+    # Krochmann–Seidl (gensky): Lz = 123 + 8600 sin αs cd/m² (docs/formulas.md §4.1).
     o = CIEOvercast(sun=(60.0, 180.0))
     assert o.zenith_luminance == pytest.approx(123 + 8600 * math.sin(math.radians(60.0)), rel=1e-12)
     assert o.sun == skyband.SunPosition(60.0, 180.0)

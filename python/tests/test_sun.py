@@ -1,6 +1,6 @@
 """`skyband.sun_position(latitude, longitude, when)`: NREL SPA solar
 position for a timezone-aware datetime, against the pvlib vectors of the
-reference sheet §5."""
+docs/formulas.md §5.4."""
 
 from __future__ import annotations
 
@@ -12,7 +12,7 @@ import skyband
 
 UTC = dt.timezone.utc
 
-# pvlib SPA vectors (reference sheet §5): (when, latitude, longitude,
+# pvlib SPA vectors (docs/formulas.md §5.4): (when, latitude, longitude,
 # geometric zenith, apparent zenith, azimuth), all with the sun well up.
 SPA_VECTORS = [
     (dt.datetime(2020, 6, 21, 12, 0, tzinfo=UTC), 0.0, 0.0, 23.4409, 23.4336, 1.1005),

@@ -73,6 +73,8 @@ pub fn run(a: GridArgs) -> Result<()> {
         .iter()
         .filter(|g| a.names.is_empty() || a.names.contains(&g.name))
         .collect();
+    let radiosity = progress::solve_interreflection(&loaded, a.quiet);
+    let evaluator = loaded.evaluator(radiosity.as_ref());
     let total: usize = grids.iter().map(|g| g.points().len()).sum();
     let bar = progress::bar(total as u64, "grid points", a.quiet);
     let mut w = csv::Writer::from_writer(Vec::new());
@@ -88,9 +90,7 @@ pub fn run(a: GridArgs) -> Result<()> {
     let mut maps = Vec::new();
     for g in &grids {
         let points = g.points();
-        let results = loaded
-            .scene
-            .illuminance_many(&points, &|n| bar.inc(n as u64));
+        let results = evaluator.illuminance_many(&points, &|n| bar.inc(n as u64));
         for ((p, n), e) in points.iter().zip(&results) {
             let mut rec = vec![g.name.clone()];
             rec.extend(
@@ -129,8 +129,8 @@ pub fn run(a: GridArgs) -> Result<()> {
     let summary = json!({
         "scene": a.scene.display().to_string(),
         "sky": loaded.sky_description,
-        "unobstructed_horizontal_sky_illuminance_lux": loaded.scene.sky().horizontal_illuminance_lux(),
-        "interreflection": loaded.scene.settings().interreflection,
+        "unobstructed_horizontal_sky_illuminance_lux": loaded.daylight.sky_horizontal_illuminance_lux(),
+        "interreflection": loaded.settings.interreflection,
         "grids": summaries,
     });
     let csv_bytes = w

@@ -5,7 +5,7 @@
 //! 2.0,2.0,0.85,0,0,1,desk
 //! ```
 //! gives the same columns followed by `sky_lux,ground_lux,sun_lux,total_lux,
-//! daylight_factor` (design §5). Numbers are written in Rust's shortest
+//! daylight_factor` (docs/conventions.md, "Result columns"). Numbers are written in Rust's shortest
 //! round-trip form, so equal results print equal text.
 
 use std::path::Path;
@@ -135,10 +135,10 @@ pub fn run(scene_path: &Path, points_path: &Path, output: &Path, quiet: bool) ->
         }
     }
     let file = read_points(points_path)?;
+    let radiosity = progress::solve_interreflection(&loaded, quiet);
+    let evaluator = loaded.evaluator(radiosity.as_ref());
     let bar = progress::bar(file.points.len() as u64, "points", quiet);
-    let results = loaded
-        .scene
-        .illuminance_many(&file.points, &|n| bar.inc(n as u64));
+    let results = evaluator.illuminance_many(&file.points, &|n| bar.inc(n as u64));
     bar.finish_and_clear();
     let bytes = format_results(&file, &results)?;
     write_atomic(output, &bytes)?;

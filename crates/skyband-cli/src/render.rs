@@ -25,10 +25,12 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
+use crate::progress;
 use anyhow::{anyhow, Result};
 use clap::Args;
 use skyband::render::{self, Exposure, Stage};
-use skyband_image::{render_view, write_rendered, Format, Provenance, RenderOptions, ViewError};
+use skyband_image::{write_rendered, Format, Provenance};
+use skyband_scene::{render_view, sun_description, RenderOptions, RenderSpec, ViewError};
 
 #[derive(Args, Debug)]
 pub struct RenderArgs {
@@ -85,15 +87,12 @@ pub fn spinner(what: &str, quiet: bool) -> indicatif::ProgressBar {
 
 /// Parses `--exposure`.
 pub fn parse_exposure(text: &str) -> Result<Exposure> {
-    if text.trim() == "auto" {
-        return Ok(Exposure::Auto);
-    }
-    match text.trim().parse::<f64>() {
-        Ok(k) if k > 0.0 && k.is_finite() => Ok(Exposure::Fixed(k)),
-        _ => Err(anyhow!(
-            "--exposure: {text:?} is neither \"auto\" nor a factor k > 0 in 1/(cd/m²)"
-        )),
-    }
+    Exposure::parse(text).ok_or_else(|| {
+        anyhow!(
+            "--exposure: {text:?} is neither {}",
+            skyband::render::tonemap::EXPOSURE_EXPECTED.replacen(" or ", " nor ", 1)
+        )
+    })
 }
 
 /// The command line as typed (arguments with spaces quoted).
@@ -128,12 +127,14 @@ pub fn run(args: &RenderArgs, quiet: bool) -> Result<()> {
     let options = RenderOptions {
         width: args.width,
         height: args.height,
-        samples: args.samples,
-        tolerance: args.tolerance,
         exact: args.exact,
-        exposure: args.exposure.as_deref().map(parse_exposure).transpose()?,
-        belts: (args.belts || args.bands.is_some()).then_some(true),
-        belt_thresholds: args.bands.clone(),
+        render: RenderSpec {
+            samples: args.samples,
+            tolerance: args.tolerance,
+            exposure: args.exposure.as_deref().map(parse_exposure).transpose()?,
+            belts: (args.belts || args.bands.is_some()).then_some(true),
+            belt_thresholds: args.bands.clone(),
+        },
     };
     let view = render_view(&loaded, &options).map_err(|e| match e {
         // Overrides of the size are the command line's options.
@@ -145,9 +146,11 @@ pub fn run(args: &RenderArgs, quiet: bool) -> Result<()> {
     })?;
     let camera = view.camera;
 
-    let spinner = spinner("rendering: kernel evaluations", quiet);
     let started = Instant::now();
-    let rendered = render::render(&loaded.scene, &camera, &view.settings, &|stage, n| {
+    let radiosity = progress::solve_interreflection(&loaded, quiet);
+    let evaluator = loaded.evaluator(radiosity.as_ref());
+    let spinner = spinner("rendering: kernel evaluations", quiet);
+    let rendered = render::render(&evaluator, &camera, &view.settings, &|stage, n| {
         if stage == Stage::Illuminance {
             spinner.inc(n as u64);
         }
@@ -155,8 +158,19 @@ pub fn run(args: &RenderArgs, quiet: bool) -> Result<()> {
     .map_err(|e| anyhow!("{e}"))?;
     spinner.finish_and_clear();
 
-    let prov = Provenance::of_scene(&loaded, command_line(), Some(&camera));
-    write_rendered(&args.output, &rendered, &view, &prov)?;
+    let prov = Provenance::new(
+        command_line(),
+        loaded.sky_description.clone(),
+        sun_description(&loaded),
+        Some(&camera),
+    );
+    write_rendered(
+        &args.output,
+        &rendered,
+        view.exposure,
+        view.belts.as_ref(),
+        &prov,
+    )?;
     if !quiet {
         let s = rendered.stats;
         eprintln!(

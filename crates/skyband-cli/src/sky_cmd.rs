@@ -65,8 +65,13 @@ pub fn run(args: &SkyArgs, quiet: bool) -> Result<()> {
         Some(e) => parse_exposure(e)?,
         None => loaded.render.exposure.unwrap_or_default(),
     };
-    let view = sky_view(&loaded.scene, args.size);
-    let prov = Provenance::of_scene(&loaded, command_line(), Some(&view.camera));
+    let view = sky_view(&loaded.daylight, args.size);
+    let prov = Provenance::new(
+        command_line(),
+        loaded.sky_description.clone(),
+        skyband_scene::sun_description(&loaded),
+        Some(&view.camera),
+    );
     let (w, h) = (view.image.width, view.image.height);
     let radius = (args.size as f64 * MARK_RADIUS_FRACTION).max(MIN_MARK_RADIUS_PX);
     write_image(&args.output, &view.image, None, exposure, &prov, |rgb| {

@@ -64,7 +64,7 @@ fn read_csv(path: &str) -> (Vec<String>, Vec<Vec<String>>) {
 fn points_gives_the_contract_columns_and_the_sky_component() {
     let dir = tempfile::tempdir().unwrap();
     // 5.11 point N: floor, 0.25 m from the 2 × 1 m window (sill 1 m) of the
-    // example room. Overcast sky component 5.037 % (reference sheet §6).
+    // example room. Overcast sky component 5.037 % (docs/formulas.md §6).
     let pts = write(
         dir.path(),
         "p.csv",

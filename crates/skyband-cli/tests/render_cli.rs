@@ -218,7 +218,7 @@ fn errors_name_the_file_and_leave_nothing_behind() {
 
 #[test]
 fn sun_prints_the_spa_test_vector() {
-    // NREL SPA worked example (reference sheet §5).
+    // NREL SPA worked example (docs/formulas.md §5.2).
     let o = skyband(&[
         "sun",
         "--latitude",

@@ -5,37 +5,35 @@
 //! of the engine's images ([`skyband::render::Image`], RGB in cd/m²), with
 //! their provenance (command line, sky, sun, camera) in the headers, written
 //! atomically (a temporary sibling file renamed into place, so a failed
-//! write never leaves half a file or touches an existing one). Also the one
-//! place where a scene's `[camera]` and `[render]` tables and the caller's
-//! overrides become the engine's [`Camera`](skyband::render::Camera) and
-//! [`RenderSettings`](skyband::render::RenderSettings) ([`view::render_view`]).
+//! write never leaves half a file or touches an existing one).
 //!
-//! The crate knows nothing of the terminal or of Python; errors are
-//! [`ImageError`] (naming the file) and [`ViewError`].
+//! The crate depends on the engine only: it knows nothing of scene files
+//! (the camera and render settings of a scene file's view come from
+//! `skyband_scene::render_view`), the terminal or Python; errors are
+//! [`ImageError`], naming the file.
 //!
 //! * [`encode`]: the file formats, how luminance maps to them, the encoders;
 //! * [`provenance`]: the header lines ([`Provenance`], Radiance view lines);
-//! * [`output`]: atomic writes and [`write_image`];
-//! * [`view`]: camera and render settings from a loaded scene.
+//! * [`output`]: atomic writes, [`write_image`] and [`write_rendered`].
 //!
 //! ```no_run
 //! use std::path::Path;
-//! use skyband_image::{render_view, write_image, Provenance, RenderOptions};
+//! use skyband::render::{Camera, Exposure, Image, Projection};
+//! use skyband_image::{write_image, Provenance};
+//! use glam::DVec3;
 //!
-//! let loaded = skyband_scene::load_scene(Path::new("scene.toml"))?;
-//! let options = RenderOptions { width: Some(480), ..RenderOptions::default() };
-//! let view = render_view(&loaded, &options)?;
-//! let rendered = skyband::render::render(&loaded.scene, &view.camera, &view.settings, &|_, _| {})?;
-//! let prov = Provenance::of_scene(&loaded, "my-program scene.toml", Some(&view.camera));
+//! let camera = Camera::new(DVec3::new(0.0, -10.0, 2.0), DVec3::new(0.0, 0.0, 2.0), DVec3::Z,
+//!                          60.0, 64, 48, Projection::Perspective)?;
+//! let image = Image::new(64, 48); // an engine image, RGB in cd/m²
+//! let prov = Provenance::new("my-program", "uniform sky", "no sun", Some(&camera));
 //! let out = Path::new("view.hdr"); // or .exr (cd/m²) or .png (tone-mapped sRGB)
-//! write_image(out, &rendered.image, Some(&rendered.surface_fraction), view.exposure, &prov, |_| {})?;
+//! write_image(out, &image, None, Exposure::Auto, &prov, |_| {})?;
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
 pub mod encode;
 pub mod output;
 pub mod provenance;
-pub mod view;
 
 use std::io;
 use std::path::{Path, PathBuf};
@@ -44,8 +42,7 @@ pub use encode::{
     exr_bytes, hdr_bytes, png_bytes, rgbe, EncodeError, Format, WHITE_EFFICACY_LM_PER_W,
 };
 pub use output::{write_atomic, write_image, write_png_rgb8, write_rendered};
-pub use provenance::{radiance_view, sun_description, Provenance};
-pub use view::{render_view, RenderOptions, RenderView, ViewError, MAX_IMAGE_SIZE};
+pub use provenance::{radiance_view, Provenance};
 
 /// Why an image file cannot be written. Every variant names the file asked
 /// for (`path`); the temporary file is the target's sibling

@@ -14,11 +14,11 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use skyband::analysis::belts::draw_belts;
+use skyband::analysis::Palette;
 use skyband::render::{tonemap, Exposure, Image, Rendered};
 
 use crate::encode::{exr_bytes, hdr_bytes, png_bytes, Format};
 use crate::provenance::Provenance;
-use crate::view::RenderView;
 use crate::ImageError;
 
 /// Writes `bytes` to `path` via a temporary sibling file and a rename.
@@ -108,21 +108,21 @@ pub fn write_image(
 }
 
 /// Writes a rendered image as [`write_image`] does; a PNG gets the
-/// daylight-factor belts of `view.belts` when it has them
+/// daylight-factor belts of `belts` when it has them
 /// (`skyband::analysis::belts`: the tone-mapped image, tinted by band, with
 /// contour lines and a legend panel to its right). HDR and EXR files hold
 /// luminance only.
 pub fn write_rendered(
     path: &Path,
     rendered: &Rendered,
-    view: &RenderView,
+    exposure: Exposure,
+    belts: Option<&Palette>,
     prov: &Provenance,
 ) -> Result<(), ImageError> {
     let image = &rendered.image;
-    match (Format::of(path)?, &view.belts) {
+    match (Format::of(path)?, belts) {
         (Format::Png, Some(palette)) => {
-            let k =
-                tonemap::exposure_factor(image, Some(&rendered.surface_fraction), view.exposure);
+            let k = tonemap::exposure_factor(image, Some(&rendered.surface_fraction), exposure);
             let rgb = tonemap::to_srgb8(image, k);
             let belted = draw_belts(
                 &rgb,
@@ -137,7 +137,7 @@ pub fn write_rendered(
             path,
             image,
             Some(&rendered.surface_fraction),
-            view.exposure,
+            exposure,
             prov,
             |_| {},
         ),

@@ -10,7 +10,6 @@
 //! ```
 
 use skyband::render::{Camera, Projection};
-use skyband_scene::LoadedScene;
 
 /// Where an image came from, for the file headers.
 #[derive(Clone, Debug, Default)]
@@ -26,18 +25,19 @@ pub struct Provenance {
 }
 
 impl Provenance {
-    /// The provenance of an image of `loaded` made by `command_line`: the
-    /// scene's sky description, [`sun_description`], and the view of
-    /// `camera` if there is one.
-    pub fn of_scene(
-        loaded: &LoadedScene,
+    /// The provenance of an image made by `command_line` of a scene whose
+    /// sky and sun are described by `sky` and `sun` (one line each), seen
+    /// by `camera` if there is one.
+    pub fn new(
         command_line: impl Into<String>,
+        sky: impl Into<String>,
+        sun: impl Into<String>,
         camera: Option<&Camera>,
     ) -> Provenance {
         Provenance {
             command_line: command_line.into(),
-            sky: loaded.sky_description.clone(),
-            sun: sun_description(loaded),
+            sky: sky.into(),
+            sun: sun.into(),
             view: camera.map(radiance_view),
         }
     }
@@ -71,37 +71,6 @@ pub(crate) fn line(s: &str) -> String {
     s.replace(['\n', '\r'], " ")
 }
 
-/// One line about the sun of a loaded scene (and its site and time).
-pub fn sun_description(loaded: &LoadedScene) -> String {
-    let scene = &loaded.scene;
-    let mut parts = Vec::new();
-    if let Some(site) = &loaded.site {
-        let s = site.site;
-        parts.push(format!(
-            "site {:.4}° {}, {:.4}° {}",
-            s.latitude_deg.abs(),
-            if s.latitude_deg >= 0.0 { "N" } else { "S" },
-            s.longitude_deg.abs(),
-            if s.longitude_deg >= 0.0 { "E" } else { "W" },
-        ));
-        if let Some(t) = &site.time {
-            parts.push(format!("{} ({})", t.local, t.utc));
-        }
-    }
-    match (scene.sun(), scene.sky().sun()) {
-        (Some(sun), _) => parts.push(format!(
-            "sun altitude {:.3}°, azimuth {:.3}°, direct normal illuminance {:.0} lux",
-            sun.position.altitude_deg, sun.position.azimuth_deg, sun.direct_normal_illuminance_lux
-        )),
-        (None, Some(p)) => parts.push(format!(
-            "sun altitude {:.3}°, azimuth {:.3}°, no direct sun",
-            p.altitude_deg, p.azimuth_deg
-        )),
-        (None, None) => parts.push("no sun".to_owned()),
-    }
-    parts.join("; ")
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -125,20 +94,5 @@ mod tests {
         // Vertical field: 2 atan(tan 45° · 100/200).
         let vv: f64 = v.rsplit(' ').next().unwrap().parse().unwrap();
         assert!((vv - 2.0 * 0.5f64.atan().to_degrees()).abs() < 1e-12);
-    }
-
-    #[test]
-    fn sun_description_of_a_scene_without_sun() {
-        let loaded = skyband_scene::parse_scene_str(
-            "[sky]\nmodel = \"uniform\"\nzenith_luminance = 100.0\n",
-            std::path::Path::new("s.toml"),
-            std::path::Path::new("."),
-        )
-        .unwrap();
-        assert_eq!(sun_description(&loaded), "no sun");
-        let p = Provenance::of_scene(&loaded, "cmd", None);
-        assert_eq!(p.command_line, "cmd");
-        assert!(p.sky.starts_with("uniform sky"), "{}", p.sky);
-        assert!(p.view.is_none());
     }
 }

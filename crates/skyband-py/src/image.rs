@@ -18,12 +18,13 @@ use numpy::ndarray::Array3;
 use numpy::{AllowTypeChange, IntoPyArray, PyArray3, PyArrayLikeDyn, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyFloat, PyInt, PyString};
+use skyband::render::tonemap::{AUTO_EXPOSURE_WORD, EXPOSURE_EXPECTED};
 use skyband::render::{self, Exposure, Image, MAX_SAMPLES};
-use skyband_image::{
-    render_view, write_image as write_file, write_rendered, Format, Provenance, RenderOptions,
-    ViewError, MAX_IMAGE_SIZE,
-};
+use skyband_image::{write_image as write_file, write_rendered, Format, Provenance};
 use skyband_scene::LoadedScene;
+use skyband_scene::{
+    render_view, sun_description, RenderOptions, RenderSpec, ViewError, MAX_IMAGE_SIZE,
+};
 
 use crate::errors::{image_error, input_error, path_string, scene_key_error};
 use crate::scene::{thread_pool, PyScene};
@@ -53,26 +54,25 @@ fn parse_exposure(py: Python<'_>, e: Option<&Bound<'_, PyAny>>) -> PyResult<Opti
     let Some(e) = e.filter(|e| !e.is_none()) else {
         return Ok(None);
     };
-    if e.is_instance_of::<PyString>() {
-        if e.extract::<String>()? == "auto" {
-            return Ok(Some(Exposure::Auto));
-        }
+    let parsed = if e.is_instance_of::<PyString>() {
+        let word = e.extract::<String>()?;
+        (word == AUTO_EXPOSURE_WORD).then_some(Exposure::Auto)
     } else if !e.is_instance_of::<PyBool>()
         && (e.is_instance_of::<PyFloat>() || e.is_instance_of::<PyInt>())
     {
-        if let Ok(k) = e.extract::<f64>() {
-            if k > 0.0 && k.is_finite() {
-                return Ok(Some(Exposure::Fixed(k)));
-            }
-        }
-    }
-    Err(input_error(
-        py,
-        format!(
-            "exposure must be \"auto\" or a factor k > 0 in 1/(cd/m²), got {}",
-            e.repr()?
-        ),
-    ))
+        e.extract::<f64>().ok().and_then(Exposure::fixed)
+    } else {
+        None
+    };
+    parsed.map(Some).ok_or_else(|| {
+        input_error(
+            py,
+            format!(
+                "exposure must be {EXPOSURE_EXPECTED}, got {}",
+                e.repr().map(|r| r.to_string()).unwrap_or_default()
+            ),
+        )
+    })
 }
 
 /// The format of `path`, checked before any work.
@@ -106,12 +106,27 @@ fn to_array<'py>(py: Python<'py>, image: &Image) -> PyResult<Bound<'py, PyArray3
     Ok(a.into_pyarray(py))
 }
 
+/// The file headers' provenance of an image of `loaded`.
+fn provenance(
+    loaded: &LoadedScene,
+    made_by: String,
+    camera: Option<&render::Camera>,
+) -> Provenance {
+    Provenance::new(
+        made_by,
+        loaded.sky_description.clone(),
+        sun_description(loaded),
+        camera,
+    )
+}
+
 /// `Scene.render(...)`.
 pub fn render<'py>(
     py: Python<'py>,
-    loaded: &LoadedScene,
+    scene: &PyScene,
     args: RenderArgs<'_, 'py>,
 ) -> PyResult<Bound<'py, PyArray3<f32>>> {
+    let loaded = scene.loaded();
     let explicit_belts = args.belts == Some(true) || args.belt_thresholds.is_some();
     if let Some(path) = &args.output {
         if check_format(py, path)? != Format::Png && explicit_belts {
@@ -137,20 +152,26 @@ pub fn render<'py>(
     let options = RenderOptions {
         width: size(args.width),
         height: size(args.height),
-        samples,
-        tolerance: args.tolerance,
         exact: args.exact,
-        exposure: parse_exposure(py, args.exposure)?,
-        belts: args
-            .belts
-            .or(args.belt_thresholds.is_some().then_some(true)),
-        belt_thresholds: args.belt_thresholds,
+        render: RenderSpec {
+            samples,
+            tolerance: args.tolerance,
+            exposure: parse_exposure(py, args.exposure)?,
+            belts: args
+                .belts
+                .or(args.belt_thresholds.is_some().then_some(true)),
+            belt_thresholds: args.belt_thresholds,
+        },
     };
     let view = render_view(loaded, &options).map_err(|e| view_error(py, e))?;
     let pool = thread_pool(py, args.threads)?;
     let rendered = py
         .detach(|| {
-            let run = || render::render(&loaded.scene, &view.camera, &view.settings, &|_, _| {});
+            let run = || {
+                let radiosity = scene.radiosity();
+                let evaluator = loaded.evaluator(radiosity.as_deref());
+                render::render(&evaluator, &view.camera, &view.settings, &|_, _| {})
+            };
             match &pool {
                 Some(pool) => pool.install(run),
                 None => run(),
@@ -158,12 +179,12 @@ pub fn render<'py>(
         })
         .map_err(|e| input_error(py, e.to_string()))?;
     if let Some(path) = &args.output {
-        let prov = Provenance::of_scene(
+        let prov = provenance(
             loaded,
             made_by("Scene.render", Some(loaded)),
             Some(&view.camera),
         );
-        py.detach(|| write_rendered(path, &rendered, &view, &prov))
+        py.detach(|| write_rendered(path, &rendered, view.exposure, view.belts.as_ref(), &prov))
             .map_err(|e| image_error(py, &e))?;
     }
     to_array(py, &rendered.image)
@@ -232,7 +253,7 @@ pub fn write_image(
                 ..RenderOptions::default()
             };
             let camera = render_view(l, &size).ok().map(|v| v.camera);
-            Provenance::of_scene(l, made_by("write_image", Some(l)), camera.as_ref())
+            provenance(l, made_by("write_image", Some(l)), camera.as_ref())
         }
         None => Provenance {
             command_line: made_by("write_image", None),

@@ -3,21 +3,24 @@
 //! in [`crate::image`]).
 
 use std::path::{Path, PathBuf};
+use std::sync::{Arc, OnceLock};
 
 use numpy::{PyArray3, PyArrayDyn};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use skyband::Illuminance;
+use skyband::radiosity::Radiosity;
+use skyband::sun::Sun;
+use skyband::{Daylight, Illuminance};
 use skyband_scene::LoadedScene;
 
 use crate::arrays::{check_finite, normalised, read_vectors, to_array};
 use crate::dict::dict_to_toml;
 use crate::errors::{input_error, path_string, scene_file_error, strip_dict_lines, DICT_FILE};
 use crate::image::{render, RenderArgs};
-use crate::sky::{wrap_sky, PySunPosition};
+use crate::sky::{wrap_sky, PySky, PySunPosition};
 
 /// The result columns of `Scene.illuminance`, in the order of the CLI's CSV
-/// output (`skyband points`, crates/skyband-cli/src/points.rs, design §5).
+/// output (`skyband points`, crates/skyband-cli/src/points.rs, docs/conventions.md, "Result columns").
 pub const OUTPUT_COLUMNS: [&str; 6] = Illuminance::COLUMNS;
 
 fn columns(e: &Illuminance) -> [f64; 6] {
@@ -34,12 +37,39 @@ const POINTS_PER_CHUNK: usize = 1024;
 pub struct PyScene {
     loaded: LoadedScene,
     from_dict: bool,
+    /// The interreflection under the scene's daylight, solved on first use
+    /// (when the settings ask for it).
+    radiosity: OnceLock<Option<Arc<Radiosity>>>,
 }
 
 impl PyScene {
+    fn new(loaded: LoadedScene, from_dict: bool) -> Self {
+        PyScene {
+            loaded,
+            from_dict,
+            radiosity: OnceLock::new(),
+        }
+    }
+
     /// The scene as read.
     pub fn loaded(&self) -> &LoadedScene {
         &self.loaded
+    }
+
+    /// The solved interreflection (call with the GIL released: the first
+    /// call solves it).
+    pub fn radiosity(&self) -> Option<Arc<Radiosity>> {
+        self.radiosity
+            .get_or_init(|| self.loaded.solve_interreflection(&|_, _| {}).map(Arc::new))
+            .clone()
+    }
+
+    /// Illuminance at `points` under the scene's daylight.
+    fn illuminance_many(&self, points: &[(glam::DVec3, glam::DVec3)]) -> Vec<Illuminance> {
+        let radiosity = self.radiosity();
+        self.loaded
+            .evaluator(radiosity.as_deref())
+            .illuminance_many(points, &|_| {})
     }
 }
 
@@ -66,10 +96,7 @@ pub fn load_scene(py: Python<'_>, path: PathBuf) -> PyResult<PyScene> {
     let loaded = py
         .detach(|| skyband_scene::load_scene(&path))
         .map_err(|e| scene_file_error(py, &e, false))?;
-    Ok(PyScene {
-        loaded,
-        from_dict: false,
-    })
+    Ok(PyScene::new(loaded, false))
 }
 
 /// The TOML text that `Scene.from_dict(d)` reads (save it to run the same
@@ -98,10 +125,7 @@ impl PyScene {
         let loaded = py
             .detach(|| skyband_scene::parse_scene_str(&text, Path::new(DICT_FILE), &base_dir))
             .map_err(|e| scene_file_error(py, &e, true))?;
-        Ok(Self {
-            loaded,
-            from_dict: true,
-        })
+        Ok(Self::new(loaded, true))
     }
 
     /// Illuminance at points on surfaces: `points` and `normals` of shape
@@ -151,11 +175,10 @@ impl PyScene {
             }
         };
         let pool = thread_pool(py, threads)?;
-        let scene = &self.loaded.scene;
         let mut out: [Vec<f64>; 6] = std::array::from_fn(|_| Vec::with_capacity(count));
         for chunk in pairs.chunks(POINTS_PER_CHUNK) {
             let results = py.detach(|| {
-                let run = || scene.illuminance_many(chunk, &|_| {});
+                let run = || self.illuminance_many(chunk);
                 match &pool {
                     Some(pool) => pool.install(run),
                     None => run(),
@@ -219,7 +242,7 @@ impl PyScene {
             output,
             exposure,
         };
-        render(py, &self.loaded, args)
+        render(py, self, args)
     }
 
     /// The names of the scene's `[[grid]]` tables, in file order.
@@ -251,8 +274,7 @@ impl PyScene {
             ));
         };
         let points = grid.points();
-        let scene = &self.loaded.scene;
-        let results = py.detach(|| scene.illuminance_many(&points, &|_| {}));
+        let results = py.detach(|| self.illuminance_many(&points));
         let count = points.len();
         let dict = PyDict::new(py);
         let flat = |f: &dyn Fn(&(glam::DVec3, glam::DVec3)) -> glam::DVec3| -> Vec<f64> {
@@ -292,20 +314,65 @@ impl PyScene {
         Ok(dict)
     }
 
+    /// The same scene (geometry, materials, settings, camera, grids shared)
+    /// under another sky: `sky` a `skyband.sky` object with a level, and
+    /// `direct_normal_illuminance` (lux) a direct sun at the sky's sun
+    /// position (default: none). The interreflection, if the settings ask
+    /// for it, is solved anew for the new daylight on first use.
+    #[pyo3(signature = (sky, *, direct_normal_illuminance = None))]
+    fn with_sky(
+        &self,
+        py: Python<'_>,
+        sky: &Bound<'_, PySky>,
+        direct_normal_illuminance: Option<f64>,
+    ) -> PyResult<Self> {
+        let sky = sky.get().engine_sky(py)?.clone();
+        let sun = match direct_normal_illuminance {
+            None => None,
+            Some(e) if e.is_finite() && e >= 0.0 => {
+                let Some(position) = sky.sun() else {
+                    return Err(input_error(
+                        py,
+                        "direct_normal_illuminance needs a sky with a sun position",
+                    ));
+                };
+                Some(Sun {
+                    position,
+                    direct_normal_illuminance_lux: e,
+                })
+            }
+            Some(e) => {
+                return Err(input_error(
+                    py,
+                    format!("direct_normal_illuminance must be finite and >= 0 lux, got {e}"),
+                ))
+            }
+        };
+        let mut loaded = self.loaded.clone();
+        loaded.sky_description = format!(
+            "{} sky, zenith luminance {} cd/m², unobstructed horizontal illuminance {:.0} lux (set from Python)",
+            sky.model().name(),
+            sky.zenith_luminance_cd_m2(),
+            sky.horizontal_illuminance_lux()
+        );
+        loaded.daylight = Daylight::new(sky, sun);
+        Ok(Self::new(loaded, self.from_dict))
+    }
+
     /// The sky (a `skyband.sky` object).
     #[getter]
     fn sky(&self, py: Python<'_>) -> PyResult<Py<PyAny>> {
-        wrap_sky(py, self.loaded.scene.sky())
+        wrap_sky(py, self.loaded.daylight.sky())
     }
 
     /// The position of the sun of the `[sun]` table (or of the sky), if any.
     #[getter]
     fn sun(&self) -> Option<PySunPosition> {
         self.loaded
-            .scene
+            .daylight
             .sun()
             .map(|s| s.position)
-            .or_else(|| self.loaded.scene.sky().sun())
+            .or_else(|| self.loaded.daylight.sky().sun())
             .map(|inner| PySunPosition { inner })
     }
 
@@ -313,7 +380,7 @@ impl PyScene {
     #[getter]
     fn direct_normal_illuminance(&self) -> Option<f64> {
         self.loaded
-            .scene
+            .daylight
             .sun()
             .map(|s| s.direct_normal_illuminance_lux)
     }
@@ -328,14 +395,14 @@ impl PyScene {
     /// denominator of the daylight factor).
     #[getter]
     fn horizontal_illuminance(&self) -> f64 {
-        self.loaded.scene.sky().horizontal_illuminance_lux()
+        self.loaded.daylight.sky_horizontal_illuminance_lux()
     }
 
     /// Unobstructed horizontal illuminance from sky and sun, lux (what
     /// lights the ground).
     #[getter]
     fn global_horizontal_illuminance(&self) -> f64 {
-        self.loaded.scene.global_horizontal_illuminance_lux()
+        self.loaded.daylight.global_horizontal_illuminance_lux()
     }
 
     /// One line about the sky, as the CLI prints it.
@@ -396,7 +463,7 @@ impl PyScene {
     /// True when the scene computes light reflected between surfaces.
     #[getter]
     fn interreflection(&self) -> bool {
-        self.loaded.scene.settings().interreflection
+        self.loaded.settings.interreflection
     }
 
     /// The `[camera]` table as a dict (`position`, `look_at`, `up`, `fov`,

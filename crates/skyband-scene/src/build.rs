@@ -13,7 +13,7 @@ use skyband::geometry::{Aabb, Material, MaterialId, MaterialKind, Triangle};
 use skyband::scene::DEFAULT_GROUND_REFLECTANCE;
 use skyband::sky::{Normalisation, Sky, SkyModel};
 use skyband::sun::{Sun, SunPosition};
-use skyband::{Scene, SceneError, Settings};
+use skyband::{Daylight, Scene, SceneError, Settings};
 use toml::de::{DeTable, Deserializer};
 use toml::Spanned;
 
@@ -265,11 +265,9 @@ impl Ctx<'_> {
             .unwrap_or_default();
         let grids = self.grids(&f.grid)?;
 
-        let mut builder = Scene::builder(sky);
-        builder
-            .sun(sun.and_then(|(_, sun)| sun))
-            .ground_reflectance(ground_reflectance)
-            .settings(settings);
+        let daylight = Daylight::new(sky, sun.and_then(|(_, sun)| sun));
+        let mut builder = Scene::builder();
+        builder.ground_reflectance(ground_reflectance);
         let materials = self.materials(&f.materials)?;
         let mut ids = HashMap::new();
         let mut kinds = Vec::new();
@@ -325,8 +323,9 @@ impl Ctx<'_> {
             add(&mut origins, key.clone(), line, key, triangles);
         }
 
-        let scene = builder
-            .build()
+        let scene = settings
+            .validate()
+            .and_then(|()| builder.build())
             .map_err(|e| self.engine_error(e, &origins, f))?;
 
         let dropped = scene.dropped_degenerate();
@@ -345,7 +344,9 @@ impl Ctx<'_> {
         }
 
         Ok(LoadedScene {
-            scene,
+            scene: std::sync::Arc::new(scene),
+            daylight,
+            settings,
             camera,
             site,
             render,

@@ -76,17 +76,27 @@ mod locate;
 mod obj;
 mod schema;
 pub mod site;
+pub mod view;
 
 use std::path::{Path, PathBuf};
 
 pub use error::SceneFileError;
+pub use view::{
+    render_view, sun_description, RenderOptions, RenderView, ViewError, MAX_IMAGE_SIZE,
+};
 
 /// A scene file, read, checked and turned into an engine scene.
 #[derive(Clone, Debug)]
 pub struct LoadedScene {
-    /// The engine scene: geometry with its BVH, materials, sky, sun, ground
-    /// and settings.
-    pub scene: skyband::Scene,
+    /// The engine scene: geometry with its BVH, materials and the ground's
+    /// reflectance (shared: an annual run evaluates it under many skies).
+    pub scene: std::sync::Arc<skyband::Scene>,
+    /// The `[sky]` and `[sun]` (or `[site]`) tables: the daylight of the
+    /// file's instant.
+    pub daylight: skyband::Daylight,
+    /// The `[settings]` table (interreflection is solved by the caller,
+    /// [`skyband::Settings::solve_interreflection`], not on load).
+    pub settings: skyband::Settings,
     /// The `[camera]` table, if the file has one.
     pub camera: Option<CameraSpec>,
     /// The `[site]` table: place, time and the sun they give, if the file has one.
@@ -109,6 +119,29 @@ pub struct LoadedScene {
 
 /// A camera, from the `[camera]` table. Units: metres and degrees; world
 /// frame Z up, X east, Y north.
+impl LoadedScene {
+    /// The interreflection under the file's daylight, when its settings ask
+    /// for it: the explicit solve step (`progress(finished, total)`).
+    pub fn solve_interreflection(
+        &self,
+        progress: skyband::radiosity::Progress<'_>,
+    ) -> Option<skyband::radiosity::Radiosity> {
+        self.settings
+            .solve_interreflection(&self.scene, &self.daylight, progress)
+    }
+
+    /// An evaluator of the file's scene under its daylight with its band
+    /// settings and, when given, the interreflection solved for it.
+    pub fn evaluator<'a>(
+        &'a self,
+        radiosity: Option<&'a skyband::radiosity::Radiosity>,
+    ) -> skyband::Evaluator<'a> {
+        skyband::Evaluator::new(&self.scene, &self.daylight)
+            .with_bands(self.settings.bands)
+            .with_interreflection(radiosity)
+    }
+}
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CameraSpec {
     pub position: [f64; 3],

@@ -14,7 +14,7 @@ fn open_ground_scene_is_valid() {
     assert!(loaded.camera.is_none());
     assert!(loaded.warnings.is_empty(), "{:?}", loaded.warnings);
     assert_eq!(loaded.scene.ground_reflectance(), 0.2);
-    assert!((loaded.scene.sky().zenith_luminance_cd_m2() - 1000.0).abs() < 1e-9);
+    assert!((loaded.daylight.sky().zenith_luminance_cd_m2() - 1000.0).abs() < 1e-9);
     assert!(
         loaded.sky_description.contains("uniform"),
         "{}",
@@ -22,7 +22,9 @@ fn open_ground_scene_is_valid() {
     );
     assert_eq!(loaded.source.file_name().unwrap(), "room.toml");
     // The engine scene works: unobstructed horizontal illuminance is πLz.
-    let e = loaded.scene.illuminance(glam::DVec3::ZERO, glam::DVec3::Z);
+    let e = loaded
+        .evaluator(None)
+        .illuminance(glam::DVec3::ZERO, glam::DVec3::Z);
     assert!(
         (e.sky_lux - std::f64::consts::PI * 1000.0).abs() < 1e-6,
         "{e:?}"
@@ -36,7 +38,9 @@ fn a_closed_box_gets_no_sky_light() {
          [[box]]\nmin = [-1, -1, -1]\nmax = [1, 1, 2]\nmaterial = \"wall\"\n"
     );
     let loaded = load_ok(&text, &[]);
-    let e = loaded.scene.illuminance(glam::DVec3::ZERO, glam::DVec3::Z);
+    let e = loaded
+        .evaluator(None)
+        .illuminance(glam::DVec3::ZERO, glam::DVec3::Z);
     assert!(e.sky_lux.abs() < 1e-9, "{e:?}");
 }
 
@@ -118,13 +122,13 @@ projection = "perspective"
     assert_eq!(hole.kind, MaterialKind::Opening);
 
     assert_eq!(s.ground_reflectance(), 0.3);
-    let sun = s.sun().unwrap();
+    let sun = loaded.daylight.sun().unwrap();
     assert_eq!(sun.position.altitude_deg, 40.0);
     assert_eq!(sun.direct_normal_illuminance_lux, 80000.0);
-    assert!((s.sky().horizontal_illuminance_lux() - 10000.0).abs() < 1e-6);
-    assert_eq!(s.settings().bands.base_bands, 16);
-    assert_eq!(s.settings().bands.max_depth, 3);
-    assert!(!s.settings().interreflection);
+    assert!((loaded.daylight.sky().horizontal_illuminance_lux() - 10000.0).abs() < 1e-6);
+    assert_eq!(loaded.settings.bands.base_bands, 16);
+    assert_eq!(loaded.settings.bands.max_depth, 3);
+    assert!(!loaded.settings.interreflection);
     assert_eq!(
         loaded.camera,
         Some(CameraSpec {
@@ -296,9 +300,9 @@ fn sky_models_and_normalisations() {
         ),
     ] {
         let loaded = load_ok(&sky, &[]);
-        assert!(loaded.scene.sky().horizontal_illuminance_lux() > 0.0, "{sky}");
+        assert!(loaded.daylight.sky().horizontal_illuminance_lux() > 0.0, "{sky}");
         // A sun without direct_normal_illuminance sets the sky only.
-        assert!(loaded.scene.sun().is_none(), "{sky}");
+        assert!(loaded.daylight.sun().is_none(), "{sky}");
     }
     let loaded = load_ok(
         &format!("[sky]\nmodel = \"cie-general\"\ntype = 12\n{sun}"),

@@ -36,9 +36,9 @@ fn site_time_gives_the_spa_sun_for_sky_and_direct_light() {
     let a = site.sun.unwrap();
     assert!((a.zenith_deg - 50.111622).abs() < 5e-6);
     assert!((a.azimuth_deg - 194.340241).abs() < 5e-6);
-    let sun = loaded.scene.sun().unwrap();
+    let sun = loaded.daylight.sun().unwrap();
     assert_eq!(sun.position, a.position());
-    assert_eq!(loaded.scene.sky().sun(), Some(a.position()));
+    assert_eq!(loaded.daylight.sky().sun(), Some(a.position()));
     assert_eq!(sun.direct_normal_illuminance_lux, 70000.0);
 }
 
@@ -63,7 +63,7 @@ direct_normal_illuminance = "clear-sky"
     .unwrap();
     let t = loaded.site.as_ref().unwrap().time.as_ref().unwrap();
     assert_eq!((t.utc.hour, t.utc.minute), (17, 30));
-    let sun = loaded.scene.sun().unwrap();
+    let sun = loaded.daylight.sun().unwrap();
     let expected =
         skyband::sun::position::clear_sky_direct_normal_illuminance_lux(sun.position.altitude_deg);
     assert_eq!(sun.direct_normal_illuminance_lux, expected);

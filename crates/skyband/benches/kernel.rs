@@ -20,7 +20,6 @@ use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use glam::DVec3;
 use skyband::sky::{Normalisation, Sky, SkyModel};
 use skyband::sun::SunPosition;
-use skyband::Scene;
 
 fn overcast() -> Sky {
     Sky::new(
@@ -74,7 +73,7 @@ fn bench_room(c: &mut Criterion) {
         ),
     ];
     for (name, sky) in skies {
-        let mut b = Scene::builder(sky);
+        let mut b = common::lit(sky);
         common::room_5_11(&mut b, [1.0, 3.0, 1.0, 2.0]);
         let scene = b.build().unwrap();
         g.bench_function(name, |bench| {
@@ -91,7 +90,7 @@ fn bench_city(c: &mut Criterion) {
     let pts = city_points();
     g.throughput(Throughput::Elements(pts.len() as u64));
     for n in [9usize, 29, 91, 289] {
-        let mut b = Scene::builder(overcast());
+        let mut b = common::lit(overcast());
         common::block_city(&mut b, n);
         let scene = b.build().unwrap();
         let tris = scene.triangles().len();
@@ -102,7 +101,7 @@ fn bench_city(c: &mut Criterion) {
     g.finish();
 }
 
-/// Issue 4: a 96-point work-plane grid in a furnished room (282 triangles)
+/// A 96-point work-plane grid in a furnished room (282 triangles)
 /// with interreflection, including the radiosity solve (scene build), which
 /// is the bulk of it; target under 2 s on 2 cores.
 fn bench_interior(c: &mut Criterion) {
@@ -111,7 +110,7 @@ fn bench_interior(c: &mut Criterion) {
     g.measurement_time(Duration::from_secs(20));
     let pts = common::furnished_grid();
     let build = |interreflection: bool| {
-        let mut b = Scene::builder(overcast());
+        let mut b = common::lit(overcast());
         b.ground_reflectance(0.2);
         b.settings(skyband::Settings {
             interreflection,
@@ -138,9 +137,9 @@ fn bench_interior(c: &mut Criterion) {
 /// through a 24 × 16 grid of its camera's pixels), at the default band
 /// tolerance and at the one images use.
 fn bench_exterior(c: &mut Criterion) {
-    use skyband::bands::{diffuse_illuminance_banded, BandSettings};
+    use skyband::bands::BandSettings;
     use skyband::render::trace::{SurfaceKeys, Tracer};
-    let mut b = Scene::builder(
+    let mut b = common::lit(
         Sky::new(
             SkyModel::cie_overcast(),
             Normalisation::ZenithLuminance(6000.0),
@@ -152,8 +151,9 @@ fn bench_exterior(c: &mut Criterion) {
     common::fig8_exterior(&mut b);
     let scene = b.build().unwrap();
     let cam = common::fig8_camera(480, 320);
-    let keys = SurfaceKeys::new(&scene);
-    let tracer = Tracer::new(&scene, &keys);
+    let keys = SurfaceKeys::new(&scene.scene);
+    let evaluator = scene.evaluator();
+    let tracer = Tracer::new(&evaluator, &keys);
     let mut pts = Vec::new();
     for j in 0..16 {
         for i in 0..24 {
@@ -170,19 +170,15 @@ fn bench_exterior(c: &mut Criterion) {
     g.sample_size(10);
     g.measurement_time(Duration::from_secs(10));
     g.throughput(Throughput::Elements(pts.len() as u64));
-    for (name, tolerance) in [
-        ("default_tolerance", skyband::bands::REFINE_TOLERANCE),
-        ("image_tolerance", skyband::render::RENDER_BAND_TOLERANCE),
+    for (name, bands) in [
+        ("default_tolerance", BandSettings::default()),
+        ("image_tolerance", BandSettings::default().for_images()),
     ] {
-        let bands = BandSettings {
-            tolerance,
-            ..Default::default()
-        };
         g.bench_function(name, |bench| {
             bench.iter(|| {
                 use rayon::prelude::*;
                 pts.par_iter()
-                    .map(|&(p, n)| diffuse_illuminance_banded(&scene, p, n, bands).sky_lux)
+                    .map(|&(p, n)| scene.diffuse_with(p, n, bands).sky_lux)
                     .sum::<f64>()
             })
         });

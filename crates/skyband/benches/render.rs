@@ -25,7 +25,7 @@ use criterion::{criterion_group, criterion_main, Criterion, SamplingMode};
 use skyband::render::{render, Camera, RenderSettings};
 use skyband::sky::{Normalisation, Sky, SkyModel};
 use skyband::sun::{Sun, SunPosition};
-use skyband::{Scene, SceneBuilder};
+use skyband::SceneBuilder;
 
 /// The two skies of each exterior: overcast, and clear with its sun.
 fn skies() -> [(&'static str, Sky, Option<Sun>); 2] {
@@ -65,14 +65,21 @@ fn bench_exterior(
     g.warm_up_time(Duration::from_millis(1));
     g.measurement_time(Duration::from_secs(60));
     for (name, sky, sun) in skies() {
-        let mut b = Scene::builder(sky);
-        b.ground_reflectance(0.25).sun(sun);
+        let mut b = common::lit(sky);
+        b.ground_reflectance(0.25);
+        b.sun(sun);
         build(&mut b);
         let scene = b.build().expect("valid scene");
         assert_eq!(scene.triangles().len(), triangles);
         g.bench_function(name, |bench| {
             bench.iter(|| {
-                render(&scene, cam, &RenderSettings::default(), &|_, _| {}).expect("render")
+                render(
+                    &scene.evaluator(),
+                    cam,
+                    &RenderSettings::default(),
+                    &|_, _| {},
+                )
+                .expect("render")
             })
         });
     }

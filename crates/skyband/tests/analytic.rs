@@ -1,19 +1,20 @@
-//! The kernel against closed forms it did not produce (reference sheet §1, §6;
-//! design §6).
+//! The kernel against closed forms it did not produce (docs/formulas.md §1, §6, §11;
+//! docs/validation.md, "Closed forms").
 
 use std::f64::consts::PI;
 
 use glam::DVec3;
 use skyband::geometry::Material;
+
+mod common;
 use skyband::sky::{Normalisation, Sky, SkyModel};
-use skyband::Scene;
 
 fn sky(model: SkyModel) -> Sky {
     Sky::new(model, Normalisation::ZenithLuminance(1000.0), None).unwrap()
 }
 
-fn open_scene(model: SkyModel, ground: f64) -> Scene {
-    let mut b = Scene::builder(sky(model));
+fn open_scene(model: SkyModel, ground: f64) -> common::Lit {
+    let mut b = common::lit(sky(model));
     b.ground_reflectance(ground);
     b.build().unwrap()
 }
@@ -41,7 +42,7 @@ fn unobstructed_horizontal_illuminance() {
     assert!((e.daylight_factor - 100.0).abs() < 1e-5);
 }
 
-/// Reference sheet §1, table of E(β)/E_h (sky only, no ground light).
+/// docs/formulas.md §1.2, table of E(β)/E_h (sky only, no ground light).
 #[test]
 fn tilted_planes_match_the_sheet_table() {
     let betas = [
@@ -72,7 +73,7 @@ fn tilted_planes_match_the_sheet_table() {
     }
 }
 
-/// Ground light on a plane tilted β: ρ_g E_gh (1 − cos β)/2 (sheet §1, [PVLIB-GD]).
+/// Ground light on a plane tilted β: ρ_g E_gh (1 − cos β)/2 (docs/formulas.md §11, [PVLIB-GD]).
 #[test]
 fn ground_light_on_tilted_planes() {
     let rho = 0.3;
@@ -98,7 +99,7 @@ fn ground_light_on_tilted_planes() {
 /// elevation of the wall top, lost fraction = (1 − cos(90° − θ))/2 = (1 − sin θ)/2.
 #[test]
 fn infinite_wall_blocks_its_configuration_factor() {
-    let mut b = Scene::builder(sky(SkyModel::uniform()));
+    let mut b = common::lit(sky(SkyModel::uniform()));
     let wall = b.material(Material::opaque("wall", 0.0));
     let (d, h, w) = (2.0, 3.0, 1e5);
     let q = [

@@ -1,7 +1,7 @@
 //! CIE 171:2006 daylight test cases 5.9 and 5.11 (unglazed openings, all 16
 //! skies, every point) against the independently recomputed values of
-//! `data/cie171-daylight-recomputed.json` (a copy of the project's shared
-//! reference file; see reference sheet §7), with default settings.
+//! `data/cie171-daylight-recomputed.json` (the project's recomputed
+//! reference values; see docs/formulas.md §7), with default settings.
 //!
 //! Acceptance: within 1 % of the recomputed value or 0.02 percentage points,
 //! whichever is larger, at every point.
@@ -12,7 +12,7 @@ use glam::DVec3;
 use serde_json::Value;
 use skyband::sky::{Normalisation, Sky, SkyModel};
 use skyband::sun::SunPosition;
-use skyband::{Scene, SceneBuilder};
+use skyband::SceneBuilder;
 
 const SUN_ALTITUDE_DEG: f64 = 60.0;
 
@@ -45,7 +45,7 @@ fn check_case(
     let mut worst = (0.0, String::new());
     let mut report = String::new();
     for t in 1..=16u8 {
-        let mut b = Scene::builder(sky_of_type(t, sun));
+        let mut b = common::lit(sky_of_type(t, sun));
         b.ground_reflectance(ground);
         build(&mut b);
         let scene = b.build().unwrap();
@@ -93,8 +93,8 @@ fn case_5_9_roof_openings() {
 }
 
 /// Case 5.10: glazed roof openings (two Fresnel interfaces, n = 1.52,
-/// τ(0) = 0.88; the model of the recomputed reference, sheet §7). Issue 4
-/// asks for 2 %; the same acceptance as the unglazed cases holds.
+/// τ(0) = 0.88; the model of the recomputed reference, docs/formulas.md §10). A looser
+/// 2 % would do; the same acceptance as the unglazed cases holds.
 #[test]
 fn case_5_10_glazed_roof_openings() {
     for (opening, size) in [("1x1", 1.0), ("4x4", 4.0)] {

@@ -1,8 +1,8 @@
 //! Interreflection against references the code did not produce: the flux
-//! balance of a closed box (CIE 171:2006 case 5.8, reference sheet §7),
+//! balance of a closed box (CIE 171:2006 case 5.8, docs/formulas.md §7.4),
 //! closure and reciprocity of the kernel's form factors, convergence as
-//! patches shrink, and the split-flux average daylight factor (sheet §9) as a
-//! loose bound. Then the claim of issue 4 — default settings give work-plane
+//! patches shrink, and the split-flux average daylight factor (docs/formulas.md §9) as a
+//! loose bound. Then the target of docs/validation.md — default settings give work-plane
 //! daylight factors within 1 % of a much finer solution computed here — the
 //! same bits at any thread count, and dark insides of closed shells.
 
@@ -11,11 +11,11 @@ mod common;
 use std::f64::consts::PI;
 
 use glam::DVec3;
-use skyband::bands::{surface_samples, BandSettings, Scratch};
+use skyband::bands::BandSettings;
 use skyband::geometry::Material;
 use skyband::radiosity::Radiosity;
 use skyband::sky::{Normalisation, Sky, SkyModel};
-use skyband::{Scene, Settings};
+use skyband::Settings;
 
 fn overcast() -> Sky {
     Sky::new(
@@ -27,8 +27,8 @@ fn overcast() -> Sky {
 }
 
 /// A closed cube [0, s]³ of one reflectance.
-fn cube(s: f64, rho: f64) -> Scene {
-    let mut b = Scene::builder(overcast());
+fn cube(s: f64, rho: f64) -> common::Lit {
+    let mut b = common::lit(overcast());
     let m = b.material(Material::opaque("white", rho));
     for (lo, hi) in [
         (DVec3::new(0.0, 0.0, 0.0), DVec3::new(s, s, 0.0)),
@@ -62,7 +62,13 @@ fn closed_box_flux_balance() {
     };
     for (rho, want) in [(0.2, 26.0), (0.5, 104.0), (0.8, 417.0)] {
         let scene = cube(side, rho);
-        let rad = Radiosity::solve_with(&scene, 0.5, &direct);
+        let rad = Radiosity::solve_with(
+            &scene.scene,
+            &scene.daylight,
+            0.5,
+            BandSettings::default(),
+            &direct,
+        );
         let (m, e0) = (rad.exitance(), rad.direct());
         let (mut sum, mut area, mut direct_sum) = (0.0, 0.0, 0.0);
         for (p, node) in rad.nodes().iter().enumerate() {
@@ -102,7 +108,7 @@ fn closed_box_flux_balance() {
 #[test]
 fn form_factors_close_in_a_closed_room() {
     let scene = cube(4.0, 0.5);
-    let mut scratch = Scratch::default();
+    let evaluator = scene.evaluator();
     for (p, n) in [
         (DVec3::new(1.0, 2.0, 0.0), DVec3::Z),
         (DVec3::new(0.0, 1.3, 2.2), DVec3::X),
@@ -113,7 +119,7 @@ fn form_factors_close_in_a_closed_room() {
         ),
     ] {
         let mut samples = Vec::new();
-        surface_samples(&scene, p, n, &mut samples, &mut scratch);
+        evaluator.surface_samples(p, n, &mut samples);
         let total: f64 = samples.iter().map(|s| s.weight).sum();
         assert!((total - PI).abs() < 1e-6 * PI, "{p}: {total}");
     }
@@ -123,7 +129,7 @@ fn form_factors_close_in_a_closed_room() {
 /// factors from the kernel, tolerance from the patches' size over distance).
 #[test]
 fn form_factors_are_reciprocal() {
-    let mut b = Scene::builder(overcast());
+    let mut b = common::lit(overcast());
     let m = b.material(Material::opaque("grey", 0.5));
     // Two 0.2 × 0.2 m squares 3 m apart, tilted differently.
     let a_lo = DVec3::new(0.0, 0.0, 0.0);
@@ -135,10 +141,10 @@ fn form_factors_are_reciprocal() {
         m,
     );
     let scene = b.build().unwrap();
-    let mut scratch = Scratch::default();
-    let mut factor = |p: DVec3, n: DVec3, target: [u32; 2]| {
+    let evaluator = scene.evaluator();
+    let factor = |p: DVec3, n: DVec3, target: [u32; 2]| {
         let mut samples = Vec::new();
-        surface_samples(&scene, p, n, &mut samples, &mut scratch);
+        evaluator.surface_samples(p, n, &mut samples);
         samples
             .iter()
             .filter(|s| target.contains(&s.triangle))
@@ -160,8 +166,8 @@ fn form_factors_are_reciprocal() {
     assert!((f_ab - exact).abs() < 0.02 * exact, "{f_ab} vs {exact}");
 }
 
-fn room(rho: f64, patch: Option<f64>) -> Scene {
-    let mut b = Scene::builder(overcast());
+fn room(rho: f64, patch: Option<f64>) -> common::Lit {
+    let mut b = common::lit(overcast());
     b.ground_reflectance(0.2);
     b.settings(Settings {
         interreflection: true,
@@ -212,7 +218,7 @@ fn daylight_factors_converge_as_patches_shrink() {
     }
 }
 
-/// BRE average daylight factor (Crisp & Littlefair, reference sheet §9):
+/// BRE average daylight factor (Crisp & Littlefair, docs/formulas.md §9.1):
 /// ADF = T·A_w·θ·M / (A (1 − R²)), the mean over the room's surfaces; for the
 /// 4 × 4 × 3 m room with the 2 × 1 m unglazed window (T = 1), θ = 90°, M = 1,
 /// R = 0.5 (the window counted in A, as the formula asks, with R over the
@@ -250,8 +256,8 @@ fn mean_daylight_factor_is_near_the_average_daylight_factor_formula() {
 
 /// The furnished office of the issue-4 benchmark, with or without explicit
 /// patch size and band settings.
-fn office(patch: Option<f64>, bands: Option<BandSettings>) -> Scene {
-    let mut b = Scene::builder(overcast());
+fn office(patch: Option<f64>, bands: Option<BandSettings>) -> common::Lit {
+    let mut b = common::lit(overcast());
     b.ground_reflectance(0.2);
     b.settings(Settings {
         interreflection: true,
@@ -277,7 +283,7 @@ fn office_points() -> Vec<(DVec3, DVec3)> {
         .collect()
 }
 
-/// Issue 4: with default settings the work-plane daylight factors of the
+/// With default settings the work-plane daylight factors of the
 /// furnished office (an opening, grey surfaces, furniture) are converged to
 /// better than 1 % — against a solution with half the patch size, half again
 /// as many bands in the final gather and the form factors, and one more
@@ -288,7 +294,7 @@ fn default_daylight_factors_are_within_one_percent_of_a_much_finer_solution() {
     assert_eq!(pts.len(), 87);
     let t0 = std::time::Instant::now();
     let default = office(None, None);
-    let h = Radiosity::default_patch_size(&default);
+    let h = Radiosity::default_patch_size(&default.scene);
     let fine_bands = BandSettings {
         base_bands: 48,
         max_depth: 9,

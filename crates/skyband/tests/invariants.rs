@@ -1,4 +1,4 @@
-//! Invariants of the kernel (design §6) and checks against an independent
+//! Invariants of the kernel (docs/validation.md, "Invariants") and checks against an independent
 //! brute-force hemisphere quadrature written here.
 
 mod common;
@@ -6,11 +6,10 @@ mod common;
 use std::f64::consts::PI;
 
 use glam::{DMat3, DVec3};
-use skyband::bands::{diffuse_illuminance, diffuse_illuminance_banded, BandSettings};
 use skyband::geometry::Material;
 use skyband::sky::{Normalisation, Sky, SkyModel};
 use skyband::sun::{Sun, SunPosition};
-use skyband::{Scene, SceneBuilder, Settings};
+use skyband::{SceneBuilder, Settings};
 
 fn sky(model: SkyModel) -> Sky {
     Sky::new(model, Normalisation::ZenithLuminance(1000.0), None).unwrap()
@@ -51,10 +50,10 @@ fn general_skies_on_tilted_planes_match_brute_force() {
     for t in [3u8, 7, 12, 15] {
         let model = SkyModel::cie_general(t, sun).unwrap();
         let s = Sky::new(model, Normalisation::ZenithLuminance(1000.0), None).unwrap();
-        let mut b = Scene::builder(s.clone());
+        let mut b = common::lit(s.clone());
         b.ground_reflectance(0.25);
         let scene = b.build().unwrap();
-        let lg = scene.ground_luminance_cd_m2();
+        let lg = scene.evaluator().ground_luminance_cd_m2();
         for (tilt, az) in [(0.0, 0.0), (60.0, 200.0), (90.0, 135.0), (120.0, 10.0)] {
             let (tr, ar) = (f64::to_radians(tilt), f64::to_radians(az));
             let n = DVec3::new(ar.sin() * tr.sin(), ar.cos() * tr.sin(), tr.cos());
@@ -69,7 +68,7 @@ fn general_skies_on_tilted_planes_match_brute_force() {
 }
 
 fn rotated_room(b: &mut SceneBuilder, rot: DMat3, shift: DVec3) {
-    let mut tmp = Scene::builder(sky(SkyModel::uniform()));
+    let mut tmp = common::lit(sky(SkyModel::uniform()));
     common::room_5_11(&mut tmp, [1.0, 3.0, 1.0, 2.0]);
     let m = b.material(Material::opaque("black", 0.0));
     for t in tmp.build().unwrap().triangles() {
@@ -94,11 +93,11 @@ fn rotating_and_translating_scene_and_sky_together_changes_nothing() {
         )
         .unwrap()
     };
-    let mut a = Scene::builder(mk(sun));
+    let mut a = common::lit(mk(sun));
     a.ground_reflectance(0.3);
     rotated_room(&mut a, DMat3::IDENTITY, DVec3::ZERO);
     let a = a.build().unwrap();
-    let mut b = Scene::builder(mk(sun_r));
+    let mut b = common::lit(mk(sun_r));
     b.ground_reflectance(0.3);
     rotated_room(&mut b, rot, shift);
     let b = b.build().unwrap();
@@ -114,7 +113,7 @@ fn rotating_and_translating_scene_and_sky_together_changes_nothing() {
 
 #[test]
 fn a_closed_box_receives_no_sky() {
-    let mut b = Scene::builder(sky(SkyModel::cie_overcast()));
+    let mut b = common::lit(sky(SkyModel::cie_overcast()));
     b.ground_reflectance(0.3);
     common::room_5_11(&mut b, [0.0, 0.0, 0.0, 0.0]);
     let scene = b.build().unwrap();
@@ -144,11 +143,11 @@ fn no_point_gets_more_sky_than_unobstructed() {
     let sun = SunPosition::new(25.0, 220.0);
     let model = SkyModel::cie_general(11, sun).unwrap();
     let open = {
-        let mut b = Scene::builder(sky(model.clone()));
+        let mut b = common::lit(sky(model.clone()));
         b.ground_reflectance(0.2);
         b.build().unwrap()
     };
-    let mut b = Scene::builder(sky(model));
+    let mut b = common::lit(sky(model));
     b.ground_reflectance(0.2);
     obstacles(&mut b);
     let scene = b.build().unwrap();
@@ -177,7 +176,7 @@ fn no_point_gets_more_sky_than_unobstructed() {
 /// refinement reaches the exact value with the default bands.
 #[test]
 fn errors_fall_as_bands_and_depth_grow() {
-    // 5.11 point N under the uniform sky: exact 4.128 % (sheet §6), recomputed
+    // 5.11 point N under the uniform sky: exact 4.128 % (docs/formulas.md §6), recomputed
     // here from the closed form of the perpendicular factor.
     let f = |w: f64, h: f64| {
         let (x, y) = (w / 0.25, h / 0.25);
@@ -186,7 +185,7 @@ fn errors_fall_as_bands_and_depth_grow() {
     };
     let exact = 100.0 * 2.0 * (f(1.0, 2.0) - f(1.0, 1.0));
     let df = |bands: u32, depth: u32| {
-        let mut b = Scene::builder(sky(SkyModel::uniform()));
+        let mut b = common::lit(sky(SkyModel::uniform()));
         b.ground_reflectance(0.0);
         let mut st = Settings::default();
         st.bands.base_bands = bands;
@@ -218,7 +217,7 @@ fn errors_fall_as_bands_and_depth_grow() {
 
 #[test]
 fn sun_shadow_of_a_box_falls_where_the_geometry_says() {
-    let mut b = Scene::builder(sky(SkyModel::uniform()));
+    let mut b = common::lit(sky(SkyModel::uniform()));
     let m = b.material(Material::opaque("block", 0.5));
     // Box x, y ∈ [−1, 1], height 3; sun from the south at 45°: the shadow
     // reaches 3 m north of the box's north face (y from 1 to 4).
@@ -259,9 +258,9 @@ fn sun_shadow_of_a_box_falls_where_the_geometry_says() {
 
 /// The obstacle scene under a CIE general sky, with occlusion culling on or
 /// off in its settings.
-fn culling_scene(cull: bool) -> Scene {
+fn culling_scene(cull: bool) -> common::Lit {
     let sun = SunPosition::new(30.0, 200.0);
-    let mut b = Scene::builder(sky(SkyModel::cie_general(12, sun).unwrap()));
+    let mut b = common::lit(sky(SkyModel::cie_general(12, sun).unwrap()));
     b.ground_reflectance(0.2);
     obstacles(&mut b);
     let mut st = Settings::default();
@@ -300,26 +299,4 @@ fn occlusion_culling_changes_nothing_beyond_the_tolerance() {
         let diff = (a.sky_lux - b.sky_lux).abs();
         assert!(diff <= 1e-4 * eh, "{p}: {a:?} vs {b:?}");
     }
-}
-
-/// Band settings passed explicitly (as images and form factors do) are the
-/// ones used, occlusion culling included: the kernel with culling switched
-/// off that way gives the same bits as a scene whose settings switch it off.
-#[test]
-fn explicit_band_settings_switch_occlusion_culling() {
-    let (on, off) = (culling_scene(true), culling_scene(false));
-    let explicit_off = BandSettings {
-        occlusion_culling: false,
-        ..on.settings().bands
-    };
-    let mut differs = 0;
-    for (p, n) in culling_points() {
-        let want = diffuse_illuminance(&off, p, n);
-        let got = diffuse_illuminance_banded(&on, p, n, explicit_off);
-        assert_eq!(got, want, "{p}");
-        if diffuse_illuminance(&on, p, n) != want {
-            differs += 1;
-        }
-    }
-    assert!(differs > 0, "culling changes the refinement somewhere");
 }

@@ -1,5 +1,5 @@
 //! Sky components of rectangular openings against the exact configuration
-//! factors and CIE-overcast closed forms of reference sheet §6 (Howell B-3,
+//! factors and CIE-overcast closed forms of docs/formulas.md §6 (Howell B-3,
 //! Tregenza & Sharples 2.31/3.14/3.15 and the overcast forms derived there),
 //! evaluated here independently by superposition of corner rectangles.
 //!
@@ -15,9 +15,8 @@ use std::f64::consts::PI;
 use glam::DVec3;
 use skyband::geometry::Material;
 use skyband::sky::{Normalisation, Sky, SkyModel};
-use skyband::Scene;
 
-/// Perpendicular configuration factor (sheet §6): element at the origin,
+/// Perpendicular configuration factor (docs/formulas.md §6): element at the origin,
 /// rectangle W × H in the plane at distance D, one edge of length W in the
 /// element's plane, extending H along the normal, corner at the foot.
 fn f_perp(w: f64, h: f64, d: f64) -> f64 {
@@ -26,7 +25,7 @@ fn f_perp(w: f64, h: f64, d: f64) -> f64 {
     (x.atan() - (x / s).atan() / s) / (2.0 * PI)
 }
 
-/// CIE overcast sky component of the same corner rectangle (sheet §6).
+/// CIE overcast sky component of the same corner rectangle (docs/formulas.md §6).
 fn sc_overcast_vertical(w: f64, h: f64, d: f64) -> f64 {
     let r = (d * d + h * h + w * w).sqrt();
     3.0 / (7.0 * PI)
@@ -34,7 +33,7 @@ fn sc_overcast_vertical(w: f64, h: f64, d: f64) -> f64 {
             + (2.0 / 3.0) * ((w * h / (d * r)).atan() - d * h * w / ((d * d + h * h) * r)))
 }
 
-/// Parallel configuration factor (Howell B-3, sheet §6): rectangle a × b at
+/// Parallel configuration factor (Howell B-3, docs/formulas.md §6): rectangle a × b at
 /// height c, one corner above the element.
 fn f_par(a: f64, b: f64, c: f64) -> f64 {
     let (x, y) = (a / c, b / c);
@@ -75,8 +74,8 @@ fn sky(model: SkyModel) -> Sky {
 
 /// Closed box x ∈ [−3, 3], y ∈ [−3, d], z ∈ [0, 3] with an opening in the
 /// wall y = d over x ∈ [x0, x1], z ∈ [z0, z1]; the point is at the origin.
-fn window_scene(model: SkyModel, d: f64, hole: [f64; 4], depth_behind: f64) -> Scene {
-    let mut b = Scene::builder(sky(model));
+fn window_scene(model: SkyModel, d: f64, hole: [f64; 4], depth_behind: f64) -> common::Lit {
+    let mut b = common::lit(sky(model));
     b.ground_reflectance(0.0);
     let m = b.material(Material::opaque("black", 0.0));
     let (x0, x1, y0, z1) = (-3.0, 3.0, -depth_behind, 3.0);
@@ -100,7 +99,7 @@ fn assert_df(got: f64, want: f64, what: &str) {
 
 #[test]
 fn sheet_spot_values() {
-    // Sheet §6: vertical 2 × 1 m window, sill 1 m, floor point 0.25 m from the
+    // docs/formulas.md §6: vertical 2 × 1 m window, sill 1 m, floor point 0.25 m from the
     // glass (5.11 point N): uniform 4.128 %, overcast 5.037 %.
     let f = |w, h| f_perp(w, h, 0.25);
     let uni = 100.0 * superpose(&f, -1.0, 1.0, 1.0, 2.0);
@@ -152,7 +151,7 @@ fn low_openings_keep_the_accuracy() {
 
 #[test]
 fn roof_openings_match_closed_forms() {
-    // Sheet §6 spot values: 1 × 1 m opening at 3 m, floor point 0.25 m off
+    // docs/formulas.md §6 spot values: 1 × 1 m opening at 3 m, floor point 0.25 m off
     // centre: uniform 3.367 %, overcast 4.294 %; 4 × 4 m, point G: 26.795 %, 31.347 %.
     let spot = [
         (1.0, DVec3::new(2.0, 1.75, 0.0), 3.367, 4.294),
@@ -184,7 +183,7 @@ fn roof_openings_match_closed_forms() {
             (SkyModel::uniform(), ref_u),
             (SkyModel::cie_overcast(), ref_o),
         ] {
-            let mut b = Scene::builder(sky(model.clone()));
+            let mut b = common::lit(sky(model.clone()));
             common::room_5_9(&mut b, size);
             let got = b.build().unwrap().illuminance(p, DVec3::Z).daylight_factor;
             assert_df(got, want, &format!("{model:?} roof {size}"));

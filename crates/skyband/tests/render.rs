@@ -1,6 +1,6 @@
 //! Images against references the renderer did not produce: the camera
 //! against hand-computed projections, flat and tilted faces against the
-//! closed forms of reference sheet §1, a box's sun shadow against its
+//! closed forms of docs/formulas.md §1.2, a box's sun shadow against its
 //! geometry, the interpolation against exact evaluation at every sample,
 //! and the same bits at any thread count.
 
@@ -13,7 +13,7 @@ use skyband::geometry::Material;
 use skyband::render::{render, Camera, Projection, RenderSettings, Rendered};
 use skyband::sky::{Normalisation, Sky, SkyModel};
 use skyband::sun::{Sun, SunPosition};
-use skyband::{Scene, SceneBuilder};
+use skyband::SceneBuilder;
 
 fn no_progress() -> impl Fn(skyband::render::Stage, usize) + Sync {
     |_, _| {}
@@ -39,8 +39,8 @@ fn add_box(b: &mut SceneBuilder, lo: DVec3, hi: DVec3, m: u32) {
     }
 }
 
-fn run(scene: &Scene, camera: &Camera, settings: &RenderSettings) -> Rendered {
-    render(scene, camera, settings, &no_progress()).unwrap()
+fn run(scene: &common::Lit, camera: &Camera, settings: &RenderSettings) -> Rendered {
+    render(&scene.evaluator(), camera, settings, &no_progress()).unwrap()
 }
 
 #[test]
@@ -106,7 +106,7 @@ fn white_plane_under_uniform_sky_renders_as_rho_l() {
     // A horizontal plane sees the whole sky: E = πL, so it shows ρL.
     let l = 1234.0;
     let rho = 0.8;
-    let mut b = Scene::builder(uniform(l));
+    let mut b = common::lit(uniform(l));
     let m = b.material(Material::opaque("white", rho));
     let s = 1.0e4;
     b.triangle(
@@ -144,7 +144,7 @@ fn white_plane_under_uniform_sky_renders_as_rho_l() {
     }
 
     // The bare ground (ρ_g = 0.3) the same way.
-    let mut b = Scene::builder(uniform(l));
+    let mut b = common::lit(uniform(l));
     b.ground_reflectance(0.3);
     let scene = b.build().unwrap();
     let out = run(&scene, &cam, &RenderSettings::default());
@@ -156,13 +156,13 @@ fn white_plane_under_uniform_sky_renders_as_rho_l() {
 #[test]
 fn tilted_face_matches_the_closed_form() {
     // A plane tilted β = 30° facing south (normal (0, −sin β, cos β)) under
-    // the CIE overcast sky, with ground light: sheet §1
+    // the CIE overcast sky, with ground light: docs/formulas.md §1.2, §11
     // E = Lz [π(1 + cos β)/6 + 4((π − β) cos β + sin β)/9] + ρ_g E_gh (1 − cos β)/2.
     let lz = 2000.0;
     let rho_g = 0.2;
     let rho = 0.6;
     let beta = 30f64.to_radians();
-    let mut b = Scene::builder(overcast(lz));
+    let mut b = common::lit(overcast(lz));
     b.ground_reflectance(rho_g);
     let m = b.material(Material::opaque("face", rho));
     // Spans x ∈ [−500, 500] and rises from the ground northwards.
@@ -195,8 +195,8 @@ fn tilted_face_matches_the_closed_form() {
 
 /// A 2 × 2 × 4 m box under the sun from the south at 45°: its shadow on the
 /// ground covers x ∈ [0, 2], y ∈ [2, 6] (the top edge at 4 m casts 4 m).
-fn shadow_scene() -> Scene {
-    let mut b = Scene::builder(overcast(3000.0));
+fn shadow_scene() -> common::Lit {
+    let mut b = common::lit(overcast(3000.0));
     let m = b.material(Material::opaque("box", 0.5));
     add_box(&mut b, DVec3::ZERO, DVec3::new(2.0, 2.0, 4.0), m);
     b.sun(Some(Sun {
@@ -220,7 +220,7 @@ fn box_sun_shadow_falls_where_the_geometry_says() {
     )
     .unwrap();
     let out = run(&scene, &cam, &RenderSettings::default());
-    let rho_g = scene.ground_reflectance();
+    let rho_g = scene.scene.ground_reflectance();
     let sun_h = 60_000.0 * 45f64.to_radians().sin();
     let mut checked = 0;
     for y in 0..64 {
@@ -273,8 +273,8 @@ fn rms_relative(a: &Rendered, b: &Rendered) -> (f64, f64, usize) {
     ((se / n as f64).sqrt() / (sum / n as f64), max, n)
 }
 
-fn street_scene(sky: Sky, sun: Option<Sun>) -> Scene {
-    let mut b = Scene::builder(sky);
+fn street_scene(sky: Sky, sun: Option<Sun>) -> common::Lit {
+    let mut b = common::lit(sky);
     let m = b.material(Material::opaque("wall", 0.5));
     let n = b.material(Material::opaque("roof", 0.3));
     add_box(
@@ -392,7 +392,7 @@ fn same_bits_at_any_thread_count() {
 
 #[test]
 fn bad_settings_are_errors() {
-    let scene = Scene::builder(uniform(1000.0)).build().unwrap();
+    let scene = common::lit(uniform(1000.0)).build().unwrap();
     let cam = street_camera(4, 4);
     for s in [
         RenderSettings {
@@ -400,10 +400,10 @@ fn bad_settings_are_errors() {
             ..Default::default()
         },
         RenderSettings {
-            tolerance: f64::NAN,
+            interpolation_tolerance: f64::NAN,
             ..Default::default()
         },
     ] {
-        assert!(render(&scene, &cam, &s, &no_progress()).is_err());
+        assert!(render(&scene.evaluator(), &cam, &s, &no_progress()).is_err());
     }
 }

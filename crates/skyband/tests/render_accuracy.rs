@@ -3,7 +3,7 @@
 //! force over the hemisphere (stratified cosine-weighted directions, each
 //! traced against the triangles by a ray–triangle test written here), with
 //! the CIE overcast luminance written here too, the uniform ground below
-//! the horizon (ρ_g E_h / π, reference sheet §1) and surfaces black (no
+//! the horizon (ρ_g E_h / π, docs/formulas.md §11) and surfaces black (no
 //! interreflection). The renderer's pixels — band kernel, interpolation,
 //! anti-aliasing — must agree within 1 % RMS over building and ground.
 
@@ -15,7 +15,6 @@ use glam::DVec3;
 use skyband::geometry::Material;
 use skyband::render::{render, Camera, Projection, RenderSettings};
 use skyband::sky::{Normalisation, Sky, SkyModel};
-use skyband::Scene;
 
 const LZ: f64 = 5000.0;
 const RHO_GROUND: f64 = 0.25;
@@ -61,7 +60,7 @@ fn hit(tris: &[[DVec3; 3]], o: DVec3, d: DVec3) -> Option<(f64, usize)> {
     best
 }
 
-/// CIE traditional overcast sky, L = Lz (1 + 2 cos Z)/3 (sheet §1).
+/// CIE traditional overcast sky, L = Lz (1 + 2 cos Z)/3 (docs/formulas.md §1.1).
 fn overcast(d: DVec3) -> f64 {
     LZ * (1.0 + 2.0 * d.z) / 3.0
 }
@@ -98,7 +97,7 @@ fn overcast_exterior_within_one_percent_rms_of_brute_force() {
         None,
     )
     .unwrap();
-    let mut b = Scene::builder(sky);
+    let mut b = common::lit(sky);
     b.ground_reflectance(RHO_GROUND);
     let mut tris = Vec::new();
     let mut rho = Vec::new();
@@ -122,7 +121,13 @@ fn overcast_exterior_within_one_percent_rms_of_brute_force() {
         Projection::Perspective,
     )
     .unwrap();
-    let out = render(&scene, &cam, &RenderSettings::default(), &|_, _| {}).unwrap();
+    let out = render(
+        &scene.evaluator(),
+        &cam,
+        &RenderSettings::default(),
+        &|_, _| {},
+    )
+    .unwrap();
 
     // What each pixel centre sees (triangle index, or usize::MAX for the ground).
     const GROUND: usize = usize::MAX;

@@ -7,7 +7,7 @@
 
 /// Default daylight-factor band edges, percent (the paper's figure 10 shows
 /// belts; these are common design thresholds: 0.5 %, 1 % dim, 2 % and 5 %
-/// (BS 8206-2 "gloomy" / "well daylit", reference sheet §8), 3 %, 10 %).
+/// (BS 8206-2 "gloomy" / "well daylit", docs/formulas.md §8), 3 %, 10 %).
 pub const DEFAULT_DF_THRESHOLDS: [f64; 6] = [0.5, 1.0, 2.0, 3.0, 5.0, 10.0];
 
 /// Viridis at 0, 1/8, …, 1 (sRGB), from matplotlib's `_cm_listed.py`.

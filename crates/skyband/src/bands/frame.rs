@@ -1,4 +1,4 @@
-//! The band frame at a calculation point (design §1, "Frame and parametrisation").
+//! The band frame at a calculation point (docs/method.md, "Frame and parametrisation").
 //!
 //! X is a horizontal unit axis in the surface plane, `X = normalise(Z × N)`
 //! (any horizontal axis when the surface is horizontal), `Y = N × X`. The
@@ -57,7 +57,7 @@ impl Frame {
 
     /// Tilt δ_h ∈ [0, π] of the sample plane that contains the horizon:
     /// planes with δ < δ_h look at the sky, beyond it at the ground. For a
-    /// surface tilted β from horizontal, δ_h = π − β (reference sheet §0).
+    /// surface tilted β from horizontal, δ_h = π − β (docs/formulas.md §0).
     pub fn horizon_delta(&self) -> f64 {
         let beta = self.n.z.clamp(-1.0, 1.0).acos();
         std::f64::consts::PI - beta

@@ -1,8 +1,8 @@
 //! Integrals along a sample line and across bands.
 //!
 //! Along the line of plane δ the illuminance density is
-//! `∫ L(ω(α, δ)) sin²α dα` (design §1). For the uniform and CIE overcast skies
-//! it has a closed form (reference sheet §1, "Band-source integrals"); other
+//! `∫ L(ω(α, δ)) sin²α dα` (docs/method.md, "Frame and parametrisation"). For the uniform and CIE overcast skies
+//! it has a closed form (docs/formulas.md §1.3); other
 //! skies are integrated by Gauss–Legendre over pieces no longer than
 //! [`MAX_GL_PIECE_RAD`], split where the line passes closest to the sun so the
 //! circumsolar peak sits on a piece boundary.
@@ -111,7 +111,7 @@ impl<'a> LineIntegrator<'a> {
         match self.sky.model().closed_form() {
             Some(ClosedForm::Uniform) => lz * (sin2_integral(alpha1) - sin2_integral(alpha0)),
             Some(ClosedForm::Overcast) => {
-                // L = Lz (1 + 2 sin h)/3 with sin h = sin α (V·Z) (sheet §1).
+                // L = Lz (1 + 2 sin h)/3 with sin h = sin α (V·Z) (docs/formulas.md §1.3).
                 let vz = frame.v(delta).z.max(0.0);
                 lz / 3.0
                     * ((sin2_integral(alpha1) - sin2_integral(alpha0))

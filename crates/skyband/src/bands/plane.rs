@@ -22,21 +22,7 @@ const MIN_SEGMENT_SPAN: f64 = 1e-13;
 /// Shortest elementary interval that is resolved (pseudo angle).
 const MIN_INTERVAL: f64 = 1e-13;
 
-/// [`pseudo_alpha`] along +X (α = 0) and along −X (α = π).
-pub const PSEUDO_ALPHA_MIN: f64 = 0.0;
-pub const PSEUDO_ALPHA_MAX: f64 = 2.0;
-
-/// Monotone stand-in for α = atan2(b, a) ∈ [0, π] with b ≥ 0, free of
-/// trigonometry: 0 along +X, 1 along V, 2 along −X.
-#[inline]
-pub fn pseudo_alpha(a: f64, b: f64) -> f64 {
-    let d = a.abs() + b;
-    if d <= 0.0 {
-        0.0
-    } else {
-        1.0 - a / d
-    }
-}
+pub use crate::geometry::plane_query::{pseudo_alpha, PSEUDO_ALPHA_MAX, PSEUDO_ALPHA_MIN};
 
 /// A (not normalised) direction (a, b) whose pseudo angle is `p`.
 #[inline]

@@ -2,9 +2,10 @@
 //!
 //! Built once per scene by binned surface-area-heuristic splits
 //! (deterministic: the same triangles give the same tree). It answers
-//! ray queries here (shadow rays, primary rays) and exposes its nodes so the
-//! band kernel can traverse it with its own test, the range of sample-plane
-//! tilts a node's box covers (see [`crate::bands`]).
+//! ray queries (shadow rays, primary rays), box-overlap queries, and a
+//! front-to-back walk ([`Bvh::walk_front_to_back`]) with which the band
+//! kernel visits only the nodes whose range of sample-plane tilts
+//! ([`super::plane_query`]) can matter. Its nodes are private.
 
 use glam::DVec3;
 
@@ -46,6 +47,11 @@ impl Aabb {
             b.grow_point(v);
         }
         b
+    }
+
+    /// Distance from `p` to the nearest point of the box (0 inside).
+    pub fn distance_to(&self, p: DVec3) -> f64 {
+        (self.min - p).max(p - self.max).max(DVec3::ZERO).length()
     }
 
     pub fn half_area(&self) -> f64 {
@@ -133,8 +139,8 @@ impl Node {
 /// The hierarchy; node 0 is the root (absent for an empty scene).
 #[derive(Clone, Debug, Default)]
 pub struct Bvh {
-    pub nodes: Vec<Node>,
-    pub indices: Vec<u32>,
+    nodes: Vec<Node>,
+    indices: Vec<u32>,
 }
 
 /// The nearest hit of a ray.
@@ -323,6 +329,73 @@ impl Bvh {
         &self.indices[node.first as usize..(node.first + node.count) as usize]
     }
 
+    /// True when the BVH holds no triangle.
+    pub fn is_empty(&self) -> bool {
+        self.nodes.is_empty()
+    }
+
+    /// Walks the nodes nearest first (the nearer child of each node, by the
+    /// distance of its box from `origin`, is visited first). `visit.enter`
+    /// decides from a node's box and the state its parent passed down
+    /// whether to go on, and with which state; `visit.leaf` gets the
+    /// triangles of every leaf entered. `stack` is reusable memory.
+    pub fn walk_front_to_back<V: FrontToBack>(
+        &self,
+        origin: DVec3,
+        root: V::State,
+        visit: &mut V,
+        stack: &mut Vec<(u32, V::State)>,
+    ) {
+        stack.clear();
+        if self.nodes.is_empty() {
+            return;
+        }
+        stack.push((0, root));
+        while let Some((ni, state)) = stack.pop() {
+            let node = &self.nodes[ni as usize];
+            let Some(state) = visit.enter(&node.bounds, state) else {
+                continue;
+            };
+            if node.is_leaf() {
+                visit.leaf(self.leaf_triangles(node), state);
+                continue;
+            }
+            // The nearer child is popped first.
+            let (l, r) = (node.first, node.first + 1);
+            let near = |i: u32| self.nodes[i as usize].bounds.distance_to(origin);
+            if near(l) <= near(r) {
+                stack.push((r, state));
+                stack.push((l, state));
+            } else {
+                stack.push((l, state));
+                stack.push((r, state));
+            }
+        }
+    }
+
+    /// Calls `leaf` with the triangles of every leaf whose box overlaps the
+    /// box `[lo, hi]`, until it returns true.
+    pub fn for_each_overlapping(&self, lo: DVec3, hi: DVec3, mut leaf: impl FnMut(&[u32]) -> bool) {
+        if self.nodes.is_empty() {
+            return;
+        }
+        let mut stack = vec![0u32];
+        while let Some(ni) = stack.pop() {
+            let node = &self.nodes[ni as usize];
+            if node.bounds.max.cmplt(lo).any() || node.bounds.min.cmpgt(hi).any() {
+                continue;
+            }
+            if node.is_leaf() {
+                if leaf(self.leaf_triangles(node)) {
+                    return;
+                }
+            } else {
+                stack.push(node.first);
+                stack.push(node.first + 1);
+            }
+        }
+    }
+
     /// Nearest triangle hit by the ray `origin + t·dir`, 0 < t < `t_max`.
     pub fn closest_hit(
         &self,
@@ -348,34 +421,6 @@ impl Bvh {
             false
         });
         best
-    }
-
-    /// True when an opaque triangle blocks the ray within `t_max` (glass and
-    /// openings do not block).
-    pub fn occluded(
-        &self,
-        triangles: &[Triangle],
-        materials: &[Material],
-        origin: DVec3,
-        dir: DVec3,
-        t_max: f64,
-    ) -> bool {
-        let mut limit = t_max;
-        let mut blocked = false;
-        self.walk_ray(origin, dir, &mut limit, |i, limit| {
-            let tri = &triangles[i as usize];
-            if !matches!(materials[tri.material as usize].kind, MaterialKind::Opaque) {
-                return false;
-            }
-            if let Some((t, _, _)) = intersect_triangle(tri, origin, dir) {
-                if t < *limit {
-                    blocked = true;
-                    return true;
-                }
-            }
-            false
-        });
-        blocked
     }
 
     /// Fraction of light that passes along the ray within `t_max`: 0 when an
@@ -466,6 +511,16 @@ impl Bvh {
             }
         }
     }
+}
+
+/// What a front-to-back walk ([`Bvh::walk_front_to_back`]) does at each node.
+pub trait FrontToBack {
+    /// What a node passes down to its children.
+    type State: Copy;
+    /// Whether to enter the node of box `bounds`, and with which state.
+    fn enter(&mut self, bounds: &Aabb, state: Self::State) -> Option<Self::State>;
+    /// The triangles of a leaf that was entered.
+    fn leaf(&mut self, triangles: &[u32], state: Self::State);
 }
 
 #[cfg(test)]

@@ -1,9 +1,9 @@
-//! Angular transmittance of clear glazing (reference sheet §7).
+//! Angular transmittance of clear glazing (docs/formulas.md §10).
 //!
 //! A pane is two Fresnel interfaces of refractive index n = 1.52 with bulk
 //! absorption between them and incoherent inter-reflections; the absorption
 //! is set so that the normal-incidence transmittance equals the material's
-//! `transmittance`. For τ(0) = 0.88 this gives the sheet's table:
+//! `transmittance`. For τ(0) = 0.88 this gives the table of docs/formulas.md §10:
 //! 0.8800 (0°), 0.8755 (30°), 0.8599 (45°), 0.7999 (60°), 0.5774 (75°), 0.2189 (85°).
 //!
 //! ```toml
@@ -12,7 +12,7 @@
 //! transmittance = 0.88    # at normal incidence
 //! ```
 
-/// Refractive index of soda-lime glass (reference sheet §7, CIE 171 5.10 model).
+/// Refractive index of soda-lime glass (docs/formulas.md §10, the CIE 171 5.10 model).
 pub const GLASS_REFRACTIVE_INDEX: f64 = 1.52;
 
 /// The largest normal transmittance a non-absorbing pane can have,
@@ -86,7 +86,7 @@ impl Glazing {
 mod tests {
     use super::*;
 
-    /// Reference sheet §7, clear glass with τ(0°) = 0.88.
+    /// docs/formulas.md §10, clear glass with τ(0°) = 0.88.
     #[test]
     fn matches_the_sheet_table() {
         let g = Glazing::with_normal_transmittance(0.88);

@@ -57,8 +57,4 @@ impl Material {
         // Rec. ITU-R BT.709 luminance weights.
         0.2126 * r + 0.7152 * g + 0.0722 * b
     }
-
-    pub fn blocks_light(&self) -> bool {
-        matches!(self.kind, MaterialKind::Opaque)
-    }
 }

@@ -1,5 +1,6 @@
-//! Scene geometry: triangles with materials, and the BVH that answers both
-//! ray queries (shadow rays, primary rays) and sample-plane queries (which
+//! Scene geometry: triangles with materials, and the BVH that answers ray
+//! queries (shadow rays, primary rays) and, through a front-to-back walk
+//! with the ranges of [`plane_query`], sample-plane queries (which nodes and
 //! triangles a plane tilted by δ about the point's X axis can cut).
 //!
 //! Surfaces are two-sided and winding is ignored (as in Radiance). Openings
@@ -17,7 +18,8 @@ pub mod bvh;
 pub mod glazing;
 pub mod material;
 pub mod mesh;
+pub mod plane_query;
 
-pub use bvh::{Aabb, Bvh, Node, RayHit};
+pub use bvh::{Aabb, Bvh, FrontToBack, Node, RayHit};
 pub use material::{Material, MaterialId, MaterialKind};
 pub use mesh::{Triangle, TriangleMesh};

@@ -1,9 +1,9 @@
-//! Interreflection between surfaces (design §1, "Interreflection").
+//! Interreflection between surfaces (docs/method.md, "Interreflection").
 //!
 //! Surfaces are cut into elements ([`patches`]) on which the exitance is a
 //! continuous piecewise quadratic, with one value per node and side
 //! (surfaces are two-sided). The form factors come from the same band
-//! kernel: at a node, [`crate::bands::surface_samples`] lists the surface
+//! kernel: at a node, [`crate::Evaluator::surface_samples`] lists the surface
 //! points seen with their quadrature weights, which are spread over the
 //! nodes whose shape functions are non-zero there. The system
 //! `M = ρ (E₀ + F M / π)` — E₀ the direct illuminance from sky, ground and
@@ -24,6 +24,10 @@
 //! closed shells (a cabinet, a desk leg) get no daylight and are not
 //! computed ([`closed`]).
 //!
+//! The solve is an explicit step for one daylight ([`Radiosity::solve`],
+//! or [`crate::Settings::solve_interreflection`]), with progress; the
+//! result is passed to [`crate::Evaluator::with_interreflection`].
+//!
 //! Results are the same bits at any thread count: every kernel run and its
 //! row are computed on their own, collected in order, and the solve is
 //! sequential.
@@ -37,13 +41,14 @@
 pub mod closed;
 pub mod patches;
 pub mod proximity;
+pub mod transport;
 
 use glam::DVec3;
 use rayon::prelude::*;
 
-use crate::bands::{surface_samples_with, BandSettings, Scratch, SurfaceLuminance, SurfaceSample};
+use crate::bands::{BandSettings, SkyView, SurfaceLuminance, SurfaceSample};
 use crate::geometry::MaterialKind;
-use crate::Scene;
+use crate::{Daylight, Evaluator, Scene};
 use patches::{Elements, Node, Sizing, CONSTANT_BIT};
 
 /// Gauss–Seidel stops when no exitance changes by more than this fraction
@@ -56,13 +61,6 @@ pub const SOLVER_MAX_SWEEPS: usize = 10_000;
 /// office, where it keeps the work-plane daylight factors within 1 % of the
 /// converged values (`tests/interreflection.rs`).
 pub const DEFAULT_PATCH_FRACTION_OF_DIAGONAL: f64 = 0.1;
-/// The kernel runs that give form factors and direct light use this
-/// fraction of the scene's base bands (12 of the default 32) ...
-const FORM_FACTOR_BAND_FRACTION: f64 = 0.375;
-/// ... and this many fewer bisections (2 of the default 8). They carry the
-/// interreflected part only; finer settings change the work-plane daylight
-/// factors of the furnished office by less than 0.2 %.
-const FORM_FACTOR_DEPTH_REDUCTION: u32 = 6;
 /// Most base cells along a side of an element.
 const MAX_DIVISIONS: u32 = 64;
 /// Most times a base cell is split in four.
@@ -99,11 +97,24 @@ pub struct Radiosity {
 
 /// One row of the form-factor matrix: (node side, weight) with
 /// `E_i = Σ weight · M_j / π`.
-type Row = Vec<(u32, f64)>;
+pub type Row = Vec<(u32, f64)>;
+
+/// Progress of a solve: `(kernel runs finished, kernel runs in all)`,
+/// called from worker threads.
+pub type Progress<'a> = &'a (dyn Fn(usize, usize) + Sync);
+
+/// Where the direct light of a solve comes from.
+struct Lighting<'a> {
+    daylight: &'a Daylight,
+    /// The direct illuminance from the kernel's (see [`Radiosity::solve_with`]).
+    direct: &'a (dyn Fn(DVec3, DVec3, f64) -> f64 + Sync),
+    /// The light comes from outside, so the insides of closed shells are
+    /// dark and need not be computed.
+    closed_shells_dark: bool,
+}
 
 /// Per-thread buffers of the form-factor rows.
-struct RowWork {
-    scratch: Scratch,
+pub(crate) struct RowWork {
     samples: Vec<SurfaceSample>,
     /// Shape-weighted sample sums per leaf cell side, and per constant side.
     cell_acc: Vec<[f64; 9]>,
@@ -113,6 +124,20 @@ struct RowWork {
     /// Row entries per node side.
     acc: Vec<f64>,
     touched: Vec<u32>,
+}
+
+impl RowWork {
+    fn new(n_cells: usize, n_points: usize, unknowns: usize) -> Self {
+        RowWork {
+            samples: Vec::new(),
+            cell_acc: vec![[0.0; 9]; 2 * n_cells],
+            const_acc: vec![0.0; 2 * n_points],
+            touched_cells: Vec::new(),
+            touched_consts: Vec::new(),
+            acc: vec![0.0; unknowns],
+            touched: Vec::new(),
+        }
+    }
 }
 
 impl Radiosity {
@@ -129,102 +154,64 @@ impl Radiosity {
         ((hi - lo).length() * DEFAULT_PATCH_FRACTION_OF_DIAGONAL).max(1e-3)
     }
 
-    /// Solves the interreflection of `scene` with direct light from its sky,
-    /// ground and sun.
-    pub fn solve(scene: &Scene, patch_size_m: f64) -> Radiosity {
-        Self::solve_lit(scene, patch_size_m, &|_, _, parts_lux| parts_lux, true)
+    /// Solves the interreflection of `scene` under `daylight` (direct light
+    /// from its sky, ground and sun), with elements of `patch_size_m` and
+    /// the form-factor preset of `bands` ([`BandSettings::for_form_factors`]).
+    /// `progress(finished, total)` reports kernel runs (one per node side)
+    /// from worker threads.
+    pub fn solve(
+        scene: &Scene,
+        daylight: &Daylight,
+        patch_size_m: f64,
+        bands: BandSettings,
+        progress: Progress<'_>,
+    ) -> Radiosity {
+        let lit = Lighting {
+            daylight,
+            direct: &|_, _, parts_lux| parts_lux,
+            closed_shells_dark: true,
+        };
+        Self::solve_lit(scene, patch_size_m, bands, &lit, progress)
     }
 
     /// Solves with the direct illuminance given by `direct(point, normal,
-    /// kernel_lux)`, where `kernel_lux` is what sky, ground and sun give there
-    /// (used by tests to light a room by a point source instead; the insides
-    /// of closed shells are then computed too).
+    /// kernel_lux)`, where `kernel_lux` is what the sky, ground and sun of
+    /// `daylight` give there (used by tests to light a room by a point
+    /// source instead; the insides of closed shells are then computed too).
     pub fn solve_with(
         scene: &Scene,
+        daylight: &Daylight,
         patch_size_m: f64,
+        bands: BandSettings,
         direct: &(dyn Fn(DVec3, DVec3, f64) -> f64 + Sync),
     ) -> Radiosity {
-        Self::solve_lit(scene, patch_size_m, direct, false)
+        let lit = Lighting {
+            daylight,
+            direct,
+            closed_shells_dark: false,
+        };
+        Self::solve_lit(scene, patch_size_m, bands, &lit, &|_, _| {})
     }
 
-    /// The band settings of the form-factor runs, from the scene's.
-    pub fn form_factor_bands(scene: &Scene) -> BandSettings {
-        let bands = scene.settings().bands;
-        BandSettings {
-            base_bands: ((bands.base_bands as f64 * FORM_FACTOR_BAND_FRACTION).ceil() as u32)
-                .max(1),
-            max_depth: bands.max_depth.saturating_sub(FORM_FACTOR_DEPTH_REDUCTION),
-            ..bands
-        }
-    }
-
-    /// With `daylight`, the insides of closed shells are known to be dark
-    /// (the light comes from outside) and are not computed.
     fn solve_lit(
         scene: &Scene,
         patch_size_m: f64,
-        direct: &(dyn Fn(DVec3, DVec3, f64) -> f64 + Sync),
-        daylight: bool,
+        bands: BandSettings,
+        lit: &Lighting<'_>,
+        progress: Progress<'_>,
     ) -> Radiosity {
-        let tris = scene.triangles();
-        let materials = scene.materials();
-        let opaque: Vec<bool> = tris
-            .iter()
-            .map(|t| matches!(materials[t.material as usize].kind, MaterialKind::Opaque))
-            .collect();
-        let inside = if daylight {
-            closed::inside_sides(tris, &opaque)
-        } else {
-            vec![None; tris.len()]
-        };
-        let sizing = Sizing {
-            patch_size_m,
-            max_level: MAX_REFINEMENT,
-            constant_area_fraction: CONSTANT_AREA_FRACTION,
-            max_cells: MAX_DIVISIONS,
-        };
-        let mut elements = Elements::new(tris, &opaque, &inside, sizing);
-        Self::refine(scene, &mut elements);
-        elements.finish();
-        let mut rad = Radiosity {
-            elements,
-            crosses: tris.iter().map(|t| t.cross()).collect(),
-            ..Default::default()
-        };
-        let unknowns = 2 * rad.elements.nodes.len();
-        let form_factor_bands = Self::form_factor_bands(scene);
-        let (n_cells, n_points) = (rad.elements.cells.len(), rad.elements.points.len());
-        let rows: Vec<(f64, Row)> = (0..unknowns)
-            .into_par_iter()
-            .map_init(
-                || RowWork {
-                    scratch: Scratch::default(),
-                    samples: Vec::new(),
-                    cell_acc: vec![[0.0; 9]; 2 * n_cells],
-                    const_acc: vec![0.0; 2 * n_points],
-                    touched_cells: Vec::new(),
-                    touched_consts: Vec::new(),
-                    acc: vec![0.0; unknowns],
-                    touched: Vec::new(),
-                },
-                |w, r| rad.row(scene, r, form_factor_bands, direct, w),
-            )
-            .collect();
+        let mut rad = Self::elements_of(scene, patch_size_m, lit.closed_shells_dark);
+        let evaluator = Evaluator::new(scene, lit.daylight).with_bands(bands.for_form_factors());
+        let rows: Vec<(f64, Row)> = rad.map_rows(progress, |rad, r, w| {
+            rad.row(&evaluator, r, lit.direct, w, None)
+        });
         rad.kernel_runs = rows
             .iter()
             .filter(|r| r.0 != 0.0 || !r.1.is_empty())
             .count();
         rad.direct = rows.iter().map(|r| r.0).collect();
-        let rho: Vec<f64> = rad
-            .elements
-            .nodes
-            .iter()
-            .flat_map(|node| {
-                let t = &tris[node.triangle as usize];
-                let rho = materials[t.material as usize].reflectance_luminous();
-                [rho, rho]
-            })
-            .collect();
+        let unknowns = rows.len();
+        let rho = rad.reflectances(scene);
         // Gauss–Seidel on M = ρ (E₀ + Σ F M / π).
         let mut m: Vec<f64> = (0..unknowns).map(|i| rho[i] * rad.direct[i]).collect();
         let inv_pi = 1.0 / std::f64::consts::PI;
@@ -247,6 +234,73 @@ impl Radiosity {
         }
         rad.exitance = m;
         rad
+    }
+
+    /// The elements of `scene` (cells sized by `patch_size_m`, refined where
+    /// other surfaces come close), with nothing solved yet.
+    fn elements_of(scene: &Scene, patch_size_m: f64, closed_shells_dark: bool) -> Radiosity {
+        let tris = scene.triangles();
+        let materials = scene.materials();
+        let opaque: Vec<bool> = tris
+            .iter()
+            .map(|t| matches!(materials[t.material as usize].kind, MaterialKind::Opaque))
+            .collect();
+        let inside = if closed_shells_dark {
+            closed::inside_sides(tris, &opaque)
+        } else {
+            vec![None; tris.len()]
+        };
+        let sizing = Sizing {
+            patch_size_m,
+            max_level: MAX_REFINEMENT,
+            constant_area_fraction: CONSTANT_AREA_FRACTION,
+            max_cells: MAX_DIVISIONS,
+        };
+        let mut elements = Elements::new(tris, &opaque, &inside, sizing);
+        Self::refine(scene, &mut elements);
+        elements.finish();
+        Radiosity {
+            elements,
+            crosses: tris.iter().map(|t| t.cross()).collect(),
+            ..Default::default()
+        }
+    }
+
+    /// Luminous reflectance per node side.
+    fn reflectances(&self, scene: &Scene) -> Vec<f64> {
+        let (tris, materials) = (scene.triangles(), scene.materials());
+        self.elements
+            .nodes
+            .iter()
+            .flat_map(|node| {
+                let t = &tris[node.triangle as usize];
+                let rho = materials[t.material as usize].reflectance_luminous();
+                [rho, rho]
+            })
+            .collect()
+    }
+
+    /// `f(self, node side, work)` for every node side, in parallel, in order.
+    fn map_rows<T: Send>(
+        &self,
+        progress: Progress<'_>,
+        f: impl Fn(&Self, usize, &mut RowWork) -> T + Sync,
+    ) -> Vec<T> {
+        let unknowns = 2 * self.elements.nodes.len();
+        let (n_cells, n_points) = (self.elements.cells.len(), self.elements.points.len());
+        let done = std::sync::atomic::AtomicUsize::new(0);
+        (0..unknowns)
+            .into_par_iter()
+            .map_init(
+                || RowWork::new(n_cells, n_points, unknowns),
+                |w, r| {
+                    let out = f(self, r, w);
+                    let finished = 1 + done.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                    progress(finished, unknowns);
+                    out
+                },
+            )
+            .collect()
     }
 
     /// Splits cells, level by level, while another surface's outline comes
@@ -301,11 +355,11 @@ impl Radiosity {
     /// Direct light and form-factor row of node side `r`.
     fn row(
         &self,
-        scene: &Scene,
+        evaluator: &Evaluator<'_>,
         r: usize,
-        bands: BandSettings,
         direct: &(dyn Fn(DVec3, DVec3, f64) -> f64 + Sync),
         w: &mut RowWork,
+        open: Option<&mut SkyView>,
     ) -> (f64, Row) {
         let node = &self.elements.nodes[r / 2];
         if node.inside == Some((r % 2) as u8) {
@@ -319,12 +373,34 @@ impl Radiosity {
                 -node.normal
             },
         );
-        w.samples.clear();
-        let parts = surface_samples_with(scene, c, n, bands, &mut w.samples, &mut w.scratch);
-        let kernel = parts.sky_lux + parts.ground_lux + scene.direct_sun_lux(c, n);
+        let mut samples = std::mem::take(&mut w.samples);
+        samples.clear();
+        let parts = match open {
+            Some(view) => evaluator.record(c, n, &mut samples, view),
+            None => evaluator.surface_samples(c, n, &mut samples),
+        };
+        let kernel = parts.sky_lux + parts.ground_lux + evaluator.direct_sun_lux(c, n);
         let e0 = direct(c, n, kernel);
+        let row = self.gather(&samples, w);
+        w.samples = samples;
+        (e0, row)
+    }
+
+    /// The node point and the normal of side `r` (index 2·node + side).
+    fn node_side(&self, r: usize) -> (DVec3, DVec3) {
+        let node = &self.elements.nodes[r / 2];
+        let n = if r.is_multiple_of(2) {
+            node.normal
+        } else {
+            -node.normal
+        };
+        (node.point, n)
+    }
+
+    /// The weights over node sides of surface samples: `E = Σ weight · M_j / π`.
+    fn gather(&self, samples: &[SurfaceSample], w: &mut RowWork) -> Row {
         // Samples → shape-weighted sums per leaf cell (and constant) side ...
-        for s in &w.samples {
+        for s in samples {
             let Some((leaf, shape)) = self.elements.shape_at(s.triangle as usize, s.point) else {
                 continue;
             };
@@ -380,7 +456,7 @@ impl Radiosity {
             .filter(|e| e.1 != 0.0)
             .collect();
         w.touched.clear();
-        (e0, row)
+        row
     }
 
     /// The side (canonical numbering) of scene triangle `tri` seen along

@@ -150,11 +150,7 @@ pub fn neighbours_within(
     radius: f64,
     min_width: f64,
 ) -> (bool, bool) {
-    let bvh = scene.bvh();
     let (mut touching, mut near) = (false, false);
-    if bvh.nodes.is_empty() {
-        return (touching, near);
-    }
     let tris: &[Triangle] = scene.triangles();
     let materials = scene.materials();
     let lo = cell[0].min(cell[1]).min(cell[2]) - DVec3::splat(radius);
@@ -162,18 +158,8 @@ pub fn neighbours_within(
     let origin = cell[0];
     // Off the plane by more than this counts as in front (metres).
     let eps = 1e-7;
-    let mut stack = vec![0u32];
-    while let Some(ni) = stack.pop() {
-        let node = &bvh.nodes[ni as usize];
-        if node.bounds.max.cmplt(lo).any() || node.bounds.min.cmpgt(hi).any() {
-            continue;
-        }
-        if !node.is_leaf() {
-            stack.push(node.first);
-            stack.push(node.first + 1);
-            continue;
-        }
-        for &ti in bvh.leaf_triangles(node) {
+    scene.bvh().for_each_overlapping(lo, hi, |leaf| {
+        for &ti in leaf {
             let t = &tris[ti as usize];
             if own.contains(&ti)
                 || !matches!(materials[t.material as usize].kind, MaterialKind::Opaque)
@@ -209,11 +195,12 @@ pub fn neighbours_within(
                     touching = true;
                 } else {
                     near = true;
-                    return (touching, near);
+                    return true;
                 }
             }
         }
-    }
+        false
+    });
     (touching, near)
 }
 

@@ -7,7 +7,7 @@
 //! * a surface (a triangle, or the ground: an infinite plane at z = 0 with
 //!   the scene's ground reflectance) shows `ρ/π · (E_diffuse + E_sun)`, with
 //!   the normal turned towards the camera; `E_sun` is exact per sample (a
-//!   shadow ray), `E_diffuse` is `Scene::illuminance(p, n).sky_lux` (sky,
+//!   shadow ray), `E_diffuse` is `Evaluator::illuminance(p, n).sky_lux` (sky,
 //!   ground and whatever else the engine adds there, such as
 //!   interreflection), exact at chosen nodes and interpolated elsewhere
 //!   under an error test ([`interpolate`]);
@@ -37,13 +37,10 @@ pub mod sky_view;
 pub mod tonemap;
 pub mod trace;
 
-use std::sync::atomic::{AtomicUsize, Ordering};
-
 use glam::DVec3;
 use rayon::prelude::*;
 
-use crate::bands::{diffuse_illuminance_banded, BandSettings};
-use crate::Scene;
+use crate::Evaluator;
 pub use camera::{Camera, CameraError, Projection};
 pub use film::Image;
 use interpolate::{Diffuse, SubsampleRun, FLOOR_FRACTION};
@@ -57,17 +54,8 @@ pub const DEFAULT_SAMPLES: u32 = 4;
 pub const MAX_SAMPLES: u32 = 16;
 /// Default relative tolerance of the interpolation test; with it the
 /// rendered luminance stays within 1 % RMS of exact evaluation (see the
-/// tests and benchmark notes).
-pub const DEFAULT_TOLERANCE: f64 = 0.01;
-
-/// Band refinement tolerance of the kernel evaluations of an image
-/// ([`BandSettings::tolerance`]). Measured at all 115,857 surface pixels of
-/// the 480 × 320 fig8 exterior (overcast) against 3 × 10⁻³: 0.055 % RMS
-/// (0.08 % of pixels beyond 0.5 %), and the image through the interpolation
-/// stays at 0.39 % RMS from the kernel at every pixel with the same number
-/// of nodes, for 19 % less kernel time. The default, 10⁻⁵, is set for
-/// 0.001 pp daylight factors and needs about 2.5× the sample planes.
-pub const RENDER_BAND_TOLERANCE: f64 = 1e-2;
+/// tests; docs/benchmarks.md, "Images").
+pub const DEFAULT_INTERPOLATION_TOLERANCE: f64 = 0.01;
 
 /// Render settings; the defaults need no tuning.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -75,7 +63,7 @@ pub struct RenderSettings {
     /// Anti-aliasing samples per axis in edge pixels (1 = centre only).
     pub samples: u32,
     /// Relative tolerance of the interpolation's error test.
-    pub tolerance: f64,
+    pub interpolation_tolerance: f64,
     /// Evaluate the kernel at every sample instead of interpolating (slow;
     /// the reference the interpolation is tested against).
     pub exact: bool,
@@ -85,7 +73,7 @@ impl Default for RenderSettings {
     fn default() -> Self {
         Self {
             samples: DEFAULT_SAMPLES,
-            tolerance: DEFAULT_TOLERANCE,
+            interpolation_tolerance: DEFAULT_INTERPOLATION_TOLERANCE,
             exact: false,
         }
     }
@@ -144,9 +132,11 @@ pub enum Stage {
     Illuminance,
 }
 
-/// Renders the view of `camera`.
+/// Renders the view of `camera` as `evaluator` sees the scene (its
+/// daylight and interreflection; the kernel runs with the image preset of
+/// its band settings, [`crate::bands::BandSettings::for_images`]).
 pub fn render(
-    scene: &Scene,
+    evaluator: &Evaluator<'_>,
     camera: &Camera,
     settings: &RenderSettings,
     progress: Progress<'_>,
@@ -154,24 +144,80 @@ pub fn render(
     if settings.samples == 0 || settings.samples > MAX_SAMPLES {
         return Err(RenderError::Samples(settings.samples));
     }
-    if !(settings.tolerance > 0.0 && settings.tolerance.is_finite()) {
-        return Err(RenderError::Tolerance(settings.tolerance));
+    let tolerance = settings.interpolation_tolerance;
+    if !(tolerance > 0.0 && tolerance.is_finite()) {
+        return Err(RenderError::Tolerance(tolerance));
     }
+    let scene = evaluator.scene();
     let keys = SurfaceKeys::new(scene);
-    let tracer = Tracer::new(scene, &keys);
-    let (w, h) = (camera.width, camera.height);
-    let n_pix = w as usize * h as usize;
-
+    let tracer = Tracer::new(evaluator, &keys);
     let trace_at = |x: f64, y: f64| -> Sample {
         match camera.ray(x, y) {
             Some(d) => tracer.trace(camera.position, d),
             None => nothing(),
         }
     };
+    let centers = trace_centers(camera, &trace_at, progress);
+    let edge = edge_pixels(camera, &centers, settings.samples);
+    let (subsamples, runs) = trace_subsamples(camera, &edge, settings.samples, &trace_at);
 
-    /// Pixels per parallel work item of the tracing passes.
-    const ROW_CHUNK: usize = 256;
-    let centers: Vec<Sample> = (0..n_pix)
+    let eh_sky = evaluator.daylight().sky_horizontal_illuminance_lux();
+    let diffuse = Diffuse {
+        camera,
+        keys: &keys,
+        centers: &centers,
+        subsamples: &subsamples,
+        runs: &runs,
+        tolerance,
+        floor_lux: FLOOR_FRACTION * eh_sky,
+    };
+    let pixels = evaluator.with_bands(evaluator.bands().for_images());
+    let eval = |p: DVec3, nrm: DVec3| {
+        let d = pixels.diffuse(p, nrm);
+        d.sky_lux + d.ground_lux + d.surface_lux
+    };
+    let report = |k: usize| progress(Stage::Illuminance, k);
+    let (e_center, e_sub, istats) = if settings.exact {
+        diffuse.exact(&eval, &report)
+    } else {
+        diffuse.interpolated(&eval, &report)
+    };
+    let film = Film {
+        width: camera.width,
+        height: camera.height,
+        df_per_lux: 100.0 / eh_sky,
+    };
+    let (image, surface_fraction, daylight_factor_percent) =
+        film.develop(&centers, &e_center, &subsamples, &runs, &e_sub);
+    Ok(Rendered {
+        image,
+        surface_fraction,
+        daylight_factor_percent,
+        stats: RenderStats {
+            pixels: centers.len(),
+            antialiased_pixels: edge.len(),
+            samples: centers.len() + subsamples.len(),
+            evaluations: istats.evaluations,
+            orphan_evaluations: istats.orphans,
+        },
+    })
+}
+
+/// Pixels per parallel work item of the tracing passes.
+const ROW_CHUNK: usize = 256;
+
+/// A sample at an image position (pixels).
+type PlacedSample = ((f64, f64), Sample);
+
+/// The sample at every pixel's centre.
+fn trace_centers(
+    camera: &Camera,
+    trace_at: &(dyn Fn(f64, f64) -> Sample + Sync),
+    progress: Progress<'_>,
+) -> Vec<Sample> {
+    let w = camera.width;
+    let n_pix = w as usize * camera.height as usize;
+    (0..n_pix)
         .into_par_iter()
         .with_min_len(ROW_CHUNK)
         .map(|i| {
@@ -181,35 +227,47 @@ pub fn render(
             }
             s
         })
-        .collect();
+        .collect()
+}
 
-    // Edge pixels: another key or sun state than a neighbour.
+/// Edge pixels: another surface key or sun state than a neighbour (none
+/// when `n`, the samples per axis, is 1).
+fn edge_pixels(camera: &Camera, centers: &[Sample], n: u32) -> Vec<usize> {
+    if n <= 1 {
+        return Vec::new();
+    }
+    let (w, h) = (camera.width as i64, camera.height as i64);
     let state = |s: &Sample| (s.key, s.sun_lux > 0.0);
-    let n = settings.samples;
-    let edge: Vec<usize> = if n > 1 {
-        (0..n_pix)
-            .into_par_iter()
-            .filter(|&i| {
-                let (x, y) = ((i as u32 % w) as i64, (i as u32 / w) as i64);
-                let me = state(&centers[i]);
-                (-1..=1).any(|dy| {
-                    (-1..=1).any(|dx| {
-                        let (nx, ny) = (x + dx, y + dy);
-                        nx >= 0
-                            && ny >= 0
-                            && nx < w as i64
-                            && ny < h as i64
-                            && state(&centers[(ny * w as i64 + nx) as usize]) != me
-                    })
+    (0..centers.len())
+        .into_par_iter()
+        .filter(|&i| {
+            let (x, y) = (i as i64 % w, i as i64 / w);
+            let me = state(&centers[i]);
+            (-1..=1).any(|dy| {
+                (-1..=1).any(|dx| {
+                    let (nx, ny) = (x + dx, y + dy);
+                    nx >= 0
+                        && ny >= 0
+                        && nx < w
+                        && ny < h
+                        && state(&centers[(ny * w + nx) as usize]) != me
                 })
             })
-            .collect()
-    } else {
-        Vec::new()
-    };
+        })
+        .collect()
+}
 
+/// The `n × n` jittered samples of every edge pixel, and which of them
+/// belong to which pixel.
+fn trace_subsamples(
+    camera: &Camera,
+    edge: &[usize],
+    n: u32,
+    trace_at: &(dyn Fn(f64, f64) -> Sample + Sync),
+) -> (Vec<PlacedSample>, Vec<SubsampleRun>) {
+    let w = camera.width;
     let per = (n * n) as usize;
-    let subsamples: Vec<((f64, f64), Sample)> = edge
+    let subsamples: Vec<PlacedSample> = edge
         .par_iter()
         .flat_map_iter(|&i| {
             let (x, y) = (i as u32 % w, i as u32 / w);
@@ -222,7 +280,7 @@ pub fn render(
             })
         })
         .collect();
-    let runs: Vec<SubsampleRun> = edge
+    let runs = edge
         .iter()
         .enumerate()
         .map(|(j, &pixel)| SubsampleRun {
@@ -231,87 +289,68 @@ pub fn render(
             end: (j + 1) * per,
         })
         .collect();
+    (subsamples, runs)
+}
 
-    let diffuse = Diffuse {
-        camera,
-        keys: &keys,
-        centers: &centers,
-        subsamples: &subsamples,
-        runs: &runs,
-        tolerance: settings.tolerance,
-        floor_lux: FLOOR_FRACTION * scene.sky().horizontal_illuminance_lux(),
-    };
-    let bands = BandSettings {
-        tolerance: RENDER_BAND_TOLERANCE,
-        ..scene.settings().bands
-    };
-    let eval = |p: DVec3, nrm: DVec3| {
-        let d = diffuse_illuminance_banded(scene, p, nrm, bands);
-        d.sky_lux + d.ground_lux + d.surface_lux
-    };
-    let done = AtomicUsize::new(0);
-    let report = |k: usize| {
-        done.fetch_add(k, Ordering::Relaxed);
-        progress(Stage::Illuminance, k);
-    };
-    let (e_center, e_sub, istats) = if settings.exact {
-        diffuse.exact(&eval, &report)
-    } else {
-        diffuse.interpolated(&eval, &report)
-    };
+/// Turns samples and their diffuse illuminance into pixels.
+struct Film {
+    width: u32,
+    height: u32,
+    df_per_lux: f64,
+}
 
-    let mut image = Image::new(w, h);
-    let mut surface_fraction = vec![0.0f32; n_pix];
-    let mut daylight_factor_percent = vec![f32::NAN; n_pix];
-    let df_per_lux = 100.0 / scene.sky().horizontal_illuminance_lux();
-    for (i, s) in centers.iter().enumerate() {
-        let l = s.luminance(e_center[i]);
-        image.pixels[i] = [l[0] as f32, l[1] as f32, l[2] as f32];
-        if s.is_surface() {
-            surface_fraction[i] = 1.0;
-            daylight_factor_percent[i] = (e_center[i] * df_per_lux) as f32;
-        }
-    }
-    for run in &runs {
-        let mut acc = [0.0f64; 3];
-        let mut surf = 0usize;
-        let mut e_surf = 0.0;
-        for k in run.start..run.end {
-            let s = &subsamples[k].1;
-            let l = s.luminance(e_sub[k]);
-            for c in 0..3 {
-                acc[c] += l[c];
-            }
+impl Film {
+    /// The image, each pixel's surface fraction and its daylight factor.
+    fn develop(
+        &self,
+        centers: &[Sample],
+        e_center: &[f64],
+        subsamples: &[PlacedSample],
+        runs: &[SubsampleRun],
+        e_sub: &[f64],
+    ) -> (Image, Vec<f32>, Vec<f32>) {
+        let n_pix = centers.len();
+        let mut image = Image::new(self.width, self.height);
+        let mut surface_fraction = vec![0.0f32; n_pix];
+        let mut daylight_factor_percent = vec![f32::NAN; n_pix];
+        for (i, s) in centers.iter().enumerate() {
+            let l = s.luminance(e_center[i]);
+            image.pixels[i] = [l[0] as f32, l[1] as f32, l[2] as f32];
             if s.is_surface() {
-                surf += 1;
-                e_surf += e_sub[k];
+                surface_fraction[i] = 1.0;
+                daylight_factor_percent[i] = (e_center[i] * self.df_per_lux) as f32;
             }
         }
-        daylight_factor_percent[run.pixel] = if surf > 0 {
-            (e_surf / surf as f64 * df_per_lux) as f32
-        } else {
-            f32::NAN
-        };
-        let m = (run.end - run.start) as f64;
-        image.pixels[run.pixel] = [
-            (acc[0] / m) as f32,
-            (acc[1] / m) as f32,
-            (acc[2] / m) as f32,
-        ];
-        surface_fraction[run.pixel] = (surf as f64 / m) as f32;
+        for run in runs {
+            let mut acc = [0.0f64; 3];
+            let mut surf = 0usize;
+            let mut e_surf = 0.0;
+            for k in run.start..run.end {
+                let s = &subsamples[k].1;
+                let l = s.luminance(e_sub[k]);
+                for c in 0..3 {
+                    acc[c] += l[c];
+                }
+                if s.is_surface() {
+                    surf += 1;
+                    e_surf += e_sub[k];
+                }
+            }
+            daylight_factor_percent[run.pixel] = if surf > 0 {
+                (e_surf / surf as f64 * self.df_per_lux) as f32
+            } else {
+                f32::NAN
+            };
+            let m = (run.end - run.start) as f64;
+            image.pixels[run.pixel] = [
+                (acc[0] / m) as f32,
+                (acc[1] / m) as f32,
+                (acc[2] / m) as f32,
+            ];
+            surface_fraction[run.pixel] = (surf as f64 / m) as f32;
+        }
+        (image, surface_fraction, daylight_factor_percent)
     }
-    Ok(Rendered {
-        image,
-        surface_fraction,
-        daylight_factor_percent,
-        stats: RenderStats {
-            pixels: n_pix,
-            antialiased_pixels: edge.len(),
-            samples: n_pix + subsamples.len(),
-            evaluations: istats.evaluations,
-            orphan_evaluations: istats.orphans,
-        },
-    })
 }
 
 fn nothing() -> Sample {

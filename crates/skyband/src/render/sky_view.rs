@@ -19,7 +19,7 @@ use rayon::prelude::*;
 
 use super::camera::{Camera, Projection};
 use super::film::Image;
-use crate::Scene;
+use crate::Daylight;
 
 /// Samples per axis in each pixel (the sky is smooth; this is for the rim).
 const SKY_SAMPLES: u32 = 2;
@@ -36,8 +36,8 @@ pub struct SkyView {
     pub sun_at: Option<(f64, f64)>,
 }
 
-/// The whole sky of `scene` on a `size` × `size` fisheye.
-pub fn sky_view(scene: &Scene, size: u32) -> SkyView {
+/// The whole sky of `daylight` on a `size` × `size` fisheye.
+pub fn sky_view(daylight: &Daylight, size: u32) -> SkyView {
     let camera = Camera::new(
         DVec3::ZERO,
         DVec3::Z,
@@ -59,17 +59,17 @@ pub fn sky_view(scene: &Scene, size: u32) -> SkyView {
                 let sx = x as f64 + ((k % n) as f64 + 0.5) / n as f64;
                 let sy = y as f64 + ((k / n) as f64 + 0.5) / n as f64;
                 if let Some(d) = camera.ray(sx, sy) {
-                    acc += scene.sky().luminance_cd_m2(d.normalize());
+                    acc += daylight.sky().luminance_cd_m2(d.normalize());
                 }
             }
             let l = (acc / (n * n) as f64) as f32;
             [l, l, l]
         })
         .collect();
-    let sun = scene
+    let sun = daylight
         .sky()
         .sun()
-        .or_else(|| scene.sun().map(|s| s.position));
+        .or_else(|| daylight.sun().map(|s| s.position));
     let sun_at = sun
         .filter(|s| s.altitude_deg > 0.0)
         .and_then(|s| camera.project(s.direction()));

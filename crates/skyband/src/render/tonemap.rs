@@ -44,6 +44,28 @@ pub enum Exposure {
     Fixed(f64),
 }
 
+/// The word that asks for [`Exposure::Auto`].
+pub const AUTO_EXPOSURE_WORD: &str = "auto";
+/// What an exposure may be, for messages.
+pub const EXPOSURE_EXPECTED: &str = "\"auto\" or a factor k > 0 in 1/(cd/m²)";
+
+impl Exposure {
+    /// A fixed exposure `k`, which must be positive and finite.
+    pub fn fixed(k: f64) -> Option<Exposure> {
+        (k > 0.0 && k.is_finite()).then_some(Exposure::Fixed(k))
+    }
+
+    /// `"auto"` or a number k > 0 (surrounding white space ignored): the
+    /// one rule of the command line, the scene file and Python.
+    pub fn parse(text: &str) -> Option<Exposure> {
+        let text = text.trim();
+        if text == AUTO_EXPOSURE_WORD {
+            return Some(Exposure::Auto);
+        }
+        text.parse::<f64>().ok().and_then(Exposure::fixed)
+    }
+}
+
 /// The exposure `k` (1/(cd/m²)) for `image`; `surface` says which pixels
 /// show surfaces (fraction of their samples, as from the renderer), or
 /// `None` to use all pixels.

@@ -22,7 +22,7 @@ use std::collections::HashMap;
 use glam::DVec3;
 
 use crate::geometry::MaterialKind;
-use crate::Scene;
+use crate::{Evaluator, Scene};
 
 /// Nothing (outside a fisheye's circle, below the horizon under ground).
 pub const KEY_NONE: u32 = 0;
@@ -36,7 +36,7 @@ pub const KEY_GROUND: u32 = 3;
 pub const KEY_FIRST_PLANE: u32 = 4;
 
 /// Angular radius of the sun's disc, degrees (0.533° diameter; Radiance
-/// gendaymtx / gendaylit, reference sheet §3.3).
+/// gendaymtx / gendaylit, docs/formulas.md §3.3).
 pub const SUN_RADIUS_DEG: f64 = 0.2665;
 /// Most glass layers a primary ray passes through before it gives up.
 const MAX_GLASS_LAYERS: usize = 8;
@@ -151,7 +151,7 @@ impl Sample {
 
 /// Traces primary rays through a scene.
 pub struct Tracer<'a> {
-    pub scene: &'a Scene,
+    pub evaluator: &'a Evaluator<'a>,
     pub keys: &'a SurfaceKeys,
     sun_dir: Option<DVec3>,
     sun_luminance: f64,
@@ -160,9 +160,9 @@ pub struct Tracer<'a> {
 }
 
 impl<'a> Tracer<'a> {
-    pub fn new(scene: &'a Scene, keys: &'a SurfaceKeys) -> Self {
+    pub fn new(evaluator: &'a Evaluator<'a>, keys: &'a SurfaceKeys) -> Self {
         let cos_sun_radius = SUN_RADIUS_DEG.to_radians().cos();
-        let (sun_dir, sun_luminance) = match scene.sun() {
+        let (sun_dir, sun_luminance) = match evaluator.daylight().sun() {
             Some(s) if s.position.altitude_deg > 0.0 && s.direct_normal_illuminance_lux > 0.0 => {
                 let omega = 2.0 * std::f64::consts::PI * (1.0 - cos_sun_radius);
                 (
@@ -173,12 +173,12 @@ impl<'a> Tracer<'a> {
             _ => (None, 0.0),
         };
         Self {
-            scene,
+            evaluator,
             keys,
             sun_dir,
             sun_luminance,
             cos_sun_radius,
-            ground_luminance: scene.ground_luminance_cd_m2(),
+            ground_luminance: evaluator.ground_luminance_cd_m2(),
         }
     }
 
@@ -186,7 +186,7 @@ impl<'a> Tracer<'a> {
     /// (unit), and whether that is the sun.
     #[inline]
     pub fn sky(&self, dir: DVec3) -> (f64, bool) {
-        let mut l = self.scene.sky().luminance_cd_m2(dir);
+        let mut l = self.evaluator.daylight().sky().luminance_cd_m2(dir);
         let mut sun = false;
         if let Some(s) = self.sun_dir {
             if dir.dot(s) >= self.cos_sun_radius {
@@ -199,7 +199,7 @@ impl<'a> Tracer<'a> {
 
     /// What the ray `origin + t·dir` sees; `dir` need not be unit length.
     pub fn trace(&self, origin: DVec3, dir: DVec3) -> Sample {
-        let scene = self.scene;
+        let scene = self.evaluator.scene();
         let len = dir.length();
         let unit = dir / len;
         let mut through = [1.0f64; 3];
@@ -226,7 +226,7 @@ impl<'a> Tracer<'a> {
                     reflectance: [scene.ground_reflectance(); 3],
                     through,
                     emitted,
-                    sun_lux: scene.direct_sun_lux(p, DVec3::Z),
+                    sun_lux: self.evaluator.direct_sun_lux(p, DVec3::Z),
                 };
             }
             let Some(h) = hit else {
@@ -265,7 +265,7 @@ impl<'a> Tracer<'a> {
                     // traced further), then on through the pane.
                     let mirror = unit - n * (2.0 * unit.dot(n));
                     let env = if mirror.z > 0.0 {
-                        self.scene.sky().luminance_cd_m2(mirror)
+                        self.evaluator.daylight().sky().luminance_cd_m2(mirror)
                     } else {
                         self.ground_luminance
                     };
@@ -284,7 +284,7 @@ impl<'a> Tracer<'a> {
                         reflectance: material.reflectance_rgb,
                         through,
                         emitted,
-                        sun_lux: scene.direct_sun_lux(p, n),
+                        sun_lux: self.evaluator.direct_sun_lux(p, n),
                     };
                 }
             }

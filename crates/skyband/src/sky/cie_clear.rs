@@ -1,5 +1,5 @@
 //! The CIE 1973 clear sky (Kittler 1967; gensky `±s`; the seed paper's eq. 6),
-//! in its corrected form (design §2 errata, reference sheet §2.1 [EPLUS-DF,
+//! in its corrected form (docs/method.md, "Errata of the paper"; docs/formulas.md §2.1 [EPLUS-DF,
 //! SKYBR, GENSKY]):
 //!
 //!   L/Lz = f(χ) φ(Z) / ( f(Zs) φ(0) ),
@@ -19,7 +19,7 @@
 //! ```
 //!
 //! Horizon: φ → 1 as cos Z → 0⁺. Radiance's skybright.cal switches to φ = 1
-//! for cos Z < 0.01 (sheet §2.1 \[SKYBR\]); we use the formula itself, whose
+//! for cos Z < 0.01 (docs/formulas.md §2.1 \[SKYBR\]); we use the formula itself, whose
 //! limit is 1, i.e. the continuous version: the two differ by at most
 //! e^(−32) ≈ 1.3·10⁻¹⁴ relative, so nothing is lost in agreement with
 //! Radiance and no step is introduced.
@@ -32,15 +32,15 @@ use glam::DVec3;
 use super::cie_general::{GradationIndicatrix, SunRelative};
 use crate::sun::SunPosition;
 
-/// Constant term of the indicatrix, 0.91 (sheet §2.1 \[EPLUS-DF, GENSKY\]).
+/// Constant term of the indicatrix, 0.91 (docs/formulas.md §2.1 \[EPLUS-DF, GENSKY\]).
 pub const INDICATRIX_CONSTANT: f64 = 0.91;
-/// Coefficient of the circumsolar term 10 exp(−3χ) (sheet §2.1).
+/// Coefficient of the circumsolar term 10 exp(−3χ) (docs/formulas.md §2.1).
 pub const CIRCUMSOLAR_COEFF: f64 = 10.0;
-/// Exponent rate of the circumsolar term, −3 per radian (sheet §2.1).
+/// Exponent rate of the circumsolar term, −3 per radian (docs/formulas.md §2.1).
 pub const CIRCUMSOLAR_RATE: f64 = -3.0;
-/// Coefficient of the aureole term 0.45 cos²χ (sheet §2.1, design §2).
+/// Coefficient of the aureole term 0.45 cos²χ (docs/formulas.md §2.1; docs/method.md, "Errata of the paper").
 pub const AUREOLE_COEFF: f64 = 0.45;
-/// Gradation exponent: φ(Z) = 1 − exp(−0.32 / cos Z) (sheet §2.1, design §2).
+/// Gradation exponent: φ(Z) = 1 − exp(−0.32 / cos Z) (docs/formulas.md §2.1; docs/method.md, "Errata of the paper").
 pub const GRADATION_EXPONENT: f64 = -0.32;
 
 /// The clear sky's [`GradationIndicatrix`]: a = −1, b = −0.32, f₀ = 0.91,
@@ -88,7 +88,7 @@ mod tests {
     use super::*;
     use crate::sky::{Normalisation, Sky, SkyModel};
 
-    /// The formula of sheet §2.1 written out independently of the code above.
+    /// The formula of docs/formulas.md §2.1 written out independently of the code above.
     fn clear_formula(z: f64, az: f64, zs: f64, azs: f64) -> f64 {
         let cos_chi = zs.cos() * z.cos() + zs.sin() * z.sin() * (az - azs).cos();
         let chi = cos_chi.clamp(-1.0, 1.0).acos();
@@ -126,7 +126,7 @@ mod tests {
 
     #[test]
     fn phi_of_zero_is_0_27385() {
-        // φ(0) = 1 − e^−0.32 = 0.27385 (sheet §2.1).
+        // φ(0) = 1 − e^−0.32 = 0.27385 (docs/formulas.md §2.1).
         assert!((CLEAR_SKY_SHAPE.gradation(1.0) - 0.27385).abs() < 5e-6);
         assert_eq!(CLEAR_SKY_SHAPE.gradation(0.0), 1.0);
     }
@@ -175,7 +175,7 @@ mod tests {
 
     #[test]
     fn gensky_normsc_check_at_45_degrees() {
-        // Sheet §4: gensky's normsc(45°) = 2.766521 approximates
+        // docs/formulas.md §4.2: gensky's normsc(45°) = 2.766521 approximates
         // ∫ f φ cos Z dω, whose exact value is 2.76549. Hence
         // Eh/Lz = 2.76549 / (f(Zs) φ(0)) with Zs = 45°.
         let sun = SunPosition::new(45.0, 0.0);
@@ -199,7 +199,7 @@ mod tests {
     #[test]
     fn gensky_normsc_polynomial_is_within_its_stated_error() {
         // normsc(αs) = Σ cᵢ xⁱ, x = (αs − π/4)/(π/4), approximates ∫ f φ cos Z dω
-        // to −0.15 … +0.25 % for αs = 5…87° (sheet §4 [GENSKY]).
+        // to −0.15 … +0.25 % for αs = 5…87° (docs/formulas.md §4.2 [GENSKY]).
         const NORMSC_CLEAR: [f64; 5] = [2.766521, 0.547665, -0.369832, 0.009237, 0.059229];
         for alt in [5.0, 15.0, 30.0, 45.0, 60.0, 75.0, 87.0] {
             let a = f64::to_radians(alt);
@@ -220,7 +220,7 @@ mod tests {
 
     #[test]
     fn close_to_iso_type_12() {
-        // Type 12 differs only in 0.91018 vs 0.91 (sheet §2.1).
+        // Type 12 differs only in 0.91018 vs 0.91 (docs/formulas.md §2.1).
         let sun = SunPosition::new(45.0, 0.0);
         let clear = SkyModel::cie_clear(sun).horizontal_factor();
         let t12 = SkyModel::cie_general(12, sun).unwrap().horizontal_factor();

@@ -2,7 +2,7 @@
 //! relative luminance distributions from overcast to turbid clear, each a
 //! product of a *gradation* φ(Z) (how luminance changes from the horizon to
 //! the zenith) and an *indicatrix* f(χ) (how it changes with the angular
-//! distance χ from the sun), reference sheet §2.2:
+//! distance χ from the sun), docs/formulas.md §2.2:
 //!
 //!   φ(Z) = 1 + a exp(b / cos Z),
 //!   f(χ) = 1 + c [exp(d χ) − exp(d π/2)] + e cos²χ,
@@ -17,7 +17,7 @@
 //! azimuth = 180.0
 //! ```
 //!
-//! The parameters a…e are the table of sheet §2.2, identical in three
+//! The parameters a…e are the table of docs/formulas.md §2.2, identical in three
 //! independent sources \[LTB ciesky.m\], \[RCAIMAN csv\], \[DIGRUNE\]; "type 16" is
 //! the CIE traditional overcast sky of [`super::cie_overcast`] (CIE 171,
 //! \[COLOUR\]), returned as [`SkyModel::CieOvercast`](super::SkyModel::CieOvercast).
@@ -39,7 +39,7 @@ use super::zenith::ZenithFormula;
 use super::SkyError;
 use crate::sun::SunPosition;
 
-/// One row of the ISO 15469 table (sheet §2.2 \[LTB\], \[RCAIMAN\], \[DIGRUNE\]).
+/// One row of the ISO 15469 table (docs/formulas.md §2.2 \[LTB\], \[RCAIMAN\], \[DIGRUNE\]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct IsoSkyType {
     /// Type number 1..=15.
@@ -78,7 +78,7 @@ const fn row(
     }
 }
 
-/// The fifteen ISO 15469 standard skies (sheet §2.2; sources \[LTB ciesky.m\],
+/// The fifteen ISO 15469 standard skies (docs/formulas.md §2.2; sources \[LTB ciesky.m\],
 /// \[RCAIMAN csv\], \[DIGRUNE\]).
 #[rustfmt::skip]
 pub const ISO_15469_TYPES: [IsoSkyType; 15] = [
@@ -100,7 +100,7 @@ pub const ISO_15469_TYPES: [IsoSkyType; 15] = [
 ];
 
 /// The "type 16" of CIE 171:2006 and colour-science: the CIE traditional
-/// overcast sky (sheet §2.2).
+/// overcast sky (docs/formulas.md §2.2).
 pub const TRADITIONAL_OVERCAST_TYPE: u8 = 16;
 
 /// Horizon levels of the quadrature: cos Z = |b|·4, |b|·2, … down to
@@ -113,8 +113,8 @@ const HORIZON_LEVEL_RATIO: f64 = 0.5;
 /// Kittler's product form L ∝ f(χ) φ(Z):
 /// φ(cos Z) = 1 + a exp(b / cos Z), f(χ) = f₀ + c exp(d χ) + e cos²χ.
 ///
-/// ISO 15469 (sheet §2.2): f₀ = 1 − c exp(d π/2); CIE 1973 clear sky
-/// (sheet §2.1): f₀ = 0.91, c = 10, d = −3, e = 0.45, a = −1, b = −0.32.
+/// ISO 15469 (docs/formulas.md §2.2): f₀ = 1 − c exp(d π/2); CIE 1973 clear sky
+/// (docs/formulas.md §2.1): f₀ = 0.91, c = 10, d = −3, e = 0.45, a = −1, b = −0.32.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GradationIndicatrix {
     pub a: f64,
@@ -336,7 +336,7 @@ mod tests {
 
     #[test]
     fn colour_science_gradation_vector() {
-        // φ(0; a = 4, b = −0.7) = 2.9863412, φ(π/2) = 1 (sheet §2.2 [COLOUR]).
+        // φ(0; a = 4, b = −0.7) = 2.9863412, φ(π/2) = 1 (docs/formulas.md §2.2 [COLOUR]).
         let g = GradationIndicatrix::iso(&ISO_15469_TYPES[0]);
         assert!((g.gradation(1.0) - 2.9863412).abs() < 5e-8);
         assert_eq!(g.gradation(0.0), 1.0);
@@ -347,7 +347,7 @@ mod tests {
 
     #[test]
     fn colour_science_distribution_vectors() {
-        // L/Lz at Z = 45°, Az = 180°, sun Zs = 30°, Az_s = 0° (sheet §2.2 [COLOUR]).
+        // L/Lz at Z = 45°, Az = 180°, sun Zs = 30°, Az_s = 0° (docs/formulas.md §2.2 [COLOUR]).
         let sun = SunPosition::new(60.0, 0.0);
         let d = dir(45.0, 180.0);
         for (t, expect) in [
@@ -363,7 +363,7 @@ mod tests {
         }
     }
 
-    /// Eh/Lz table of sheet §2.2 (numerical integration, 1500×3000 grid,
+    /// Eh/Lz table of docs/formulas.md §2.3 (numerical integration, 1500×3000 grid,
     /// converged to 1e-5), printed to 4 decimals and kept verbatim (type 5
     /// is π to 4 decimals, hence the allow).
     #[allow(clippy::approx_constant)]

@@ -4,7 +4,7 @@
 //!   L(Z) = Lz (1 + 2 cos Z) / 3,
 //!
 //! brightest at the zenith, one third of it at the horizon, independent of
-//! the sun (reference sheet §1 \[SEED eq 5, EPLUS-DF, COLOUR\]).
+//! the sun (docs/formulas.md §1.1 \[SEED eq 5, EPLUS-DF, COLOUR\]).
 //!
 //! ```toml
 //! [sky]
@@ -14,18 +14,18 @@
 //!
 //! Its band integrals have closed forms
 //! ([`ClosedForm::Overcast`](super::ClosedForm::Overcast)); the whole dome
-//! gives Eh = 7π/9 · Lz (sheet §1). It is *not* ISO 15469 type 1, whose
+//! gives Eh = 7π/9 · Lz (docs/formulas.md §1.2). It is *not* ISO 15469 type 1, whose
 //! gradation is 1 + 4 exp(−0.7 / cos Z) (Eh/Lz = 2.4495 vs 2.4435).
 
 use std::f64::consts::PI;
 
-/// Weight of the constant term, 1 in (1 + 2 cos Z)/3 (sheet §1).
+/// Weight of the constant term, 1 in (1 + 2 cos Z)/3 (docs/formulas.md §1.1).
 pub const CONSTANT_WEIGHT: f64 = 1.0;
-/// Weight of the cos Z term, 2 in (1 + 2 cos Z)/3 (sheet §1).
+/// Weight of the cos Z term, 2 in (1 + 2 cos Z)/3 (docs/formulas.md §1.1).
 pub const COS_Z_WEIGHT: f64 = 2.0;
-/// Sum of the weights: the zenith value, 3 (sheet §1).
+/// Sum of the weights: the zenith value, 3 (docs/formulas.md §1.1).
 pub const ZENITH_SUM: f64 = CONSTANT_WEIGHT + COS_Z_WEIGHT;
-/// Eh / Lz = 7π/9 = 2.443461 (sheet §1).
+/// Eh / Lz = 7π/9 = 2.443461 (docs/formulas.md §1.2).
 pub const HORIZONTAL_FACTOR: f64 = 7.0 * PI / 9.0;
 
 /// L/Lz = (1 + 2 cos Z)/3 for `cos_z` = the direction's z component; below

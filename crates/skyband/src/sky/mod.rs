@@ -1,4 +1,4 @@
-//! Sky luminance distributions (reference sheet §1–§4).
+//! Sky luminance distributions (docs/formulas.md §1–§4).
 //!
 //! A [`Sky`] is a relative distribution ([`SkyModel`], a closed enum with one
 //! file per model, each equal to 1 at the zenith) scaled by a zenith luminance.
@@ -15,14 +15,14 @@
 //! Files:
 //! * [`uniform`] — L = Lz everywhere;
 //! * [`cie_overcast`] — Moon–Spencer / CIE traditional overcast, (1 + 2 cos Z)/3;
-//! * [`cie_clear`] — CIE 1973 clear sky (corrected formula of design §2);
+//! * [`cie_clear`] — CIE 1973 clear sky (corrected formula of docs/formulas.md §2.1);
 //! * [`cie_general`] — ISO 15469 types 1–15 (and the shared f·φ form);
 //! * [`blend`] — a weighted mean of two zenith-relative distributions;
 //! * [`zenith`] — gensky's zenith luminance from the solar altitude;
 //! * [`quadrature`] — Gauss–Legendre rules and the sun-centred hemisphere
 //!   rule that gives E_h of the sun-dependent skies.
 //!
-//! Directions are world unit vectors (design §3: Z up, X east, Y north).
+//! Directions are world unit vectors (docs/conventions.md, "Axes and units": Z up, X east, Y north).
 
 pub mod blend;
 pub mod cie_clear;
@@ -56,12 +56,12 @@ pub enum SkyModel {
     Blend(Blend),
 }
 
-/// Skies whose band integrals have closed forms (reference sheet §1).
+/// Skies whose band integrals have closed forms (docs/formulas.md §1.3).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ClosedForm {
     /// L/Lz ≡ 1: E_h = πL, a band of weight d gives d·(π/2)·L.
     Uniform,
-    /// L/Lz = (1 + 2 cos Z)/3: E_h = 7π/9·Lz and the band formulas of sheet §1.
+    /// L/Lz = (1 + 2 cos Z)/3: E_h = 7π/9·Lz and the band formulas of docs/formulas.md §1.3.
     Overcast,
 }
 
@@ -76,7 +76,7 @@ impl SkyModel {
         SkyModel::CieOvercast
     }
 
-    /// The CIE 1973 clear sky for `sun` (corrected formula, design §2;
+    /// The CIE 1973 clear sky for `sun` (corrected formula, docs/formulas.md §2.1;
     /// continuous φ → 1 at the horizon, see [`cie_clear`]). The sun is
     /// validated by [`Sky::new`].
     pub fn cie_clear(sun: SunPosition) -> Self {
@@ -524,7 +524,7 @@ mod tests {
             SkyModel::cie_general(16, sun).unwrap(),
             SkyModel::CieOvercast
         );
-        // Horizon luminance of the overcast sky is Lz/3 (sheet §1).
+        // Horizon luminance of the overcast sky is Lz/3 (docs/formulas.md §1.1).
         assert!(
             (o.luminance_cd_m2(DVec3::new(1.0, 0.0, 1e-12).normalize()) - 1000.0 / 3.0).abs()
                 < 1e-6
@@ -572,7 +572,7 @@ mod tests {
             assert_eq!(sky.sun(), Some(sun60));
         }
         // CIE overcast at 60°: gensky `-ang 60 0 -c` prints "Ground ambient
-        // level" = Lz·7/9 = 29.0070 W/sr/m² at 203 lm/W (sheet §4 [GENSKY, COLORH]);
+        // level" = Lz·7/9 = 29.0070 W/sr/m² at 203 lm/W (docs/formulas.md §4.4 [GENSKY, COLORH]);
         // gensky's normfactor is 0.777778, ours 7/9 exactly.
         let o = Sky::new(
             SkyModel::cie_overcast(),

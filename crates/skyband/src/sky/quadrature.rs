@@ -7,7 +7,7 @@
 //! * [`integrate`] — apply a rule on an interval [a, b].
 //! * [`sun_centred_horizontal_integral`] — the unobstructed horizontal
 //!   illuminance ∫ L cos Z dω of a sky whose luminance depends only on the
-//!   angle χ to the sun and on cos Z (every CIE sky, reference sheet §2),
+//!   angle χ to the sun and on cos Z (every CIE sky, docs/formulas.md §2),
 //!   accurate to ~1e-13 relative; used once per [`Sky`](super::Sky) in
 //!   `Sky::new`.
 //!
@@ -288,7 +288,7 @@ mod tests {
 
     #[test]
     fn sun_centred_rule_integrates_closed_forms() {
-        // Uniform: ∫cos Z dω = π; overcast (1 + 2 cos Z)/3: 7π/9 (sheet §1);
+        // Uniform: ∫cos Z dω = π; overcast (1 + 2 cos Z)/3: 7π/9 (docs/formulas.md §1.2);
         // any sun position, with or without horizon levels.
         for zs_deg in [0.0, 3.0, 30.0, 60.0, 85.0, 89.5, 90.0] {
             let zs = f64::to_radians(zs_deg);

@@ -8,13 +8,13 @@
 //! ```
 //!
 //! L/Lz = 1, so the unobstructed horizontal illuminance is exactly
-//! Eh = π L (reference sheet §1 \[SEED eq 3, DESIGN\]) and a band of weight d
+//! Eh = π L (docs/formulas.md §1.2, §1.3 \[SEED eq 3\]; docs/method.md, "Bands") and a band of weight d
 //! gives d·(π/2)·L; these closed forms are what
 //! [`ClosedForm::Uniform`](super::ClosedForm::Uniform) stands for.
 
 use std::f64::consts::PI;
 
-/// Eh / L of the uniform sky: π (sheet §1).
+/// Eh / L of the uniform sky: π (docs/formulas.md §1.2).
 pub const HORIZONTAL_FACTOR: f64 = PI;
 
 /// L/Lz of the uniform sky: 1 in every direction.

@@ -1,5 +1,5 @@
 //! Default zenith luminance from the solar altitude, as Radiance's `gensky`
-//! computes it (reference sheet §1 and §4, source \[GENSKY\] = `src/gen/gensky.c`,
+//! computes it (docs/formulas.md §4.1, source \[GENSKY\] = `src/gen/gensky.c`,
 //! RCS 2.30). Used by [`Normalisation::SolarAltitude`](super::Normalisation):
 //!
 //! ```toml
@@ -17,7 +17,7 @@
 //! | gensky intermediate | ISO types 6–10 | mean of the two above |
 //!
 //! Choices (documented here because the sources do not fix them):
-//! * ISO 15469 gives no zenith-luminance formula per type (sheet §10). Types
+//! * ISO 15469 gives no zenith-luminance formula per type (docs/formulas.md §4.1). Types
 //!   1–5 are overcast or uniform skies, 11–15 clear skies, 6–10 partly cloudy
 //!   ones; they take gensky's overcast, clear and intermediate (`-c`, `+s`,
 //!   `+i`) formulas respectively.
@@ -26,26 +26,26 @@
 //!   and intermediate formulas; so do we (otherwise tan αs → ∞). The
 //!   overcast/uniform formula uses the true altitude, as in gensky.
 //! * gensky's values are kcd/m²; it then divides by SKYEFFICACY = 203 lm/W to
-//!   print W/sr/m² (sheet §4, \[COLORH\]). We return cd/m² and do not apply that
+//!   print W/sr/m² (docs/formulas.md §4.4, \[COLORH\]). We return cd/m² and do not apply that
 //!   conversion.
 
 /// Krochmann–Seidl overcast zenith luminance, constant term: 0.123 kcd/m²
-/// (sheet §1, §4 \[GENSKY\]).
+/// (docs/formulas.md §4.1 \[GENSKY\]).
 pub const KROCHMANN_SEIDL_OFFSET_CD_M2: f64 = 123.0;
 /// Krochmann–Seidl overcast zenith luminance, coefficient of sin αs:
-/// 8.6 kcd/m² (sheet §1, §4 \[GENSKY\]).
+/// 8.6 kcd/m² (docs/formulas.md §4.1 \[GENSKY\]).
 pub const KROCHMANN_SEIDL_SLOPE_CD_M2: f64 = 8600.0;
-/// gensky's default atmospheric turbidity T (sheet §4 \[GENSKY\]).
+/// gensky's default atmospheric turbidity T (docs/formulas.md §4.1 \[GENSKY\]).
 pub const GENSKY_DEFAULT_TURBIDITY: f64 = 2.45;
 /// Clear-sky zenith luminance: coefficient of T in (1.376 T − 1.81) tan αs,
-/// kcd/m² (sheet §4 \[GENSKY\]).
+/// kcd/m² (docs/formulas.md §4.1 \[GENSKY\]).
 pub const GENSKY_CLEAR_TURBIDITY_COEFF: f64 = 1.376;
 /// Clear-sky zenith luminance: the −1.81 of (1.376 T − 1.81), kcd/m²
-/// (sheet §4 \[GENSKY\]).
+/// (docs/formulas.md §4.1 \[GENSKY\]).
 pub const GENSKY_CLEAR_TURBIDITY_OFFSET: f64 = 1.81;
-/// Clear-sky zenith luminance: constant term 0.38 kcd/m² (sheet §4 \[GENSKY\]).
+/// Clear-sky zenith luminance: constant term 0.38 kcd/m² (docs/formulas.md §4.1 \[GENSKY\]).
 pub const GENSKY_CLEAR_CONSTANT_KCD_M2: f64 = 0.38;
-/// gensky caps the solar altitude of non-overcast skies at 87° (sheet §4
+/// gensky caps the solar altitude of non-overcast skies at 87° (docs/formulas.md §4.1
 /// \[GENSKY\]).
 pub const GENSKY_MAX_CLEAR_SUN_ALTITUDE_DEG: f64 = 87.0;
 /// cd/m² per kcd/m².
@@ -76,14 +76,14 @@ impl ZenithFormula {
     }
 }
 
-/// Krochmann–Seidl: Lz = 123 + 8600 sin αs cd/m² (sheet §1 \[GENSKY\]).
+/// Krochmann–Seidl: Lz = 123 + 8600 sin αs cd/m² (docs/formulas.md §4.1 \[GENSKY\]).
 pub fn krochmann_seidl_cd_m2(solar_altitude_deg: f64) -> f64 {
     KROCHMANN_SEIDL_OFFSET_CD_M2
         + KROCHMANN_SEIDL_SLOPE_CD_M2 * solar_altitude_deg.to_radians().sin()
 }
 
 /// gensky clear sky: Lz = ((1.376 T − 1.81) tan αs + 0.38) kcd/m² with
-/// T = 2.45, αs capped at 87°, clamped at ≥ 0 (sheet §4 \[GENSKY\]).
+/// T = 2.45, αs capped at 87°, clamped at ≥ 0 (docs/formulas.md §4.1 \[GENSKY\]).
 pub fn gensky_clear_cd_m2(solar_altitude_deg: f64) -> f64 {
     let alt = solar_altitude_deg
         .min(GENSKY_MAX_CLEAR_SUN_ALTITUDE_DEG)
@@ -96,7 +96,7 @@ pub fn gensky_clear_cd_m2(solar_altitude_deg: f64) -> f64 {
 }
 
 /// gensky intermediate sky: the mean of the clear and the Krochmann–Seidl
-/// formulas, both at the altitude capped at 87°, clamped at ≥ 0 (sheet §4
+/// formulas, both at the altitude capped at 87°, clamped at ≥ 0 (docs/formulas.md §4.1
 /// \[GENSKY\]: `zenithbr = (zenithbr + 8.6*sundir[2] + .123)/2.0`).
 pub fn gensky_intermediate_cd_m2(solar_altitude_deg: f64) -> f64 {
     let capped = solar_altitude_deg.min(GENSKY_MAX_CLEAR_SUN_ALTITUDE_DEG);
@@ -113,12 +113,12 @@ mod tests {
     use super::*;
 
     /// Radiance converts kcd/m² to W/sr/m² with SKYEFFICACY = 203 lm/W
-    /// (sheet §4 \[COLORH\]); the sheet's gensky vectors are in W/sr/m².
+    /// (docs/formulas.md §4.4 \[COLORH\]); the gensky vectors of docs/formulas.md §4.4 are in W/sr/m².
     const SKYEFFICACY_LM_PER_W: f64 = 203.0;
 
     #[test]
     fn gensky_test_vectors() {
-        // `gensky -ang 60 0 -c`: zenith 37.2947 W/sr/m² (sheet §4).
+        // `gensky -ang 60 0 -c`: zenith 37.2947 W/sr/m² (docs/formulas.md §4.4).
         let lz = krochmann_seidl_cd_m2(60.0);
         assert!((lz - (123.0 + 8600.0 * 60f64.to_radians().sin())).abs() < 1e-9);
         assert!((lz / SKYEFFICACY_LM_PER_W - 37.2947).abs() < 5e-5);

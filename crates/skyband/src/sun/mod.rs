@@ -1,6 +1,6 @@
 //! The sun: its position in the sky and direct illumination.
 //!
-//! Direct sun is a parallel source (design §1): a point receives
+//! Direct sun is a parallel source (docs/method.md, "Sun"): a point receives
 //! `E_n · max(0, N·s) · visibility`, where the visibility is a shadow ray
 //! through the scene's BVH (see [`crate::Scene`]).
 //!
@@ -15,7 +15,7 @@ pub mod position;
 
 use glam::DVec3;
 
-/// A direction in the sky by altitude and azimuth (design §3: azimuth in
+/// A direction in the sky by altitude and azimuth (docs/conventions.md, "Sun and sky angles": azimuth in
 /// degrees clockwise from north, altitude in degrees above the horizon).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SunPosition {

@@ -1,7 +1,7 @@
 //! The sun's position from a site and a time: NREL's Solar Position Algorithm
 //! (Reda & Andreas 2004, NREL/TP-560-34302, ±0.0003° over −2000…6000), as
 //! implemented by the `solar-positioning` crate and wrapped here in the
-//! engine's conventions (design §3: azimuth clockwise from north, altitude
+//! engine's conventions (docs/conventions.md, "Sun and sky angles": azimuth clockwise from north, altitude
 //! above the horizon, longitude east-positive), plus a documented clear-sky
 //! model for the direct normal illuminance.
 //!
@@ -22,7 +22,7 @@
 //!
 //! ```
 //! use skyband::sun::position::{solar_position, Site, SpaOptions, UtcTime, Atmosphere};
-//! // NREL's worked example (reference sheet §5).
+//! // NREL's worked example (docs/formulas.md §5.2).
 //! let site = Site { latitude_deg: 39.742476, longitude_deg: -105.1786, elevation_m: 1830.14 };
 //! let t = UtcTime::new(2003, 10, 17, 19, 30, 30.0).unwrap();
 //! let opts = SpaOptions {
@@ -46,12 +46,12 @@ pub const STANDARD_PRESSURE_HPA: f64 = 1013.25;
 pub const STANDARD_TEMPERATURE_C: f64 = 15.0;
 
 /// Solid angle of the sun's disc used by gensky for its sun and ground glow,
-/// sr (Radiance `gensky.c`: `6e-5` in the ground-glow term; reference sheet
-/// §4; a 0.5° disc is 5.98e-5 sr).
+/// sr (Radiance `gensky.c`: `6e-5` in the ground-glow term;
+/// docs/formulas.md §4.3; a 0.5° disc is 5.98e-5 sr).
 pub const GENSKY_SUN_SOLID_ANGLE_SR: f64 = 6e-5;
 /// Luminance scale of gensky's clear-sky sun, cd/m² (Radiance `gensky.c`:
 /// `1.5e9/SUNEFFICACY` W/sr/m², i.e. 1.5e9 cd/m² before the conversion to
-/// radiance; reference sheet §4).
+/// radiance; docs/formulas.md §4.3).
 pub const GENSKY_SUN_LUMINANCE_CD_M2: f64 = 1.5e9;
 /// gensky's air-mass correction of the sun: `1.147 − 0.147 / max(sin αs, 0.16)`.
 const GENSKY_SUN_A: f64 = 1.147;
@@ -282,7 +282,7 @@ pub fn solar_position(
 }
 
 /// Direct normal illuminance of a clear sky, lux: Radiance gensky's sun
-/// (reference sheet §4), `L_sun = 1.5e9 · (1.147 − 0.147 / max(sin αs, 0.16))`
+/// (docs/formulas.md §4.3), `L_sun = 1.5e9 · (1.147 − 0.147 / max(sin αs, 0.16))`
 /// cd/m² over a disc of 6e-5 sr, i.e. about 90 klx at a high sun and 79 klx
 /// at 30°. gensky divides the luminance by its SUNEFFICACY (208 lm/W) to get
 /// radiance; this is the photometric value that division stands for. Zero
@@ -299,7 +299,7 @@ pub fn clear_sky_direct_normal_illuminance_lux(altitude_deg: f64) -> f64 {
 mod tests {
     use super::*;
 
-    /// NREL SPA worked example (reference sheet §5): 2003-10-17 12:30:30
+    /// NREL SPA worked example (docs/formulas.md §5.2): 2003-10-17 12:30:30
     /// local at UTC−7, ΔT 67 s, 820 hPa, 11 °C, elevation 1830.14 m.
     #[test]
     fn spa_worked_example() {
@@ -333,7 +333,7 @@ mod tests {
         assert!((geometric.zenith_deg - 50.127954).abs() < 5e-6);
     }
 
-    /// pvlib SPA vectors of sheet §5 (ΔT 69 s, 101325 Pa, 12 °C, sea level):
+    /// pvlib SPA vectors of docs/formulas.md §5.4 (ΔT 69 s, 101325 Pa, 12 °C, sea level):
     /// geometric zenith, apparent zenith, azimuth, printed to 4 decimals.
     #[test]
     fn pvlib_vectors() {
@@ -383,7 +383,7 @@ mod tests {
         }
     }
 
-    /// Meeus ch. 7 Julian days (Gregorian dates of sheet §5).
+    /// Meeus ch. 7 Julian days (Gregorian dates of docs/formulas.md §5.3).
     #[test]
     fn julian_days() {
         let cases = [

@@ -1,7 +1,12 @@
 //! Shared test geometry: the CIE 171:2006 daylight test room (4 × 4 × 3 m,
-//! all internal reflectances 0) with its openings (reference sheet §7).
+//! all internal reflectances 0) with its openings (docs/formulas.md §7.1).
 
 #![allow(dead_code)]
+
+pub mod lit;
+
+#[allow(unused_imports)]
+pub use lit::{lit, Lit};
 
 use glam::DVec3;
 use skyband::geometry::{Material, MaterialId};

@@ -2,7 +2,9 @@
 //! caller's overrides (command-line options, Python keywords), else the
 //! scene's `[camera]` and `[render]` tables, else the defaults of
 //! `skyband::render`. `skyband render` and `Scene.render()` in Python both
-//! come through here, so that they render the same image.
+//! come through here, so that they render the same image. The `[render]`
+//! options are declared once, as [`RenderSpec`]: the scene file's table and
+//! the caller's overrides have the same fields.
 //!
 //! ```toml
 //! [camera]
@@ -21,10 +23,10 @@
 
 use std::path::PathBuf;
 
+use crate::{LoadedScene, RenderSpec};
 use glam::DVec3;
 use skyband::analysis::{Palette, DEFAULT_DF_THRESHOLDS};
 use skyband::render::{Camera, CameraError, Exposure, Projection, RenderSettings};
-use skyband_scene::LoadedScene;
 
 /// Largest image width or height, pixels (as the scene file allows).
 pub const MAX_IMAGE_SIZE: u32 = 65_535;
@@ -37,20 +39,11 @@ pub struct RenderOptions {
     pub width: Option<u32>,
     /// Image height, pixels (default: the `[camera]` height).
     pub height: Option<u32>,
-    /// Anti-aliasing samples per axis at edges (default `[render] samples`, else 4).
-    pub samples: Option<u32>,
-    /// Relative tolerance of the interpolation's error test (expert).
-    pub tolerance: Option<f64>,
     /// The band kernel at every sample instead of interpolation (slow).
     pub exact: bool,
-    /// PNG exposure (default `[render] exposure`, else automatic).
-    pub exposure: Option<Exposure>,
-    /// Daylight-factor belts over PNG images (default `[render] belts`,
-    /// else off).
-    pub belts: Option<bool>,
-    /// Band edges of the belts, percent (default `[render]
-    /// belt_thresholds`, else [`DEFAULT_DF_THRESHOLDS`]).
-    pub belt_thresholds: Option<Vec<f64>>,
+    /// Overrides of the `[render]` table (samples, exposure, interpolation
+    /// tolerance, belts and their thresholds).
+    pub render: RenderSpec,
 }
 
 /// A camera, settings and PNG exposure, ready for `skyband::render::render`.
@@ -107,8 +100,8 @@ pub fn render_view(loaded: &LoadedScene, options: &RenderOptions) -> Result<Rend
         size(options.width, spec.width, "width")?,
         size(options.height, spec.height, "height")?,
         match spec.projection {
-            skyband_scene::Projection::Perspective => Projection::Perspective,
-            skyband_scene::Projection::Fisheye => Projection::Fisheye,
+            crate::Projection::Perspective => Projection::Perspective,
+            crate::Projection::Fisheye => Projection::Fisheye,
         },
     )
     .map_err(|source| ViewError::Camera {
@@ -116,21 +109,19 @@ pub fn render_view(loaded: &LoadedScene, options: &RenderOptions) -> Result<Rend
         source,
     })?;
     let mut settings = RenderSettings::default();
-    if let Some(s) = options.samples.or(loaded.render.samples) {
+    let (given, file) = (&options.render, &loaded.render);
+    if let Some(s) = given.samples.or(file.samples) {
         settings.samples = s;
     }
-    if let Some(t) = options.tolerance.or(loaded.render.tolerance) {
-        settings.tolerance = t;
+    if let Some(t) = given.tolerance.or(file.tolerance) {
+        settings.interpolation_tolerance = t;
     }
     settings.exact = options.exact;
-    let exposure = options
-        .exposure
-        .or(loaded.render.exposure)
-        .unwrap_or_default();
-    let belts = match options.belts.or(loaded.render.belts).unwrap_or(false) {
+    let exposure = given.exposure.or(file.exposure).unwrap_or_default();
+    let belts = match given.belts.or(file.belts).unwrap_or(false) {
         false => None,
         true => {
-            let edges = options
+            let edges = given
                 .belt_thresholds
                 .clone()
                 .or_else(|| loaded.render.belt_thresholds.clone())
@@ -146,13 +137,44 @@ pub fn render_view(loaded: &LoadedScene, options: &RenderOptions) -> Result<Rend
     })
 }
 
+/// One line about the sun of a loaded scene (and its site and time).
+pub fn sun_description(loaded: &LoadedScene) -> String {
+    let daylight = &loaded.daylight;
+    let mut parts = Vec::new();
+    if let Some(site) = &loaded.site {
+        let s = site.site;
+        parts.push(format!(
+            "site {:.4}° {}, {:.4}° {}",
+            s.latitude_deg.abs(),
+            if s.latitude_deg >= 0.0 { "N" } else { "S" },
+            s.longitude_deg.abs(),
+            if s.longitude_deg >= 0.0 { "E" } else { "W" },
+        ));
+        if let Some(t) = &site.time {
+            parts.push(format!("{} ({})", t.local, t.utc));
+        }
+    }
+    match (daylight.sun(), daylight.sky().sun()) {
+        (Some(sun), _) => parts.push(format!(
+            "sun altitude {:.3}°, azimuth {:.3}°, direct normal illuminance {:.0} lux",
+            sun.position.altitude_deg, sun.position.azimuth_deg, sun.direct_normal_illuminance_lux
+        )),
+        (None, Some(p)) => parts.push(format!(
+            "sun altitude {:.3}°, azimuth {:.3}°, no direct sun",
+            p.altitude_deg, p.azimuth_deg
+        )),
+        (None, None) => parts.push("no sun".to_owned()),
+    }
+    parts.join("; ")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use std::path::Path;
 
     fn scene(text: &str) -> LoadedScene {
-        skyband_scene::parse_scene_str(text, Path::new("v.toml"), Path::new(".")).unwrap()
+        crate::parse_scene_str(text, Path::new("v.toml"), Path::new(".")).unwrap()
     }
 
     const SKY: &str = "[sky]\nmodel = \"uniform\"\nzenith_luminance = 100.0\n";
@@ -171,16 +193,21 @@ mod tests {
             "{SKY}{CAMERA}[render]\nsamples = 2\ntolerance = 0.05\nexposure = 0.001\n"
         ));
         let v = render_view(&tuned, &RenderOptions::default()).unwrap();
-        assert_eq!((v.settings.samples, v.settings.tolerance), (2, 0.05));
+        assert_eq!(
+            (v.settings.samples, v.settings.interpolation_tolerance),
+            (2, 0.05)
+        );
         assert_eq!(v.exposure, Exposure::Fixed(0.001));
         let o = RenderOptions {
             width: Some(10),
             height: Some(7),
-            samples: Some(5),
-            tolerance: Some(0.2),
             exact: true,
-            exposure: Some(Exposure::Auto),
-            ..RenderOptions::default()
+            render: RenderSpec {
+                samples: Some(5),
+                tolerance: Some(0.2),
+                exposure: Some(Exposure::Auto),
+                ..RenderSpec::default()
+            },
         };
         let v = render_view(&tuned, &o).unwrap();
         assert_eq!((v.camera.width, v.camera.height), (10, 7));
@@ -188,7 +215,7 @@ mod tests {
             v.settings,
             RenderSettings {
                 samples: 5,
-                tolerance: 0.2,
+                interpolation_tolerance: 0.2,
                 exact: true
             }
         );
@@ -216,5 +243,10 @@ mod tests {
         };
         let e = render_view(&with_camera, &o).unwrap_err();
         assert_eq!(e.to_string(), "height must be at most 65535");
+    }
+
+    #[test]
+    fn sun_description_of_a_scene_without_sun() {
+        assert_eq!(sun_description(&scene(SKY)), "no sun");
     }
 }

@@ -1,0 +1,220 @@
+//! Per-sensor daylight coefficients, independent of the sky.
+//!
+//! At each sensor the band kernel runs once, refined as for a reference sky
+//! (the CIE overcast sky: what it sees, and where visibility changes, do not
+//! depend on the sky), and records the directions of open sky it sees with
+//! their weights and its view factor of the ground ([`crate::bands::SkyView`]).
+//! The sky directions are spread over the nodes of a [`SkyGrid`]. With
+//! interreflection, each node side of the scene's elements does the same,
+//! and the sensor's response to the node sides' direct light
+//! ([`Transport::response`]) folds their views into the sensor's
+//! coefficients; the sun reflected by surfaces stays as a weight per node
+//! side, applied to each hour's exact direct sun on that node side.
+
+use glam::DVec3;
+use rayon::prelude::*;
+
+use super::sky_grid::SkyGrid;
+use crate::bands::{SkyView, SurfaceSample};
+use crate::radiosity::transport::Transport;
+use crate::sky::{Normalisation, Sky, SkyModel};
+use crate::{Daylight, Evaluator, Scene, Settings};
+
+/// Zenith luminance of the reference sky that steers the refinement, cd/m²
+/// (any positive value: refinement is relative to the sky's level).
+const REFERENCE_ZENITH_LUMINANCE_CD_M2: f64 = 1000.0;
+
+/// The reference daylight of the sky-independent runs: the CIE overcast
+/// sky, no sun.
+pub fn reference_daylight() -> Daylight {
+    let sky = Sky::new(
+        SkyModel::cie_overcast(),
+        Normalisation::ZenithLuminance(REFERENCE_ZENITH_LUMINANCE_CD_M2),
+        None,
+    )
+    .expect("a valid overcast sky");
+    Daylight::new(sky, None)
+}
+
+/// The sun reflected by the scene's surfaces: the node sides and, per
+/// sensor, the weight of each one's direct illuminance.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ReflectedSun {
+    /// Point and outward normal of each node side that can be lit.
+    pub sides: Vec<(DVec3, DVec3)>,
+    /// Sensor-major: `weights[p · sides.len() + i]`.
+    pub weights: Vec<f32>,
+}
+
+/// What each sensor sees, ready for any sky.
+#[derive(Clone, Debug)]
+pub struct Coefficients {
+    grid: SkyGrid,
+    points: Vec<(DVec3, DVec3)>,
+    /// Sensor-major: `sky[p · grid.len() + j]`, lux per cd/m² of node j.
+    sky: Vec<f32>,
+    /// Per sensor, lux per cd/m² of the (uniform) ground.
+    ground: Vec<f64>,
+    reflected_sun: ReflectedSun,
+}
+
+impl Coefficients {
+    /// The coefficients of `points` (position, unit normal) in `scene`
+    /// with `settings` (band settings; interreflection and its patch size).
+    /// `progress(finished, total)` counts kernel runs of the form factors
+    /// and then of the sensors.
+    pub fn compute(
+        scene: &Scene,
+        points: &[(DVec3, DVec3)],
+        settings: &Settings,
+        progress: &(dyn Fn(usize, usize) + Sync),
+    ) -> Coefficients {
+        let grid = SkyGrid::new();
+        let reference = reference_daylight();
+        let transport = settings.interreflection.then(|| {
+            Transport::build(
+                scene,
+                &reference,
+                settings.patch_size_for(scene),
+                settings.bands,
+                progress,
+            )
+        });
+        let nodes = transport.as_ref().map(|t| NodeViews::new(t, &grid));
+        let evaluator = Evaluator::new(scene, &reference).with_bands(settings.bands);
+        let done = std::sync::atomic::AtomicUsize::new(0);
+        let per_point: Vec<(Vec<f32>, f64, Vec<f32>)> = points
+            .par_iter()
+            .map(|&(p, n)| {
+                let out = sensor(&evaluator, &grid, transport.as_ref(), nodes.as_ref(), p, n);
+                let finished = 1 + done.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                progress(finished, points.len());
+                out
+            })
+            .collect();
+        let mut sky = Vec::with_capacity(points.len() * grid.len());
+        let mut ground = Vec::with_capacity(points.len());
+        let mut weights = Vec::new();
+        for (s, g, z) in per_point {
+            sky.extend(s);
+            ground.push(g);
+            weights.extend(z);
+        }
+        let reflected_sun = match (&transport, &nodes) {
+            (Some(t), Some(nv)) => ReflectedSun {
+                sides: nv.lit.iter().map(|&i| t.node_side(i)).collect(),
+                weights,
+            },
+            _ => ReflectedSun::default(),
+        };
+        Coefficients {
+            grid,
+            points: points.to_vec(),
+            sky,
+            ground,
+            reflected_sun,
+        }
+    }
+
+    pub fn grid(&self) -> &SkyGrid {
+        &self.grid
+    }
+    pub fn points(&self) -> &[(DVec3, DVec3)] {
+        &self.points
+    }
+    /// The grid coefficients of sensor `p`.
+    pub fn sky(&self, p: usize) -> &[f32] {
+        let n = self.grid.len();
+        &self.sky[p * n..(p + 1) * n]
+    }
+    /// The ground coefficient of sensor `p`.
+    pub fn ground(&self, p: usize) -> f64 {
+        self.ground[p]
+    }
+    pub fn reflected_sun(&self) -> &ReflectedSun {
+        &self.reflected_sun
+    }
+    /// The reflected-sun weights of sensor `p`, one per lit node side.
+    pub fn reflected_sun_weights(&self, p: usize) -> &[f32] {
+        let n = self.reflected_sun.sides.len();
+        &self.reflected_sun.weights[p * n..(p + 1) * n]
+    }
+}
+
+/// The node sides' views projected onto the grid, for the lit sides.
+struct NodeViews {
+    /// Node sides that can receive daylight (not inside a closed shell).
+    lit: Vec<usize>,
+    /// Per lit side: its grid coefficients (sparse, sorted by node) and its
+    /// ground factor.
+    views: Vec<(Vec<(u32, f64)>, f64)>,
+}
+
+impl NodeViews {
+    fn new(t: &Transport, grid: &SkyGrid) -> Self {
+        let lit: Vec<usize> = (0..t.unknowns()).filter(|&i| !t.is_inside(i)).collect();
+        let views = lit
+            .par_iter()
+            .map(|&i| (sparse_projection(t.view(i), grid), t.view(i).ground_factor))
+            .collect();
+        NodeViews { lit, views }
+    }
+}
+
+/// A view's sky samples spread over the grid nodes, merged by node.
+fn sparse_projection(view: &SkyView, grid: &SkyGrid) -> Vec<(u32, f64)> {
+    let mut entries: Vec<(u32, f64)> = Vec::with_capacity(4 * view.sky.len());
+    for s in &view.sky {
+        for (j, w) in grid.weights(s.direction) {
+            if w != 0.0 {
+                entries.push((j, w * s.weight));
+            }
+        }
+    }
+    entries.sort_by_key(|e| e.0);
+    let mut merged: Vec<(u32, f64)> = Vec::with_capacity(entries.len());
+    for (j, w) in entries {
+        match merged.last_mut() {
+            Some(last) if last.0 == j => last.1 += w,
+            _ => merged.push((j, w)),
+        }
+    }
+    merged
+}
+
+/// One sensor's grid coefficients, ground coefficient and reflected-sun
+/// weights (one per lit node side).
+fn sensor(
+    evaluator: &Evaluator<'_>,
+    grid: &SkyGrid,
+    transport: Option<&Transport>,
+    nodes: Option<&NodeViews>,
+    p: DVec3,
+    n: DVec3,
+) -> (Vec<f32>, f64, Vec<f32>) {
+    let mut samples: Vec<SurfaceSample> = Vec::new();
+    let mut view = SkyView::default();
+    evaluator.record(p, n, &mut samples, &mut view);
+    let mut sky = vec![0.0f64; grid.len()];
+    for (j, w) in sparse_projection(&view, grid) {
+        sky[j as usize] += w;
+    }
+    let mut ground = view.ground_factor;
+    let mut weights = Vec::new();
+    if let (Some(t), Some(nv)) = (transport, nodes) {
+        let z = t.response(&t.gather(&samples));
+        weights.reserve(nv.lit.len());
+        for (&i, (coef, g)) in nv.lit.iter().zip(&nv.views) {
+            let zi = z[i];
+            weights.push(zi as f32);
+            if zi == 0.0 {
+                continue;
+            }
+            for &(j, w) in coef {
+                sky[j as usize] += zi * w;
+            }
+            ground += zi * g;
+        }
+    }
+    (sky.into_iter().map(|x| x as f32).collect(), ground, weights)
+}

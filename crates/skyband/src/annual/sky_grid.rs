@@ -1,0 +1,100 @@
+//! The sky between the sample directions of the points and the hours of a
+//! year: a regular grid of altitude and azimuth nodes with bilinear hat
+//! functions (docs/annual.md, "Sky-independent coefficients").
+//!
+//! A point's sky samples (directions with weights, [`crate::bands::SkyView`])
+//! are spread over the four nodes around each direction with the bilinear
+//! weights, so that `E_sky = Σ_j c_j L(d_j)` for any sky luminance `L`
+//! sampled at the nodes `d_j`. The hat functions sum to 1 everywhere, so a
+//! uniform sky is reproduced exactly and any sky to within the error of
+//! linear interpolation over a cell, `h²/8 · |L''|`: with 2° cells and the
+//! sharpest circumsolar gradient of the Perez model (|d| ≈ 7 per radian)
+//! about 0.7 % at the peak itself and far less over a visible patch of sky.
+
+use glam::DVec3;
+
+use crate::sky::Sky;
+
+/// Grid spacing in altitude, degrees.
+pub const ALTITUDE_STEP_DEG: f64 = 2.0;
+/// Grid spacing in azimuth, degrees.
+pub const AZIMUTH_STEP_DEG: f64 = 2.0;
+
+/// The grid: rings of altitude 0°, 2°, …, 90° with the same azimuth nodes
+/// 0°, 2°, …, 358° on each (clockwise from north).
+#[derive(Clone, Debug, PartialEq)]
+pub struct SkyGrid {
+    rings: usize,
+    per_ring: usize,
+    directions: Vec<DVec3>,
+}
+
+impl Default for SkyGrid {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl SkyGrid {
+    pub fn new() -> Self {
+        let rings = (90.0 / ALTITUDE_STEP_DEG).round() as usize + 1;
+        let per_ring = (360.0 / AZIMUTH_STEP_DEG).round() as usize;
+        let mut directions = Vec::with_capacity(rings * per_ring);
+        for i in 0..rings {
+            let (sa, ca) = (i as f64 * ALTITUDE_STEP_DEG).to_radians().sin_cos();
+            for j in 0..per_ring {
+                let (sz, cz) = (j as f64 * AZIMUTH_STEP_DEG).to_radians().sin_cos();
+                directions.push(DVec3::new(ca * sz, ca * cz, sa));
+            }
+        }
+        SkyGrid {
+            rings,
+            per_ring,
+            directions,
+        }
+    }
+
+    /// Number of nodes.
+    pub fn len(&self) -> usize {
+        self.directions.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.directions.is_empty()
+    }
+
+    /// The node directions (unit, world frame).
+    pub fn directions(&self) -> &[DVec3] {
+        &self.directions
+    }
+
+    /// The four nodes around the unit direction `d` (above the horizon; a
+    /// direction below counts as on it) and their bilinear weights, which
+    /// sum to 1.
+    pub fn weights(&self, d: DVec3) -> [(u32, f64); 4] {
+        let alt = d.z.clamp(0.0, 1.0).asin().to_degrees() / ALTITUDE_STEP_DEG;
+        let i0 = (alt.floor() as usize).min(self.rings - 2);
+        let t = (alt - i0 as f64).clamp(0.0, 1.0);
+        let mut az = d.x.atan2(d.y).to_degrees();
+        if az < 0.0 {
+            az += 360.0;
+        }
+        let a = az / AZIMUTH_STEP_DEG;
+        let j0 = (a.floor() as usize) % self.per_ring;
+        let u = (a - a.floor()).clamp(0.0, 1.0);
+        let j1 = (j0 + 1) % self.per_ring;
+        let node = |i: usize, j: usize| (i * self.per_ring + j) as u32;
+        [
+            (node(i0, j0), (1.0 - t) * (1.0 - u)),
+            (node(i0, j1), (1.0 - t) * u),
+            (node(i0 + 1, j0), t * (1.0 - u)),
+            (node(i0 + 1, j1), t * u),
+        ]
+    }
+
+    /// The luminance of `sky` at every node, cd/m².
+    pub fn luminance_cd_m2(&self, sky: &Sky, out: &mut Vec<f64>) {
+        out.clear();
+        out.extend(self.directions.iter().map(|&d| sky.luminance_cd_m2(d)));
+    }
+}

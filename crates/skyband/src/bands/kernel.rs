@@ -1,0 +1,580 @@
+//! The adaptive band kernel at one point: base bands over the tilt δ, one
+//! BVH walk per refinement level for all planes of the level
+//! ([`super::traverse`]), visibility and integration per plane, and the
+//! bisection of bands where the planes see different things
+//! (docs/method.md, "Adaptive bands").
+
+use glam::DVec3;
+
+use super::frame::Frame;
+use super::integrate::{band_weights, sin2_integral, LineIntegrator};
+use super::occlusion::Coverage;
+use super::plane::{
+    alpha_of_pseudo, resolve, signature_triangle, ResolveScratch, Run, Seen, Segment,
+};
+use super::settings::BandSettings;
+use super::{alpha_rule, DiffuseParts, SurfaceLuminance};
+use crate::geometry::glazing::Glazing;
+use crate::geometry::plane_query::{pseudo_angle, COPLANAR_EPS_M};
+use crate::{Daylight, Scene};
+
+/// A band whose planes all see the same edges is still bisected while the
+/// middle plane departs from the chord of its neighbours by more than this
+/// fraction of the illuminance scale (G is then far from quadratic, as where
+/// a tall wall's visible width shrinks towards its top). A smooth sky departs
+/// by ~4e-4 over a base band, so this does not refine open sky.
+const CURVATURE_TOLERANCE: f64 = 1e-3;
+/// Vertex tilts closer than this to a band edge, or to each other, count as
+/// one (radians).
+const KINK_MERGE_RAD: f64 = 1e-7;
+/// Distance from a vertex tilt at which each side of it is evaluated
+/// (radians); the sliver between is left out, an error below 1e-8 of the
+/// band's share.
+const KINK_OFFSET_RAD: f64 = 1e-9;
+/// Regions narrower than this (radians of tilt) are dropped.
+const MIN_REGION_RAD: f64 = 1e-12;
+/// The sun's plane splits a region only this far (radians) inside it.
+const SUN_PLANE_MARGIN_RAD: f64 = 1e-9;
+
+/// Whether unobstructed directions of a plane see the sky or the ground.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum Region {
+    Sky,
+    Ground,
+}
+
+#[derive(Clone, Debug)]
+pub(super) struct PlaneEval {
+    pub delta: f64,
+    pub cos_d: f64,
+    pub sin_d: f64,
+    pub pseudo: f64,
+    region: Region,
+    pub evaluated: bool,
+    /// Geometry lies wholly between this plane and the next one in the query.
+    pub gap_after: bool,
+    g: f64,
+    g_ground: f64,
+    g_surface: f64,
+    /// The plane's signature: `sig_len` entries of `Scratch::signatures` from `sig_start`.
+    sig_start: u32,
+    sig_len: u32,
+    /// Quadrature weight of the plane once its bands are accepted.
+    pub weight: f64,
+    /// Recorded runs and segments (`Scratch::rec_*`), when recording.
+    pub rec_runs: (u32, u32),
+    pub rec_segs: (u32, u32),
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Band {
+    a: u32,
+    m: u32,
+    b: u32,
+    depth: u32,
+}
+
+/// Per-thread reusable buffers of the kernel.
+#[derive(Default, Debug)]
+pub(crate) struct Scratch {
+    pub(super) planes: Vec<PlaneEval>,
+    bands: Vec<Band>,
+    next_bands: Vec<Band>,
+    pub(super) query: Vec<u32>,
+    pub(super) query_pseudo: Vec<f64>,
+    /// Segments found per query position, in traversal order.
+    pub(super) buckets: Vec<Vec<Segment>>,
+    signatures: Vec<u64>,
+    signature: Vec<u64>,
+    kinks: Vec<f64>,
+    /// Opaque coverage per query position, for occlusion culling.
+    pub(super) coverage: Vec<Coverage>,
+    pub(super) rec_runs: Vec<Run>,
+    pub(super) rec_segs: Vec<Segment>,
+    plane_segments: Vec<Segment>,
+    runs: Vec<Run>,
+    resolve: ResolveScratch,
+    /// BVH nodes to visit, with the query positions they may serve.
+    pub(super) stack: Vec<(u32, (u32, u32))>,
+}
+
+/// The kernel at one point under one daylight.
+pub(super) struct Kernel<'a> {
+    pub scene: &'a Scene,
+    daylight: &'a Daylight,
+    pub frame: Frame,
+    line: LineIntegrator<'a>,
+    ground_luminance: f64,
+    surfaces: Option<&'a dyn SurfaceLuminance>,
+    /// Keep each plane's runs so [`super::surface_samples`] can list what is seen.
+    record: bool,
+    pub bands: BandSettings,
+}
+
+/// What becomes of a band after its planes are evaluated.
+enum Verdict {
+    Accept,
+    /// Split at the vertex tilts found (with whether the band's own ends
+    /// carry one).
+    SplitAtKinks {
+        start_kink: bool,
+        end_kink: bool,
+    },
+    Bisect,
+}
+
+impl PlaneEval {
+    /// Whether the plane's open directions see the sky (else the ground).
+    pub fn is_sky(&self) -> bool {
+        self.region == Region::Sky
+    }
+}
+
+impl<'a> Kernel<'a> {
+    pub fn new(
+        scene: &'a Scene,
+        daylight: &'a Daylight,
+        frame: Frame,
+        surfaces: Option<&'a dyn SurfaceLuminance>,
+        record: bool,
+        bands: BandSettings,
+    ) -> Self {
+        Kernel {
+            scene,
+            daylight,
+            frame,
+            line: LineIntegrator::new(daylight.sky(), alpha_rule()),
+            ground_luminance: daylight.ground_luminance_cd_m2(scene.ground_reflectance()),
+            surfaces,
+            record,
+            bands,
+        }
+    }
+
+    pub fn run(&self, s: &mut Scratch) -> DiffuseParts {
+        s.planes.clear();
+        s.bands.clear();
+        s.signatures.clear();
+        s.rec_runs.clear();
+        s.rec_segs.clear();
+        self.base_bands(s);
+        let scale = self.daylight.sky().horizontal_illuminance_lux()
+            + self.ground_luminance * std::f64::consts::PI;
+        let mut parts = DiffuseParts::default();
+        loop {
+            self.evaluate_level(s);
+            s.next_bands.clear();
+            let bands = std::mem::take(&mut s.bands);
+            for band in &bands {
+                match self.verdict(s, band, scale) {
+                    Verdict::Accept => Self::accept(s, band, &mut parts),
+                    Verdict::SplitAtKinks {
+                        start_kink,
+                        end_kink,
+                    } => self.split_at_kinks(s, band, start_kink, end_kink),
+                    Verdict::Bisect => self.bisect(s, band),
+                }
+            }
+            s.bands = bands;
+            std::mem::swap(&mut s.bands, &mut s.next_bands);
+            if s.bands.is_empty() {
+                break;
+            }
+        }
+        parts.planes = s.planes.iter().filter(|p| p.evaluated).count() as u32;
+        parts
+    }
+
+    /// Region boundaries (0, the sun's plane, the horizon, π) and the base
+    /// bands of each region.
+    fn base_bands(&self, s: &mut Scratch) {
+        let pi = std::f64::consts::PI;
+        let dh = self.frame.horizon_delta();
+        let cuts = [(0.0, dh, Region::Sky), (dh, pi, Region::Ground)];
+        let mut regions: Vec<(f64, f64, Region)> = Vec::with_capacity(4);
+        for &(a, b, region) in &cuts {
+            if b - a <= MIN_REGION_RAD {
+                continue;
+            }
+            if region == Region::Sky {
+                if let Some(ds) = self.sun_plane_tilt() {
+                    if ds > a + SUN_PLANE_MARGIN_RAD && ds < b - SUN_PLANE_MARGIN_RAD {
+                        regions.push((a, ds, region));
+                        regions.push((ds, b, region));
+                        continue;
+                    }
+                }
+            }
+            regions.push((a, b, region));
+        }
+        for &(a, b, region) in &regions {
+            let n = ((self.bands.base_bands.max(1) as f64) * (b - a) / pi)
+                .ceil()
+                .max(1.0) as usize;
+            let step = (b - a) / n as f64;
+            let mut prev = self.push_plane(s, a, region);
+            for k in 0..n {
+                let m = self.push_plane(s, a + step * (k as f64 + 0.5), region);
+                let end = if k + 1 == n {
+                    b
+                } else {
+                    a + step * (k + 1) as f64
+                };
+                let e = self.push_plane(s, end, region);
+                s.bands.push(Band {
+                    a: prev,
+                    m,
+                    b: e,
+                    depth: 0,
+                });
+                prev = e;
+            }
+        }
+    }
+
+    /// The tilt of the sample plane through the sun of the sky's model, when
+    /// the sun is in front of the surface.
+    fn sun_plane_tilt(&self) -> Option<f64> {
+        let sun = self.daylight.sky().model().sun()?;
+        let l = self.frame.local(self.frame.origin + sun.direction());
+        (l.z > 0.0).then(|| l.z.atan2(l.y))
+    }
+
+    fn signature<'s>(s: &'s Scratch, q: &PlaneEval) -> &'s [u64] {
+        &s.signatures[q.sig_start as usize..(q.sig_start + q.sig_len) as usize]
+    }
+
+    /// Accept a band when its estimated error is small and no geometry hides
+    /// between its planes (or at the depth limit); else split it at the
+    /// vertex tilts that bound what its planes see, or bisect it.
+    fn verdict(&self, s: &mut Scratch, band: &Band, scale: f64) -> Verdict {
+        let (pa, pm, pb) = (
+            &s.planes[band.a as usize],
+            &s.planes[band.m as usize],
+            &s.planes[band.b as usize],
+        );
+        let sig = |q: &PlaneEval| Self::signature(s, q);
+        let same = sig(pa) == sig(pm) && sig(pm) == sig(pb);
+        let gaps = pa.gap_after || pm.gap_after;
+        let total = |q: &PlaneEval| q.g + q.g_ground + q.g_surface;
+        // Deviation of the middle from the chord, over the band's weight.
+        let weight = pa.delta.cos() - pb.delta.cos();
+        let error = (total(pm) - 0.5 * (total(pa) + total(pb))).abs() * weight * (2.0 / 3.0);
+        let tolerance = if same {
+            CURVATURE_TOLERANCE.max(self.bands.refine_tolerance)
+        } else {
+            self.bands.refine_tolerance
+        };
+        let small = error <= tolerance * scale * weight * 0.5;
+        if (!gaps && small) || band.depth >= self.bands.max_depth {
+            return Verdict::Accept;
+        }
+        if gaps || same {
+            return Verdict::Bisect;
+        }
+        let (start_kink, end_kink) = self.collect_kinks(s, band);
+        if !s.kinks.is_empty() || start_kink || end_kink {
+            Verdict::SplitAtKinks {
+                start_kink,
+                end_kink,
+            }
+        } else {
+            Verdict::Bisect
+        }
+    }
+
+    /// Adds an accepted band's quadrature (Simpson in cos δ) to the planes'
+    /// weights and to the result.
+    fn accept(s: &mut Scratch, band: &Band, parts: &mut DiffuseParts) {
+        let (da, db) = (
+            s.planes[band.a as usize].delta,
+            s.planes[band.b as usize].delta,
+        );
+        let w = band_weights(da, db);
+        for (k, id) in [band.a, band.m, band.b].into_iter().enumerate() {
+            s.planes[id as usize].weight += w[k];
+        }
+        let (pa, pm, pb) = (
+            &s.planes[band.a as usize],
+            &s.planes[band.m as usize],
+            &s.planes[band.b as usize],
+        );
+        let acc = |f: &dyn Fn(&PlaneEval) -> f64| w[0] * f(pa) + w[1] * f(pm) + w[2] * f(pb);
+        parts.sky_lux += acc(&|q| q.g);
+        parts.ground_lux += acc(&|q| q.g_ground);
+        parts.surface_lux += acc(&|q| q.g_surface);
+    }
+
+    /// Where the planes see different edges, G changes form at the tilts of
+    /// the vertices of the triangles that bound the open parts (a kink, or a
+    /// jump where an edge lies in a sample plane). Collects those strictly
+    /// inside the band into `s.kinks` and says whether the band's ends
+    /// carry one.
+    fn collect_kinks(&self, s: &mut Scratch, band: &Band) -> (bool, bool) {
+        let (pa, pm, pb) = (
+            &s.planes[band.a as usize],
+            &s.planes[band.m as usize],
+            &s.planes[band.b as usize],
+        );
+        let (da, db) = (pa.delta, pb.delta);
+        let mut kinks = std::mem::take(&mut s.kinks);
+        kinks.clear();
+        let (mut start_kink, mut end_kink) = (false, false);
+        let margin = 4.0 * KINK_MERGE_RAD;
+        let (pseudo_lo, pseudo_hi) = (pa.pseudo - margin, pb.pseudo + margin);
+        for q in [pa, pm, pb] {
+            for &entry in Self::signature(s, q) {
+                let Some(t) = signature_triangle(entry) else {
+                    continue;
+                };
+                for v in self.scene.triangles()[t as usize].vertices {
+                    let l = self.frame.local(v);
+                    if l.z <= COPLANAR_EPS_M {
+                        continue;
+                    }
+                    // Cheap rejection of tilts well outside the band (the
+                    // pseudo tilt is monotone, within a factor of 2 of radians).
+                    let pv = pseudo_angle(l.y, l.z);
+                    if pv < pseudo_lo || pv > pseudo_hi {
+                        continue;
+                    }
+                    let d = l.z.atan2(l.y);
+                    if (d - da).abs() <= KINK_MERGE_RAD {
+                        start_kink = true;
+                    } else if (d - db).abs() <= KINK_MERGE_RAD {
+                        end_kink = true;
+                    } else if d > da && d < db {
+                        kinks.push(d);
+                    }
+                }
+            }
+        }
+        s.kinks = kinks;
+        (start_kink, end_kink)
+    }
+
+    /// Splits a band exactly at the vertex tilts in `s.kinks`, evaluating
+    /// each side a hair away from the vertex.
+    fn split_at_kinks(&self, s: &mut Scratch, band: &Band, start_kink: bool, end_kink: bool) {
+        let region = s.planes[band.a as usize].region;
+        let (da, db) = (
+            s.planes[band.a as usize].delta,
+            s.planes[band.b as usize].delta,
+        );
+        let depth = band.depth + 1;
+        s.kinks.sort_by(|x, y| x.total_cmp(y));
+        s.kinks.dedup_by(|x, y| *x - *y <= KINK_MERGE_RAD);
+        let kinks = std::mem::take(&mut s.kinks);
+        let count = kinks.len() + 1;
+        for k in 0..count {
+            let lo = if k == 0 { da } else { kinks[k - 1] };
+            let hi = if k == count - 1 { db } else { kinks[k] };
+            let left = if k == 0 && !start_kink {
+                band.a
+            } else {
+                self.push_plane(s, lo + KINK_OFFSET_RAD, region)
+            };
+            let mid = self.push_plane(s, 0.5 * (lo + hi), region);
+            let right = if k == count - 1 && !end_kink {
+                band.b
+            } else {
+                self.push_plane(s, hi - KINK_OFFSET_RAD, region)
+            };
+            s.next_bands.push(Band {
+                a: left,
+                m: mid,
+                b: right,
+                depth,
+            });
+        }
+        s.kinks = kinks;
+    }
+
+    /// Splits a band in two at its middle plane.
+    fn bisect(&self, s: &mut Scratch, band: &Band) {
+        let region = s.planes[band.a as usize].region;
+        let (da, dm, db) = (
+            s.planes[band.a as usize].delta,
+            s.planes[band.m as usize].delta,
+            s.planes[band.b as usize].delta,
+        );
+        let depth = band.depth + 1;
+        let m1 = self.push_plane(s, 0.5 * (da + dm), region);
+        let m2 = self.push_plane(s, 0.5 * (dm + db), region);
+        s.next_bands.push(Band {
+            a: band.a,
+            m: m1,
+            b: band.m,
+            depth,
+        });
+        s.next_bands.push(Band {
+            a: band.m,
+            m: m2,
+            b: band.b,
+            depth,
+        });
+    }
+
+    fn push_plane(&self, s: &mut Scratch, delta: f64, region: Region) -> u32 {
+        let (sd, cd) = delta.sin_cos();
+        s.planes.push(PlaneEval {
+            delta,
+            cos_d: cd,
+            sin_d: sd,
+            pseudo: pseudo_angle(cd, sd.max(0.0)),
+            region,
+            evaluated: false,
+            gap_after: false,
+            g: 0.0,
+            g_ground: 0.0,
+            g_surface: 0.0,
+            sig_start: 0,
+            sig_len: 0,
+            weight: 0.0,
+            rec_runs: (0, 0),
+            rec_segs: (0, 0),
+        });
+        (s.planes.len() - 1) as u32
+    }
+    /// Finds the segments of every unevaluated plane of the active bands in one
+    /// BVH traversal, then resolves and integrates each plane.
+    fn evaluate_level(&self, s: &mut Scratch) {
+        s.query.clear();
+        for b in &s.bands {
+            s.query.extend([b.a, b.m, b.b]);
+        }
+        s.query.sort_unstable();
+        s.query.dedup();
+        {
+            let planes = &s.planes;
+            s.query.sort_unstable_by(|&i, &j| {
+                planes[i as usize]
+                    .pseudo
+                    .total_cmp(&planes[j as usize].pseudo)
+                    .then(i.cmp(&j))
+            });
+        }
+        s.query_pseudo.clear();
+        s.query_pseudo
+            .extend(s.query.iter().map(|&i| s.planes[i as usize].pseudo));
+        for &i in &s.query {
+            s.planes[i as usize].gap_after = false;
+        }
+        let nq = s.query.len();
+        if s.buckets.len() < nq {
+            s.buckets.resize_with(nq, Vec::new);
+        }
+        for b in &mut s.buckets[..nq] {
+            b.clear();
+        }
+        super::traverse::find_segments(self, s);
+        // Planes in index order (each bucket holds its plane's segments in
+        // traversal order: deterministic).
+        let query = std::mem::take(&mut s.query);
+        let mut plane_ids: Vec<(u32, usize)> = query
+            .iter()
+            .enumerate()
+            .filter(|&(_, &i)| !s.planes[i as usize].evaluated)
+            .map(|(q, &i)| (i, q))
+            .collect();
+        plane_ids.sort_unstable();
+        for &(pi, q) in &plane_ids {
+            std::mem::swap(&mut s.plane_segments, &mut s.buckets[q]);
+            resolve(
+                &s.plane_segments,
+                &mut s.resolve,
+                &mut s.runs,
+                &mut s.signature,
+            );
+            let plane = &s.planes[pi as usize];
+            let (g, gg, gs) =
+                self.integrate_plane(plane.delta, plane.region, &s.runs, &s.plane_segments);
+            let plane = &mut s.planes[pi as usize];
+            if self.record {
+                plane.rec_runs = (s.rec_runs.len() as u32, s.runs.len() as u32);
+                plane.rec_segs = (s.rec_segs.len() as u32, s.plane_segments.len() as u32);
+                s.rec_runs.extend_from_slice(&s.runs);
+                s.rec_segs.extend_from_slice(&s.plane_segments);
+            }
+            plane.sig_start = s.signatures.len() as u32;
+            plane.sig_len = s.signature.len() as u32;
+            s.signatures.extend_from_slice(&s.signature);
+            plane.g = g;
+            plane.g_ground = gg;
+            plane.g_surface = gs;
+            plane.evaluated = true;
+        }
+        s.query = query;
+    }
+
+    /// G(δ) split into sky, ground and surface parts (cd/m² · rad).
+    fn integrate_plane(
+        &self,
+        delta: f64,
+        region: Region,
+        runs: &[Run],
+        segments: &[Segment],
+    ) -> (f64, f64, f64) {
+        let (mut sky, mut ground, mut surface) = (0.0, 0.0, 0.0);
+        let triangles = self.scene.triangles();
+        for r in runs {
+            let (a0, a1) = (alpha_of_pseudo(r.p0), alpha_of_pseudo(r.p1));
+            // Angular transmittance of the glass in front (docs/formulas.md §10), relative
+            // to the normal-incidence product already in `r.transmittance`.
+            let layers = &r.glass[..r.glass_layers as usize];
+            let glass = |w: DVec3| -> f64 {
+                layers
+                    .iter()
+                    .map(|&i| {
+                        let seg = &segments[i as usize];
+                        let t0 = seg.glass.unwrap_or(1.0);
+                        let n = triangles[seg.triangle as usize].normal();
+                        Glazing::with_normal_transmittance(t0).transmittance(w.dot(n)) / t0
+                    })
+                    .product()
+            };
+            match r.seen {
+                Seen::Open if layers.is_empty() => match region {
+                    Region::Sky => {
+                        sky += r.transmittance * self.line.sky(&self.frame, delta, a0, a1)
+                    }
+                    Region::Ground => {
+                        ground += r.transmittance
+                            * self.ground_luminance
+                            * (sin2_integral(a1) - sin2_integral(a0))
+                    }
+                },
+                Seen::Open => {
+                    let value = r.transmittance
+                        * self.line.pieces(a0, a1, |alpha| {
+                            let w = self.frame.direction(alpha, delta);
+                            let l = match region {
+                                Region::Sky => self.daylight.sky().luminance_cd_m2(w),
+                                Region::Ground => self.ground_luminance,
+                            };
+                            let sa = alpha.sin();
+                            l * glass(w) * sa * sa
+                        });
+                    match region {
+                        Region::Sky => sky += value,
+                        Region::Ground => ground += value,
+                    }
+                }
+                Seen::Surface(tri) => {
+                    if let Some(lum) = self.surfaces {
+                        let seg = &segments[r.segment as usize];
+                        surface += r.transmittance
+                            * self.line.pieces(a0, a1, |alpha| {
+                                let w = self.frame.direction(alpha, delta);
+                                let t = seg.depth(alpha);
+                                let sa = alpha.sin();
+                                let g = if layers.is_empty() { 1.0 } else { glass(w) };
+                                lum.luminance_cd_m2(tri, self.frame.origin + w * t, w) * g * sa * sa
+                            });
+                    }
+                }
+            }
+        }
+        (sky, ground, surface)
+    }
+}

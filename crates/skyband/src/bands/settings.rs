@@ -1,0 +1,84 @@
+//! Band layout and refinement settings, with presets for the three uses of
+//! the kernel: exact results (the default), images, and form factors.
+
+/// Default base band count: with bisection this meets the 1 % / 0.02 pp
+/// accuracy target of the CIE 171 cases (docs/validation.md).
+pub const DEFAULT_BASE_BANDS: u32 = 32;
+/// Default refinement depth.
+pub const DEFAULT_MAX_DEPTH: u32 = 8;
+
+/// A band whose planes see different things is bisected while its estimated
+/// quadrature error exceeds this fraction of the illuminance scale (sky plus
+/// ground light on a horizontal plane), pro rata to the band's share of the
+/// hemisphere: the estimated total error stays below 1e-5 of that scale,
+/// 0.001 percentage points of daylight factor.
+pub const REFINE_TOLERANCE: f64 = 1e-5;
+
+/// Refinement tolerance of the kernel evaluations of an image
+/// ([`BandSettings::for_images`]). Measured at all 115,857 surface pixels of
+/// the 480 × 320 fig8 exterior (overcast) against 3 × 10⁻³: 0.055 % RMS
+/// (0.08 % of pixels beyond 0.5 %), and the image through the interpolation
+/// stays at 0.39 % RMS from the kernel at every pixel with the same number
+/// of nodes, for 19 % less kernel time. The default, 10⁻⁵, is set for
+/// 0.001 pp daylight factors and needs about 2.5× the sample planes.
+pub const IMAGE_REFINE_TOLERANCE: f64 = 1e-2;
+
+/// The kernel runs that give form factors and direct light use this
+/// fraction of the base bands (12 of the default 32) ...
+pub const FORM_FACTOR_BAND_FRACTION: f64 = 0.375;
+/// ... and this many fewer bisections (2 of the default 8). They carry the
+/// interreflected part only; finer settings change the work-plane daylight
+/// factors of the furnished office by less than 0.2 %.
+pub const FORM_FACTOR_DEPTH_REDUCTION: u32 = 6;
+
+/// Band layout and refinement.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BandSettings {
+    /// Base bands over δ ∈ [0, π] (divided among the sky and ground regions).
+    pub base_bands: u32,
+    /// Most bisections of a base band.
+    pub max_depth: u32,
+    /// Skip geometry hidden behind nearer surfaces on each sample line. An
+    /// optimisation: the visibility it finds is the same, but a plane may
+    /// then see fewer edges, which can change refinement decisions, so the
+    /// results agree within the refinement tolerance, not bit for bit.
+    pub occlusion_culling: bool,
+    /// Estimated quadrature error allowed per band where its planes see
+    /// different edges, as a fraction of the illuminance scale pro rata to
+    /// the band's share of the hemisphere ([`REFINE_TOLERANCE`] by default).
+    pub refine_tolerance: f64,
+}
+
+impl Default for BandSettings {
+    /// Exact results: the settings every number the user reads is computed with.
+    fn default() -> Self {
+        Self {
+            base_bands: DEFAULT_BASE_BANDS,
+            max_depth: DEFAULT_MAX_DEPTH,
+            occlusion_culling: true,
+            refine_tolerance: REFINE_TOLERANCE,
+        }
+    }
+}
+
+impl BandSettings {
+    /// The preset of image pixels: these settings with the looser
+    /// [`IMAGE_REFINE_TOLERANCE`].
+    pub fn for_images(self) -> Self {
+        Self {
+            refine_tolerance: IMAGE_REFINE_TOLERANCE,
+            ..self
+        }
+    }
+
+    /// The preset of the form-factor and direct-light runs of
+    /// interreflection: [`FORM_FACTOR_BAND_FRACTION`] of the base bands and
+    /// [`FORM_FACTOR_DEPTH_REDUCTION`] fewer bisections.
+    pub fn for_form_factors(self) -> Self {
+        Self {
+            base_bands: ((self.base_bands as f64 * FORM_FACTOR_BAND_FRACTION).ceil() as u32).max(1),
+            max_depth: self.max_depth.saturating_sub(FORM_FACTOR_DEPTH_REDUCTION),
+            ..self
+        }
+    }
+}

@@ -1,0 +1,134 @@
+//! Interreflection without a sky: the form factors between node sides and
+//! what each node side sees of the open sky and the ground, computed once;
+//! then, for a sensor, its *response*: the weight of each node side's
+//! direct illuminance in the light the sensor receives by reflection
+//! (docs/annual.md, "Interreflection").
+//!
+//! The solve of one daylight is `M = ρ ∘ (E₀ + F M / π)` and a sensor reads
+//! `E_ir = r · M / π` (its own gather row `r`). Both are linear in `E₀`, so
+//! `E_ir = z · E₀` with `z = ρ ∘ u` and `u = r/π + (ρ F / π)ᵀ u`: one
+//! transposed solve per sensor, after which every hour's `E₀` (sky and
+//! ground through each node side's [`SkyView`], the sun by a shadow ray per
+//! node side) gives the interreflected light in one product. The
+//! single-instant solve clamps exitance at zero where its quadratic
+//! elements undershoot next to a sharp sun patch; this linear form does
+//! not, a difference far below the tolerance of the coefficients.
+
+use glam::DVec3;
+
+use super::{Progress, Radiosity, Row, RowWork, SOLVER_MAX_SWEEPS};
+use crate::bands::{BandSettings, SkyView, SurfaceSample};
+use crate::{Daylight, Evaluator, Scene};
+
+/// The transposed solve stops when no entry changes by more than this
+/// fraction of the largest (the response enters the illuminance linearly,
+/// so this is its relative error).
+pub const RESPONSE_TOLERANCE: f64 = 1e-9;
+
+/// Form factors and open views of every node side of a scene.
+#[derive(Clone, Debug)]
+pub struct Transport {
+    base: Radiosity,
+    rows: Vec<Row>,
+    /// The rows transposed: for node side j, the (i, F_ij) with j in row i.
+    columns: Vec<Row>,
+    views: Vec<SkyView>,
+    rho: Vec<f64>,
+}
+
+impl Transport {
+    /// The elements of `scene` with patches of `patch_size_m`, their form
+    /// factors and open views; the bands are refined as for `reference`
+    /// (the weights themselves do not depend on its sky), with the
+    /// form-factor preset of `bands`.
+    pub fn build(
+        scene: &Scene,
+        reference: &Daylight,
+        patch_size_m: f64,
+        bands: BandSettings,
+        progress: Progress<'_>,
+    ) -> Transport {
+        let base = Radiosity::elements_of(scene, patch_size_m, true);
+        let evaluator = Evaluator::new(scene, reference).with_bands(bands.for_form_factors());
+        let no_direct = |_: DVec3, _: DVec3, _: f64| 0.0;
+        let rows: Vec<(Row, SkyView)> = base.map_rows(progress, |rad, r, w| {
+            let mut view = SkyView::default();
+            let (_, row) = rad.row(&evaluator, r, &no_direct, w, Some(&mut view));
+            (row, view)
+        });
+        let (rows, views): (Vec<Row>, Vec<SkyView>) = rows.into_iter().unzip();
+        let mut columns = vec![Row::new(); rows.len()];
+        for (i, row) in rows.iter().enumerate() {
+            for &(j, w) in row {
+                columns[j as usize].push((i as u32, w));
+            }
+        }
+        let rho = base.reflectances(scene);
+        Transport {
+            base,
+            rows,
+            columns,
+            views,
+            rho,
+        }
+    }
+
+    /// Number of node sides (the unknowns).
+    pub fn unknowns(&self) -> usize {
+        self.rows.len()
+    }
+
+    /// Point and outward normal of node side `i`.
+    pub fn node_side(&self, i: usize) -> (DVec3, DVec3) {
+        self.base.node_side(i)
+    }
+
+    /// What node side `i` sees of the sky and the ground (empty inside
+    /// closed shells).
+    pub fn view(&self, i: usize) -> &SkyView {
+        &self.views[i]
+    }
+
+    /// Whether node side `i` is inside a closed shell (never lit).
+    pub fn is_inside(&self, i: usize) -> bool {
+        let node = &self.base.elements.nodes[i / 2];
+        node.inside == Some((i % 2) as u8)
+    }
+
+    /// The gather row of a sensor's surface samples (`E_ir = Σ w M_j / π`).
+    pub fn gather(&self, samples: &[SurfaceSample]) -> Row {
+        let e = &self.base.elements;
+        let mut w = RowWork::new(e.cells.len(), e.points.len(), self.unknowns());
+        self.base.gather(samples, &mut w)
+    }
+
+    /// The response `z` of a sensor with gather row `r`: its interreflected
+    /// illuminance is `Σ_i z_i E₀_i` for any direct illuminance `E₀` of the
+    /// node sides. Gauss–Seidel on `u = r/π + (ρ F / π)ᵀ u`, `z = ρ ∘ u`.
+    pub fn response(&self, r: &Row) -> Vec<f64> {
+        let inv_pi = 1.0 / std::f64::consts::PI;
+        let n = self.unknowns();
+        let mut source = vec![0.0; n];
+        for &(j, w) in r {
+            source[j as usize] += w * inv_pi;
+        }
+        let mut u = source.clone();
+        for _ in 0..SOLVER_MAX_SWEEPS {
+            let (mut change, mut largest): (f64, f64) = (0.0, 0.0);
+            for j in 0..n {
+                let gathered: f64 = self.columns[j]
+                    .iter()
+                    .map(|&(i, f)| self.rho[i as usize] * f * u[i as usize])
+                    .sum();
+                let new = source[j] + gathered * inv_pi;
+                change = change.max((new - u[j]).abs());
+                largest = largest.max(new.abs());
+                u[j] = new;
+            }
+            if change <= RESPONSE_TOLERANCE * largest {
+                break;
+            }
+        }
+        u.iter().zip(&self.rho).map(|(u, rho)| u * rho).collect()
+    }
+}

@@ -1,0 +1,59 @@
+//! The calculation settings of a study: band layout and refinement, and
+//! whether (and how finely) light reflected between surfaces is solved.
+//! The defaults meet the accuracy targets; nobody has to tune them.
+
+use crate::bands::BandSettings;
+use crate::radiosity::{self, Radiosity};
+use crate::{Daylight, Scene};
+
+/// Settings of a calculation, as a scene file's `[settings]` table gives them.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Settings {
+    /// The sample-plane bands of the kernel (exact results by default).
+    pub bands: BandSettings,
+    /// Light reflected between surfaces (radiosity, [`crate::radiosity`]).
+    pub interreflection: bool,
+    /// Patch size for interreflection, metres (default: a tenth of the
+    /// scene's bounding-box diagonal, [`crate::radiosity::Radiosity::default_patch_size`]).
+    pub patch_size_m: Option<f64>,
+}
+
+impl Settings {
+    /// Checks the values a builder cannot type-check: a given patch size
+    /// must be a positive length.
+    pub fn validate(&self) -> Result<(), crate::SceneError> {
+        if let Some(size) = self.patch_size_m {
+            if !(size.is_finite() && size > 0.0) {
+                return Err(crate::SceneError::Invalid(format!(
+                    "patch size {size} must be a positive length"
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    /// The patch size of interreflection: the given one, or the scene's default.
+    pub fn patch_size_for(&self, scene: &Scene) -> f64 {
+        self.patch_size_m
+            .unwrap_or_else(|| Radiosity::default_patch_size(scene))
+    }
+
+    /// The interreflection of `scene` under `daylight` when these settings
+    /// ask for it (`None` otherwise): the explicit, sky-aware solve step.
+    pub fn solve_interreflection(
+        &self,
+        scene: &Scene,
+        daylight: &Daylight,
+        progress: radiosity::Progress<'_>,
+    ) -> Option<Radiosity> {
+        self.interreflection.then(|| {
+            Radiosity::solve(
+                scene,
+                daylight,
+                self.patch_size_for(scene),
+                self.bands,
+                progress,
+            )
+        })
+    }
+}

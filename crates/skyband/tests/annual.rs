@@ -1,0 +1,118 @@
+//! Annual coefficients against single-instant runs: for a room with a
+//! window (grey surfaces, so with interreflection the reflected sky and sun
+//! matter) and an obstruction outside, the hourly product of the
+//! sky-independent coefficients equals the band kernel run with that hour's
+//! sky and sun, to within 1 % at every sensor (docs/annual.md), under all
+//! fifteen ISO general skies and the CIE overcast sky, with and without
+//! interreflection, and the direct sun alone equals the kernel's sun part.
+
+mod common;
+
+use glam::DVec3;
+use skyband::annual::{Coefficients, HourLight};
+use skyband::geometry::Material;
+use skyband::sky::{Normalisation, Sky, SkyModel};
+use skyband::sun::{Sun, SunPosition};
+use skyband::{Daylight, Evaluator, Scene, Settings};
+
+/// The CIE 171 room with its 2 × 1 m façade window, grey (ρ 0.5), and a
+/// 3 m wall 6 m in front of it.
+fn scene() -> Scene {
+    let mut b = Scene::builder();
+    b.ground_reflectance(0.2);
+    common::room_5_11_grey(&mut b, [1.0, 3.0, 1.0, 2.0], 0.5);
+    let wall = b.material(Material::opaque("mask", 0.3));
+    common::rect(
+        &mut b,
+        DVec3::new(-4.0, -6.0, 0.0),
+        DVec3::new(8.0, -6.0, 3.0),
+        wall,
+    );
+    b.build().unwrap()
+}
+
+fn sensors() -> Vec<(DVec3, DVec3)> {
+    let mut out: Vec<(DVec3, DVec3)> = common::points_5_11()
+        .into_iter()
+        .map(|(_, p, n)| (p, n))
+        .collect();
+    // A point on the outside façade and one on the ground in front.
+    out.push((DVec3::new(2.0, -0.01, 1.5), -DVec3::Y));
+    out.push((DVec3::new(2.0, -3.0, 0.0), DVec3::Z));
+    out
+}
+
+/// Skies over the year: every ISO type and the overcast sky, suns in front,
+/// beside and behind the façade.
+fn hours() -> Vec<HourLight> {
+    let mut out = Vec::new();
+    for (k, t) in (1u8..=16).enumerate() {
+        let sun = SunPosition::new(10.0 + 5.0 * (k % 12) as f64, 100.0 + 23.0 * k as f64);
+        let model = SkyModel::cie_general(t, sun).unwrap();
+        let sky = Sky::new(model, Normalisation::ZenithLuminance(5000.0), Some(sun)).unwrap();
+        let direct = (t >= 7 && t <= 15).then_some(Sun {
+            position: sun,
+            direct_normal_illuminance_lux: 60_000.0,
+        });
+        out.push(HourLight { sky: Some(sky), sun: direct });
+    }
+    out
+}
+
+fn compare(interreflection: bool) {
+    let scene = scene();
+    let settings = Settings {
+        interreflection,
+        ..Settings::default()
+    };
+    let points = sensors();
+    let coefficients = Coefficients::compute(&scene, &points, &settings, &|_, _| {});
+    let hours = hours();
+    let results = coefficients.hourly(&scene, &hours, &|_| {});
+    let mut worst: f64 = 0.0;
+    for (h, light) in hours.iter().enumerate() {
+        let daylight = Daylight::new(light.sky.clone().unwrap(), light.sun);
+        let radiosity = settings.solve_interreflection(&scene, &daylight, &|_, _| {});
+        let evaluator = Evaluator::new(&scene, &daylight).with_interreflection(radiosity.as_ref());
+        let eh = daylight.global_horizontal_illuminance_lux();
+        for (p, &(pos, n)) in points.iter().enumerate() {
+            let want = evaluator.illuminance(pos, n);
+            let got = results.total_lux[p * hours.len() + h] as f64;
+            let sun = results.direct_sun_lux[p * hours.len() + h] as f64;
+            // 1 % of the value; a floor of 1e-4 of the global horizontal
+            // illuminance for points that get almost nothing.
+            let err = (got - want.total_lux).abs() / (want.total_lux.abs() + 1e-2 * eh * 1e-2);
+            worst = worst.max(err);
+            assert!(
+                err < 0.01,
+                "hour {h} point {p} ({pos}): annual {got} vs single-instant {want:?}"
+            );
+            assert!(
+                (sun - want.sun_lux).abs() <= 1e-5 * want.sun_lux.max(1.0),
+                "hour {h} point {p}: direct sun {sun} vs {}",
+                want.sun_lux
+            );
+        }
+    }
+    eprintln!("interreflection {interreflection}: worst relative difference {worst:.2e}");
+}
+
+#[test]
+fn hourly_products_equal_single_instant_runs_without_interreflection() {
+    compare(false);
+}
+
+#[test]
+fn hourly_products_equal_single_instant_runs_with_interreflection() {
+    compare(true);
+}
+
+/// A night hour, and an hour with neither sky nor sun, give nothing.
+#[test]
+fn dark_hours_give_zero() {
+    let scene = scene();
+    let points = sensors();
+    let c = Coefficients::compute(&scene, &points, &Settings::default(), &|_, _| {});
+    let (total, sun) = c.hour(&scene, &HourLight::default());
+    assert!(total.iter().chain(&sun).all(|&x| x == 0.0));
+}
