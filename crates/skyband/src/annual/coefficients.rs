@@ -76,12 +76,13 @@ impl Coefficients {
                 scene,
                 &reference,
                 settings.patch_size_for(scene),
-                settings.bands,
+                settings.bands.for_coefficients(),
                 progress,
             )
         });
         let nodes = transport.as_ref().map(|t| NodeViews::new(t, &grid));
-        let evaluator = Evaluator::new(scene, &reference).with_bands(settings.bands);
+        let evaluator =
+            Evaluator::new(scene, &reference).with_bands(settings.bands.for_coefficients());
         let done = std::sync::atomic::AtomicUsize::new(0);
         let per_point: Vec<(Vec<f32>, f64, Vec<f32>)> = points
             .par_iter()

@@ -66,9 +66,9 @@ impl Coefficients {
     pub fn hour(&self, scene: &Scene, light: &HourLight) -> (Vec<f32>, Vec<f32>) {
         let np = self.points().len();
         let (mut total, mut direct) = (vec![0.0f32; np], vec![0.0f32; np]);
-        let sun = light.sun.filter(|s| {
-            s.position.altitude_deg > 0.0 && s.direct_normal_illuminance_lux > 0.0
-        });
+        let sun = light
+            .sun
+            .filter(|s| s.position.altitude_deg > 0.0 && s.direct_normal_illuminance_lux > 0.0);
         if light.sky.is_none() && sun.is_none() {
             return (total, direct);
         }

@@ -7,24 +7,29 @@
 //! weights, so that `E_sky = Σ_j c_j L(d_j)` for any sky luminance `L`
 //! sampled at the nodes `d_j`. The hat functions sum to 1 everywhere, so a
 //! uniform sky is reproduced exactly and any sky to within the error of
-//! linear interpolation over a cell, `h²/8 · |L''|`: with 2° cells and the
-//! sharpest circumsolar gradient of the Perez model (|d| ≈ 7 per radian)
-//! about 0.7 % at the peak itself and far less over a visible patch of sky.
+//! linear interpolation over a cell, `h²/8 · |L''|`. The rings are closer
+//! near the horizon, where the gradation of clear and turbid skies is
+//! steepest (ISO type 15: `1 − exp(−0.15/sin h)` falls from 1 to 0.76 over
+//! the first 6°): 0.5° up to 6°, 1° up to 20°, 2° above; in azimuth 2°,
+//! which holds the sharpest circumsolar term of the Perez model
+//! (|d| ≈ 7 per radian) to about 0.7 % at its peak.
 
 use glam::DVec3;
 
 use crate::sky::Sky;
 
-/// Grid spacing in altitude, degrees.
-pub const ALTITUDE_STEP_DEG: f64 = 2.0;
+/// Ring spacing in altitude, degrees, up to each limit (degrees): 0.5° up to
+/// 6°, 1° up to 20°, 2° up to the zenith.
+pub const ALTITUDE_BANDS_DEG: [(f64, f64); 3] = [(6.0, 0.5), (20.0, 1.0), (90.0, 2.0)];
 /// Grid spacing in azimuth, degrees.
 pub const AZIMUTH_STEP_DEG: f64 = 2.0;
 
-/// The grid: rings of altitude 0°, 2°, …, 90° with the same azimuth nodes
-/// 0°, 2°, …, 358° on each (clockwise from north).
+/// The grid: rings of altitude from 0° to 90° ([`ALTITUDE_BANDS_DEG`]) with
+/// the same azimuth nodes 0°, 2°, …, 358° on each (clockwise from north).
 #[derive(Clone, Debug, PartialEq)]
 pub struct SkyGrid {
-    rings: usize,
+    /// Ring altitudes, degrees, increasing from 0 to 90.
+    altitudes_deg: Vec<f64>,
     per_ring: usize,
     directions: Vec<DVec3>,
 }
@@ -37,18 +42,24 @@ impl Default for SkyGrid {
 
 impl SkyGrid {
     pub fn new() -> Self {
-        let rings = (90.0 / ALTITUDE_STEP_DEG).round() as usize + 1;
+        let mut altitudes_deg = vec![0.0];
+        let mut lo = 0.0;
+        for (hi, step) in ALTITUDE_BANDS_DEG {
+            let n = ((hi - lo) / step).round() as usize;
+            altitudes_deg.extend((1..=n).map(|k| lo + step * k as f64));
+            lo = hi;
+        }
         let per_ring = (360.0 / AZIMUTH_STEP_DEG).round() as usize;
-        let mut directions = Vec::with_capacity(rings * per_ring);
-        for i in 0..rings {
-            let (sa, ca) = (i as f64 * ALTITUDE_STEP_DEG).to_radians().sin_cos();
+        let mut directions = Vec::with_capacity(altitudes_deg.len() * per_ring);
+        for &alt in &altitudes_deg {
+            let (sa, ca) = alt.to_radians().sin_cos();
             for j in 0..per_ring {
                 let (sz, cz) = (j as f64 * AZIMUTH_STEP_DEG).to_radians().sin_cos();
                 directions.push(DVec3::new(ca * sz, ca * cz, sa));
             }
         }
         SkyGrid {
-            rings,
+            altitudes_deg,
             per_ring,
             directions,
         }
@@ -72,9 +83,13 @@ impl SkyGrid {
     /// direction below counts as on it) and their bilinear weights, which
     /// sum to 1.
     pub fn weights(&self, d: DVec3) -> [(u32, f64); 4] {
-        let alt = d.z.clamp(0.0, 1.0).asin().to_degrees() / ALTITUDE_STEP_DEG;
-        let i0 = (alt.floor() as usize).min(self.rings - 2);
-        let t = (alt - i0 as f64).clamp(0.0, 1.0);
+        let alt = d.z.clamp(0.0, 1.0).asin().to_degrees();
+        let rings = &self.altitudes_deg;
+        let i0 = rings
+            .partition_point(|&a| a <= alt)
+            .clamp(1, rings.len() - 1)
+            - 1;
+        let t = ((alt - rings[i0]) / (rings[i0 + 1] - rings[i0])).clamp(0.0, 1.0);
         let mut az = d.x.atan2(d.y).to_degrees();
         if az < 0.0 {
             az += 360.0;

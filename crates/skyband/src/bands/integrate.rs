@@ -151,6 +151,10 @@ impl<'a> LineIntegrator<'a> {
     }
 }
 
+/// Below this half-width (radians) the band weights use the series of
+/// ∫ t² cos t, whose closed form cancels badly.
+const SERIES_HALF_WIDTH_RAD: f64 = 1e-2;
+
 /// Weights (w_a, w_m, w_b) such that `w_a G(a) + w_m G(m) + w_b G(b)` is the
 /// exact integral over [a, b] of `q(δ) sin δ`, where q is the quadratic
 /// through (a, G(a)), (m, G(m)), (b, G(b)) and m = (a + b)/2.
@@ -164,7 +168,7 @@ pub fn band_weights(a: f64, b: f64) -> [f64; 3] {
     let m1 = 2.0 * cm * (sh - h * ch);
     // ∫ t² cos t = 2h² sin h + 4h cos h − 4 sin h; for small h use the series
     // (2h³/3 − h⁵/5 + h⁷/84) to avoid cancellation.
-    let t2c = if h < 1e-2 {
+    let t2c = if h < SERIES_HALF_WIDTH_RAD {
         let h2 = h * h;
         h * h2 * (2.0 / 3.0 - h2 / 5.0 + h2 * h2 / 84.0)
     } else {

@@ -12,7 +12,7 @@ use super::occlusion::Coverage;
 use super::plane::{
     alpha_of_pseudo, resolve, signature_triangle, ResolveScratch, Run, Seen, Segment,
 };
-use super::settings::BandSettings;
+use super::settings::{BandSettings, SignatureEdges};
 use super::{alpha_rule, DiffuseParts, SurfaceLuminance};
 use crate::geometry::glazing::Glazing;
 use crate::geometry::plane_query::{pseudo_angle, COPLANAR_EPS_M};
@@ -266,7 +266,11 @@ impl<'a> Kernel<'a> {
             self.bands.refine_tolerance
         };
         let small = error <= tolerance * scale * weight * 0.5;
-        if (!gaps && small) || band.depth >= self.bands.max_depth {
+        // Telling planes apart by every boundary, a band whose planes see
+        // different things is split at the edges' tilts even when its error
+        // estimate is small: what lies between the planes cannot show in it.
+        let strict = self.bands.signature_edges == SignatureEdges::AllBoundaries;
+        if band.depth >= self.bands.max_depth || (!gaps && small && (same || !strict)) {
             return Verdict::Accept;
         }
         if gaps || same {
@@ -278,6 +282,8 @@ impl<'a> Kernel<'a> {
                 start_kink,
                 end_kink,
             }
+        } else if small {
+            Verdict::Accept
         } else {
             Verdict::Bisect
         }
@@ -485,6 +491,7 @@ impl<'a> Kernel<'a> {
                 &mut s.resolve,
                 &mut s.runs,
                 &mut s.signature,
+                self.bands.signature_edges,
             );
             let plane = &s.planes[pi as usize];
             let (g, gg, gs) =

@@ -285,7 +285,9 @@ fn record_open(scene: &Scene, frame: &Frame, s: &Scratch, view: &mut SkyView) {
 /// Gauss–Legendre nodes over pieces no longer than
 /// [`integrate::MAX_GL_PIECE_RAD`].
 fn pieces_nodes(rule: &GaussRule, alpha0: f64, alpha1: f64, mut f: impl FnMut(f64, f64)) {
-    let n = ((alpha1 - alpha0) / integrate::MAX_GL_PIECE_RAD).ceil().max(1.0) as usize;
+    let n = ((alpha1 - alpha0) / integrate::MAX_GL_PIECE_RAD)
+        .ceil()
+        .max(1.0) as usize;
     let step = (alpha1 - alpha0) / n as f64;
     for k in 0..n {
         let a = alpha0 + step * k as f64;

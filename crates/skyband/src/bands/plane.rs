@@ -22,6 +22,10 @@ const MIN_SEGMENT_SPAN: f64 = 1e-13;
 /// Shortest elementary interval that is resolved (pseudo angle).
 const MIN_INTERVAL: f64 = 1e-13;
 
+/// A segment whose line passes within this (relative) of the point is
+/// radial: seen end-on.
+const RADIAL_DEN: f64 = 1e-300;
+
 pub use crate::geometry::plane_query::{pseudo_alpha, PSEUDO_ALPHA_MAX, PSEUDO_ALPHA_MIN};
 
 /// A (not normalised) direction (a, b) whose pseudo angle is `p`.
@@ -90,7 +94,7 @@ impl Segment {
         let d = [self.q1[0] - self.q0[0], self.q1[1] - self.q0[1]];
         let num = self.q0[0] * d[1] - self.q0[1] * d[0];
         let den = c * d[1] - s * d[0];
-        if den.abs() < 1e-300 {
+        if den.abs() < RADIAL_DEN {
             // Radial segment: its nearer end.
             (self.q0[0].hypot(self.q0[1])).min(self.q1[0].hypot(self.q1[1]))
         } else {
@@ -226,14 +230,14 @@ pub fn resolve(
     scratch: &mut ResolveScratch,
     runs: &mut Vec<Run>,
     signature: &mut Vec<u64>,
+    edges: SignatureEdges,
 ) {
     runs.clear();
     signature.clear();
-    let (p_first, p_last) = (0.0, 2.0);
     if segments.is_empty() {
         runs.push(Run {
-            p0: 0.0,
-            p1: 2.0,
+            p0: PSEUDO_ALPHA_MIN,
+            p1: PSEUDO_ALPHA_MAX,
             seen: Seen::Open,
             transmittance: 1.0,
             segment: u32::MAX,
@@ -242,10 +246,31 @@ pub fn resolve(
         });
         return;
     }
+    sweep(segments, scratch, runs);
+    sign(segments, runs, signature, edges);
+}
+
+/// Which transitions along a line a plane's signature records.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum SignatureEdges {
+    /// Between open and surface runs (where the sky or ground seen begins
+    /// and ends), and changes of glazing.
+    #[default]
+    OpenBoundaries,
+    /// Also between two surfaces: an opening that exists only between two
+    /// planes (a sliver of sky between a window head and an obstruction,
+    /// both seen edge-on) then still changes the neighbouring planes'
+    /// signatures, so the bands are split at the edges' tilts.
+    AllBoundaries,
+}
+
+/// The elementary intervals between segment ends, and the segments by
+/// where they start, into `scratch`.
+fn events(segments: &[Segment], scratch: &mut ResolveScratch) {
     let ev = &mut scratch.events;
     ev.clear();
-    ev.push(p_first);
-    ev.push(p_last);
+    ev.push(PSEUDO_ALPHA_MIN);
+    ev.push(PSEUDO_ALPHA_MAX);
     for s in segments {
         ev.push(s.p0);
         ev.push(s.p1);
@@ -261,12 +286,20 @@ pub fn resolve(
         let (a, b) = (&segments[i as usize], &segments[j as usize]);
         a.p0.total_cmp(&b.p0).then(a.triangle.cmp(&b.triangle))
     });
-    // Sweep α. Opaque segments that overlap in α keep their depth order
-    // (triangles do not interpenetrate), so the nearest one only needs a full
-    // search when it ends; in between, only segments that start can displace it.
-    let active = &mut scratch.active;
+}
+
+/// Sweeps α. Opaque segments that overlap in α keep their depth order
+/// (triangles do not interpenetrate), so the nearest one only needs a full
+/// search when it ends; in between, only segments that start can displace it.
+fn sweep(segments: &[Segment], scratch: &mut ResolveScratch, runs: &mut Vec<Run>) {
+    events(segments, scratch);
+    let ResolveScratch {
+        events: ev,
+        order,
+        active,
+        glass,
+    } = scratch;
     active.clear();
-    let glass = &mut scratch.glass;
     glass.clear();
     let mut next = 0usize;
     let mut best: Option<u32> = None;
@@ -309,27 +342,13 @@ pub fn resolve(
                 }
             }
         }
-        let mut tau = 1.0;
-        let mut layers = [0u32; MAX_GLASS_LAYERS];
-        let mut nlayers = 0usize;
-        if !glass.is_empty() {
-            glass.retain(|&i| segments[i as usize].p1 >= hi);
-            let limit = best.map_or(f64::INFINITY, depth);
-            for &i in glass.iter() {
-                if depth(i) < limit {
-                    let t0 = segments[i as usize].glass.unwrap_or(1.0);
-                    if nlayers < MAX_GLASS_LAYERS {
-                        layers[nlayers] = i;
-                        nlayers += 1;
-                    } else {
-                        tau *= t0;
-                    }
-                }
-            }
-            for &i in &layers[..nlayers] {
-                tau *= segments[i as usize].glass.unwrap_or(1.0);
-            }
-        }
+        let (tau, layers, nlayers) = glass_in_front(
+            segments,
+            glass,
+            hi,
+            best.map_or(f64::INFINITY, depth),
+            depth,
+        );
         let (seen, seg) = match best {
             Some(i) => (Seen::Surface(segments[i as usize].triangle), i),
             None => (Seen::Open, u32::MAX),
@@ -354,14 +373,62 @@ pub fn resolve(
             }),
         }
     }
-    // Signature: transitions between open and surface runs, by the edge that
-    // makes them; changes of transmittance within open runs, by the glass edge.
+}
+
+/// The panes of glass nearer than `limit` over an interval ending at `hi`
+/// (`glass` drops those that ended): the product of their normal-incidence
+/// transmittances, and the first [`MAX_GLASS_LAYERS`] of them.
+fn glass_in_front(
+    segments: &[Segment],
+    glass: &mut Vec<u32>,
+    hi: f64,
+    limit: f64,
+    depth: impl Fn(u32) -> f64,
+) -> (f64, [u32; MAX_GLASS_LAYERS], usize) {
+    let mut tau = 1.0;
+    let mut layers = [0u32; MAX_GLASS_LAYERS];
+    let mut nlayers = 0usize;
+    if glass.is_empty() {
+        return (tau, layers, nlayers);
+    }
+    glass.retain(|&i| segments[i as usize].p1 >= hi);
+    for &i in glass.iter() {
+        if depth(i) < limit {
+            let t0 = segments[i as usize].glass.unwrap_or(1.0);
+            if nlayers < MAX_GLASS_LAYERS {
+                layers[nlayers] = i;
+                nlayers += 1;
+            } else {
+                tau *= t0;
+            }
+        }
+    }
+    for &i in &layers[..nlayers] {
+        tau *= segments[i as usize].glass.unwrap_or(1.0);
+    }
+    (tau, layers, nlayers)
+}
+
+/// The signature of a plane's runs: transitions between open and surface
+/// runs, by the edge that makes them; changes of transmittance within open
+/// runs, by the glass edge; and whether the ends of the line are open, so an
+/// occluder that grows over an end is noticed.
+fn sign(segments: &[Segment], runs: &[Run], signature: &mut Vec<u64>, edges: SignatureEdges) {
     let key = |s: &Segment, e: EdgeCode| ((s.triangle as u64) << 8) | ((e as u64) << 1);
     let mut prev_open: Option<bool> = None;
     for (k, r) in runs.iter().enumerate() {
         let open = matches!(r.seen, Seen::Open);
         if let Some(po) = prev_open {
-            if po != open {
+            if !po && !open && edges == SignatureEdges::AllBoundaries {
+                let (a, b) = (
+                    &segments[runs[k - 1].segment as usize],
+                    &segments[r.segment as usize],
+                );
+                if a.triangle != b.triangle {
+                    signature.push(key(a, a.edge1));
+                    signature.push(key(b, b.edge0));
+                }
+            } else if po != open {
                 let edge = if open {
                     let s = &segments[runs[k - 1].segment as usize];
                     key(s, s.edge1)
@@ -377,8 +444,6 @@ pub fn resolve(
         prev_open = Some(open);
     }
     if let (Some(first), Some(last)) = (runs.first(), runs.last()) {
-        // Record whether the ends of the line are open, so an occluder that
-        // grows over an end is noticed.
         signature.push(
             SIGNATURE_ENDS
                 | matches!(first.seen, Seen::Open) as u64
@@ -419,6 +484,7 @@ mod tests {
             &mut ResolveScratch::default(),
             &mut runs,
             &mut sig,
+            SignatureEdges::OpenBoundaries,
         );
         let seen: Vec<_> = runs.iter().map(|r| r.seen).collect();
         assert_eq!(

@@ -1,5 +1,8 @@
 //! Band layout and refinement settings, with presets for the three uses of
-//! the kernel: exact results (the default), images, and form factors.
+//! the kernel: exact results (the default), images, form factors and the
+//! sky-independent coefficients of annual runs.
+
+pub use super::plane::SignatureEdges;
 
 /// Default base band count: with bisection this meets the 1 % / 0.02 pp
 /// accuracy target of the CIE 171 cases (docs/validation.md).
@@ -31,6 +34,15 @@ pub const FORM_FACTOR_BAND_FRACTION: f64 = 0.375;
 /// factors of the furnished office by less than 0.2 %.
 pub const FORM_FACTOR_DEPTH_REDUCTION: u32 = 6;
 
+/// The sensor runs of annual coefficients use this many times the base
+/// bands ...
+pub const COEFFICIENT_BAND_FACTOR: u32 = 2;
+/// ... this many more bisections ...
+pub const COEFFICIENT_EXTRA_DEPTH: u32 = 2;
+/// ... and this fraction of the refinement tolerance: they are refined for a
+/// reference sky but serve every hour's sky, and are paid for once a year.
+pub const COEFFICIENT_TOLERANCE_FACTOR: f64 = 0.1;
+
 /// Band layout and refinement.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BandSettings {
@@ -47,6 +59,9 @@ pub struct BandSettings {
     /// different edges, as a fraction of the illuminance scale pro rata to
     /// the band's share of the hemisphere ([`REFINE_TOLERANCE`] by default).
     pub refine_tolerance: f64,
+    /// Which transitions along a line tell neighbouring planes apart
+    /// ([`SignatureEdges::OpenBoundaries`] by default).
+    pub signature_edges: SignatureEdges,
 }
 
 impl Default for BandSettings {
@@ -57,6 +72,7 @@ impl Default for BandSettings {
             max_depth: DEFAULT_MAX_DEPTH,
             occlusion_culling: true,
             refine_tolerance: REFINE_TOLERANCE,
+            signature_edges: SignatureEdges::OpenBoundaries,
         }
     }
 }
@@ -78,6 +94,21 @@ impl BandSettings {
         Self {
             base_bands: ((self.base_bands as f64 * FORM_FACTOR_BAND_FRACTION).ceil() as u32).max(1),
             max_depth: self.max_depth.saturating_sub(FORM_FACTOR_DEPTH_REDUCTION),
+            ..self
+        }
+    }
+
+    /// The preset of the sky-independent sensor runs of annual
+    /// coefficients ([`COEFFICIENT_BAND_FACTOR`], [`COEFFICIENT_EXTRA_DEPTH`],
+    /// [`COEFFICIENT_TOLERANCE_FACTOR`]), telling planes apart by every
+    /// boundary between surfaces too ([`SignatureEdges::AllBoundaries`]):
+    /// they must find every opening, however thin, for every hour's sky.
+    pub fn for_coefficients(self) -> Self {
+        Self {
+            base_bands: self.base_bands * COEFFICIENT_BAND_FACTOR,
+            max_depth: self.max_depth + COEFFICIENT_EXTRA_DEPTH,
+            refine_tolerance: self.refine_tolerance * COEFFICIENT_TOLERANCE_FACTOR,
+            signature_edges: SignatureEdges::AllBoundaries,
             ..self
         }
     }

@@ -153,6 +153,10 @@ pub struct RayHit {
     pub v: f64,
 }
 
+/// A ray whose determinant with a triangle is below this is parallel to it
+/// (Möller & Trumbore 1997: no hit).
+const PARALLEL_DET: f64 = 1e-300;
+
 /// Möller–Trumbore ray–triangle intersection; returns (t, u, v).
 #[inline]
 pub fn intersect_triangle(t: &Triangle, origin: DVec3, dir: DVec3) -> Option<(f64, f64, f64)> {
@@ -161,7 +165,7 @@ pub fn intersect_triangle(t: &Triangle, origin: DVec3, dir: DVec3) -> Option<(f6
     let e2 = c - a;
     let p = dir.cross(e2);
     let det = e1.dot(p);
-    if det.abs() < 1e-300 {
+    if det.abs() < PARALLEL_DET {
         return None;
     }
     let inv = 1.0 / det;

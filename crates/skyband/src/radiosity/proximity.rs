@@ -47,11 +47,18 @@ pub fn point_triangle_distance(p: DVec3, [a, b, c]: [DVec3; 3]) -> f64 {
     (p - (a + ab * v + ac * w)).length()
 }
 
+/// Segments shorter than this squared length (m²) are points (Ericson §5.1.9).
+const DEGENERATE_SEGMENT_M2: f64 = 1e-30;
+/// Off a cell's plane by more than this counts as in front of it (metres).
+const IN_FRONT_M: f64 = 1e-7;
+/// Triangles whose normals differ by less than this in 1 − |cos| are coplanar.
+const COPLANAR_COS_TOLERANCE: f64 = 1e-9;
+
 /// Closest distance between segments p1q1 and p2q2 (Ericson §5.1.9).
 pub fn segment_distance(p1: DVec3, q1: DVec3, p2: DVec3, q2: DVec3) -> f64 {
     let (d1, d2, r) = (q1 - p1, q2 - p2, p1 - p2);
     let (a, e, f) = (d1.dot(d1), d2.dot(d2), d2.dot(r));
-    let eps = 1e-30;
+    let eps = DEGENERATE_SEGMENT_M2;
     let (s, t);
     if a <= eps && e <= eps {
         return r.length();
@@ -157,7 +164,7 @@ pub fn neighbours_within(
     let hi = cell[0].max(cell[1]).max(cell[2]) + DVec3::splat(radius);
     let origin = cell[0];
     // Off the plane by more than this counts as in front (metres).
-    let eps = 1e-7;
+    let eps = IN_FRONT_M;
     scene.bvh().for_each_overlapping(lo, hi, |leaf| {
         for &ti in leaf {
             let t = &tris[ti as usize];
@@ -232,7 +239,7 @@ pub fn boundary_edges(triangles: &[Triangle]) -> Vec<u8> {
             let shared = list.iter().any(|&(u, _)| {
                 u != t
                     && triangles[u as usize].material == ta.material
-                    && triangles[u as usize].normal().dot(na).abs() > 1.0 - 1e-9
+                    && triangles[u as usize].normal().dot(na).abs() > 1.0 - COPLANAR_COS_TOLERANCE
             });
             if shared {
                 out[t as usize] &= !(1 << k);

@@ -40,7 +40,7 @@ impl Transport {
     /// The elements of `scene` with patches of `patch_size_m`, their form
     /// factors and open views; the bands are refined as for `reference`
     /// (the weights themselves do not depend on its sky), with the
-    /// form-factor preset of `bands`.
+    /// form-factor preset of `bands`, as single-instant solves.
     pub fn build(
         scene: &Scene,
         reference: &Daylight,
