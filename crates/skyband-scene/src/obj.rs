@@ -175,27 +175,31 @@ struct Scan {
     skipped_elements: usize,
 }
 
-fn scan(text: &str) -> Result<Scan, ObjProblem> {
-    let mut canonical = String::with_capacity(text.len());
-    let _ = writeln!(canonical, "mtllib {USEMTL_LIBRARY}");
+/// The line scanner's state.
+struct Scanner {
+    canonical: String,
+    vertex_count: usize,
+    usemtl_names: Vec<String>,
+    usemtl_index: HashMap<String, usize>,
+    /// The usemtl in force: (index into usemtl_names, its line).
+    current: Option<(usize, usize)>,
+    /// First used line per name.
+    used: Vec<Option<usize>>,
+    first_face_without_material: Option<usize>,
+    face_count: usize,
+    skipped_elements: usize,
+    /// (line, largest 0-based position index) of every face, to check
+    /// forward references once all vertices are known.
+    face_max_index: Vec<(usize, usize)>,
+}
 
-    let mut vertex_count = 0usize;
-    let mut usemtl_names: Vec<String> = Vec::new();
-    let mut usemtl_index: HashMap<String, usize> = HashMap::new();
-    // The usemtl in force: (index into usemtl_names, its line).
-    let mut current: Option<(usize, usize)> = None;
-    let mut used: Vec<Option<usize>> = Vec::new(); // first used line per name
-    let mut first_face_without_material = None;
-    let mut face_count = 0;
-    let mut skipped_elements = 0;
-    // (line, largest 0-based position index) of every face, to check
-    // forward references once all vertices are known.
-    let mut face_max_index: Vec<(usize, usize)> = Vec::new();
-
+/// The statements of an OBJ file with the 1-based line each starts on: a
+/// trailing backslash continues a statement on the next line.
+fn statements(text: &str) -> Vec<(usize, String)> {
+    let mut out = Vec::new();
     let mut logical = String::new();
     let mut logical_start = 0;
     for (i, physical) in text.lines().enumerate() {
-        // A trailing backslash continues a statement on the next line.
         if logical.is_empty() {
             logical_start = i + 1;
         }
@@ -205,143 +209,196 @@ fn scan(text: &str) -> Result<Scan, ObjProblem> {
             continue;
         }
         logical.push_str(physical);
-        let line_no = logical_start;
-        let statement = std::mem::take(&mut logical);
+        out.push((logical_start, std::mem::take(&mut logical)));
+    }
+    out
+}
+
+fn scan(text: &str) -> Result<Scan, ObjProblem> {
+    let mut canonical = String::with_capacity(text.len());
+    let _ = writeln!(canonical, "mtllib {USEMTL_LIBRARY}");
+    let mut s = Scanner {
+        canonical,
+        vertex_count: 0,
+        usemtl_names: Vec::new(),
+        usemtl_index: HashMap::new(),
+        current: None,
+        used: Vec::new(),
+        first_face_without_material: None,
+        face_count: 0,
+        skipped_elements: 0,
+        face_max_index: Vec::new(),
+    };
+    for (line_no, statement) in statements(text) {
         let statement = strip_comment(&statement);
         let mut words = statement.split_whitespace();
         match words.next() {
-            Some("v") => {
-                let numbers: Vec<&str> = words.collect();
-                let parse = |s: &str| -> Result<f64, ObjProblem> {
-                    s.parse::<f64>().map_err(|_| {
-                        ObjProblem::at(line_no, format!("vertex coordinate {s:?} is not a number"))
-                    })
-                };
-                let mut p = match numbers.len() {
-                    3 | 4 | 6 => [parse(numbers[0])?, parse(numbers[1])?, parse(numbers[2])?],
-                    n => {
-                        return Err(ObjProblem::at(
-                            line_no,
-                            format!(
-                                "vertex has {n} numbers (expected x y z, optionally followed by w or by r g b)"
-                            ),
-                        ))
-                    }
-                };
-                if numbers.len() == 4 {
-                    let w = parse(numbers[3])?;
-                    if w == 0.0 || !w.is_finite() {
-                        return Err(ObjProblem::at(
-                            line_no,
-                            format!("vertex weight w = {w} (must be finite and non-zero)"),
-                        ));
-                    }
-                    for c in &mut p {
-                        *c /= w;
-                    }
-                }
-                if let Some(bad) = p.iter().find(|c| !c.is_finite()) {
-                    return Err(ObjProblem::at(
-                        line_no,
-                        format!(
-                            "vertex {} has a non-finite coordinate ({bad})",
-                            vertex_count + 1
-                        ),
-                    ));
-                }
-                vertex_count += 1;
-                // `{:?}` prints the shortest text that parses back to the same f64.
-                let _ = writeln!(canonical, "v {:?} {:?} {:?}", p[0], p[1], p[2]);
-            }
-            Some("f") => {
-                let mut indices = Vec::new();
-                for word in words {
-                    let position = word.split('/').next().unwrap_or("");
-                    let index: i64 = position.parse().map_err(|_| {
-                        ObjProblem::at(
-                            line_no,
-                            format!("face vertex {word:?} does not start with a vertex index"),
-                        )
-                    })?;
-                    let resolved = if index > 0 {
-                        (index - 1) as usize
-                    } else if index < 0 && index.unsigned_abs() as usize <= vertex_count {
-                        vertex_count - index.unsigned_abs() as usize
-                    } else {
-                        return Err(ObjProblem::at(
-                            line_no,
-                            format!(
-                                "face vertex index {index} is out of range ({vertex_count} vertices so far; indices start at 1, negative ones count back)"
-                            ),
-                        ));
-                    };
-                    indices.push(resolved);
-                }
-                if indices.len() < 3 {
-                    skipped_elements += 1;
-                    continue;
-                }
-                face_count += 1;
-                face_max_index.push((line_no, indices.iter().copied().max().unwrap_or(0)));
-                match current {
-                    Some((name, usemtl_line)) => {
-                        if used[name].is_none() {
-                            used[name] = Some(usemtl_line);
-                        }
-                    }
-                    None => {
-                        first_face_without_material.get_or_insert(line_no);
-                    }
-                }
-                canonical.push('f');
-                for index in indices {
-                    let _ = write!(canonical, " {}", index + 1);
-                }
-                canonical.push('\n');
-            }
-            Some("usemtl") => {
-                let name = statement.trim_start()["usemtl".len()..].trim();
-                if name.is_empty() {
-                    return Err(ObjProblem::at(line_no, "usemtl without a material name"));
-                }
-                let index = *usemtl_index.entry(name.to_owned()).or_insert_with(|| {
-                    usemtl_names.push(name.to_owned());
-                    used.push(None);
-                    usemtl_names.len() - 1
-                });
-                current = Some((index, line_no));
-                let _ = writeln!(canonical, "usemtl {name}");
-            }
-            Some("l") | Some("p") => skipped_elements += 1,
+            Some("v") => s.vertex(line_no, words.collect())?,
+            Some("f") => s.face(line_no, words)?,
+            Some("usemtl") => s.usemtl(line_no, statement)?,
+            Some("l") | Some("p") => s.skipped_elements += 1,
             _ => {}
         }
     }
+    s.finish()
+}
 
-    if let Some(&(line, index)) = face_max_index.iter().find(|&&(_, max)| max >= vertex_count) {
-        return Err(ObjProblem::at(
-            line,
-            format!(
-                "face vertex index {} is out of range (the file has {vertex_count} vertices)",
-                index + 1
-            ),
-        ));
+impl Scanner {
+    /// `v x y z [w | r g b]`.
+    fn vertex(&mut self, line_no: usize, numbers: Vec<&str>) -> Result<(), ObjProblem> {
+        let parse = |s: &str| -> Result<f64, ObjProblem> {
+            s.parse::<f64>().map_err(|_| {
+                ObjProblem::at(line_no, format!("vertex coordinate {s:?} is not a number"))
+            })
+        };
+        let mut p = match numbers.len() {
+            3 | 4 | 6 => [parse(numbers[0])?, parse(numbers[1])?, parse(numbers[2])?],
+            n => return Err(ObjProblem::at(
+                line_no,
+                format!(
+                    "vertex has {n} numbers (expected x y z, optionally followed by w or by r g b)"
+                ),
+            )),
+        };
+        if numbers.len() == 4 {
+            let w = parse(numbers[3])?;
+            if w == 0.0 || !w.is_finite() {
+                return Err(ObjProblem::at(
+                    line_no,
+                    format!("vertex weight w = {w} (must be finite and non-zero)"),
+                ));
+            }
+            for c in &mut p {
+                *c /= w;
+            }
+        }
+        if let Some(bad) = p.iter().find(|c| !c.is_finite()) {
+            return Err(ObjProblem::at(
+                line_no,
+                format!(
+                    "vertex {} has a non-finite coordinate ({bad})",
+                    self.vertex_count + 1
+                ),
+            ));
+        }
+        self.vertex_count += 1;
+        // `{:?}` prints the shortest text that parses back to the same f64.
+        let _ = writeln!(self.canonical, "v {:?} {:?} {:?}", p[0], p[1], p[2]);
+        Ok(())
     }
 
-    let mut used_materials: Vec<(String, usize)> = usemtl_names
-        .iter()
-        .zip(&used)
-        .filter_map(|(name, line)| line.map(|l| (name.clone(), l)))
-        .collect();
-    used_materials.sort_by_key(|&(_, line)| line);
+    /// `f v1[/vt/vn] v2 ...`: position indices, resolved to 0-based.
+    fn face<'w>(
+        &mut self,
+        line_no: usize,
+        words: impl Iterator<Item = &'w str>,
+    ) -> Result<(), ObjProblem> {
+        let mut indices = Vec::new();
+        for word in words {
+            indices.push(self.face_index(line_no, word)?);
+        }
+        if indices.len() < 3 {
+            self.skipped_elements += 1;
+            return Ok(());
+        }
+        self.face_count += 1;
+        self.face_max_index
+            .push((line_no, indices.iter().copied().max().unwrap_or(0)));
+        match self.current {
+            Some((name, usemtl_line)) => {
+                if self.used[name].is_none() {
+                    self.used[name] = Some(usemtl_line);
+                }
+            }
+            None => {
+                self.first_face_without_material.get_or_insert(line_no);
+            }
+        }
+        self.canonical.push('f');
+        for index in indices {
+            let _ = write!(self.canonical, " {}", index + 1);
+        }
+        self.canonical.push('\n');
+        Ok(())
+    }
 
-    Ok(Scan {
-        canonical,
-        usemtl_names,
-        used_materials,
-        first_face_without_material,
-        face_count,
-        skipped_elements,
-    })
+    /// One face vertex's 0-based position index.
+    fn face_index(&self, line_no: usize, word: &str) -> Result<usize, ObjProblem> {
+        let position = word.split('/').next().unwrap_or("");
+        let index: i64 = position.parse().map_err(|_| {
+            ObjProblem::at(
+                line_no,
+                format!("face vertex {word:?} does not start with a vertex index"),
+            )
+        })?;
+        let vertex_count = self.vertex_count;
+        if index > 0 {
+            Ok((index - 1) as usize)
+        } else if index < 0 && index.unsigned_abs() as usize <= vertex_count {
+            Ok(vertex_count - index.unsigned_abs() as usize)
+        } else {
+            Err(ObjProblem::at(
+                line_no,
+                format!(
+                    "face vertex index {index} is out of range ({vertex_count} vertices so far; indices start at 1, negative ones count back)"
+                ),
+            ))
+        }
+    }
+
+    /// `usemtl NAME` (the name may hold spaces).
+    fn usemtl(&mut self, line_no: usize, statement: &str) -> Result<(), ObjProblem> {
+        let name = statement.trim_start()["usemtl".len()..].trim();
+        if name.is_empty() {
+            return Err(ObjProblem::at(line_no, "usemtl without a material name"));
+        }
+        let index = match self.usemtl_index.get(name) {
+            Some(&index) => index,
+            None => {
+                self.usemtl_names.push(name.to_owned());
+                self.used.push(None);
+                let index = self.usemtl_names.len() - 1;
+                self.usemtl_index.insert(name.to_owned(), index);
+                index
+            }
+        };
+        self.current = Some((index, line_no));
+        let _ = writeln!(self.canonical, "usemtl {name}");
+        Ok(())
+    }
+
+    /// Checks forward references and lists the used materials in file order.
+    fn finish(self) -> Result<Scan, ObjProblem> {
+        let vertex_count = self.vertex_count;
+        if let Some(&(line, index)) = self
+            .face_max_index
+            .iter()
+            .find(|&&(_, max)| max >= vertex_count)
+        {
+            return Err(ObjProblem::at(
+                line,
+                format!(
+                    "face vertex index {} is out of range (the file has {vertex_count} vertices)",
+                    index + 1
+                ),
+            ));
+        }
+        let mut used_materials: Vec<(String, usize)> = self
+            .usemtl_names
+            .iter()
+            .zip(&self.used)
+            .filter_map(|(name, line)| line.map(|l| (name.clone(), l)))
+            .collect();
+        used_materials.sort_by_key(|&(_, line)| line);
+        Ok(Scan {
+            canonical: self.canonical,
+            usemtl_names: self.usemtl_names,
+            used_materials,
+            first_face_without_material: self.first_face_without_material,
+            face_count: self.face_count,
+            skipped_elements: self.skipped_elements,
+        })
+    }
 }
 
 #[cfg(test)]

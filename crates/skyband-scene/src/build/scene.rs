@@ -1,0 +1,199 @@
+//! The whole scene file: every table checked in turn, the materials and the
+//! geometry handed to the engine's scene builder, errors of the engine
+//! traced back to the table that caused them.
+
+use std::collections::HashMap;
+use std::ops::Range;
+
+use glam::DVec3;
+use skyband::geometry::{MaterialId, MaterialKind, Triangle};
+use skyband::{Scene, SceneBuilder, SceneError, Settings};
+
+use super::materials::Materials;
+use super::{Ctx, Result};
+use crate::error::SceneFileError;
+use crate::schema::SceneFile;
+use crate::LoadedScene;
+
+/// Where a run of the builder's triangles came from.
+struct Origin {
+    key: String,
+    line: usize,
+    /// Label for the degenerate-triangle warning.
+    label: String,
+    triangles: Range<usize>,
+    degenerate: usize,
+}
+
+/// The scene builder, taking the geometry tables' triangles in order and
+/// recording where each run came from.
+struct Geometry<'b> {
+    builder: &'b mut SceneBuilder,
+    kinds: Vec<MaterialKind>,
+    origins: Vec<Origin>,
+    count: usize,
+}
+
+impl Geometry<'_> {
+    fn add(
+        &mut self,
+        key: String,
+        line: usize,
+        label: String,
+        triangles: Vec<([DVec3; 3], MaterialId)>,
+    ) {
+        let start = self.count;
+        let mut degenerate = 0;
+        for (t, m) in triangles {
+            let is_opening = matches!(self.kinds[m as usize], MaterialKind::Opening);
+            if !is_opening && Triangle::new(t[0], t[1], t[2], m).is_degenerate() {
+                degenerate += 1;
+            }
+            self.builder.triangle(t, m);
+            self.count += 1;
+        }
+        self.origins.push(Origin {
+            key,
+            line,
+            label,
+            triangles: start..self.count,
+            degenerate,
+        });
+    }
+}
+
+impl Ctx<'_> {
+    pub(super) fn scene(&mut self, f: &SceneFile) -> Result<LoadedScene> {
+        let Some(sky_table) = &f.sky else {
+            return Err(SceneFileError::Invalid {
+                file: self.file.to_path_buf(),
+                line: 1,
+                key: "sky".to_owned(),
+                message: "missing [sky] table (every scene needs a sky, e.g. [sky] model = \"cie-overcast\")"
+                    .to_owned(),
+            });
+        };
+        let site = f.site.as_ref().map(|s| self.site(s)).transpose()?;
+        let sun = self.sun(f.sun.as_ref(), site.as_ref())?;
+        let (sky, sky_description) = self.sky(sky_table, sun.map(|(pos, _)| pos))?;
+        let ground_reflectance = self.ground_reflectance(f.ground.as_ref())?;
+        let settings = match &f.settings {
+            Some(s) => self.settings(s.get_ref())?,
+            None => Settings::default(),
+        };
+        let camera = f.camera.as_ref().map(|c| self.camera(c)).transpose()?;
+        let render = f
+            .render
+            .as_ref()
+            .map(|r| self.render_table(r))
+            .transpose()?
+            .unwrap_or_default();
+        let grids = self.grids(&f.grid)?;
+
+        let mut builder = Scene::builder(sky);
+        builder
+            .sun(sun.and_then(|(_, sun)| sun))
+            .ground_reflectance(ground_reflectance)
+            .settings(settings);
+        let origins = self.geometry(f, &mut builder)?;
+        let scene = builder
+            .build()
+            .map_err(|e| self.engine_error(e, &origins, f))?;
+        self.warn_degenerate(&scene, &origins);
+
+        Ok(LoadedScene {
+            scene,
+            camera,
+            site,
+            render,
+            grids,
+            warnings: std::mem::take(&mut self.warnings),
+            source: self.file.to_path_buf(),
+            base_dir: self.base_dir.to_path_buf(),
+            sky_description,
+        })
+    }
+
+    /// The materials, then the triangles of every `[[mesh]]`, `[[polygon]]`
+    /// and `[[box]]`, in that order, into `builder`.
+    fn geometry(&mut self, f: &SceneFile, builder: &mut SceneBuilder) -> Result<Vec<Origin>> {
+        let materials = self.materials(&f.materials)?;
+        let mut ids = HashMap::new();
+        let mut kinds = Vec::new();
+        for material in materials {
+            ids.insert(material.name.clone(), builder.material(material.clone()));
+            kinds.push(material.kind);
+        }
+        let materials = Materials { ids, kinds };
+        let mut geometry = Geometry {
+            builder,
+            kinds: materials.kinds.clone(),
+            origins: Vec::new(),
+            count: 0,
+        };
+        for (i, mesh) in f.mesh.iter().enumerate() {
+            let key = format!("mesh[{i}]");
+            let line = self.line(&mesh.span());
+            if let Some((label, triangles)) = self.mesh(mesh, &key, &materials)? {
+                geometry.add(key, line, label, triangles);
+            }
+        }
+        for (i, polygon) in f.polygon.iter().enumerate() {
+            let key = format!("polygon[{i}]");
+            let line = self.line(&polygon.span());
+            let triangles = self.polygon(polygon.get_ref(), &key, &materials)?;
+            geometry.add(key.clone(), line, key, triangles);
+        }
+        for (i, b) in f.boxes.iter().enumerate() {
+            let key = format!("box[{i}]");
+            let line = self.line(&b.span());
+            let triangles = self.cuboid(b.get_ref(), &key, &materials)?;
+            geometry.add(key.clone(), line, key, triangles);
+        }
+        Ok(geometry.origins)
+    }
+
+    /// `dropped N degenerate triangles`, naming the tables they came from
+    /// when the count adds up.
+    fn warn_degenerate(&mut self, scene: &Scene, origins: &[Origin]) {
+        let dropped = scene.dropped_degenerate();
+        if dropped > 0 {
+            let plural = if dropped == 1 { "" } else { "s" };
+            let mut w = format!("dropped {dropped} degenerate triangle{plural} (zero area)");
+            if origins.iter().map(|o| o.degenerate).sum::<usize>() == dropped {
+                let parts: Vec<String> = origins
+                    .iter()
+                    .filter(|o| o.degenerate > 0)
+                    .map(|o| format!("{} in {} at line {}", o.degenerate, o.label, o.line))
+                    .collect();
+                w.push_str(&format!(": {}", parts.join(", ")));
+            }
+            self.warnings.push(format!("{}: {w}", self.file.display()));
+        }
+    }
+
+    fn engine_error(&self, e: SceneError, origins: &[Origin], f: &SceneFile) -> SceneFileError {
+        let (line, key) = match &e {
+            SceneError::NonFiniteTriangle { index } | SceneError::UnknownMaterial { index, .. } => {
+                match origins.iter().find(|o| o.triangles.contains(index)) {
+                    Some(o) => (Some(o.line), Some(o.key.clone())),
+                    None => (None, None),
+                }
+            }
+            SceneError::GroundReflectance(_) => match &f.ground {
+                Some(g) => (
+                    Some(self.line(&g.span())),
+                    Some("ground.reflectance".to_owned()),
+                ),
+                None => (None, Some("ground.reflectance".to_owned())),
+            },
+            _ => (None, None),
+        };
+        SceneFileError::Engine {
+            file: self.file.to_path_buf(),
+            line,
+            key,
+            source: e,
+        }
+    }
+}
