@@ -58,23 +58,28 @@ pub enum SceneFileError {
         message: String,
     },
 
-    /// A `[[mesh]]` refers to an OBJ file that cannot be read. `obj` is the
-    /// resolved path (relative paths are taken from the scene file's folder).
-    #[error("{}:{line}: {key}: cannot read OBJ file {}: {source}", file.display(), obj.display())]
+    /// A `[[mesh]]` refers to a geometry file (OBJ, Radiance, glTF, HBJSON)
+    /// that cannot be read. `obj` is the resolved path (relative paths are
+    /// taken from the scene file's folder); `format` names its kind (`OBJ`).
+    #[error("{}:{line}: {key}: cannot read {format} file {}: {source}", file.display(), obj.display())]
     ObjRead {
         file: PathBuf,
         line: usize,
         key: String,
         obj: PathBuf,
+        format: &'static str,
         #[source]
         source: std::io::Error,
     },
 
-    /// Something is wrong inside an OBJ file: a malformed or non-finite
-    /// vertex, a bad face index, a `usemtl` name with no `[materials.NAME]`,
-    /// faces without `usemtl` and no default material. `obj_line` is the
-    /// OBJ file's 1-based line; `line` and `key` locate the `[[mesh]]` entry
-    /// in the scene file.
+    /// Something is wrong inside a geometry file (OBJ, Radiance, glTF,
+    /// HBJSON): a malformed or non-finite vertex, a bad face index, a
+    /// material name that neither the scene nor the file defines, faces
+    /// without a material and no default material, an unsupported
+    /// construct. `obj_line` is the file's 1-based line (text formats; JSON
+    /// formats name a path such as `meshes[0].primitives[1]` in the
+    /// message); `line` and `key` locate the `[[mesh]]` entry in the scene
+    /// file.
     #[error("{}{}: {message} ({key} at {}:{line})", obj.display(), LineSuffix(*obj_line), file.display())]
     Obj {
         file: PathBuf,

@@ -1,6 +1,8 @@
 //! # skyband-scene — scene files for skyband
 //!
-//! Reads a scene file (TOML, with geometry inline or in Wavefront OBJ files)
+//! Reads a scene file (TOML, with geometry inline or in geometry files:
+//! Wavefront OBJ with its MTL libraries, Radiance scene files, glTF 2.0 and
+//! Honeybee HBJSON models, see `docs/imports.md`)
 //! and returns a ready [`skyband::Scene`] plus what the command line needs:
 //! the camera, warnings, and a one-line description of the sky. The engine
 //! itself knows nothing of files; this crate is the only place that does.
@@ -25,7 +27,8 @@
 //! transmittance = 0.8
 //!
 //! [[mesh]]
-//! file = "room.obj"                 # relative to this file; usemtl names refer to [materials.*]
+//! file = "room.obj"                 # or .rad, .gltf, .glb, .hbjson; relative to this file
+//!                                   # material names refer to [materials.*], else to the file's own
 //! material = "wall"                 # for faces without usemtl
 //! rotate_z = 90.0                   # degrees counter-clockwise (scale, then rotate, then translate)
 //! translate = [10.0, 0.0, 0.0]
@@ -72,8 +75,8 @@
 
 mod build;
 mod error;
+mod import;
 mod locate;
-mod obj;
 mod schema;
 pub mod site;
 

@@ -388,14 +388,14 @@ fn missing_obj_file() {
 #[test]
 fn unknown_material_from_usemtl() {
     let text = format!("{SKY}{WALL}[[mesh]]\nfile = \"room.obj\"\nmaterial = \"wall\"\n");
-    // With an mtllib that defines the name (the MTL does not make it known
-    // to the scene) and without one.
+    // Without an mtllib, and with one that does not define the name (an
+    // MTL that defines it gives the material its Kd: see tests/imports.rs).
     for mtllib in ["mtllib room.mtl\n", ""] {
         let obj = format!("{mtllib}v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nusemtl wall\nf 1 2 3\nusemtl glas\nf 1 3 2\n");
         let files = Files::new(&[
             ("room.toml", &text),
             ("room.obj", &obj),
-            ("room.mtl", "newmtl glas\nKd 1 1 1\n"),
+            ("room.mtl", "newmtl glass\nKd 1 1 1\n"),
         ]);
         let e = files.load().unwrap_err();
         let msg = e.to_string();

@@ -1,17 +1,25 @@
-//! `[[mesh]]`: a geometry file (Wavefront OBJ), placed by `scale`,
-//! `rotate_z` and `translate`, its `usemtl` names looked up in the scene's
-//! materials.
+//! `[[mesh]]`: a geometry file (OBJ, Radiance, glTF or HBJSON, by its
+//! extension: see `crate::import`), placed by `scale`, `rotate_z` and
+//! `translate`, its material names looked up in the scene's materials
+//! (which include the file's own where the scene defines no material of
+//! that name).
+//!
+//! A mesh is read in two steps: [`Ctx::read_mesh`] checks the table and
+//! reads the file, before the scene's material table is made (it needs
+//! every file's materials); [`Ctx::place_mesh`] then resolves the names and
+//! places the triangles.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use glam::DVec3;
+use skyband::analysis::{Grid, GridLayout};
 use skyband::geometry::MaterialId;
 use toml::Spanned;
 
 use super::materials::Materials;
 use super::{Ctx, Result};
 use crate::error::SceneFileError;
-use crate::obj::{read_obj, ObjData};
+use crate::import::{ImportProblem, Imported, MeshFormat, Place, EXTENSIONS};
 use crate::schema::MeshTable;
 
 /// A mesh's triangles with their material ids.
@@ -29,57 +37,125 @@ struct Placement {
 impl Placement {
     fn apply(&self, p: DVec3) -> DVec3 {
         let p = p * self.scale;
+        self.rotate(p) + self.translate
+    }
+
+    fn rotate(&self, p: DVec3) -> DVec3 {
         DVec3::new(
             p.x * self.cos - p.y * self.sin,
             p.x * self.sin + p.y * self.cos,
             p.z,
-        ) + self.translate
+        )
     }
 }
 
-/// The `[[mesh]]` entry being read, for messages.
-struct MeshAt<'m> {
+/// A `[[mesh]]` whose file has been read.
+pub(super) struct MeshFile<'m> {
     mesh: &'m Spanned<MeshTable>,
-    key: &'m str,
+    key: String,
     file_key: String,
     file_line: usize,
-    path: PathBuf,
+    pub(super) path: PathBuf,
+    pub(super) format: MeshFormat,
+    placement: Placement,
+    pub(super) imported: Imported,
+}
+
+impl MeshFile<'_> {
+    /// The span of the `file` key, for warnings.
+    pub(super) fn file_span(&self) -> std::ops::Range<usize> {
+        self.mesh.get_ref().file.span()
+    }
+
+    pub(super) fn file_key(&self) -> &str {
+        &self.file_key
+    }
 }
 
 impl Ctx<'_> {
-    /// The triangles of a `[[mesh]]`, or `None` when its OBJ file has no faces.
-    pub(super) fn mesh(
-        &mut self,
-        mesh: &Spanned<MeshTable>,
+    /// Checks a `[[mesh]]` table and reads its file.
+    pub(super) fn read_mesh<'m>(
+        &self,
+        mesh: &'m Spanned<MeshTable>,
         key: &str,
-        materials: &Materials,
-    ) -> Result<Option<(String, Triangles)>> {
+    ) -> Result<MeshFile<'m>> {
         let t = mesh.get_ref();
         let file_key = format!("{key}.file");
-        if t.file.get_ref().trim().is_empty() {
+        let name = t.file.get_ref();
+        if name.trim().is_empty() {
             return Err(self.invalid(&t.file.span(), &file_key, "empty file name"));
         }
+        let path = self.base_dir.join(name);
+        let Some(format) = MeshFormat::of(&path) else {
+            return Err(self.invalid(
+                &t.file.span(),
+                &file_key,
+                format!("unknown kind of geometry file {name:?} (expected one of: {EXTENSIONS})"),
+            ));
+        };
+        let placement = self.placement(t, key)?;
+        let file_line = self.line(&t.file.span());
+        let bytes = std::fs::read(&path).map_err(|source| SceneFileError::ObjRead {
+            file: self.file.to_path_buf(),
+            line: file_line,
+            key: file_key.clone(),
+            obj: path.clone(),
+            format: format.name(),
+            source,
+        })?;
+        let imported = format.read(&bytes, &path).map_err(|p| {
+            self.obj_error(
+                &path,
+                p.place.line(),
+                &file_key,
+                file_line,
+                problem_text(&p),
+            )
+        })?;
+        Ok(MeshFile {
+            mesh,
+            key: key.to_owned(),
+            file_key,
+            file_line,
+            path,
+            format,
+            placement,
+            imported,
+        })
+    }
+
+    /// The triangles of a read `[[mesh]]` with their material ids, and its
+    /// sensor grids, placed; `None` when its file has no faces.
+    pub(super) fn place_mesh(
+        &mut self,
+        m: &MeshFile<'_>,
+        materials: &Materials,
+    ) -> Result<Option<(String, Triangles, Vec<Grid>)>> {
+        let t = m.mesh.get_ref();
         let default = t
             .material
             .as_ref()
-            .map(|m| self.material_id(materials, m, &format!("{key}.material")))
+            .map(|name| self.material_id(materials, name, &format!("{}.material", m.key)))
             .transpose()?;
-        let placement = self.placement(t, key)?;
-        let at = MeshAt {
-            mesh,
-            key,
-            file_line: self.line(&t.file.span()),
-            file_key,
-            path: self.base_dir.join(t.file.get_ref()),
-        };
-        let data = self.read_obj_file(&at)?;
-        self.check_obj_materials(&at, &data, materials, default)?;
-        if !self.warn_obj_contents(&at, &data) {
+        self.check_mesh_materials(m, materials, default)?;
+        self.warn_mesh_contents(m);
+        let grids = m
+            .imported
+            .grids
+            .iter()
+            .map(|g| place_grid(g, &m.placement))
+            .collect();
+        if m.imported.face_count == 0 {
+            self.warn(
+                &m.file_span(),
+                &m.file_key,
+                format!("{} has no faces; nothing added", m.path.display()),
+            );
             return Ok(None);
         }
-        let triangles = self.place_triangles(&at, &data, materials, default, &placement)?;
-        let obj_name = t.file.get_ref().clone();
-        Ok(Some((format!("{key} ({obj_name})"), triangles)))
+        let triangles = self.place_triangles(m, materials, default)?;
+        let name = t.file.get_ref().clone();
+        Ok(Some((format!("{} ({name})", m.key), triangles, grids)))
     }
 
     /// `scale`, `rotate_z`, `translate`, checked.
@@ -109,7 +185,7 @@ impl Ctx<'_> {
     /// `line` locate the scene-file entry it is about.
     fn obj_error(
         &self,
-        path: &Path,
+        path: &std::path::Path,
         obj_line: Option<usize>,
         key: &str,
         line: usize,
@@ -125,103 +201,98 @@ impl Ctx<'_> {
         }
     }
 
-    fn read_obj_file(&self, at: &MeshAt<'_>) -> Result<ObjData> {
-        let bytes = std::fs::read(&at.path).map_err(|source| SceneFileError::ObjRead {
-            file: self.file.to_path_buf(),
-            line: at.file_line,
-            key: at.file_key.clone(),
-            obj: at.path.clone(),
-            source,
-        })?;
-        // OBJ files are ASCII in practice; stray Latin-1 in comments or names
-        // should not stop the load.
-        let text = String::from_utf8_lossy(&bytes);
-        read_obj(&text)
-            .map_err(|p| self.obj_error(&at.path, p.line, &at.file_key, at.file_line, p.message))
-    }
-
-    /// Every `usemtl` name is a scene material, and faces without one have
-    /// the mesh's default material.
-    fn check_obj_materials(
+    /// Every material name the file uses is a scene material (defined in
+    /// the scene or taken from the file), and faces without one have the
+    /// mesh's default material.
+    fn check_mesh_materials(
         &self,
-        at: &MeshAt<'_>,
-        data: &ObjData,
+        m: &MeshFile<'_>,
         materials: &Materials,
         default: Option<MaterialId>,
     ) -> Result<()> {
-        for (name, usemtl_line) in &data.used_materials {
+        let context = match m.format {
+            MeshFormat::Obj => " in usemtl",
+            _ => " in the file",
+        };
+        for (name, place) in &m.imported.used_materials {
             if !materials.ids.contains_key(name) {
+                let mut message = format!("{}{}", place.prefix(), materials.unknown(name, context));
+                for why in &m.imported.unread_libraries {
+                    message.push_str(&format!("; unread material library at {why}"));
+                }
                 return Err(self.obj_error(
-                    &at.path,
-                    Some(*usemtl_line),
-                    &at.file_key,
-                    at.file_line,
-                    materials.unknown(name, " in usemtl"),
+                    &m.path,
+                    place.line(),
+                    &m.file_key,
+                    m.file_line,
+                    message,
                 ));
             }
         }
-        if let (Some(face_line), None) = (data.first_face_without_material, default) {
-            let key = at.key;
+        if let (Some(place), None) = (&m.imported.first_face_without_material, default) {
+            let key = &m.key;
+            let what = match m.format {
+                MeshFormat::Obj => "a face has no usemtl",
+                _ => "a face has no material",
+            };
             return Err(self.obj_error(
-                &at.path,
-                Some(face_line),
+                &m.path,
+                place.line(),
                 &format!("{key}.material"),
-                self.line(&at.mesh.span()),
-                format!("a face has no usemtl, and {key} has no `material` for such faces: add material = \"NAME\""),
+                self.line(&m.mesh.span()),
+                format!(
+                    "{}{what}, and {key} has no `material` for such faces: add material = \"NAME\"",
+                    place.prefix()
+                ),
             ));
         }
         Ok(())
     }
 
-    /// Warns of skipped elements and of a file with no faces; `false` when
-    /// there are no faces.
-    fn warn_obj_contents(&mut self, at: &MeshAt<'_>, data: &ObjData) -> bool {
-        let span = at.mesh.get_ref().file.span();
-        if data.skipped_elements > 0 {
+    /// Passes on the reader's warnings and warns of skipped elements.
+    fn warn_mesh_contents(&mut self, m: &MeshFile<'_>) {
+        let span = m.file_span();
+        for (place, w) in &m.imported.warnings {
+            let at = match place {
+                Place::Line(l) => format!("{}:{l}", m.path.display()),
+                Place::Path(p) => format!("{}: at {p}", m.path.display()),
+                Place::File => m.path.display().to_string(),
+            };
+            self.warn(&span, &m.file_key, format!("{at}: {w}"));
+        }
+        if m.imported.skipped_elements > 0 {
             self.warn(
                 &span,
-                &at.file_key,
+                &m.file_key,
                 format!(
                     "{}: skipped {} point/line elements (fewer than 3 vertices)",
-                    at.path.display(),
-                    data.skipped_elements
+                    m.path.display(),
+                    m.imported.skipped_elements
                 ),
             );
         }
-        if data.face_count == 0 {
-            self.warn(
-                &span,
-                &at.file_key,
-                format!("{} has no faces; nothing added", at.path.display()),
-            );
-            return false;
-        }
-        true
     }
 
     /// The file's triangles, placed, with their material ids.
     fn place_triangles(
         &self,
-        at: &MeshAt<'_>,
-        data: &ObjData,
+        m: &MeshFile<'_>,
         materials: &Materials,
         default: Option<MaterialId>,
-        placement: &Placement,
     ) -> Result<Triangles> {
         let mut triangles = Vec::new();
-        for (name, group) in &data.groups {
+        for (name, group) in &m.imported.groups {
             let id = match name {
                 Some(name) => materials.ids[name],
-                None => {
-                    default.expect("checked above: faces without usemtl have a default material")
-                }
+                None => default
+                    .expect("checked above: faces without a material have a default material"),
             };
             for tri in group {
-                let tri = tri.map(|p| placement.apply(p));
+                let tri = tri.map(|p| m.placement.apply(p));
                 if !tri.iter().all(|v| v.is_finite()) {
                     return Err(self.invalid(
-                        &at.mesh.span(),
-                        at.key,
+                        &m.mesh.span(),
+                        &m.key,
                         "a vertex is not finite after scale, rotate_z and translate",
                     ));
                 }
@@ -230,4 +301,22 @@ impl Ctx<'_> {
         }
         Ok(triangles)
     }
+}
+
+/// A grid from the file, placed like its geometry (normals only rotated).
+fn place_grid(g: &Grid, placement: &Placement) -> Grid {
+    let points = g
+        .points()
+        .into_iter()
+        .map(|(p, n)| (placement.apply(p), placement.rotate(n)))
+        .collect();
+    Grid {
+        name: g.name.clone(),
+        layout: GridLayout::Points(points),
+    }
+}
+
+/// `at meshes[0]: message` or `message`.
+fn problem_text(p: &ImportProblem) -> String {
+    format!("{}{}", p.place.prefix(), p.message)
 }

@@ -2,16 +2,19 @@
 //! geometry handed to the engine's scene builder, errors of the engine
 //! traced back to the table that caused them.
 
-use std::collections::HashMap;
+use std::collections::{BTreeMap, HashMap};
 use std::ops::Range;
 
 use glam::DVec3;
-use skyband::geometry::{MaterialId, MaterialKind, Triangle};
+use skyband::analysis::Grid;
+use skyband::geometry::{Material, MaterialId, MaterialKind, Triangle};
 use skyband::{Scene, SceneBuilder, SceneError, Settings};
 
 use super::materials::Materials;
+use super::mesh::MeshFile;
 use super::{Ctx, Result};
 use crate::error::SceneFileError;
+use crate::locate::key_segment;
 use crate::schema::SceneFile;
 use crate::LoadedScene;
 
@@ -88,18 +91,19 @@ impl Ctx<'_> {
             .map(|r| self.render_table(r))
             .transpose()?
             .unwrap_or_default();
-        let grids = self.grids(&f.grid)?;
+        let mut grids = self.grids(&f.grid)?;
 
         let mut builder = Scene::builder(sky);
         builder
             .sun(sun.and_then(|(_, sun)| sun))
             .ground_reflectance(ground_reflectance)
             .settings(settings);
-        let origins = self.geometry(f, &mut builder)?;
+        let (origins, file_grids) = self.geometry(f, &mut builder)?;
         let scene = builder
             .build()
             .map_err(|e| self.engine_error(e, &origins, f))?;
         self.warn_degenerate(&scene, &origins);
+        self.add_file_grids(&mut grids, file_grids, f)?;
 
         Ok(LoadedScene {
             scene,
@@ -115,12 +119,22 @@ impl Ctx<'_> {
     }
 
     /// The materials, then the triangles of every `[[mesh]]`, `[[polygon]]`
-    /// and `[[box]]`, in that order, into `builder`.
-    fn geometry(&mut self, f: &SceneFile, builder: &mut SceneBuilder) -> Result<Vec<Origin>> {
-        let materials = self.materials(&f.materials)?;
+    /// and `[[box]]`, in that order, into `builder`; the sensor grids the
+    /// mesh files define.
+    fn geometry(
+        &mut self,
+        f: &SceneFile,
+        builder: &mut SceneBuilder,
+    ) -> Result<(Vec<Origin>, Vec<Grid>)> {
+        let scene_materials = self.materials(&f.materials)?;
+        let mut files = Vec::with_capacity(f.mesh.len());
+        for (i, mesh) in f.mesh.iter().enumerate() {
+            files.push(self.read_mesh(mesh, &format!("mesh[{i}]"))?);
+        }
+        let table = self.material_table(scene_materials, &files)?;
         let mut ids = HashMap::new();
         let mut kinds = Vec::new();
-        for material in materials {
+        for material in table.into_values() {
             ids.insert(material.name.clone(), builder.material(material.clone()));
             kinds.push(material.kind);
         }
@@ -131,11 +145,13 @@ impl Ctx<'_> {
             origins: Vec::new(),
             count: 0,
         };
-        for (i, mesh) in f.mesh.iter().enumerate() {
+        let mut grids = Vec::new();
+        for (i, (mesh, file)) in f.mesh.iter().zip(&files).enumerate() {
             let key = format!("mesh[{i}]");
             let line = self.line(&mesh.span());
-            if let Some((label, triangles)) = self.mesh(mesh, &key, &materials)? {
+            if let Some((label, triangles, mesh_grids)) = self.place_mesh(file, &materials)? {
                 geometry.add(key, line, label, triangles);
+                grids.extend(mesh_grids);
             }
         }
         for (i, polygon) in f.polygon.iter().enumerate() {
@@ -150,7 +166,59 @@ impl Ctx<'_> {
             let triangles = self.cuboid(b.get_ref(), &key, &materials)?;
             geometry.add(key.clone(), line, key, triangles);
         }
-        Ok(geometry.origins)
+        Ok((geometry.origins, grids))
+    }
+
+    /// The scene's materials by name: those of `[materials.*]`, and those
+    /// the mesh files define and use where the scene has none of that name
+    /// (with the notes of their conversion as warnings). Two files may
+    /// define a name alike, not differently.
+    fn material_table(
+        &mut self,
+        scene: Vec<Material>,
+        files: &[MeshFile<'_>],
+    ) -> Result<BTreeMap<String, Material>> {
+        let mut table: BTreeMap<String, Material> =
+            scene.into_iter().map(|m| (m.name.clone(), m)).collect();
+        let mut from_file: HashMap<String, String> = HashMap::new();
+        for file in files {
+            for (name, _) in &file.imported.used_materials {
+                let in_scene = table.contains_key(name) && !from_file.contains_key(name);
+                let Some(def) = file
+                    .imported
+                    .materials
+                    .iter()
+                    .find(|m| &m.material.name == name)
+                else {
+                    continue;
+                };
+                if in_scene {
+                    continue;
+                }
+                let here = format!("{} ({})", file.path.display(), def.origin);
+                if let Some(first) = from_file.get(name) {
+                    if table[name] != def.material {
+                        return Err(self.invalid(
+                            &file.file_span(),
+                            file.file_key(),
+                            format!(
+                                "material {name:?} is defined differently in {first} and in {here}: \
+                                 define [materials.{}] in the scene to choose",
+                                key_segment(name)
+                            ),
+                        ));
+                    }
+                    continue;
+                }
+                for note in &def.notes {
+                    let w = format!("{}: {note}", file.path.display());
+                    self.warn(&file.file_span(), file.file_key(), w);
+                }
+                table.insert(name.clone(), def.material.clone());
+                from_file.insert(name.clone(), here);
+            }
+        }
+        Ok(table)
     }
 
     /// `dropped N degenerate triangles`, naming the tables they came from
@@ -170,6 +238,22 @@ impl Ctx<'_> {
             }
             self.warnings.push(format!("{}: {w}", self.file.display()));
         }
+    }
+
+    /// The mesh files' sensor grids after the `[[grid]]` tables; names stay unique.
+    fn add_file_grids(&self, grids: &mut Vec<Grid>, more: Vec<Grid>, f: &SceneFile) -> Result<()> {
+        for g in more {
+            if grids.iter().any(|o| o.name == g.name) {
+                let span = f.mesh.first().map_or(0..0, |m| m.span());
+                return Err(self.invalid(
+                    &span,
+                    "mesh",
+                    format!("a sensor grid named \"{}\" is defined twice (in a [[grid]] or a mesh file)", g.name),
+                ));
+            }
+            grids.push(g);
+        }
+        Ok(())
     }
 
     fn engine_error(&self, e: SceneError, origins: &[Origin], f: &SceneFile) -> SceneFileError {

@@ -1,8 +1,9 @@
 //! Wavefront OBJ import.
 //!
-//! Only positions, faces and `usemtl` names matter to skyband: the material
-//! properties come from the scene file's `[materials.*]` tables, so `mtllib`
-//! files are not read, and a `usemtl` works the same with or without one.
+//! Positions, faces and `usemtl` names, and the `mtllib` files that define
+//! those names (read by [`super::mtl`]): their `Kd` is the reflectance of a
+//! material the scene file does not define; a scene `[materials.NAME]`
+//! always wins, and a `usemtl` works the same with or without an MTL file.
 //!
 //! The file is read in two steps:
 //!
@@ -29,6 +30,8 @@ use std::path::Path;
 
 use glam::DVec3;
 
+use super::{mtl, ImportProblem, Imported, Place};
+
 /// What a checked OBJ file holds.
 #[derive(Debug, Default)]
 pub(crate) struct ObjData {
@@ -43,6 +46,8 @@ pub(crate) struct ObjData {
     pub face_count: usize,
     /// Faces (or `l`/`p` elements) with fewer than three vertices, skipped.
     pub skipped_elements: usize,
+    /// The `mtllib` statements: (line, the rest of the line).
+    pub mtllibs: Vec<(usize, String)>,
 }
 
 /// A problem in an OBJ file, at a 1-based line where it can be told.
@@ -73,6 +78,7 @@ pub(crate) fn read_obj(text: &str) -> Result<ObjData, ObjProblem> {
         first_face_without_material: scan.first_face_without_material,
         face_count: scan.face_count,
         skipped_elements: scan.skipped_elements,
+        mtllibs: scan.mtllibs,
         groups: Vec::new(),
     };
     if scan.face_count == 0 {
@@ -152,6 +158,39 @@ pub(crate) fn read_obj(text: &str) -> Result<ObjData, ObjProblem> {
     Ok(data)
 }
 
+/// Reads an OBJ file and the MTL files its `mtllib` statements name
+/// (relative to the OBJ file's folder).
+pub(crate) fn read(bytes: &[u8], path: &Path) -> Result<Imported, ImportProblem> {
+    // OBJ files are ASCII in practice; stray Latin-1 in comments or names
+    // should not stop the load.
+    let text = String::from_utf8_lossy(bytes);
+    let data = read_obj(&text).map_err(|p| ImportProblem {
+        place: p.line.map_or(Place::File, Place::Line),
+        message: p.message,
+    })?;
+    let mut out = Imported {
+        used_materials: data
+            .used_materials
+            .iter()
+            .map(|(n, l)| (n.clone(), Place::Line(*l)))
+            .collect(),
+        first_face_without_material: data.first_face_without_material.map(Place::Line),
+        face_count: data.face_count,
+        skipped_elements: data.skipped_elements,
+        ..Default::default()
+    };
+    for (name, triangles) in data.groups {
+        out.push(name, triangles);
+    }
+    let dir = path.parent().unwrap_or(Path::new("."));
+    for (line, names) in &data.mtllibs {
+        for file in mtl::library_files(dir, names) {
+            mtl::read_library(&dir.join(&file), *line, &mut out);
+        }
+    }
+    Ok(out)
+}
+
 /// `text` up to a `#` that starts a word (a comment); a `#` inside a word,
 /// as in a material name `glass#2`, is kept.
 fn strip_comment(text: &str) -> &str {
@@ -173,6 +212,7 @@ struct Scan {
     first_face_without_material: Option<usize>,
     face_count: usize,
     skipped_elements: usize,
+    mtllibs: Vec<(usize, String)>,
 }
 
 /// The line scanner's state.
@@ -191,6 +231,7 @@ struct Scanner {
     /// (line, largest 0-based position index) of every face, to check
     /// forward references once all vertices are known.
     face_max_index: Vec<(usize, usize)>,
+    mtllibs: Vec<(usize, String)>,
 }
 
 /// The statements of an OBJ file with the 1-based line each starts on: a
@@ -228,6 +269,7 @@ fn scan(text: &str) -> Result<Scan, ObjProblem> {
         face_count: 0,
         skipped_elements: 0,
         face_max_index: Vec::new(),
+        mtllibs: Vec::new(),
     };
     for (line_no, statement) in statements(text) {
         let statement = strip_comment(&statement);
@@ -237,6 +279,10 @@ fn scan(text: &str) -> Result<Scan, ObjProblem> {
             Some("f") => s.face(line_no, words)?,
             Some("usemtl") => s.usemtl(line_no, statement)?,
             Some("l") | Some("p") => s.skipped_elements += 1,
+            Some("mtllib") => s.mtllibs.push((
+                line_no,
+                statement.trim_start()["mtllib".len()..].trim().to_owned(),
+            )),
             _ => {}
         }
     }
@@ -253,12 +299,14 @@ impl Scanner {
         };
         let mut p = match numbers.len() {
             3 | 4 | 6 => [parse(numbers[0])?, parse(numbers[1])?, parse(numbers[2])?],
-            n => return Err(ObjProblem::at(
-                line_no,
-                format!(
+            n => {
+                return Err(ObjProblem::at(
+                    line_no,
+                    format!(
                     "vertex has {n} numbers (expected x y z, optionally followed by w or by r g b)"
                 ),
-            )),
+                ))
+            }
         };
         if numbers.len() == 4 {
             let w = parse(numbers[3])?;
@@ -397,6 +445,7 @@ impl Scanner {
             first_face_without_material: self.first_face_without_material,
             face_count: self.face_count,
             skipped_elements: self.skipped_elements,
+            mtllibs: self.mtllibs,
         })
     }
 }
