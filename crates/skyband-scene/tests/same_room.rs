@@ -21,16 +21,46 @@ type Quad = ([[f64; 3]; 4], &'static str);
 /// 2 × 1 m window, which comes last.
 fn room() -> Vec<Quad> {
     vec![
-        ([[0., 0., 0.], [4., 0., 0.], [4., 3., 0.], [0., 3., 0.]], "floor"),
-        ([[0., 0., 2.5], [0., 3., 2.5], [4., 3., 2.5], [4., 0., 2.5]], "ceiling"),
-        ([[0., 3., 0.], [4., 3., 0.], [4., 3., 2.5], [0., 3., 2.5]], "wall"),
-        ([[0., 0., 0.], [0., 3., 0.], [0., 3., 2.5], [0., 0., 2.5]], "wall"),
-        ([[4., 0., 0.], [4., 0., 2.5], [4., 3., 2.5], [4., 3., 0.]], "wall"),
-        ([[0., 0., 0.], [0., 0., 1.], [4., 0., 1.], [4., 0., 0.]], "wall"),
-        ([[0., 0., 2.], [0., 0., 2.5], [4., 0., 2.5], [4., 0., 2.]], "wall"),
-        ([[0., 0., 1.], [0., 0., 2.], [1., 0., 2.], [1., 0., 1.]], "wall"),
-        ([[3., 0., 1.], [3., 0., 2.], [4., 0., 2.], [4., 0., 1.]], "wall"),
-        ([[1., 0., 1.], [1., 0., 2.], [3., 0., 2.], [3., 0., 1.]], "window"),
+        (
+            [[0., 0., 0.], [4., 0., 0.], [4., 3., 0.], [0., 3., 0.]],
+            "floor",
+        ),
+        (
+            [[0., 0., 2.5], [0., 3., 2.5], [4., 3., 2.5], [4., 0., 2.5]],
+            "ceiling",
+        ),
+        (
+            [[0., 3., 0.], [4., 3., 0.], [4., 3., 2.5], [0., 3., 2.5]],
+            "wall",
+        ),
+        (
+            [[0., 0., 0.], [0., 3., 0.], [0., 3., 2.5], [0., 0., 2.5]],
+            "wall",
+        ),
+        (
+            [[4., 0., 0.], [4., 0., 2.5], [4., 3., 2.5], [4., 3., 0.]],
+            "wall",
+        ),
+        (
+            [[0., 0., 0.], [0., 0., 1.], [4., 0., 1.], [4., 0., 0.]],
+            "wall",
+        ),
+        (
+            [[0., 0., 2.], [0., 0., 2.5], [4., 0., 2.5], [4., 0., 2.]],
+            "wall",
+        ),
+        (
+            [[0., 0., 1.], [0., 0., 2.], [1., 0., 2.], [1., 0., 1.]],
+            "wall",
+        ),
+        (
+            [[3., 0., 1.], [3., 0., 2.], [4., 0., 2.], [4., 0., 1.]],
+            "wall",
+        ),
+        (
+            [[1., 0., 1.], [1., 0., 2.], [3., 0., 2.], [3., 0., 1.]],
+            "window",
+        ),
     ]
 }
 
@@ -63,7 +93,10 @@ fn grid_table() -> String {
 fn desk_csv() -> String {
     let mut s = String::from("x,y,z,nx,ny,nz\n");
     for (p, d) in SENSORS {
-        s.push_str(&format!("{},{},{},{},{},{}\n", p[0], p[1], p[2], d[0], d[1], d[2]));
+        s.push_str(&format!(
+            "{},{},{},{},{},{}\n",
+            p[0], p[1], p[2], d[0], d[1], d[2]
+        ));
     }
     s
 }
@@ -80,9 +113,19 @@ fn toml_obj() -> Files {
             obj.push_str(&format!("v {} {} {}\n", v[0], v[1], v[2]));
         }
         let i = 4 * k + 1;
-        obj.push_str(&format!("usemtl {m}\nf {} {} {} {}\n", i, i + 1, i + 2, i + 3));
+        obj.push_str(&format!(
+            "usemtl {m}\nf {} {} {} {}\n",
+            i,
+            i + 1,
+            i + 2,
+            i + 3
+        ));
     }
-    Files::new(&[("room.toml", &scene), ("room.obj", &obj), ("desk.csv", &desk_csv())])
+    Files::new(&[
+        ("room.toml", &scene),
+        ("room.obj", &obj),
+        ("desk.csv", &desk_csv()),
+    ])
 }
 
 /// As genbox and xform write them: one argument group to a line, vertices
@@ -92,7 +135,9 @@ fn radiance() -> Files {
     scene.push_str(&grid_table());
     let mut rad = String::from("# xform -n room room.rad\n\n");
     for (name, rho) in REFLECTANCE {
-        rad.push_str(&format!("void plastic {name}\n0\n0\n5 {rho} {rho} {rho} 0 0\n\n"));
+        rad.push_str(&format!(
+            "void plastic {name}\n0\n0\n5 {rho} {rho} {rho} 0 0\n\n"
+        ));
     }
     rad.push_str("void glass window\n0\n0\n3 0.653 0.653 0.653\n\n");
     for (k, (q, m)) in room().iter().enumerate() {
@@ -102,7 +147,11 @@ fn radiance() -> Files {
         }
         rad.push('\n');
     }
-    Files::new(&[("room.toml", &scene), ("room.rad", &rad), ("desk.csv", &desk_csv())])
+    Files::new(&[
+        ("room.toml", &scene),
+        ("room.rad", &rad),
+        ("desk.csv", &desk_csv()),
+    ])
 }
 
 /// glTF 2.0: Y up, so skyband's (x, y, z) is stored as (x, z, −y); the
@@ -129,27 +178,36 @@ fn gltf_json_and_buffer() -> (serde_json::Value, Vec<u8>) {
             }
         }
         views.push(serde_json::json!({"buffer": 0, "byteOffset": start, "byteLength": 48}));
-        accessors.push(serde_json::json!({"bufferView": 2 * k, "componentType": 5126, "count": 4,
-            "type": "VEC3", "min": lo, "max": hi}));
+        accessors.push(
+            serde_json::json!({"bufferView": 2 * k, "componentType": 5126, "count": 4,
+            "type": "VEC3", "min": lo, "max": hi}),
+        );
         let istart = buffer.len();
         for i in [0u16, 1, 2, 0, 2, 3] {
             buffer.extend_from_slice(&i.to_le_bytes());
         }
         buffer.extend_from_slice(&[0, 0, 0, 0]); // keep 4-byte alignment
         views.push(serde_json::json!({"buffer": 0, "byteOffset": istart, "byteLength": 12}));
-        accessors.push(serde_json::json!({"bufferView": 2 * k + 1, "componentType": 5123,
-            "count": 6, "type": "SCALAR"}));
+        accessors.push(
+            serde_json::json!({"bufferView": 2 * k + 1, "componentType": 5123,
+            "count": 6, "type": "SCALAR"}),
+        );
         let material = names.iter().position(|n| n == m).unwrap();
         primitives.push(serde_json::json!({"attributes": {"POSITION": 2 * k},
             "indices": 2 * k + 1, "material": material, "mode": 4}));
     }
     let colour = |name: &str| -> f64 {
-        REFLECTANCE.iter().find(|(n, _)| *n == name).map_or(0.9, |(_, r)| *r)
+        REFLECTANCE
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map_or(0.9, |(_, r)| *r)
     };
     let materials: Vec<serde_json::Value> = names
         .iter()
-        .map(|n| serde_json::json!({"name": n, "pbrMetallicRoughness":
-            {"baseColorFactor": [colour(n), colour(n), colour(n), 1.0], "metallicFactor": 0.0}}))
+        .map(|n| {
+            serde_json::json!({"name": n, "pbrMetallicRoughness":
+            {"baseColorFactor": [colour(n), colour(n), colour(n), 1.0], "metallicFactor": 0.0}})
+        })
         .collect();
     let json = serde_json::json!({
         "asset": {"version": "2.0", "generator": "skyband test"},
@@ -235,9 +293,11 @@ fn hbjson() -> Files {
     let window = &quads.last().unwrap().0;
     let modifiers: Vec<serde_json::Value> = REFLECTANCE
         .iter()
-        .map(|(n, r)| serde_json::json!({"type": "Plastic", "identifier": n,
+        .map(|(n, r)| {
+            serde_json::json!({"type": "Plastic", "identifier": n,
             "r_reflectance": r, "g_reflectance": r, "b_reflectance": r,
-            "specularity": 0.0, "roughness": 0.0}))
+            "specularity": 0.0, "roughness": 0.0})
+        })
         .collect();
     let sensors: Vec<serde_json::Value> = SENSORS
         .iter()
@@ -290,7 +350,10 @@ fn one_room_in_four_formats_is_one_scene() {
     assert_eq!(tris.len(), 20);
     let materials = reference.scene.materials();
     assert_eq!(
-        materials.iter().map(|m| m.name.as_str()).collect::<Vec<_>>(),
+        materials
+            .iter()
+            .map(|m| m.name.as_str())
+            .collect::<Vec<_>>(),
         ["ceiling", "floor", "wall", "window"]
     );
     let expected_bits = bits(&reference);
@@ -311,6 +374,10 @@ fn one_room_in_four_formats_is_one_scene() {
         assert_eq!(bits(&loaded), expected_bits, "{format}: illuminance");
         // The Radiance and glTF files leave their overridden or plain
         // materials without notes; nothing else to tell.
-        assert!(loaded.warnings.is_empty(), "{format}: {:?}", loaded.warnings);
+        assert!(
+            loaded.warnings.is_empty(),
+            "{format}: {:?}",
+            loaded.warnings
+        );
     }
 }

@@ -19,7 +19,7 @@ use toml::Spanned;
 use super::materials::Materials;
 use super::{Ctx, Result};
 use crate::error::SceneFileError;
-use crate::import::{ImportProblem, Imported, MeshFormat, Place, EXTENSIONS};
+use crate::import::{ImportProblem, Imported, MeshFormat, EXTENSIONS};
 use crate::schema::MeshTable;
 
 /// A mesh's triangles with their material ids.
@@ -253,11 +253,7 @@ impl Ctx<'_> {
     fn warn_mesh_contents(&mut self, m: &MeshFile<'_>) {
         let span = m.file_span();
         for (place, w) in &m.imported.warnings {
-            let at = match place {
-                Place::Line(l) => format!("{}:{l}", m.path.display()),
-                Place::Path(p) => format!("{}: at {p}", m.path.display()),
-                Place::File => m.path.display().to_string(),
-            };
+            let at = place.in_file(&m.path);
             self.warn(&span, &m.file_key, format!("{at}: {w}"));
         }
         if m.imported.skipped_elements > 0 {

@@ -210,8 +210,8 @@ impl Ctx<'_> {
                     }
                     continue;
                 }
-                for note in &def.notes {
-                    let w = format!("{}: {note}", file.path.display());
+                for (place, note) in &def.notes {
+                    let w = format!("{}: {note}", place.in_file(&file.path));
                     self.warn(&file.file_span(), file.file_key(), w);
                 }
                 table.insert(name.clone(), def.material.clone());

@@ -188,10 +188,15 @@ fn materials(
 }
 
 /// What a glTF material has that skyband does not model.
-fn material_notes(name: &str, at: &str, entry: &serde_json::Value, alpha: f64) -> Vec<String> {
+fn material_notes(
+    name: &str,
+    at: &str,
+    entry: &serde_json::Value,
+    alpha: f64,
+) -> Vec<(Place, String)> {
     let pbr = &entry["pbrMetallicRoughness"];
     let mut notes = Vec::new();
-    let mut note = |m: String| notes.push(format!("{at} ({name}): {m}"));
+    let mut note = |m: String| notes.push((Place::Path(at.to_owned()), format!("({name}) {m}")));
     if pbr.get("baseColorTexture").is_some() {
         note("baseColorTexture ignored; baseColorFactor is the reflectance".to_owned());
     }

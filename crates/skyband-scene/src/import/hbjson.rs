@@ -299,7 +299,7 @@ impl Reader<'_> {
         let notes = converted
             .1
             .into_iter()
-            .map(|w| format!("{m_at}: {w}"))
+            .map(|w| (Place::Path(m_at.clone()), w))
             .collect();
         self.define(converted.0, m_at, notes)?;
         Ok(id.to_owned())
@@ -332,7 +332,7 @@ impl Reader<'_> {
         &mut self,
         material: Material,
         origin: String,
-        notes: Vec<String>,
+        notes: Vec<(Place, String)>,
     ) -> Result<(), ImportProblem> {
         if let Some(old) = self
             .out

@@ -128,9 +128,9 @@ pub(crate) struct FileMaterial {
     /// Where it is defined, for messages (`room.mtl:4`, `line 12`,
     /// `materials[2]`).
     pub origin: String,
-    /// What the conversion left out, told when the material is used and the
-    /// scene file does not define it.
-    pub notes: Vec<String>,
+    /// What the conversion left out, with its place, told when the
+    /// material is used and the scene file does not define it.
+    pub notes: Vec<(Place, String)>,
 }
 
 /// Where in a geometry file something is: a 1-based line (text formats) or
@@ -149,6 +149,15 @@ impl Place {
         match self {
             Self::Line(l) => Some(*l),
             _ => None,
+        }
+    }
+
+    /// `FILE:LINE`, `FILE: at PATH` or `FILE`.
+    pub(crate) fn in_file(&self, file: &Path) -> String {
+        match self {
+            Self::Line(l) => format!("{}:{l}", file.display()),
+            Self::Path(p) => format!("{}: at {p}", file.display()),
+            Self::File => file.display().to_string(),
         }
     }
 

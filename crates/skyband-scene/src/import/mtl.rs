@@ -128,11 +128,11 @@ fn add(path: &Path, e: Entry, out: &mut Imported) {
     material.reflectance_rgb = kd;
     let mut notes = Vec::new();
     if let Some((opacity, key)) = e.opacity.filter(|(o, _)| *o < 1.0) {
-        notes.push(format!(
+        notes.push((Place::File, format!(
             "{at}: material {} is partly transparent ({key} gives opacity {opacity}): possibly glazing, \
              read as opaque with Kd as reflectance; define [materials.{}] kind = \"glass\" with its transmittance if it is",
             e.name, e.name
-        ));
+        )));
     }
     out.materials.retain(|m| m.material.name != e.name);
     out.materials.push(FileMaterial {

@@ -81,7 +81,7 @@ struct Reader {
     defs: HashMap<String, (Def, usize)>,
     out: Imported,
     /// Notes of the material being defined.
-    pending_notes: Vec<String>,
+    pending_notes: Vec<(Place, String)>,
 }
 
 /// Reads a Radiance scene file.
@@ -163,9 +163,12 @@ impl Reader {
         }
         match self.defs.get(&p.modifier) {
             Some((Def::Pattern, _)) => {
-                self.pending_notes.push(format!(
-                    "line {}: {} {}: pattern {} ignored (the material's plain colour is used)",
-                    p.line, p.kind, p.identifier, p.modifier
+                self.pending_notes.push((
+                    Place::Line(p.line),
+                    format!(
+                        "{} {}: pattern {} ignored (the material's plain colour is used)",
+                        p.kind, p.identifier, p.modifier
+                    ),
                 ));
                 Ok(())
             }
@@ -194,7 +197,7 @@ impl Reader {
         self.material_modifier(p)?;
         let c = material::convert(p).map_err(|m| ImportProblem::line(p.line, m))?;
         if let Some(w) = c.warning {
-            self.pending_notes.push(format!("line {}: {w}", p.line));
+            self.pending_notes.push((Place::Line(p.line), w));
         }
         self.add_material(p, c.material)
     }
