@@ -58,9 +58,10 @@
 //!
 //! What is *not* an error, but a warning in [`LoadedScene::warnings`]:
 //! degenerate (zero-area) triangles, which the engine drops
-//! (`dropped 3 degenerate triangles`); a `[[mesh]]` whose OBJ file has no
-//! faces (nothing is added); OBJ points and lines (skipped); a sun with
-//! direct illuminance below the horizon. A scene with no geometry at all is
+//! (`dropped 3 degenerate triangles`); a `[[mesh]]` whose file has no
+//! faces (nothing is added); OBJ points and lines (skipped); what the
+//! conversion of a file's material leaves out (see `docs/imports.md`); a
+//! sun with direct illuminance below the horizon. A scene with no geometry at all is
 //! valid: open ground under the sky.
 //!
 //! ```no_run
@@ -96,7 +97,8 @@ pub struct LoadedScene {
     pub site: Option<site::SiteSpec>,
     /// The `[render]` table (all `None` when absent).
     pub render: RenderSpec,
-    /// The `[[grid]]` tables, in file order.
+    /// The `[[grid]]` tables, in file order, then the sensor grids of the
+    /// `[[mesh]]` files (HBJSON), in mesh order.
     pub grids: Vec<skyband::analysis::Grid>,
     /// Things worth telling the user that do not stop the calculation, each
     /// starting with `FILE:LINE: KEY:` where there is one.

@@ -552,3 +552,20 @@ fn unknown_file_kinds_are_errors() {
     assert_mentions(&msg, &["cannot read Radiance file", "gone.rad"]);
     let _ = load(&mesh("x.obj"), &[]);
 }
+
+#[test]
+fn hbjson_grid_names_must_not_clash_with_grid_tables() {
+    let text = format!(
+        "{}[[grid]]\nname = \"g\"\norigin = [0.0, 0.0]\nsize = [2.0, 2.0]\nheight = 0.8\n",
+        mesh("m.hbjson")
+    );
+    let (e, msg) = load_err(&text, &[("m.hbjson", &hb_model("Meters", 1.0))]);
+    assert_eq!(e.key(), Some("mesh[0].file"), "{msg}");
+    assert_mentions(
+        &msg,
+        &[
+            "room.toml:5",
+            "sensor grid \"g\" has the name of another grid",
+        ],
+    );
+}

@@ -125,7 +125,7 @@ impl Ctx<'_> {
         &mut self,
         f: &SceneFile,
         builder: &mut SceneBuilder,
-    ) -> Result<(Vec<Origin>, Vec<Grid>)> {
+    ) -> Result<(Vec<Origin>, Vec<(usize, Grid)>)> {
         let scene_materials = self.materials(&f.materials)?;
         let mut files = Vec::with_capacity(f.mesh.len());
         for (i, mesh) in f.mesh.iter().enumerate() {
@@ -151,7 +151,7 @@ impl Ctx<'_> {
             let line = self.line(&mesh.span());
             if let Some((label, triangles, mesh_grids)) = self.place_mesh(file, &materials)? {
                 geometry.add(key, line, label, triangles);
-                grids.extend(mesh_grids);
+                grids.extend(mesh_grids.into_iter().map(|g| (i, g)));
             }
         }
         for (i, polygon) in f.polygon.iter().enumerate() {
@@ -240,15 +240,23 @@ impl Ctx<'_> {
         }
     }
 
-    /// The mesh files' sensor grids after the `[[grid]]` tables; names stay unique.
-    fn add_file_grids(&self, grids: &mut Vec<Grid>, more: Vec<Grid>, f: &SceneFile) -> Result<()> {
-        for g in more {
+    /// The mesh files' sensor grids (with the index of their `[[mesh]]`)
+    /// after the `[[grid]]` tables; names stay unique.
+    fn add_file_grids(
+        &self,
+        grids: &mut Vec<Grid>,
+        more: Vec<(usize, Grid)>,
+        f: &SceneFile,
+    ) -> Result<()> {
+        for (i, g) in more {
             if grids.iter().any(|o| o.name == g.name) {
-                let span = f.mesh.first().map_or(0..0, |m| m.span());
                 return Err(self.invalid(
-                    &span,
-                    "mesh",
-                    format!("a sensor grid named \"{}\" is defined twice (in a [[grid]] or a mesh file)", g.name),
+                    &f.mesh[i].get_ref().file.span(),
+                    &format!("mesh[{i}].file"),
+                    format!(
+                        "the file's sensor grid \"{}\" has the name of another grid",
+                        g.name
+                    ),
                 ));
             }
             grids.push(g);
