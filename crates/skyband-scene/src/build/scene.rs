@@ -28,6 +28,9 @@ struct Origin {
     degenerate: usize,
 }
 
+/// A sensor grid from a mesh file, with the index of its `[[mesh]]`.
+type MeshGrid = (usize, Grid);
+
 /// The scene builder, taking the geometry tables' triangles in order and
 /// recording where each run came from.
 struct Geometry<'b> {
@@ -125,7 +128,7 @@ impl Ctx<'_> {
         &mut self,
         f: &SceneFile,
         builder: &mut SceneBuilder,
-    ) -> Result<(Vec<Origin>, Vec<(usize, Grid)>)> {
+    ) -> Result<(Vec<Origin>, Vec<MeshGrid>)> {
         let scene_materials = self.materials(&f.materials)?;
         let mut files = Vec::with_capacity(f.mesh.len());
         for (i, mesh) in f.mesh.iter().enumerate() {
@@ -245,7 +248,7 @@ impl Ctx<'_> {
     fn add_file_grids(
         &self,
         grids: &mut Vec<Grid>,
-        more: Vec<(usize, Grid)>,
+        more: Vec<MeshGrid>,
         f: &SceneFile,
     ) -> Result<()> {
         for (i, g) in more {
