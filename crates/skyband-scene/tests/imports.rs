@@ -569,3 +569,40 @@ fn hbjson_grid_names_must_not_clash_with_grid_tables() {
         ],
     );
 }
+
+#[test]
+fn hbjson_modifiers_of_other_types_are_refused() {
+    let model = hb_model("Meters", 1.0)
+        .replace(
+            "\"identifier\": \"floor\",",
+            "\"identifier\": \"floor\", \"properties\": {\"radiance\": {\"modifier\": \"veil\"}},",
+        )
+        .replace(
+            "\"properties\": {\"radiance\": {\"sensor_grids\"",
+            "\"properties\": {\"radiance\": {\"modifiers\": [{\"type\": \"Trans\", \"identifier\": \"veil\"}], \"sensor_grids\"",
+        );
+    let (_, msg) = load_err(&mesh("m.hbjson"), &[("m.hbjson", &model)]);
+    assert_mentions(
+        &msg,
+        &[
+            "at properties.radiance.modifiers[0]: veil: modifier type \"Trans\" is not read",
+            "[materials.veil]",
+        ],
+    );
+}
+
+#[test]
+fn gltf_buffers_are_local_only() {
+    let g = gltf(r#"{"attributes": {"POSITION": 0}}"#, "").replace(
+        "data:application/octet-stream;base64,",
+        "https://example.invalid/x.bin#",
+    );
+    let (_, msg) = load_err(&mesh("t.gltf"), &[("t.gltf", &g)]);
+    assert_mentions(
+        &msg,
+        &[
+            "t.gltf: at buffers[0]: buffer \"https://",
+            "is not a local file",
+        ],
+    );
+}

@@ -103,7 +103,7 @@ pub(crate) fn read(bytes: &[u8]) -> Result<Imported, ImportProblem> {
         for (i, obj) in array(&model[key]).iter().enumerate() {
             let at = format!("{key}[{i}]");
             if role == Role::Face {
-                r.face(obj, &at, None)?;
+                r.face(obj, &at)?;
             } else {
                 r.surface(obj, &at, role, false, &[])?;
             }
@@ -126,7 +126,7 @@ impl Reader<'_> {
             ));
         }
         for (i, face) in array(&room["faces"]).iter().enumerate() {
-            self.face(face, &format!("{at}.faces[{i}]"), Some(room))?;
+            self.face(face, &format!("{at}.faces[{i}]"))?;
         }
         for (key, role) in [
             ("indoor_shades", Role::IndoorShade),
@@ -140,7 +140,7 @@ impl Reader<'_> {
     }
 
     /// A face, with its apertures and doors cut out and added, and its shades.
-    fn face(&mut self, face: &Value, at: &str, _room: Option<&Value>) -> Result<(), ImportProblem> {
+    fn face(&mut self, face: &Value, at: &str) -> Result<(), ImportProblem> {
         let mut cut = Vec::new();
         for key in ["apertures", "doors"] {
             for (i, sub) in array(&face[key]).iter().enumerate() {
