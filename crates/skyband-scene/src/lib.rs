@@ -1,6 +1,8 @@
 //! # skyband-scene — scene files for skyband
 //!
-//! Reads a scene file (TOML, with geometry inline or in Wavefront OBJ files)
+//! Reads a scene file (TOML, with geometry inline or in geometry files:
+//! Wavefront OBJ with its MTL libraries, Radiance scene files, glTF 2.0 and
+//! Honeybee HBJSON models, see `docs/imports.md`)
 //! and returns a ready [`skyband::Scene`] plus what the command line needs:
 //! the camera, warnings, and a one-line description of the sky. The engine
 //! itself knows nothing of files; this crate is the only place that does.
@@ -25,7 +27,8 @@
 //! transmittance = 0.8
 //!
 //! [[mesh]]
-//! file = "room.obj"                 # relative to this file; usemtl names refer to [materials.*]
+//! file = "room.obj"                 # or .rad, .gltf, .glb, .hbjson; relative to this file
+//!                                   # material names refer to [materials.*], else to the file's own
 //! material = "wall"                 # for faces without usemtl
 //! rotate_z = 90.0                   # degrees counter-clockwise (scale, then rotate, then translate)
 //! translate = [10.0, 0.0, 0.0]
@@ -55,9 +58,10 @@
 //!
 //! What is *not* an error, but a warning in [`LoadedScene::warnings`]:
 //! degenerate (zero-area) triangles, which the engine drops
-//! (`dropped 3 degenerate triangles`); a `[[mesh]]` whose OBJ file has no
-//! faces (nothing is added); OBJ points and lines (skipped); a sun with
-//! direct illuminance below the horizon. A scene with no geometry at all is
+//! (`dropped 3 degenerate triangles`); a `[[mesh]]` whose file has no
+//! faces (nothing is added); OBJ points and lines (skipped); what the
+//! conversion of a file's material leaves out (see `docs/imports.md`); a
+//! sun with direct illuminance below the horizon. A scene with no geometry at all is
 //! valid: open ground under the sky.
 //!
 //! ```no_run
@@ -72,8 +76,8 @@
 
 mod build;
 mod error;
+mod import;
 mod locate;
-mod obj;
 mod schema;
 pub mod site;
 pub mod view;
@@ -103,7 +107,8 @@ pub struct LoadedScene {
     pub site: Option<site::SiteSpec>,
     /// The `[render]` table (all `None` when absent).
     pub render: RenderSpec,
-    /// The `[[grid]]` tables, in file order.
+    /// The `[[grid]]` tables, in file order, then the sensor grids of the
+    /// `[[mesh]]` files (HBJSON), in mesh order.
     pub grids: Vec<skyband::analysis::Grid>,
     /// Things worth telling the user that do not stop the calculation, each
     /// starting with `FILE:LINE: KEY:` where there is one.
