@@ -7,7 +7,7 @@
 //!
 //! ```toml
 //! [sky]
-//! model = "cie-general"        # uniform | cie-overcast | cie-clear | cie-general | blend
+//! model = "cie-general"        # uniform | cie-overcast | cie-clear | cie-general | blend | perez
 //! type = 12                    # ISO 15469 type 1..15, or 16 = CIE traditional overcast
 //! zenith_luminance = 8000.0    # cd/m² (or horizontal_illuminance = lux; default: from the sun)
 //! ```
@@ -18,6 +18,9 @@
 //! * [`cie_clear`] — CIE 1973 clear sky (corrected formula of design §2);
 //! * [`cie_general`] — ISO 15469 types 1–15 (and the shared f·φ form);
 //! * [`blend`] — a weighted mean of two zenith-relative distributions;
+//! * [`perez`] — the Perez all-weather sky driven by irradiance or
+//!   illuminance, with [`perez_conditions`] (clearness, brightness),
+//!   [`perez_efficacy`] (luminous efficacy) and [`perez_tables`];
 //! * [`zenith`] — gensky's zenith luminance from the solar altitude;
 //! * [`quadrature`] — Gauss–Legendre rules and the sun-centred hemisphere
 //!   rule that gives E_h of the sun-dependent skies.
@@ -28,6 +31,10 @@ pub mod blend;
 pub mod cie_clear;
 pub mod cie_general;
 pub mod cie_overcast;
+pub mod perez;
+pub mod perez_conditions;
+pub mod perez_efficacy;
+pub mod perez_tables;
 pub mod quadrature;
 pub mod uniform;
 pub mod zenith;
@@ -39,6 +46,8 @@ use crate::sun::SunPosition;
 pub use blend::Blend;
 pub use cie_clear::CieClear;
 pub use cie_general::{CieGeneral, GradationIndicatrix, IsoSkyType, ISO_15469_TYPES};
+pub use perez::{Perez, PerezParameters};
+pub use perez_conditions::{PerezConditions, PerezInput};
 pub use zenith::ZenithFormula;
 
 /// The closed set of relative sky luminance distributions, L/Lz.
@@ -54,6 +63,8 @@ pub enum SkyModel {
     CieGeneral(CieGeneral),
     /// (1 − w)·first + w·second ([`blend`]).
     Blend(Blend),
+    /// Perez all-weather sky ([`perez`]).
+    Perez(Perez),
 }
 
 /// Skies whose band integrals have closed forms (reference sheet §1).
@@ -118,6 +129,7 @@ impl SkyModel {
             SkyModel::CieClear(c) => c.relative_luminance(dir),
             SkyModel::CieGeneral(g) => g.relative_luminance(dir),
             SkyModel::Blend(b) => b.relative_luminance(dir),
+            SkyModel::Perez(p) => p.relative_luminance(dir),
         }
     }
 
@@ -130,6 +142,7 @@ impl SkyModel {
             SkyModel::CieClear(c) => Some(c.sun()),
             SkyModel::CieGeneral(g) => Some(g.sun()),
             SkyModel::Blend(b) => b.sun(),
+            SkyModel::Perez(p) => Some(p.sun()),
         }
     }
 
@@ -138,7 +151,7 @@ impl SkyModel {
     pub fn depends_on_sun(&self) -> bool {
         match self {
             SkyModel::Uniform | SkyModel::CieOvercast => false,
-            SkyModel::CieClear(_) => true,
+            SkyModel::CieClear(_) | SkyModel::Perez(_) => true,
             SkyModel::CieGeneral(g) => g.depends_on_sun(),
             SkyModel::Blend(b) => b.depends_on_sun(),
         }
@@ -168,6 +181,7 @@ impl SkyModel {
                 SkyModel::CieClear(c) => c.horizontal_factor(),
                 SkyModel::CieGeneral(g) => g.horizontal_factor(),
                 SkyModel::Blend(b) => b.horizontal_factor(),
+                SkyModel::Perez(p) => p.horizontal_factor(),
                 SkyModel::Uniform | SkyModel::CieOvercast => {
                     unreachable!("closed forms handled above")
                 }
@@ -178,7 +192,8 @@ impl SkyModel {
     /// Default zenith luminance in cd/m² for a sun at `solar_altitude_deg`
     /// (gensky's formulas, [`zenith`]): Krochmann–Seidl for uniform, overcast
     /// and ISO 1–5; the clear formula for the clear sky and ISO 11–15; their
-    /// mean for ISO 6–10; for a blend the blend of its parts' values.
+    /// mean for ISO 6–10; for a blend the blend of its parts' values; for a
+    /// Perez sky its own level (the efficacy model's diffuse illuminance).
     pub fn default_zenith_luminance_cd_m2(&self, solar_altitude_deg: f64) -> f64 {
         match self {
             SkyModel::Uniform | SkyModel::CieOvercast => {
@@ -195,6 +210,7 @@ impl SkyModel {
                 b.second()
                     .default_zenith_luminance_cd_m2(solar_altitude_deg),
             ),
+            SkyModel::Perez(p) => p.zenith_luminance_cd_m2(),
         }
     }
 
@@ -207,6 +223,7 @@ impl SkyModel {
             SkyModel::CieClear(_) => "cie-clear".to_owned(),
             SkyModel::CieGeneral(g) => format!("cie-general type {}", g.sky_type()),
             SkyModel::Blend(b) => b.name(),
+            SkyModel::Perez(_) => "perez".to_owned(),
         }
     }
 }
@@ -249,6 +266,12 @@ pub enum SkyError {
     SunMismatch {
         first: SunPosition,
         second: SunPosition,
+    },
+    #[error("{what} = {value} is out of range for the Perez sky (expected {expected})")]
+    PerezInput {
+        what: &'static str,
+        value: f64,
+        expected: &'static str,
     },
     #[error("the default zenith luminance of the {model} sky at solar altitude {altitude_deg}° is {value} cd/m², not positive")]
     DefaultZenithLuminance {
