@@ -229,7 +229,20 @@ fn perez(dni: f64, dhi: f64, alt: f64, az: f64, doy: u16, dew: Option<f64>) -> P
 }
 
 /// DNI, DHI, Z, J, m, E0, ε, Δ, bin, [a..e], ∫lv cos ζ dω, Dv/Lz.
-type Vector = (f64, f64, f64, u16, f64, f64, f64, f64, usize, [f64; 5], f64, f64);
+type Vector = (
+    f64,
+    f64,
+    f64,
+    u16,
+    f64,
+    f64,
+    f64,
+    f64,
+    usize,
+    [f64; 5],
+    f64,
+    f64,
+);
 
 /// The computed test vectors: DNI, DHI, Z, J → m, E0, ε, Δ, bin, a..e,
 /// ∫lv cos ζ dω, Dv/Lz (printed to 4–5 decimals).

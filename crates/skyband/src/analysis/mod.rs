@@ -11,6 +11,7 @@
 //! margin = 0.5             # keep this far from the rectangle's edges (walls)
 //! ```
 
+pub mod annual;
 pub mod belts;
 pub mod grid;
 pub mod map;
