@@ -20,6 +20,7 @@ use toml::Spanned;
 use crate::error::SceneFileError;
 use crate::locate::{key_path_at, key_segment, line_col, line_of};
 use crate::obj::{read_obj, ObjData};
+use crate::perez::{day_of_year, reject_perez_keys, scene_sky_and_sun, At, PEREZ};
 use crate::schema::{
     BoxTable, CameraTable, GridTable, MaterialTable, MeshTable, PolygonTable, SceneFile,
     SettingsTable, SkyModelKeys, SkyTable, SunTable, Vec3,
@@ -37,7 +38,7 @@ const CLEAR_SKY_SUN: &str = "clear-sky";
 /// Anti-aliasing samples per axis (`[render] samples`).
 const RENDER_SAMPLES: std::ops::RangeInclusive<i64> = 1..=16;
 
-pub(crate) const SKY_MODELS: &str = "uniform, cie-overcast, cie-clear, cie-general, blend";
+pub(crate) const SKY_MODELS: &str = "uniform, cie-overcast, cie-clear, cie-general, blend, perez";
 const MATERIAL_KINDS: &str = "opaque, glass, opening";
 const PROJECTIONS: &str = "perspective, fisheye";
 
@@ -238,7 +239,26 @@ impl Ctx<'_> {
         };
         let site = f.site.as_ref().map(|s| self.site(s)).transpose()?;
         let sun = self.sun(f.sun.as_ref(), site.as_ref())?;
-        let (sky, sky_description) = self.sky(sky_table, sun.map(|(pos, _)| pos))?;
+        let (sky, sky_description, sun) = if sky_table.get_ref().model.get_ref() == PEREZ {
+            let at = At {
+                text: self.text,
+                file: self.file,
+            };
+            let site_day = site
+                .as_ref()
+                .filter(|s| s.sun.is_some())
+                .and_then(|s| s.time.as_ref())
+                .map(|t| day_of_year(&t.utc));
+            let sun_span = f
+                .sun
+                .as_ref()
+                .and_then(|s| s.get_ref().direct_normal_illuminance.as_ref())
+                .map(|e| e.span());
+            scene_sky_and_sun(&at, sky_table, sun, site_day, sun_span, &mut self.warnings)?
+        } else {
+            let (sky, description) = self.sky(sky_table, sun.map(|(pos, _)| pos))?;
+            (sky, description, sun)
+        };
         let ground_reflectance = match f
             .ground
             .as_ref()
@@ -636,6 +656,13 @@ impl Ctx<'_> {
 
     fn sky(&self, table: &Spanned<SkyTable>, sun: Option<SunPosition>) -> Result<(Sky, String)> {
         let t = table.get_ref();
+        reject_perez_keys(
+            &At {
+                text: self.text,
+                file: self.file,
+            },
+            t,
+        )?;
         let (model, model_description) =
             self.sky_model("sky", &table.span(), t.model_keys(), sun)?;
         let (normalisation, how) = match (&t.zenith_luminance, &t.horizontal_illuminance) {
@@ -819,6 +846,11 @@ impl Ctx<'_> {
                     ),
                 ))
             }
+            PEREZ => Err(self.invalid(
+                &t.model.span(),
+                &model_key,
+                "model = \"perez\" is a whole sky with its own level: use it as [sky] itself, not inside a blend",
+            )),
             other => Err(self.invalid(
                 &t.model.span(),
                 &model_key,

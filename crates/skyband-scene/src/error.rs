@@ -18,7 +18,7 @@ use skyband::SceneError;
 /// the way compilers report errors, e.g.
 ///
 /// ```text
-/// room.toml:12: sky.model: unknown sky model "cie-foggy" (expected one of: uniform, cie-overcast, cie-clear, cie-general, blend)
+/// room.toml:12: sky.model: unknown sky model "cie-foggy" (expected one of: uniform, cie-overcast, cie-clear, cie-general, blend, perez)
 /// ```
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]

@@ -50,7 +50,7 @@
 //! errors, in every table; so are values out of range. Every
 //! [`SceneFileError`] names the file, the line and the key path, like
 //! `room.toml:12: sky.model: unknown sky model "cie-foggy" (expected one of:
-//! uniform, cie-overcast, cie-clear, cie-general, blend)`; errors inside an
+//! uniform, cie-overcast, cie-clear, cie-general, blend, perez)`; errors inside an
 //! OBJ file also name that file and its line.
 //!
 //! What is *not* an error, but a warning in [`LoadedScene::warnings`]:
@@ -74,6 +74,7 @@ mod build;
 mod error;
 mod locate;
 mod obj;
+mod perez;
 mod schema;
 pub mod site;
 

@@ -46,6 +46,13 @@ pub(crate) struct SkyTable {
     pub weight: Option<Spanned<f64>>,
     pub first: Option<Spanned<Box<SkyModelTable>>>,
     pub second: Option<Spanned<Box<SkyModelTable>>>,
+    // model = "perez" (see perez.rs).
+    pub direct_normal_irradiance: Option<Spanned<f64>>,
+    pub diffuse_horizontal_irradiance: Option<Spanned<f64>>,
+    pub dew_point: Option<Spanned<f64>>,
+    pub direct_normal_illuminance: Option<Spanned<f64>>,
+    pub diffuse_horizontal_illuminance: Option<Spanned<f64>>,
+    pub day_of_year: Option<Spanned<i64>>,
 }
 
 /// `[sky.first]`, `[sky.second]`: a relative sky model only (no level).

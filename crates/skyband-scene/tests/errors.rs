@@ -148,7 +148,7 @@ fn unknown_sky_model() {
     assert_eq!(
         msg,
         "room.toml:3: sky.model: unknown sky model \"cie-foggy\" \
-         (expected one of: uniform, cie-overcast, cie-clear, cie-general, blend)"
+         (expected one of: uniform, cie-overcast, cie-clear, cie-general, blend, perez)"
             .replace("room.toml", &e.file().display().to_string())
     );
     assert_located(&e, &msg, 3, "sky.model");
