@@ -205,6 +205,12 @@ fn model_repr(model: &SkyModel) -> String {
             model_repr(b.second()),
             float_repr(b.second_weight())
         ),
+        SkyModel::Perez(p) => format!(
+            "Sky(model=\"perez\", sun={}, clearness={}, brightness={}",
+            sun(p.given_sun()),
+            float_repr(p.conditions().clearness),
+            float_repr(p.conditions().brightness)
+        ),
     }
 }
 
@@ -552,6 +558,9 @@ pub fn wrap_model(py: Python<'_>, model: SkyModel, sky: Option<Sky>) -> PyResult
         )?
         .into_any(),
         SkyModel::Blend(_) => Py::new(py, init.add_subclass(PyBlend))?.into_any(),
+        // A Perez sky (from a scene file) has no class of its own: the base
+        // Sky object.
+        SkyModel::Perez(_) => Py::new(py, init)?.into_any(),
     })
 }
 
