@@ -53,7 +53,7 @@
 //! errors, in every table; so are values out of range. Every
 //! [`SceneFileError`] names the file, the line and the key path, like
 //! `room.toml:12: sky.model: unknown sky model "cie-foggy" (expected one of:
-//! uniform, cie-overcast, cie-clear, cie-general, blend)`; errors inside an
+//! uniform, cie-overcast, cie-clear, cie-general, blend, perez)`; errors inside an
 //! OBJ file also name that file and its line.
 //!
 //! What is *not* an error, but a warning in [`LoadedScene::warnings`]:
@@ -69,7 +69,11 @@
 //! for w in &loaded.warnings {
 //!     eprintln!("warning: {w}");
 //! }
-//! let e = loaded.scene.illuminance(glam::DVec3::new(0.0, 0.0, 0.8), glam::DVec3::Z);
+//! // Interreflection, when the file's settings ask for it, is an explicit step.
+//! let radiosity = loaded.solve_interreflection(&|_, _| {});
+//! let e = loaded
+//!     .evaluator(radiosity.as_ref())
+//!     .illuminance(glam::DVec3::new(0.0, 0.0, 0.8), glam::DVec3::Z);
 //! println!("{}: {:.0} lux", loaded.sky_description, e.total_lux);
 //! # Ok::<(), skyband_scene::SceneFileError>(())
 //! ```
@@ -78,6 +82,7 @@ mod build;
 mod error;
 mod import;
 mod locate;
+mod perez;
 mod schema;
 pub mod site;
 pub mod view;

@@ -15,6 +15,7 @@ use super::mesh::MeshFile;
 use super::{Ctx, Result};
 use crate::error::SceneFileError;
 use crate::locate::key_segment;
+use crate::perez::{day_of_year, scene_sky_and_sun, At, PEREZ};
 use crate::schema::SceneFile;
 use crate::LoadedScene;
 
@@ -81,7 +82,26 @@ impl Ctx<'_> {
         };
         let site = f.site.as_ref().map(|s| self.site(s)).transpose()?;
         let sun = self.sun(f.sun.as_ref(), site.as_ref())?;
-        let (sky, sky_description) = self.sky(sky_table, sun.map(|(pos, _)| pos))?;
+        let (sky, sky_description, sun) = if sky_table.get_ref().model.get_ref() == PEREZ {
+            let at = At {
+                text: self.text,
+                file: self.file,
+            };
+            let site_day = site
+                .as_ref()
+                .filter(|s| s.sun.is_some())
+                .and_then(|s| s.time.as_ref())
+                .map(|t| day_of_year(&t.utc));
+            let sun_span = f
+                .sun
+                .as_ref()
+                .and_then(|s| s.get_ref().direct_normal_illuminance.as_ref())
+                .map(|e| e.span());
+            scene_sky_and_sun(&at, sky_table, sun, site_day, sun_span, &mut self.warnings)?
+        } else {
+            let (sky, description) = self.sky(sky_table, sun.map(|(pos, _)| pos))?;
+            (sky, description, sun)
+        };
         let ground_reflectance = self.ground_reflectance(f.ground.as_ref())?;
         let settings = match &f.settings {
             Some(s) => self.settings(s.get_ref())?,

@@ -9,9 +9,10 @@ use toml::Spanned;
 
 use super::{Ctx, Result};
 use crate::error::SceneFileError;
+use crate::perez::{reject_perez_keys, At, PEREZ};
 use crate::schema::{SkyModelKeys, SkyTable};
 
-pub(crate) const SKY_MODELS: &str = "uniform, cie-overcast, cie-clear, cie-general, blend";
+pub(crate) const SKY_MODELS: &str = "uniform, cie-overcast, cie-clear, cie-general, blend, perez";
 
 /// CIE general sky types: ISO 15469:2004 / CIE S 011 types 1–15, and 16 for
 /// the CIE traditional overcast sky (Moon & Spencer 1942).
@@ -24,6 +25,13 @@ impl Ctx<'_> {
         sun: Option<SunPosition>,
     ) -> Result<(Sky, String)> {
         let t = table.get_ref();
+        reject_perez_keys(
+            &At {
+                text: self.text,
+                file: self.file,
+            },
+            t,
+        )?;
         let (model, model_description) =
             self.sky_model("sky", &table.span(), t.model_keys(), sun)?;
         let (normalisation, how) = match (&t.zenith_luminance, &t.horizontal_illuminance) {
@@ -96,6 +104,11 @@ impl Ctx<'_> {
             }
             "cie-general" => self.cie_general_sky(key, table_span, &t, sun),
             "blend" => self.blend_sky(key, table_span, &t, sun),
+            PEREZ => Err(self.invalid(
+                &t.model.span(),
+                &format!("{key}.model"),
+                "model = \"perez\" is a whole sky with its own level: use it as [sky] itself, not inside a blend",
+            )),
             other => Err(self.invalid(
                 &t.model.span(),
                 &format!("{key}.model"),
