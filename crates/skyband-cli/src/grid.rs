@@ -3,7 +3,8 @@
 //! Writes `OUT.csv` (a `grid` column, then the columns of `skyband points`),
 //! `OUT.json` beside it (per grid: mean, median, min, max, uniformity and the
 //! share of points at or above chosen daylight factors) and, per grid, a
-//! top-view colour map `OUT.<grid>.png` with its legend.
+//! top-view colour map `OUT.<grid>.png` with its legend. With `-o -` the CSV
+//! goes to standard output and the summary and maps are not written.
 //!
 //! ```toml
 //! [[grid]]
@@ -22,7 +23,7 @@ use serde_json::json;
 use skyband::analysis::map::grid_map;
 use skyband::analysis::{GridSummary, Palette};
 
-use crate::output::{write_atomic, write_png_rgb8};
+use crate::output::{check_file, write_png_rgb8, Destination};
 use crate::points::{result_values, OUTPUT_COLUMNS};
 use crate::progress;
 
@@ -33,6 +34,7 @@ pub struct GridArgs<'a> {
     pub shares: &'a [f64],
     pub bands: &'a [f64],
     pub maps: bool,
+    pub limits: &'a skyband_scene::Limits,
     pub quiet: bool,
 }
 
@@ -49,12 +51,10 @@ pub fn run(a: GridArgs) -> Result<()> {
     if a.shares.iter().any(|t| !t.is_finite()) {
         bail!("--thresholds must be finite numbers");
     }
-    let loaded = skyband_scene::load_scene(a.scene).map_err(|e| anyhow!("{e}"))?;
-    if !a.quiet {
-        for w in &loaded.warnings {
-            eprintln!("warning: {w}");
-        }
-    }
+    let dest = Destination::csv(a.output)?;
+    dest.check(&[a.scene.to_path_buf()])?;
+    let loaded = skyband_scene::load_scene_with(a.scene, a.limits).map_err(|e| anyhow!("{e}"))?;
+    crate::print_warnings(&loaded.warnings, a.quiet);
     if loaded.grids.is_empty() {
         bail!("{}: the scene defines no [[grid]]", a.scene.display());
     }
@@ -73,6 +73,11 @@ pub fn run(a: GridArgs) -> Result<()> {
         .iter()
         .filter(|g| a.names.is_empty() || a.names.contains(&g.name))
         .collect();
+    let files = side_files(&dest, &grids, a.maps, a.quiet)?;
+    dest.check(&loaded.inputs)?;
+    for f in files.json.iter().chain(&files.maps) {
+        check_file(f, &loaded.inputs)?;
+    }
     let total: usize = grids.iter().map(|g| g.points().len()).sum();
     let bar = progress::bar(total as u64, "grid points", a.quiet);
     let mut w = csv::Writer::from_writer(Vec::new());
@@ -118,11 +123,8 @@ pub fn run(a: GridArgs) -> Result<()> {
                 "share_at_or_above": shares,
             },
         }));
-        if a.maps {
-            maps.push((
-                sibling(a.output, &format!(".{}.png", safe_name(&g.name))),
-                grid_map(&points, &df, &palette),
-            ));
+        if let Some(path) = files.maps.get(maps.len()) {
+            maps.push((path.clone(), grid_map(&points, &df, &palette)));
         }
     }
     bar.finish_and_clear();
@@ -136,26 +138,71 @@ pub fn run(a: GridArgs) -> Result<()> {
     let csv_bytes = w
         .into_inner()
         .map_err(|e| anyhow!("cannot format output: {e}"))?;
-    write_atomic(a.output, &csv_bytes)?;
-    let json_path = sibling(a.output, ".json");
-    write_atomic(
-        &json_path,
-        serde_json::to_string_pretty(&summary)?.as_bytes(),
-    )?;
+    dest.write(&csv_bytes)?;
+    if let Some(json_path) = &files.json {
+        skyband_image::write_atomic(json_path, serde_json::to_string_pretty(&summary)?.as_bytes())?;
+    }
     for (path, img) in &maps {
         write_png_rgb8(path, img.width, img.height, &img.pixels)?;
     }
     if !a.quiet {
-        eprintln!(
-            "wrote {total} points to {} and the summary to {}",
-            a.output.display(),
-            json_path.display()
-        );
+        match &files.json {
+            Some(j) => eprintln!(
+                "wrote {total} points to {} and the summary to {}",
+                dest.describe(),
+                j.display()
+            ),
+            None => eprintln!("wrote {total} points to {}", dest.describe()),
+        }
         for (path, _) in &maps {
             eprintln!("wrote {}", path.display());
         }
     }
     Ok(())
+}
+
+/// The files written beside the CSV: the summary and one map per grid.
+struct SideFiles {
+    json: Option<PathBuf>,
+    maps: Vec<PathBuf>,
+}
+
+/// The summary `OUT.json` and maps `OUT.<grid>.png` of `-o OUT.csv` (none
+/// for `-o -`), refusing two grids whose names give one map file.
+fn side_files(
+    dest: &Destination,
+    grids: &[&skyband::analysis::Grid],
+    maps: bool,
+    quiet: bool,
+) -> Result<SideFiles> {
+    let Destination::File(output) = dest else {
+        if !quiet {
+            eprintln!("note: -o -: the CSV goes to standard output; the JSON summary and colour maps are not written (give -o OUT.csv for them)");
+        }
+        return Ok(SideFiles {
+            json: None,
+            maps: Vec::new(),
+        });
+    };
+    let mut files = SideFiles {
+        json: Some(sibling(output, ".json")),
+        maps: Vec::new(),
+    };
+    if maps {
+        for (i, g) in grids.iter().enumerate() {
+            let path = sibling(output, &format!(".{}.png", safe_name(&g.name)));
+            if let Some(j) = files.maps.iter().position(|p| p == &path) {
+                bail!(
+                    "grids \"{}\" and \"{}\" would both be drawn to {} (names are made file-safe with `_`); rename one, or give --no-maps",
+                    skyband_scene::echo::shorten(&grids[j].name),
+                    skyband_scene::echo::shorten(&grids[i].name),
+                    path.display()
+                );
+            }
+            files.maps.push(path);
+        }
+    }
+    Ok(files)
 }
 
 /// A grid name made safe for a file name.

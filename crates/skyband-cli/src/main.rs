@@ -10,7 +10,11 @@
 //! The binary only reads files, shows progress and writes results; all
 //! computation is in the `skyband` engine crate, all scene parsing in
 //! `skyband-scene`. Outputs are written to a temporary file beside the target
-//! and renamed into place, so a failed run never leaves half a file.
+//! and renamed into place, so a failed run never leaves half a file; they
+//! go only to new paths or writable regular files that are not inputs of
+//! the run (`-o -`: CSV to standard output), and sizes are checked against
+//! the limits of `skyband_scene::limits` before any work
+//! (`docs/reliability.md`).
 
 mod grid;
 mod output;
@@ -24,6 +28,12 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
+use skyband_scene::echo::shorten_words;
+use skyband_scene::Limits;
+
+/// Most worker threads `--threads` takes (far more than any machine's
+/// cores; a typo such as 100000 is refused before any thread starts).
+const MAX_THREADS: usize = 1024;
 
 #[derive(Parser, Debug)]
 #[command(
@@ -32,7 +42,7 @@ use clap::{Parser, Subcommand};
     about = "Band-source daylighting: illuminance, daylight factors and images under CIE skies"
 )]
 struct Cli {
-    /// Worker threads (default: all cores). Results are identical at any count.
+    /// Worker threads, 1..=1024 (default: all cores). Results are identical at any count.
     #[arg(long, global = true)]
     threads: Option<usize>,
     /// No progress bar or warnings on standard error.
@@ -56,7 +66,7 @@ enum Command {
         /// Points file (CSV with a header row).
         #[arg(long)]
         points: PathBuf,
-        /// Output CSV file.
+        /// Output CSV file (.csv), or `-` for standard output.
         #[arg(short, long)]
         output: PathBuf,
     },
@@ -65,7 +75,8 @@ enum Command {
     Grid {
         /// Scene file (TOML).
         scene: PathBuf,
-        /// Output CSV file.
+        /// Output CSV file (.csv; the summary and maps go beside it), or `-`
+        /// for the CSV alone on standard output.
         #[arg(short, long)]
         output: PathBuf,
         /// Only these grids (repeatable; default all).
@@ -91,11 +102,27 @@ enum Command {
     Sun(sun_cmd::SunArgs),
 }
 
+/// Prints the warnings of a scene load (each word cut to a sane length).
+pub fn print_warnings(warnings: &[String], quiet: bool) {
+    if !quiet {
+        for w in warnings {
+            eprintln!("warning: {}", shorten_words(w));
+        }
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    let limits = match Limits::from_env() {
+        Ok(l) => l,
+        Err(e) => {
+            eprintln!("error: {}", shorten_words(&e.to_string()));
+            return ExitCode::from(2);
+        }
+    };
     if let Some(n) = cli.threads {
-        if n == 0 {
-            eprintln!("error: --threads must be at least 1");
+        if n == 0 || n > MAX_THREADS {
+            eprintln!("error: --threads must be 1..={MAX_THREADS}, got {n}");
             return ExitCode::from(2);
         }
         if let Err(e) = rayon::ThreadPoolBuilder::new()
@@ -111,7 +138,7 @@ fn main() -> ExitCode {
             scene,
             points,
             output,
-        } => points::run(scene, points, output, cli.quiet),
+        } => points::run(scene, points, output, &limits, cli.quiet),
         Command::Grid {
             scene,
             output,
@@ -126,16 +153,17 @@ fn main() -> ExitCode {
             shares: thresholds,
             bands,
             maps: !no_maps,
+            limits: &limits,
             quiet: cli.quiet,
         }),
-        Command::Render(args) => render::run(args, cli.quiet),
-        Command::Sky(args) => sky_cmd::run(args, cli.quiet),
+        Command::Render(args) => render::run(args, &limits, cli.quiet),
+        Command::Sky(args) => sky_cmd::run(args, &limits, cli.quiet),
         Command::Sun(args) => sun_cmd::run(args, cli.quiet),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", shorten_words(&format!("{e:#}")));
             ExitCode::FAILURE
         }
     }

@@ -4,20 +4,20 @@
 //! x,y,z,nx,ny,nz,label
 //! 2.0,2.0,0.85,0,0,1,desk
 //! ```
-//! gives the same columns followed by `sky_lux,ground_lux,sun_lux,total_lux,
-//! daylight_factor` (design §5). Numbers are written in Rust's shortest
-//! round-trip form, so equal results print equal text.
+//! gives the same columns followed by `sky_lux,ground_lux,…,daylight_factor`
+//! (design §5), to `OUT.csv` or, with `-o -`, to standard output. Numbers
+//! are written in Rust's shortest round-trip form, so equal results print
+//! equal text. The file is read by `skyband_scene::points_file`.
 
 use std::path::Path;
 
-use anyhow::{anyhow, bail, Context, Result};
-use glam::DVec3;
+use anyhow::{anyhow, bail, Result};
+use skyband_scene::points_file::{read_points_file, PointsFile};
+use skyband_scene::Limits;
 
-use crate::output::write_atomic;
+use crate::output::Destination;
 use crate::progress;
 
-/// Input columns that locate a point, in order.
-pub const INPUT_COLUMNS: [&str; 6] = ["x", "y", "z", "nx", "ny", "nz"];
 /// Columns the command appends.
 pub const OUTPUT_COLUMNS: [&str; 6] = skyband::Illuminance::COLUMNS;
 
@@ -26,88 +26,18 @@ pub fn result_values(e: &skyband::Illuminance) -> [f64; 6] {
     e.values()
 }
 
-/// Points read from a CSV file, with the rows kept for pass-through.
-pub struct PointsFile {
-    pub headers: Vec<String>,
-    pub rows: Vec<Vec<String>>,
-    pub points: Vec<(DVec3, DVec3)>,
-}
-
-pub fn read_points(path: &Path) -> Result<PointsFile> {
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("cannot read points file {}", path.display()))?;
-    let mut reader = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .comment(Some(b'#'))
-        .from_reader(text.as_bytes());
-    let headers: Vec<String> = reader
-        .headers()
-        .with_context(|| format!("{}: cannot read the header row", path.display()))?
-        .iter()
-        .map(str::to_string)
-        .collect();
-    let mut index = [0usize; 6];
-    for (k, name) in INPUT_COLUMNS.iter().enumerate() {
-        index[k] = headers.iter().position(|h| h == name).ok_or_else(|| {
-            anyhow!(
-                "{}:1: missing column `{name}` (need x,y,z,nx,ny,nz)",
-                path.display()
-            )
-        })?;
-    }
+/// Reads the points file, refusing input columns the output would repeat.
+pub fn read_points(path: &Path, limits: &Limits) -> Result<PointsFile> {
+    let file = read_points_file(path, limits)?;
     for name in OUTPUT_COLUMNS {
-        if headers.iter().any(|h| h == name) {
+        if file.headers.iter().any(|h| h == name) {
             bail!(
                 "{}:1: column `{name}` would be overwritten by the output; rename it",
                 path.display()
             );
         }
     }
-    let mut rows = Vec::new();
-    let mut points = Vec::new();
-    for record in reader.records() {
-        let record = record.map_err(|e| {
-            let line = e.position().map_or(0, |p| p.line());
-            anyhow!("{}:{line}: malformed CSV row: {e}", path.display())
-        })?;
-        let line = record.position().map_or(0, |p| p.line());
-        let mut v = [0.0f64; 6];
-        for (k, &i) in index.iter().enumerate() {
-            let cell = record.get(i).unwrap_or("");
-            let x: f64 = cell.parse().map_err(|_| {
-                anyhow!(
-                    "{}:{line}: column `{}`: `{cell}` is not a number",
-                    path.display(),
-                    INPUT_COLUMNS[k]
-                )
-            })?;
-            if !x.is_finite() {
-                bail!(
-                    "{}:{line}: column `{}`: `{cell}` is not finite",
-                    path.display(),
-                    INPUT_COLUMNS[k]
-                );
-            }
-            v[k] = x;
-        }
-        let n = DVec3::new(v[3], v[4], v[5]);
-        if n.length() == 0.0 {
-            bail!("{}:{line}: the normal (nx, ny, nz) is zero", path.display());
-        }
-        points.push((DVec3::new(v[0], v[1], v[2]), n.normalize()));
-        rows.push(record.iter().map(str::to_string).collect());
-    }
-    if points.is_empty() {
-        bail!(
-            "{}: no points (the file has a header but no rows)",
-            path.display()
-        );
-    }
-    Ok(PointsFile {
-        headers,
-        rows,
-        points,
-    })
+    Ok(file)
 }
 
 /// Formats the result table (input columns, then the output columns).
@@ -127,23 +57,31 @@ pub fn format_results(file: &PointsFile, results: &[skyband::Illuminance]) -> Re
         .map_err(|e| anyhow!("cannot format output: {e}"))
 }
 
-pub fn run(scene_path: &Path, points_path: &Path, output: &Path, quiet: bool) -> Result<()> {
-    let loaded = skyband_scene::load_scene(scene_path).map_err(|e| anyhow!("{e}"))?;
-    if !quiet {
-        for w in &loaded.warnings {
-            eprintln!("warning: {w}");
-        }
-    }
-    let file = read_points(points_path)?;
+pub fn run(
+    scene_path: &Path,
+    points_path: &Path,
+    output: &Path,
+    limits: &Limits,
+    quiet: bool,
+) -> Result<()> {
+    let dest = Destination::csv(output)?;
+    let given = [scene_path.to_path_buf(), points_path.to_path_buf()];
+    dest.check(&given)?;
+    let file = read_points(points_path, limits)?;
+    let loaded = skyband_scene::load_scene_with(scene_path, limits).map_err(|e| anyhow!("{e}"))?;
+    crate::print_warnings(&loaded.warnings, quiet);
+    let mut inputs = loaded.inputs.clone();
+    inputs.extend(given);
+    dest.check(&inputs)?;
     let bar = progress::bar(file.points.len() as u64, "points", quiet);
     let results = loaded
         .scene
         .illuminance_many(&file.points, &|n| bar.inc(n as u64));
     bar.finish_and_clear();
     let bytes = format_results(&file, &results)?;
-    write_atomic(output, &bytes)?;
+    dest.write(&bytes)?;
     if !quiet {
-        eprintln!("wrote {} points to {}", results.len(), output.display());
+        eprintln!("wrote {} points to {}", results.len(), dest.describe());
     }
     Ok(())
 }

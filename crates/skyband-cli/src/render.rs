@@ -29,6 +29,10 @@ use anyhow::{anyhow, Result};
 use clap::Args;
 use skyband::render::{self, Exposure, Stage};
 use skyband_image::{render_view, write_rendered, Format, Provenance, RenderOptions, ViewError};
+use skyband_scene::limits::PIXELS;
+use skyband_scene::Limits;
+
+use crate::output::{check_file, refuse_stdout};
 
 #[derive(Args, Debug)]
 pub struct RenderArgs {
@@ -110,21 +114,20 @@ pub fn command_line() -> String {
         .join(" ")
 }
 
-pub fn run(args: &RenderArgs, quiet: bool) -> Result<()> {
-    // Check the output name before any work.
+pub fn run(args: &RenderArgs, limits: &Limits, quiet: bool) -> Result<()> {
+    // Check the output before any work.
+    refuse_stdout(&args.output, "an image")?;
     let format = Format::of(&args.output)?;
+    check_file(&args.output, std::slice::from_ref(&args.scene))?;
     if (args.belts || args.bands.is_some()) && format != Format::Png {
         return Err(anyhow!(
             "{}: colour belts are drawn on PNG images only (HDR and EXR hold luminance)",
             args.output.display()
         ));
     }
-    let loaded = skyband_scene::load_scene(&args.scene).map_err(|e| anyhow!("{e}"))?;
-    if !quiet {
-        for w in &loaded.warnings {
-            eprintln!("warning: {w}");
-        }
-    }
+    let loaded = skyband_scene::load_scene_with(&args.scene, limits).map_err(|e| anyhow!("{e}"))?;
+    crate::print_warnings(&loaded.warnings, quiet);
+    check_file(&args.output, &loaded.inputs)?;
     let options = RenderOptions {
         width: args.width,
         height: args.height,
@@ -144,6 +147,7 @@ pub fn run(args: &RenderArgs, quiet: bool) -> Result<()> {
         e => anyhow!(e),
     })?;
     let camera = view.camera;
+    check_pixels(limits, camera.width, camera.height, "--width × --height")?;
 
     let spinner = spinner("rendering: kernel evaluations", quiet);
     let started = Instant::now();
@@ -170,4 +174,16 @@ pub fn run(args: &RenderArgs, quiet: bool) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// Refuses an image of more pixels than the limit (`what`: the options
+/// that set the size).
+pub fn check_pixels(limits: &Limits, width: u32, height: u32, what: &str) -> Result<()> {
+    limits
+        .check(
+            PIXELS,
+            width as f64 * height as f64,
+            &format!("{what}: the image of {width} × {height} has"),
+        )
+        .map_err(|m| anyhow!(m))
 }

@@ -25,7 +25,13 @@ use skyband::render::sky_view::{mark_sun, sky_view};
 
 use skyband_image::{write_image, Format, Provenance};
 
-use crate::render::{command_line, parse_exposure};
+use skyband_scene::Limits;
+
+use crate::output::{check_file, refuse_stdout};
+use crate::render::{check_pixels, command_line, parse_exposure};
+
+/// Largest `--size`, pixels.
+const MAX_SIZE: u32 = 16_384;
 
 /// Default picture size, pixels.
 const DEFAULT_SIZE: u32 = 512;
@@ -50,17 +56,17 @@ pub struct SkyArgs {
     pub exposure: Option<String>,
 }
 
-pub fn run(args: &SkyArgs, quiet: bool) -> Result<()> {
+pub fn run(args: &SkyArgs, limits: &Limits, quiet: bool) -> Result<()> {
+    refuse_stdout(&args.output, "an image")?;
     Format::of(&args.output)?;
-    if args.size == 0 || args.size > 16_384 {
-        return Err(anyhow!("--size must be 1..=16384, got {}", args.size));
+    if args.size == 0 || args.size > MAX_SIZE {
+        return Err(anyhow!("--size must be 1..={MAX_SIZE}, got {}", args.size));
     }
-    let loaded = skyband_scene::load_scene(&args.scene).map_err(|e| anyhow!("{e}"))?;
-    if !quiet {
-        for w in &loaded.warnings {
-            eprintln!("warning: {w}");
-        }
-    }
+    check_pixels(limits, args.size, args.size, "--size")?;
+    check_file(&args.output, std::slice::from_ref(&args.scene))?;
+    let loaded = skyband_scene::load_scene_with(&args.scene, limits).map_err(|e| anyhow!("{e}"))?;
+    crate::print_warnings(&loaded.warnings, quiet);
+    check_file(&args.output, &loaded.inputs)?;
     let exposure = match &args.exposure {
         Some(e) => parse_exposure(e)?,
         None => loaded.render.exposure.unwrap_or_default(),

@@ -16,6 +16,8 @@
 //! * [`encode`]: the file formats, how luminance maps to them, the encoders;
 //! * [`provenance`]: the header lines ([`Provenance`], Radiance view lines);
 //! * [`output`]: atomic writes and [`write_image`];
+//! * [`target`]: where an output may go (regular files and new paths only,
+//!   never an input of the run);
 //! * [`view`]: camera and render settings from a loaded scene.
 //!
 //! ```no_run
@@ -35,6 +37,7 @@
 pub mod encode;
 pub mod output;
 pub mod provenance;
+pub mod target;
 pub mod view;
 
 use std::io;
@@ -45,11 +48,11 @@ pub use encode::{
 };
 pub use output::{write_atomic, write_image, write_png_rgb8, write_rendered};
 pub use provenance::{radiance_view, sun_description, Provenance};
+pub use target::{check_output, FileId, Refusal};
 pub use view::{render_view, RenderOptions, RenderView, ViewError, MAX_IMAGE_SIZE};
 
-/// Why an image file cannot be written. Every variant names the file asked
-/// for (`path`); the temporary file is the target's sibling
-/// `.NAME.PID.tmp`, removed again on failure.
+/// Why an image (or other output) file cannot be written. Every variant
+/// names the file asked for (`path`), never the temporary file.
 #[derive(Debug, thiserror::Error)]
 pub enum ImageError {
     #[error("{}: unknown image format (use a .png, .hdr or .exr file name)", path.display())]
@@ -60,24 +63,24 @@ pub enum ImageError {
         #[source]
         source: EncodeError,
     },
-    #[error("cannot create {}", temp.display())]
+    /// The path may not be written (see [`target`]).
+    #[error("refusing to write {}: {reason}", path.display())]
+    Refused { path: PathBuf, reason: Refusal },
+    #[error("cannot create {}", path.display())]
     Create {
         path: PathBuf,
-        temp: PathBuf,
         #[source]
         source: io::Error,
     },
-    #[error("cannot write {}", temp.display())]
+    #[error("cannot write {}", path.display())]
     Write {
         path: PathBuf,
-        temp: PathBuf,
         #[source]
         source: io::Error,
     },
-    #[error("cannot rename {} to {}", temp.display(), path.display())]
+    #[error("cannot replace {}", path.display())]
     Rename {
         path: PathBuf,
-        temp: PathBuf,
         #[source]
         source: io::Error,
     },
@@ -89,6 +92,7 @@ impl ImageError {
         match self {
             Self::UnknownFormat { path }
             | Self::Encode { path, .. }
+            | Self::Refused { path, .. }
             | Self::Create { path, .. }
             | Self::Write { path, .. }
             | Self::Rename { path, .. } => path,
@@ -101,7 +105,7 @@ impl ImageError {
             Self::Create { source, .. }
             | Self::Write { source, .. }
             | Self::Rename { source, .. } => Some(source),
-            Self::UnknownFormat { .. } | Self::Encode { .. } => None,
+            Self::UnknownFormat { .. } | Self::Encode { .. } | Self::Refused { .. } => None,
         }
     }
 }

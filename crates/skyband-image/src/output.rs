@@ -1,7 +1,12 @@
-//! Writing output files atomically: into a temporary file in the target's
-//! directory (`.NAME.PID.tmp`), renamed into place only when complete. A
-//! failed write removes the temporary file and leaves an existing target
-//! as it was.
+//! Writing output files atomically: into a new temporary file in the
+//! target's folder (`.NAME.PID.N.tmp`, created exclusively), renamed into
+//! place only when complete. A failed write removes the temporary file and
+//! leaves an existing target as it was. Before anything is written the
+//! target is checked ([`crate::target::check_output`]): only a new path or
+//! a writable regular file is replaced; a symbolic link is followed to the
+//! file it points to, which is replaced while the link stays. A replaced
+//! file keeps its permissions. Errors name the path given, never the
+//! temporary file.
 //!
 //! ```no_run
 //! # use std::path::Path;
@@ -12,36 +17,43 @@
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use skyband::analysis::belts::draw_belts;
 use skyband::render::{tonemap, Exposure, Image, Rendered};
 
 use crate::encode::{exr_bytes, hdr_bytes, png_bytes, Format};
 use crate::provenance::Provenance;
+use crate::target::{check_output, folder_of};
 use crate::view::RenderView;
 use crate::ImageError;
 
-/// Writes `bytes` to `path` via a temporary sibling file and a rename.
+/// Writes `bytes` to `path` via a temporary sibling file and a rename,
+/// after [`check_output`] (with no inputs: the caller checks those up front).
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ImageError> {
-    let temp = temp_sibling(path);
+    let target = check_output(path, &[])?;
+    let keep_permissions = fs::metadata(&target).ok().map(|m| m.permissions());
+    let (temp, mut f) = create_temp(&target).map_err(|source| ImageError::Create {
+        path: path.to_path_buf(),
+        source,
+    })?;
     let result = (|| -> Result<(), ImageError> {
-        let mut f = fs::File::create(&temp).map_err(|source| ImageError::Create {
+        let write_error = |source| ImageError::Write {
             path: path.to_path_buf(),
-            temp: temp.clone(),
             source,
-        })?;
-        f.write_all(bytes).map_err(|source| ImageError::Write {
+        };
+        f.write_all(bytes).map_err(write_error)?;
+        f.sync_all().map_err(write_error)?;
+        if let Some(p) = keep_permissions {
+            fs::set_permissions(&temp, p).map_err(write_error)?;
+        }
+        // Checked again just before the rename: the path may have changed
+        // while the result was computed.
+        check_output(path, &[])?;
+        fs::rename(&temp, &target).map_err(|source| ImageError::Rename {
             path: path.to_path_buf(),
-            temp: temp.clone(),
             source,
-        })?;
-        f.sync_all().ok();
-        fs::rename(&temp, path).map_err(|source| ImageError::Rename {
-            path: path.to_path_buf(),
-            temp: temp.clone(),
-            source,
-        })?;
-        Ok(())
+        })
     })();
     if result.is_err() {
         let _ = fs::remove_file(&temp);
@@ -49,16 +61,33 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ImageError> {
     result
 }
 
-fn temp_sibling(path: &Path) -> PathBuf {
-    let name = path
+/// Characters of the target's name kept in the temporary file's name (file
+/// names are at most 255 bytes on common file systems).
+const TEMP_NAME_CHARS: usize = 64;
+
+/// Creates a new temporary file beside `target` (never opening an existing
+/// one: a link planted under the temporary name is not followed).
+fn create_temp(target: &Path) -> std::io::Result<(PathBuf, fs::File)> {
+    static COUNTER: AtomicUsize = AtomicUsize::new(0);
+    // A long name is cut so that the temporary name stays a valid one.
+    let name: String = target
         .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
+        .map(|n| n.to_string_lossy().chars().take(TEMP_NAME_CHARS).collect())
         .unwrap_or_default();
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    dir.join(format!(".{name}.{}.tmp", std::process::id()))
+    let dir = folder_of(target);
+    loop {
+        let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+        let temp = dir.join(format!(".{name}.{}.{n}.tmp", std::process::id()));
+        match fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&temp)
+        {
+            Ok(f) => return Ok((temp, f)),
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
+            Err(e) => return Err(e),
+        }
+    }
 }
 
 /// Encodes an 8-bit sRGB image (`width × height × 3` bytes, rows from the
@@ -207,7 +236,7 @@ mod tests {
     #[test]
     fn a_failed_write_leaves_the_target_alone() {
         let dir = tempfile::tempdir().unwrap();
-        // A directory where the file should go: the rename fails.
+        // A directory where the file should go: refused before writing.
         let target = dir.path().join("x.exr");
         fs::create_dir(&target).unwrap();
         fs::write(target.join("keep"), b"kept").unwrap();
@@ -220,9 +249,18 @@ mod tests {
             |_| {},
         )
         .unwrap_err();
-        assert!(matches!(e, ImageError::Rename { .. }), "{e:?}");
+        assert!(
+            matches!(
+                e,
+                ImageError::Refused {
+                    reason: crate::Refusal::Directory,
+                    ..
+                }
+            ),
+            "{e:?}"
+        );
         assert_eq!(e.path(), target);
-        assert!(e.io_error().is_some());
+        assert!(e.io_error().is_none());
         assert_eq!(fs::read(target.join("keep")).unwrap(), b"kept");
         let names: Vec<_> = fs::read_dir(dir.path())
             .unwrap()
@@ -245,13 +283,18 @@ mod tests {
         assert!(e.to_string().contains("unknown image format"), "{e}");
         assert_eq!(fs::read(&existing).unwrap(), b"old");
 
-        // A missing folder: the temporary file cannot be created.
+        // A missing folder: refused, naming the folder.
         let e = write_atomic(&dir.path().join("no/such/dir/x.png"), b"").unwrap_err();
-        assert!(matches!(e, ImageError::Create { .. }), "{e:?}");
-        assert_eq!(
-            e.io_error().unwrap().kind(),
-            std::io::ErrorKind::NotFound,
+        assert!(
+            matches!(
+                e,
+                ImageError::Refused {
+                    reason: crate::Refusal::NoFolder(_),
+                    ..
+                }
+            ),
             "{e:?}"
         );
+        assert!(e.to_string().contains("no/such/dir"), "{e}");
     }
 }

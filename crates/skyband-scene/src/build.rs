@@ -1,6 +1,8 @@
 //! From the TOML text to a [`LoadedScene`]: parse, deserialise, check every
 //! value against its range, read OBJ files, and build the engine scene.
 
+mod sizes;
+
 use std::collections::{BTreeMap, HashMap};
 use std::ops::Range;
 use std::path::{Path, PathBuf};
@@ -18,6 +20,7 @@ use toml::de::{DeTable, Deserializer};
 use toml::Spanned;
 
 use crate::error::SceneFileError;
+use crate::limits::{LoadGuard, Limits};
 use crate::locate::{key_path_at, key_segment, line_col, line_of};
 use crate::obj::{read_obj, ObjData};
 use crate::schema::{
@@ -66,6 +69,7 @@ pub(crate) fn parse(
     text: &str,
     file: &Path,
     base_dir: &Path,
+    limits: &Limits,
 ) -> Result<LoadedScene, SceneFileError> {
     // A byte-order mark is on line 1 and shifts no line number.
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
@@ -89,6 +93,7 @@ pub(crate) fn parse(
         file,
         base_dir,
         warnings: Vec::new(),
+        guard: LoadGuard::new(*limits),
     };
     ctx.scene(&scene_file)
 }
@@ -133,6 +138,8 @@ struct Ctx<'a> {
     file: &'a Path,
     base_dir: &'a Path,
     warnings: Vec<String>,
+    /// Files read and sizes asked for, against the limits (`crate::limits`).
+    guard: LoadGuard,
 }
 
 type Result<T, E = SceneFileError> = std::result::Result<T, E>;
@@ -279,6 +286,9 @@ impl Ctx<'_> {
         }
         let materials = Materials { ids, kinds };
 
+        self.check_primitive_sizes(f)?;
+        let patch_size_m = settings.patch_size_m;
+        let mut patch_cells = 0.0;
         let mut origins = Vec::new();
         let mut count = 0;
         let mut add = |origins: &mut Vec<Origin>,
@@ -292,6 +302,9 @@ impl Ctx<'_> {
                 let is_opening = matches!(materials.kinds[m as usize], MaterialKind::Opening);
                 if !is_opening && Triangle::new(t[0], t[1], t[2], m).is_degenerate() {
                     degenerate += 1;
+                }
+                if let (false, Some(h)) = (is_opening, patch_size_m) {
+                    patch_cells += crate::limits::triangle_cells(&t, h);
                 }
                 builder.triangle(t, m);
                 count += 1;
@@ -325,6 +338,7 @@ impl Ctx<'_> {
             add(&mut origins, key.clone(), line, key, triangles);
         }
 
+        self.check_patches(patch_cells, f)?;
         let scene = builder
             .build()
             .map_err(|e| self.engine_error(e, &origins, f))?;
@@ -351,6 +365,7 @@ impl Ctx<'_> {
             render,
             grids,
             warnings: std::mem::take(&mut self.warnings),
+            inputs: self.guard.take_inputs(),
             source: self.file.to_path_buf(),
             base_dir: self.base_dir.to_path_buf(),
             sky_description,
@@ -1059,6 +1074,7 @@ impl Ctx<'_> {
                 }
             };
             let grid = Grid { name, layout };
+            self.check_grid_size(table, &key, &grid)?;
             if grid.points().is_empty() {
                 return Err(self.invalid(
                     &table.span(),
@@ -1077,7 +1093,7 @@ impl Ctx<'_> {
     /// Reads a grid's points file (CSV with x,y,z,nx,ny,nz; relative to the scene).
     fn grid_points(&self, file: &Spanned<String>, key: &str) -> Result<Vec<(DVec3, DVec3)>> {
         let path = self.base_dir.join(file.get_ref());
-        let text = std::fs::read_to_string(&path).map_err(|e| {
+        let text = self.guard.read_text(&path).map_err(|e| {
             self.invalid(
                 &file.span(),
                 key,
@@ -1192,13 +1208,16 @@ impl Ctx<'_> {
                 None => Ok(default),
             }
         };
+        let width = size(&t.width, "camera.width", DEFAULT_WIDTH)?;
+        let height = size(&t.height, "camera.height", DEFAULT_HEIGHT)?;
+        self.check_pixels(table, width, height)?;
         Ok(CameraSpec {
             position: position.to_array(),
             look_at: look_at.to_array(),
             up: up.to_array(),
             fov_deg,
-            width: size(&t.width, "camera.width", DEFAULT_WIDTH)?,
-            height: size(&t.height, "camera.height", DEFAULT_HEIGHT)?,
+            width,
+            height,
             projection,
         })
     }
@@ -1261,7 +1280,7 @@ impl Ctx<'_> {
                 message,
             }
         };
-        let bytes = std::fs::read(&path).map_err(|source| SceneFileError::ObjRead {
+        let bytes = self.guard.read(&path).map_err(|source| SceneFileError::ObjRead {
             file: self.file.to_path_buf(),
             line: file_line,
             key: file_key.clone(),
@@ -1271,6 +1290,10 @@ impl Ctx<'_> {
         // OBJ files are ASCII in practice; stray Latin-1 in comments or names
         // should not stop the load.
         let text = String::from_utf8_lossy(&bytes);
+        let what = format!("{file_key} ({})", path.display());
+        self.guard
+            .add_triangles(crate::limits::obj_triangles(&text), &what)
+            .map_err(|m| self.invalid(&t.file.span(), &file_key, m))?;
         let data: ObjData =
             read_obj(&text).map_err(|p| obj_error(p.line, &file_key, file_line, p.message))?;
 

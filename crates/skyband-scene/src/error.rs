@@ -32,6 +32,15 @@ pub enum SceneFileError {
         source: std::io::Error,
     },
 
+    /// A `SKYBAND_MAX_*` environment variable does not hold a limit
+    /// (see [`crate::limits`]).
+    #[error("{}: {source}", path.display())]
+    Limits {
+        path: PathBuf,
+        #[source]
+        source: crate::limits::LimitError,
+    },
+
     /// The scene file holds no tables or keys at all (whitespace and comments only).
     #[error("{}: empty scene file (a scene needs at least a [sky] table)", path.display())]
     Empty { path: PathBuf },
@@ -112,7 +121,7 @@ impl SceneFileError {
     /// The scene file the error is about, as it was given.
     pub fn file(&self) -> &Path {
         match self {
-            Self::Read { path, .. } | Self::Empty { path } => path,
+            Self::Read { path, .. } | Self::Empty { path } | Self::Limits { path, .. } => path,
             Self::Syntax { file, .. }
             | Self::Invalid { file, .. }
             | Self::ObjRead { file, .. }
@@ -125,7 +134,7 @@ impl SceneFileError {
     /// The 1-based line of the scene file, where there is one.
     pub fn line(&self) -> Option<usize> {
         match self {
-            Self::Read { .. } | Self::Empty { .. } => None,
+            Self::Read { .. } | Self::Empty { .. } | Self::Limits { .. } => None,
             Self::Syntax { line, .. }
             | Self::Invalid { line, .. }
             | Self::ObjRead { line, .. }
@@ -138,7 +147,7 @@ impl SceneFileError {
     /// The dotted key path (`mesh[1].file`), where there is one.
     pub fn key(&self) -> Option<&str> {
         match self {
-            Self::Read { .. } | Self::Empty { .. } => None,
+            Self::Read { .. } | Self::Empty { .. } | Self::Limits { .. } => None,
             Self::Syntax { key, .. } | Self::Engine { key, .. } => key.as_deref(),
             Self::Invalid { key, .. }
             | Self::ObjRead { key, .. }

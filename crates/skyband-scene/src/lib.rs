@@ -71,15 +71,19 @@
 //! ```
 
 mod build;
+pub mod echo;
 mod error;
+pub mod limits;
 mod locate;
 mod obj;
+pub mod points_file;
 mod schema;
 pub mod site;
 
 use std::path::{Path, PathBuf};
 
 pub use error::SceneFileError;
+pub use limits::Limits;
 
 /// A scene file, read, checked and turned into an engine scene.
 #[derive(Clone, Debug)]
@@ -98,6 +102,10 @@ pub struct LoadedScene {
     /// Things worth telling the user that do not stop the calculation, each
     /// starting with `FILE:LINE: KEY:` where there is one.
     pub warnings: Vec<String>,
+    /// Every file the load read: the scene file (when read by
+    /// [`load_scene`]), then its OBJ and points files, as resolved paths.
+    /// Outputs must not be written over any of them.
+    pub inputs: Vec<PathBuf>,
     /// The scene file, as given (used in messages).
     pub source: PathBuf,
     /// The folder that relative paths in the file are taken from.
@@ -162,21 +170,33 @@ impl Projection {
 }
 
 /// Reads the scene file at `path`. Relative paths in it (OBJ files) are taken
-/// from the file's folder.
+/// from the file's folder. Sizes are checked against [`Limits::from_env`].
 pub fn load_scene(path: &Path) -> Result<LoadedScene, SceneFileError> {
-    let bytes = std::fs::read(path).map_err(|source| SceneFileError::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    let text = String::from_utf8(bytes).map_err(|e| SceneFileError::Read {
-        path: path.to_path_buf(),
-        source: std::io::Error::new(std::io::ErrorKind::InvalidData, e.utf8_error()),
-    })?;
+    load_scene_with(path, &env_limits(path)?)
+}
+
+/// [`load_scene`] with the limits given.
+pub fn load_scene_with(path: &Path, limits: &Limits) -> Result<LoadedScene, SceneFileError> {
+    let text = limits
+        .read_text(path)
+        .map_err(|source| SceneFileError::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
     let base_dir = match path.parent() {
         Some(dir) if !dir.as_os_str().is_empty() => dir,
         _ => Path::new("."),
     };
-    parse_scene_str(&text, path, base_dir)
+    let mut loaded = parse_scene_str_with(&text, path, base_dir, limits)?;
+    loaded.inputs.insert(0, path.to_path_buf());
+    Ok(loaded)
+}
+
+fn env_limits(path: &Path) -> Result<Limits, SceneFileError> {
+    Limits::from_env().map_err(|source| SceneFileError::Limits {
+        path: path.to_path_buf(),
+        source,
+    })
 }
 
 /// Reads a scene from the text of a scene file. `path_for_messages` names it
@@ -187,5 +207,16 @@ pub fn parse_scene_str(
     path_for_messages: &Path,
     base_dir: &Path,
 ) -> Result<LoadedScene, SceneFileError> {
-    build::parse(text, path_for_messages, base_dir)
+    let limits = env_limits(path_for_messages)?;
+    parse_scene_str_with(text, path_for_messages, base_dir, &limits)
+}
+
+/// [`parse_scene_str`] with the limits given.
+pub fn parse_scene_str_with(
+    text: &str,
+    path_for_messages: &Path,
+    base_dir: &Path,
+    limits: &Limits,
+) -> Result<LoadedScene, SceneFileError> {
+    build::parse(text, path_for_messages, base_dir, limits)
 }
