@@ -22,6 +22,7 @@ use anyhow::{anyhow, bail, Result};
 use serde_json::json;
 use skyband::analysis::map::grid_map;
 use skyband::analysis::{GridSummary, Palette};
+use skyband_scene::local_frame::to_local;
 
 use crate::output::{check_file, write_png_rgb8, Destination};
 use crate::points::{result_values, OUTPUT_COLUMNS};
@@ -53,7 +54,7 @@ pub fn run(a: GridArgs) -> Result<()> {
     }
     let dest = Destination::csv(a.output)?;
     dest.check(&[a.scene.to_path_buf()])?;
-    let loaded = skyband_scene::load_scene_with(a.scene, a.limits).map_err(|e| anyhow!("{e}"))?;
+    let loaded = crate::load(a.scene, a.limits)?;
     crate::print_warnings(&loaded.warnings, a.quiet);
     if loaded.grids.is_empty() {
         bail!("{}: the scene defines no [[grid]]", a.scene.display());
@@ -93,9 +94,13 @@ pub fn run(a: GridArgs) -> Result<()> {
     let mut maps = Vec::new();
     for g in &grids {
         let points = g.points();
+        let local: Vec<_> = points
+            .iter()
+            .map(|&(p, n)| (to_local(p, loaded.origin_m), n))
+            .collect();
         let results = loaded
             .scene
-            .illuminance_many(&points, &|n| bar.inc(n as u64));
+            .illuminance_many(&local, &|n| bar.inc(n as u64));
         for ((p, n), e) in points.iter().zip(&results) {
             let mut rec = vec![g.name.clone()];
             rec.extend(

@@ -102,6 +102,17 @@ enum Command {
     Sun(sun_cmd::SunArgs),
 }
 
+/// Loads a scene within `limits`, about a local origin when it lies far
+/// from the file's origin (`skyband_scene::local_frame`): callers subtract
+/// `origin_m` from query points and the camera.
+pub fn load(path: &std::path::Path, limits: &Limits) -> anyhow::Result<skyband_scene::LoadedScene> {
+    let options = skyband_scene::LoadOptions {
+        limits: *limits,
+        local_frame: true,
+    };
+    skyband_scene::load_scene_with(path, &options).map_err(|e| anyhow::anyhow!("{e}"))
+}
+
 /// Prints the warnings of a scene load (each word cut to a sane length).
 pub fn print_warnings(warnings: &[String], quiet: bool) {
     if !quiet {

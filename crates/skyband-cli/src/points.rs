@@ -13,6 +13,7 @@ use std::path::Path;
 
 use anyhow::{anyhow, bail, Result};
 use skyband_scene::points_file::{read_points_file, PointsFile};
+use skyband_scene::local_frame::to_local;
 use skyband_scene::Limits;
 
 use crate::output::Destination;
@@ -68,15 +69,20 @@ pub fn run(
     let given = [scene_path.to_path_buf(), points_path.to_path_buf()];
     dest.check(&given)?;
     let file = read_points(points_path, limits)?;
-    let loaded = skyband_scene::load_scene_with(scene_path, limits).map_err(|e| anyhow!("{e}"))?;
+    let loaded = crate::load(scene_path, limits)?;
     crate::print_warnings(&loaded.warnings, quiet);
     let mut inputs = loaded.inputs.clone();
     inputs.extend(given);
     dest.check(&inputs)?;
     let bar = progress::bar(file.points.len() as u64, "points", quiet);
+    let local: Vec<_> = file
+        .points
+        .iter()
+        .map(|&(p, n)| (to_local(p, loaded.origin_m), n))
+        .collect();
     let results = loaded
         .scene
-        .illuminance_many(&file.points, &|n| bar.inc(n as u64));
+        .illuminance_many(&local, &|n| bar.inc(n as u64));
     bar.finish_and_clear();
     let bytes = format_results(&file, &results)?;
     dest.write(&bytes)?;

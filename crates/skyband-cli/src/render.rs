@@ -125,7 +125,7 @@ pub fn run(args: &RenderArgs, limits: &Limits, quiet: bool) -> Result<()> {
             args.output.display()
         ));
     }
-    let loaded = skyband_scene::load_scene_with(&args.scene, limits).map_err(|e| anyhow!("{e}"))?;
+    let loaded = crate::load(&args.scene, limits)?;
     crate::print_warnings(&loaded.warnings, quiet);
     check_file(&args.output, &loaded.inputs)?;
     let options = RenderOptions {
@@ -151,7 +151,10 @@ pub fn run(args: &RenderArgs, limits: &Limits, quiet: bool) -> Result<()> {
 
     let spinner = spinner("rendering: kernel evaluations", quiet);
     let started = Instant::now();
-    let rendered = render::render(&loaded.scene, &camera, &view.settings, &|stage, n| {
+    // The scene may be built about a local origin; the camera follows it.
+    let mut local_camera = camera;
+    local_camera.position -= loaded.origin_m;
+    let rendered = render::render(&loaded.scene, &local_camera, &view.settings, &|stage, n| {
         if stage == Stage::Illuminance {
             spinner.inc(n as u64);
         }

@@ -64,7 +64,7 @@ pub fn run(args: &SkyArgs, limits: &Limits, quiet: bool) -> Result<()> {
     }
     check_pixels(limits, args.size, args.size, "--size")?;
     check_file(&args.output, std::slice::from_ref(&args.scene))?;
-    let loaded = skyband_scene::load_scene_with(&args.scene, limits).map_err(|e| anyhow!("{e}"))?;
+    let loaded = crate::load(&args.scene, limits)?;
     crate::print_warnings(&loaded.warnings, quiet);
     check_file(&args.output, &loaded.inputs)?;
     let exposure = match &args.exposure {

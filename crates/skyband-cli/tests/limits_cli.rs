@@ -135,7 +135,7 @@ fn dev_zero_as_scene_mesh_or_points_fails_fast() {
         &format!("{SKY}[materials.m]\nreflectance = 0.5\n[[mesh]]\nfile = \"/dev/zero\"\nmaterial = \"m\"\n"),
     );
     let r = skyband(&["points", &mesh, "--points", &pts, "-o", out]);
-    assert_refused(&r, &["m.toml:6: mesh[0].file", "cannot read OBJ file /dev/zero", "SKYBAND_MAX_INPUT_BYTES"]);
+    assert_refused(&r, &["m.toml:7: mesh[0].file", "cannot read OBJ file /dev/zero", "SKYBAND_MAX_INPUT_BYTES"]);
     // A regular file over the limit is refused by its size, before reading.
     let r = skyband_env(
         &["points", &scene, "--points", &pts, "-o", out],

@@ -20,7 +20,8 @@ use toml::de::{DeTable, Deserializer};
 use toml::Spanned;
 
 use crate::error::SceneFileError;
-use crate::limits::{LoadGuard, Limits};
+use crate::limits::LoadGuard;
+use crate::LoadOptions;
 use crate::locate::{key_path_at, key_segment, line_col, line_of};
 use crate::obj::{read_obj, ObjData};
 use crate::schema::{
@@ -69,7 +70,7 @@ pub(crate) fn parse(
     text: &str,
     file: &Path,
     base_dir: &Path,
-    limits: &Limits,
+    options: &LoadOptions,
 ) -> Result<LoadedScene, SceneFileError> {
     // A byte-order mark is on line 1 and shifts no line number.
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
@@ -93,7 +94,8 @@ pub(crate) fn parse(
         file,
         base_dir,
         warnings: Vec::new(),
-        guard: LoadGuard::new(*limits),
+        guard: LoadGuard::new(options.limits),
+        options: *options,
     };
     ctx.scene(&scene_file)
 }
@@ -140,6 +142,7 @@ struct Ctx<'a> {
     warnings: Vec<String>,
     /// Files read and sizes asked for, against the limits (`crate::limits`).
     guard: LoadGuard,
+    options: LoadOptions,
 }
 
 type Result<T, E = SceneFileError> = std::result::Result<T, E>;
@@ -290,6 +293,7 @@ impl Ctx<'_> {
         let patch_size_m = settings.patch_size_m;
         let mut patch_cells = 0.0;
         let mut origins = Vec::new();
+        let mut pending = Vec::new();
         let mut count = 0;
         let mut add = |origins: &mut Vec<Origin>,
                        key: String,
@@ -306,7 +310,7 @@ impl Ctx<'_> {
                 if let (false, Some(h)) = (is_opening, patch_size_m) {
                     patch_cells += crate::limits::triangle_cells(&t, h);
                 }
-                builder.triangle(t, m);
+                pending.push((t, m));
                 count += 1;
             }
             origins.push(Origin {
@@ -339,6 +343,14 @@ impl Ctx<'_> {
         }
 
         self.check_patches(patch_cells, f)?;
+        let origin_m = if self.options.local_frame {
+            crate::local_frame::local_origin(pending.iter().map(|(t, _)| t))
+        } else {
+            DVec3::ZERO
+        };
+        for (t, m) in pending {
+            builder.triangle(t.map(|v| v - origin_m), m);
+        }
         let scene = builder
             .build()
             .map_err(|e| self.engine_error(e, &origins, f))?;
@@ -366,6 +378,7 @@ impl Ctx<'_> {
             grids,
             warnings: std::mem::take(&mut self.warnings),
             inputs: self.guard.take_inputs(),
+            origin_m,
             source: self.file.to_path_buf(),
             base_dir: self.base_dir.to_path_buf(),
             sky_description,

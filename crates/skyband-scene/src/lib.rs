@@ -74,6 +74,7 @@ mod build;
 pub mod echo;
 mod error;
 pub mod limits;
+pub mod local_frame;
 mod locate;
 mod obj;
 pub mod points_file;
@@ -106,6 +107,11 @@ pub struct LoadedScene {
     /// [`load_scene`]), then its OBJ and points files, as resolved paths.
     /// Outputs must not be written over any of them.
     pub inputs: Vec<PathBuf>,
+    /// Where the engine scene's origin lies in the file's coordinates: zero
+    /// unless [`LoadOptions::local_frame`] moved a scene far from the origin
+    /// (see [`local_frame`]). Subtract it from query points and the camera;
+    /// `grids` and `camera` stay in the file's coordinates.
+    pub origin_m: glam::DVec3,
     /// The scene file, as given (used in messages).
     pub source: PathBuf,
     /// The folder that relative paths in the file are taken from.
@@ -172,12 +178,33 @@ impl Projection {
 /// Reads the scene file at `path`. Relative paths in it (OBJ files) are taken
 /// from the file's folder. Sizes are checked against [`Limits::from_env`].
 pub fn load_scene(path: &Path) -> Result<LoadedScene, SceneFileError> {
-    load_scene_with(path, &env_limits(path)?)
+    load_scene_with(path, &LoadOptions::from_env(path)?)
 }
 
-/// [`load_scene`] with the limits given.
-pub fn load_scene_with(path: &Path, limits: &Limits) -> Result<LoadedScene, SceneFileError> {
-    let text = limits
+/// How a scene is loaded.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct LoadOptions {
+    /// Sizes refused above these.
+    pub limits: Limits,
+    /// Build the engine scene about a local origin near its centre
+    /// ([`local_frame`]; [`LoadedScene::origin_m`] says where).
+    pub local_frame: bool,
+}
+
+impl LoadOptions {
+    /// The limits of the environment ([`Limits::from_env`]), world frame.
+    pub fn from_env(path: &Path) -> Result<LoadOptions, SceneFileError> {
+        Ok(LoadOptions {
+            limits: env_limits(path)?,
+            local_frame: false,
+        })
+    }
+}
+
+/// [`load_scene`] with the options given.
+pub fn load_scene_with(path: &Path, options: &LoadOptions) -> Result<LoadedScene, SceneFileError> {
+    let text = options
+        .limits
         .read_text(path)
         .map_err(|source| SceneFileError::Read {
             path: path.to_path_buf(),
@@ -187,7 +214,7 @@ pub fn load_scene_with(path: &Path, limits: &Limits) -> Result<LoadedScene, Scen
         Some(dir) if !dir.as_os_str().is_empty() => dir,
         _ => Path::new("."),
     };
-    let mut loaded = parse_scene_str_with(&text, path, base_dir, limits)?;
+    let mut loaded = parse_scene_str_with(&text, path, base_dir, options)?;
     loaded.inputs.insert(0, path.to_path_buf());
     Ok(loaded)
 }
@@ -207,16 +234,16 @@ pub fn parse_scene_str(
     path_for_messages: &Path,
     base_dir: &Path,
 ) -> Result<LoadedScene, SceneFileError> {
-    let limits = env_limits(path_for_messages)?;
-    parse_scene_str_with(text, path_for_messages, base_dir, &limits)
+    let options = LoadOptions::from_env(path_for_messages)?;
+    parse_scene_str_with(text, path_for_messages, base_dir, &options)
 }
 
-/// [`parse_scene_str`] with the limits given.
+/// [`parse_scene_str`] with the options given.
 pub fn parse_scene_str_with(
     text: &str,
     path_for_messages: &Path,
     base_dir: &Path,
-    limits: &Limits,
+    options: &LoadOptions,
 ) -> Result<LoadedScene, SceneFileError> {
-    build::parse(text, path_for_messages, base_dir, limits)
+    build::parse(text, path_for_messages, base_dir, options)
 }
