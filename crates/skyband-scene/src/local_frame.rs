@@ -6,7 +6,7 @@
 //! a coordinate within 500 m of it is exact in floating point, Sterbenz's
 //! lemma), so its adaptive decisions, and the results, are too. Without it,
 //! the interreflected part of a room 10⁶ m out differs by ~1e-6 relative
-//! (`crates/skyband-cli/tests/far_from_origin.rs`; `docs/reliability.md`).
+//! (`crates/skyband-cli/tests/numerical_robustness.rs`; `docs/reliability.md`).
 //!
 //! Opt-in ([`crate::LoadOptions::local_frame`]): the caller subtracts
 //! [`crate::LoadedScene::origin_m`] from every query point and from the

@@ -131,3 +131,63 @@ fn a_model_and_a_hall_of_the_same_shape_give_the_same_daylight_factors() {
         assert_same(&near, &scaled, tag, tolerance);
     }
 }
+
+/// Two walls of a corner, with a glazing quad at `offset_m` in front of
+/// (positive: inside) the south wall, or none.
+fn corner_scene(dir: &Path, tag: &str, glass_offset_m: Option<f64>) -> String {
+    let mut text = String::from(
+        "[sky]\nmodel = \"cie-overcast\"\nzenith_luminance = 8000.0\n\
+         [materials.wall]\nreflectance = 0.6\n\
+         [materials.pane]\nkind = \"glass\"\ntransmittance = 0.8\n\
+         [[polygon]]\nvertices = [[0, 0, 0], [4, 0, 0], [4, 0, 3], [0, 0, 3]]\nmaterial = \"wall\"\n\
+         [[polygon]]\nvertices = [[0, 4, 0], [0, 0, 0], [0, 0, 3], [0, 4, 3]]\nmaterial = \"wall\"\n",
+    );
+    if let Some(y) = glass_offset_m {
+        text.push_str(&format!(
+            "[[polygon]]\nvertices = [[1, {y}, 1], [3, {y}, 1], [3, {y}, 2], [1, {y}, 2]]\nmaterial = \"pane\"\n"
+        ));
+    }
+    let p = dir.join(format!("{tag}.toml"));
+    fs::write(&p, text).unwrap();
+    p.display().to_string()
+}
+
+#[test]
+fn glazing_in_the_plane_of_an_opaque_wall_does_not_flicker() {
+    // Coincident surfaces (z-fighting): a pane drawn over a wall without a
+    // hole. The wall is opaque whichever is met first, so the pane in the
+    // wall's plane, or a hair (1e-7 m) or a millimetre either side of it,
+    // must give exactly what the wall alone gives.
+    let dir = tempfile::tempdir().unwrap();
+    let wall = run(dir.path(), &corner_scene(dir.path(), "wall", None), "wall", |p| p);
+    for (i, offset) in [0.0, 1e-7, -1e-7, 1e-3, -1e-3].into_iter().enumerate() {
+        let tag = format!("pane{i}");
+        let with_pane = run(dir.path(), &corner_scene(dir.path(), &tag, Some(offset)), &tag, |p| p);
+        assert_eq!(with_pane, wall, "pane at {offset} m");
+    }
+}
+
+#[test]
+fn needle_and_sliver_triangles_change_nothing_they_cannot_block() {
+    // Near-degenerate triangles (kept by the engine: their area is above
+    // its zero-area cut, 1e-12 of the squared edge) of 1e-9 m² block a
+    // share of the sky far below 1e-6; results must not jump.
+    let dir = tempfile::tempdir().unwrap();
+    let plain = run(dir.path(), &corner_scene(dir.path(), "plain", None), "plain", |p| p);
+    let path = corner_scene(dir.path(), "slivers", None);
+    let mut text = fs::read_to_string(&path).unwrap();
+    for (a, b, c) in [
+        // A 2 m needle 1e-9 m wide over the desk, one along the wall's top
+        // edge, one standing in the air.
+        ("[1, 1, 2]", "[3, 1, 2]", "[2, 1.000000001, 2]"),
+        ("[0, 0, 3]", "[4, 0, 3]", "[2, 0.000000001, 3]"),
+        ("[2, 2, 1]", "[2, 2, 2.5]", "[2.000000001, 2, 1.8]"),
+    ] {
+        text.push_str(&format!(
+            "[[polygon]]\nvertices = [{a}, {b}, {c}]\nmaterial = \"wall\"\n"
+        ));
+    }
+    fs::write(&path, text).unwrap();
+    let slivers = run(dir.path(), &path, "slivers", |p| p);
+    assert_same(&plain, &slivers, "slivers", RELATIVE);
+}
