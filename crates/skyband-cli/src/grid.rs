@@ -145,7 +145,10 @@ pub fn run(a: GridArgs) -> Result<()> {
         .map_err(|e| anyhow!("cannot format output: {e}"))?;
     dest.write(&csv_bytes)?;
     if let Some(json_path) = &files.json {
-        skyband_image::write_atomic(json_path, serde_json::to_string_pretty(&summary)?.as_bytes())?;
+        skyband_image::write_atomic(
+            json_path,
+            serde_json::to_string_pretty(&summary)?.as_bytes(),
+        )?;
     }
     for (path, img) in &maps {
         write_png_rgb8(path, img.width, img.height, &img.pixels)?;

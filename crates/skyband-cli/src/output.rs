@@ -30,7 +30,11 @@ impl Destination {
         if path.as_os_str() == STDOUT_NAME {
             return Ok(Destination::Stdout);
         }
-        require_extension(path, &["csv"], "a CSV file name (OUT.csv), or `-o -` for standard output")?;
+        require_extension(
+            path,
+            &["csv"],
+            "a CSV file name (OUT.csv), or `-o -` for standard output",
+        )?;
         Ok(Destination::File(path.to_path_buf()))
     }
 

@@ -12,8 +12,8 @@
 use std::path::Path;
 
 use anyhow::{anyhow, bail, Result};
-use skyband_scene::points_file::{read_points_file, PointsFile};
 use skyband_scene::local_frame::to_local;
+use skyband_scene::points_file::{read_points_file, PointsFile};
 use skyband_scene::Limits;
 
 use crate::output::Destination;

@@ -61,7 +61,12 @@ fn a_huge_camera_is_refused_at_load_not_aborted() {
     let r = skyband(&["render", &scene, "-o", out.to_str().unwrap()]);
     assert_refused(
         &r,
-        &["cam.toml:7: camera.width", "4294836225 pixels", "limit of 33177600", "SKYBAND_MAX_PIXELS"],
+        &[
+            "cam.toml:7: camera.width",
+            "4294836225 pixels",
+            "limit of 33177600",
+            "SKYBAND_MAX_PIXELS",
+        ],
     );
     assert!(!out.exists());
     // So are command-line sizes.
@@ -71,14 +76,37 @@ fn a_huge_camera_is_refused_at_load_not_aborted() {
         &format!("{SKY}[camera]\nposition = [0.0, -5.0, 1.0]\nlook_at = [0.0, 0.0, 1.0]\nwidth = 4\nheight = 3\n"),
     );
     let r = skyband(&[
-        "render", &small, "-o", out.to_str().unwrap(), "--width", "65535", "--height", "65535",
+        "render",
+        &small,
+        "-o",
+        out.to_str().unwrap(),
+        "--width",
+        "65535",
+        "--height",
+        "65535",
     ]);
     assert_refused(&r, &["--width × --height", "SKYBAND_MAX_PIXELS"]);
-    let r = skyband(&["sky", &small, "-o", out.to_str().unwrap(), "--size", "16384"]);
+    let r = skyband(&[
+        "sky",
+        &small,
+        "-o",
+        out.to_str().unwrap(),
+        "--size",
+        "16384",
+    ]);
     assert_refused(&r, &["--size", "268435456 pixels", "SKYBAND_MAX_PIXELS"]);
     // Raising the limit lets a size through that the default refuses.
     let r = skyband_env(
-        &["render", &small, "-o", out.to_str().unwrap(), "--width", "9000", "--height", "4000"],
+        &[
+            "render",
+            &small,
+            "-o",
+            out.to_str().unwrap(),
+            "--width",
+            "9000",
+            "--height",
+            "4000",
+        ],
         &[("SKYBAND_MAX_PIXELS", "1000")],
     );
     assert_refused(&r, &["limit of 1000"]);
@@ -103,7 +131,15 @@ fn grids_that_would_have_billions_of_points_are_refused() {
     ] {
         let scene = write(dir.path(), "g.toml", &grid(size, spacing));
         let r = skyband(&["grid", &scene, "-o", out.to_str().unwrap()]);
-        assert_refused(&r, &["g.toml:4: grid[0]", points, "limit of 10000000", "SKYBAND_MAX_POINTS"]);
+        assert_refused(
+            &r,
+            &[
+                "g.toml:4: grid[0]",
+                points,
+                "limit of 10000000",
+                "SKYBAND_MAX_POINTS",
+            ],
+        );
         assert!(!out.exists());
     }
     // The limit counts the points of all grids.
@@ -112,9 +148,18 @@ fn grids_that_would_have_billions_of_points_are_refused() {
         grid("[2.0, 2.0]", "1.0")
     );
     let scene = write(dir.path(), "two.toml", &two);
-    let r = skyband_env(&["grid", &scene, "-o", out.to_str().unwrap()], &[("SKYBAND_MAX_POINTS", "9")]);
-    assert_refused(&r, &["grid[1]", "with grid \"h\"", "10 points", "limit of 9"]);
-    let r = skyband_env(&["grid", &scene, "-o", out.to_str().unwrap()], &[("SKYBAND_MAX_POINTS", "10")]);
+    let r = skyband_env(
+        &["grid", &scene, "-o", out.to_str().unwrap()],
+        &[("SKYBAND_MAX_POINTS", "9")],
+    );
+    assert_refused(
+        &r,
+        &["grid[1]", "with grid \"h\"", "10 points", "limit of 9"],
+    );
+    let r = skyband_env(
+        &["grid", &scene, "-o", out.to_str().unwrap()],
+        &[("SKYBAND_MAX_POINTS", "10")],
+    );
     assert!(r.0.status.success(), "{}", stderr(&r.0));
 }
 
@@ -126,16 +171,36 @@ fn dev_zero_as_scene_mesh_or_points_fails_fast() {
     let out = dir.path().join("o.csv");
     let out = out.to_str().unwrap();
     let r = skyband(&["points", "/dev/zero", "--points", &pts, "-o", out]);
-    assert_refused(&r, &["/dev/zero: cannot read scene file", "limit of 268435456", "SKYBAND_MAX_INPUT_BYTES"]);
+    assert_refused(
+        &r,
+        &[
+            "/dev/zero: cannot read scene file",
+            "limit of 268435456",
+            "SKYBAND_MAX_INPUT_BYTES",
+        ],
+    );
     let r = skyband(&["points", &scene, "--points", "/dev/zero", "-o", out]);
-    assert_refused(&r, &["/dev/zero: cannot read points file", "SKYBAND_MAX_INPUT_BYTES"]);
+    assert_refused(
+        &r,
+        &[
+            "/dev/zero: cannot read points file",
+            "SKYBAND_MAX_INPUT_BYTES",
+        ],
+    );
     let mesh = write(
         dir.path(),
         "m.toml",
         &format!("{SKY}[materials.m]\nreflectance = 0.5\n[[mesh]]\nfile = \"/dev/zero\"\nmaterial = \"m\"\n"),
     );
     let r = skyband(&["points", &mesh, "--points", &pts, "-o", out]);
-    assert_refused(&r, &["m.toml:7: mesh[0].file", "cannot read OBJ file /dev/zero", "SKYBAND_MAX_INPUT_BYTES"]);
+    assert_refused(
+        &r,
+        &[
+            "m.toml:7: mesh[0].file",
+            "cannot read OBJ file /dev/zero",
+            "SKYBAND_MAX_INPUT_BYTES",
+        ],
+    );
     // A regular file over the limit is refused by its size, before reading.
     let r = skyband_env(
         &["points", &scene, "--points", &pts, "-o", out],
@@ -157,7 +222,7 @@ fn triangles_and_patches_are_counted_before_they_are_built() {
         let a = i as f64 * std::f64::consts::TAU / 1000.0;
         obj.push_str(&format!("v {} {} 3\n", a.cos(), a.sin()));
     }
-    obj.push_str("f");
+    obj.push('f');
     for i in 1..=1000 {
         obj.push_str(&format!(" {i}"));
     }
@@ -168,16 +233,33 @@ fn triangles_and_patches_are_counted_before_they_are_built() {
         "m.toml",
         &format!("{SKY}[materials.m]\nreflectance = 0.5\n[[mesh]]\nfile = \"disc.obj\"\nmaterial = \"m\"\n"),
     );
-    let r = skyband_env(&["points", &scene, "--points", &pts, "-o", out], &[("SKYBAND_MAX_TRIANGLES", "500")]);
-    assert_refused(&r, &["mesh[0].file", "998 triangles", "limit of 500", "SKYBAND_MAX_TRIANGLES"]);
-    let r = skyband_env(&["points", &scene, "--points", &pts, "-o", out], &[("SKYBAND_MAX_TRIANGLES", "998")]);
+    let r = skyband_env(
+        &["points", &scene, "--points", &pts, "-o", out],
+        &[("SKYBAND_MAX_TRIANGLES", "500")],
+    );
+    assert_refused(
+        &r,
+        &[
+            "mesh[0].file",
+            "998 triangles",
+            "limit of 500",
+            "SKYBAND_MAX_TRIANGLES",
+        ],
+    );
+    let r = skyband_env(
+        &["points", &scene, "--points", &pts, "-o", out],
+        &[("SKYBAND_MAX_TRIANGLES", "998")],
+    );
     assert!(r.0.status.success(), "{}", stderr(&r.0));
     // Boxes are 12 triangles each.
     let boxes = format!(
         "{SKY}[materials.m]\nreflectance = 0.5\n[[box]]\nmin = [0.0, 0.0, 1.0]\nmax = [1.0, 1.0, 2.0]\nmaterial = \"m\"\n[[box]]\nmin = [2.0, 0.0, 1.0]\nmax = [3.0, 1.0, 2.0]\nmaterial = \"m\"\n"
     );
     let scene = write(dir.path(), "b.toml", &boxes);
-    let r = skyband_env(&["points", &scene, "--points", &pts, "-o", out], &[("SKYBAND_MAX_TRIANGLES", "20")]);
+    let r = skyband_env(
+        &["points", &scene, "--points", &pts, "-o", out],
+        &[("SKYBAND_MAX_TRIANGLES", "20")],
+    );
     assert_refused(&r, &["b.toml:6: box[0]", "24 triangles", "limit of 20"]);
     // A patch size far below the scene's size: 64² base cells (the most per
     // element side) on each of the floor's two triangles.
@@ -186,8 +268,19 @@ fn triangles_and_patches_are_counted_before_they_are_built() {
          [settings]\ninterreflection = true\npatch_size = 1e-4\n"
     );
     let scene = write(dir.path(), "p.toml", &tiny_patches);
-    let r = skyband_env(&["points", &scene, "--points", &pts, "-o", out], &[("SKYBAND_MAX_PATCHES", "1000")]);
-    assert_refused(&r, &["p.toml:11: settings.patch_size", "8192 interreflection base cells", "limit of 1000", "SKYBAND_MAX_PATCHES"]);
+    let r = skyband_env(
+        &["points", &scene, "--points", &pts, "-o", out],
+        &[("SKYBAND_MAX_PATCHES", "1000")],
+    );
+    assert_refused(
+        &r,
+        &[
+            "p.toml:11: settings.patch_size",
+            "8192 interreflection base cells",
+            "limit of 1000",
+            "SKYBAND_MAX_PATCHES",
+        ],
+    );
 }
 
 #[test]
@@ -197,26 +290,66 @@ fn too_many_threads_fail_at_once_and_bad_limits_are_named() {
     let scene = write(dir.path(), "s.toml", SKY);
     let out = dir.path().join("o.csv");
     let out = out.to_str().unwrap();
-    let (o, t) = skyband(&["--threads", "100000", "points", &scene, "--points", &pts, "-o", out]);
+    let (o, t) = skyband(&[
+        "--threads",
+        "100000",
+        "points",
+        &scene,
+        "--points",
+        &pts,
+        "-o",
+        out,
+    ]);
     assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
-    assert!(stderr(&o).contains("--threads must be 1..=1024, got 100000"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("--threads must be 1..=1024, got 100000"),
+        "{}",
+        stderr(&o)
+    );
     assert!(t < Duration::from_secs(2), "took {t:?}");
-    let (o, _) = skyband(&["--threads", "1024", "points", &scene, "--points", &pts, "-o", out]);
+    let (o, _) = skyband(&[
+        "--threads",
+        "1024",
+        "points",
+        &scene,
+        "--points",
+        &pts,
+        "-o",
+        out,
+    ]);
     assert!(o.status.success(), "{}", stderr(&o));
-    let (o, _) = skyband_env(&["points", &scene, "--points", &pts, "-o", out], &[("SKYBAND_MAX_POINTS", "lots")]);
+    let (o, _) = skyband_env(
+        &["points", &scene, "--points", &pts, "-o", out],
+        &[("SKYBAND_MAX_POINTS", "lots")],
+    );
     assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("SKYBAND_MAX_POINTS=\"lots\" is not a whole number"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("SKYBAND_MAX_POINTS=\"lots\" is not a whole number"),
+        "{}",
+        stderr(&o)
+    );
 }
 
 #[test]
 fn a_failed_run_leaves_the_previous_output_untouched() {
     let dir = tempfile::tempdir().unwrap();
-    let pts = write(dir.path(), "p.csv", "x,y,z,nx,ny,nz\n0,0,0,0,0,1\n0,1,0,0,0,1\n");
+    let pts = write(
+        dir.path(),
+        "p.csv",
+        "x,y,z,nx,ny,nz\n0,0,0,0,0,1\n0,1,0,0,0,1\n",
+    );
     let scene = write(dir.path(), "s.toml", SKY);
     let out = dir.path().join("o.csv");
     fs::write(&out, "previous\n").unwrap();
     let r = skyband_env(
-        &["points", &scene, "--points", &pts, "-o", out.to_str().unwrap()],
+        &[
+            "points",
+            &scene,
+            "--points",
+            &pts,
+            "-o",
+            out.to_str().unwrap(),
+        ],
         &[("SKYBAND_MAX_POINTS", "1")],
     );
     assert_refused(&r, &["p.csv:3", "more than 1 points", "SKYBAND_MAX_POINTS"]);

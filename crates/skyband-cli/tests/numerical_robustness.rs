@@ -55,13 +55,23 @@ fn run(dir: &Path, scene: &str, tag: &str, place: impl Fn([f64; 3]) -> [f64; 3])
     let mut csv = String::from("x,y,z,nx,ny,nz\n");
     for (p, n) in POINTS {
         let q = place(p);
-        csv.push_str(&format!("{},{},{},{},{},{}\n", q[0], q[1], q[2], n[0], n[1], n[2]));
+        csv.push_str(&format!(
+            "{},{},{},{},{},{}\n",
+            q[0], q[1], q[2], n[0], n[1], n[2]
+        ));
     }
     let pts = dir.join(format!("{tag}.csv"));
     fs::write(&pts, csv).unwrap();
     let out = dir.join(format!("{tag}-out.csv"));
     let o = Command::new(env!("CARGO_BIN_EXE_skyband"))
-        .args(["points", scene, "--points", pts.to_str().unwrap(), "-o", out.to_str().unwrap()])
+        .args([
+            "points",
+            scene,
+            "--points",
+            pts.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ])
         .output()
         .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
@@ -83,7 +93,10 @@ fn assert_same(a: &[Vec<f64>], b: &[Vec<f64>], what: &str, relative: f64) -> f64
             let d = (x - y).abs();
             let scale = x.abs().max(y.abs());
             if d > relative * scale + FLOOR_LUX {
-                bad.push(format!("point {i} column {j}: {x} vs {y} (relative {:.2e})", d / scale));
+                bad.push(format!(
+                    "point {i} column {j}: {x} vs {y} (relative {:.2e})",
+                    d / scale
+                ));
             }
             if scale > 0.0 {
                 worst = worst.max(d / scale);
@@ -98,13 +111,20 @@ fn assert_same(a: &[Vec<f64>], b: &[Vec<f64>], what: &str, relative: f64) -> f64
 #[test]
 fn a_room_a_million_metres_from_the_origin_gives_the_same_results() {
     let dir = tempfile::tempdir().unwrap();
-    let near = run(dir.path(), &room_scene(dir.path(), "near.toml", "", ""), "near", |p| p);
+    let near = run(
+        dir.path(),
+        &room_scene(dir.path(), "near.toml", "", ""),
+        "near",
+        |p| p,
+    );
     assert!(near[0][5] > 1.0, "the floor by the window sees the sky");
     // UTM-like: 500 km east, 5 000 km north; and 1e6 m on every axis.
     for (tag, t) in [("utm", [5e5, 5e6, 0.0]), ("far", [1e6, 1e6, 1e6])] {
         let keys = format!("translate = [{}, {}, {}]", t[0], t[1], t[2]);
         let scene = room_scene(dir.path(), &format!("{tag}.toml"), &keys, "");
-        let far = run(dir.path(), &scene, tag, |p| [p[0] + t[0], p[1] + t[1], p[2] + t[2]]);
+        let far = run(dir.path(), &scene, tag, |p| {
+            [p[0] + t[0], p[1] + t[1], p[2] + t[2]]
+        });
         assert_same(&near, &far, tag, RELATIVE);
     }
 }
@@ -120,10 +140,18 @@ const HUGE_RELATIVE: f64 = 1e-5;
 #[test]
 fn a_model_and_a_hall_of_the_same_shape_give_the_same_daylight_factors() {
     let dir = tempfile::tempdir().unwrap();
-    let near = run(dir.path(), &room_scene(dir.path(), "one.toml", "", ""), "one", |p| p);
+    let near = run(
+        dir.path(),
+        &room_scene(dir.path(), "one.toml", "", ""),
+        "one",
+        |p| p,
+    );
     // Powers of two, so that the scaled coordinates are exact: the same
     // shape, not a rounded copy of it.
-    for (tag, k, tolerance) in [("model", 0.0078125, RELATIVE), ("hall", 1024.0, HUGE_RELATIVE)] {
+    for (tag, k, tolerance) in [
+        ("model", 0.0078125, RELATIVE),
+        ("hall", 1024.0, HUGE_RELATIVE),
+    ] {
         let keys = format!("scale = {k}");
         let scene = room_scene(dir.path(), &format!("{tag}.toml"), &keys, "");
         let scaled = run(dir.path(), &scene, tag, |p| [p[0] * k, p[1] * k, p[2] * k]);
@@ -159,10 +187,20 @@ fn glazing_in_the_plane_of_an_opaque_wall_does_not_flicker() {
     // wall's plane, or a hair (1e-7 m) or a millimetre either side of it,
     // must give exactly what the wall alone gives.
     let dir = tempfile::tempdir().unwrap();
-    let wall = run(dir.path(), &corner_scene(dir.path(), "wall", None), "wall", |p| p);
+    let wall = run(
+        dir.path(),
+        &corner_scene(dir.path(), "wall", None),
+        "wall",
+        |p| p,
+    );
     for (i, offset) in [0.0, 1e-7, -1e-7, 1e-3, -1e-3].into_iter().enumerate() {
         let tag = format!("pane{i}");
-        let with_pane = run(dir.path(), &corner_scene(dir.path(), &tag, Some(offset)), &tag, |p| p);
+        let with_pane = run(
+            dir.path(),
+            &corner_scene(dir.path(), &tag, Some(offset)),
+            &tag,
+            |p| p,
+        );
         assert_eq!(with_pane, wall, "pane at {offset} m");
     }
 }
@@ -173,7 +211,12 @@ fn needle_and_sliver_triangles_change_nothing_they_cannot_block() {
     // its zero-area cut, 1e-12 of the squared edge) of 1e-9 m² block a
     // share of the sky far below 1e-6; results must not jump.
     let dir = tempfile::tempdir().unwrap();
-    let plain = run(dir.path(), &corner_scene(dir.path(), "plain", None), "plain", |p| p);
+    let plain = run(
+        dir.path(),
+        &corner_scene(dir.path(), "plain", None),
+        "plain",
+        |p| p,
+    );
     let path = corner_scene(dir.path(), "slivers", None);
     let mut text = fs::read_to_string(&path).unwrap();
     for (a, b, c) in [

@@ -90,7 +90,11 @@ fn a_fifo_and_a_device_node_are_refused_and_kept() {
     let dir = tempdir();
     let (scene, points) = setup(dir.path());
     let fifo = dir.path().join("fifo.csv");
-    assert!(Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    assert!(Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .unwrap()
+        .success());
     // Opening a FIFO for writing would block: the check must not open it.
     let o = points_to(&scene, &points, s(&fifo));
     assert_refused(&o, s(&fifo), "it is a FIFO");
@@ -113,7 +117,10 @@ fn a_fifo_and_a_device_node_are_refused_and_kept() {
         std::os::unix::fs::symlink(&device, &link).unwrap();
         let o = points_to(&scene, &points, s(&link));
         assert_refused(&o, s(&link), "it is a device");
-        assert!(fs::symlink_metadata(&device).unwrap().file_type().is_char_device());
+        assert!(fs::symlink_metadata(&device)
+            .unwrap()
+            .file_type()
+            .is_char_device());
     } else {
         eprintln!("mknod not permitted here: the device case ran on the FIFO only");
     }
@@ -126,7 +133,11 @@ fn a_directory_is_refused() {
     let (scene, points) = setup(dir.path());
     let sub = dir.path().join("d.csv");
     fs::create_dir(&sub).unwrap();
-    assert_refused(&points_to(&scene, &points, s(&sub)), s(&sub), "it is a directory");
+    assert_refused(
+        &points_to(&scene, &points, s(&sub)),
+        s(&sub),
+        "it is a directory",
+    );
     let o = skyband(&["render", s(&scene), "-o", s(&dir.path().join("d.png"))]);
     assert!(o.status.success(), "{}", stderr(&o));
     let img = dir.path().join("img.png");
@@ -144,7 +155,11 @@ fn an_input_is_never_an_output_whatever_its_name() {
     let points_text = fs::read(&points).unwrap();
 
     // The points file, by its name and by another name for the same file.
-    assert_refused(&points_to(&scene, &points, s(&points)), s(&points), "input of this run");
+    assert_refused(
+        &points_to(&scene, &points, s(&points)),
+        s(&points),
+        "input of this run",
+    );
     let sub = dir.path().join("sub");
     fs::create_dir(&sub).unwrap();
     let roundabout = sub.join("../p.csv");
@@ -152,10 +167,18 @@ fn an_input_is_never_an_output_whatever_its_name() {
     assert_refused(&o, s(&roundabout), "input of this run");
     let hard = dir.path().join("hard.csv");
     fs::hard_link(&points, &hard).unwrap();
-    assert_refused(&points_to(&scene, &points, s(&hard)), s(&hard), "input of this run");
+    assert_refused(
+        &points_to(&scene, &points, s(&hard)),
+        s(&hard),
+        "input of this run",
+    );
     let soft = dir.path().join("soft.csv");
     std::os::unix::fs::symlink(&points, &soft).unwrap();
-    assert_refused(&points_to(&scene, &points, s(&soft)), s(&soft), "input of this run");
+    assert_refused(
+        &points_to(&scene, &points, s(&soft)),
+        s(&soft),
+        "input of this run",
+    );
 
     // The scene file, named .csv through a link (the extension is checked first).
     let scene_link = dir.path().join("scene-link.csv");
@@ -194,7 +217,10 @@ fn an_input_is_never_an_output_whatever_its_name() {
     assert_eq!(fs::read(&scene).unwrap(), scene_text);
     assert_eq!(fs::read(&points).unwrap(), points_text);
     assert_eq!(fs::read(&mesh).unwrap(), mesh_text);
-    assert!(fs::symlink_metadata(&soft).unwrap().file_type().is_symlink());
+    assert!(fs::symlink_metadata(&soft)
+        .unwrap()
+        .file_type()
+        .is_symlink());
     assert_no_temp(dir.path());
 }
 
@@ -209,7 +235,10 @@ fn a_read_only_file_stays_read_only_and_unchanged() {
     let o = points_to(&scene, &points, s(&out));
     assert_refused(&o, s(&out), "read-only");
     assert_eq!(fs::read(&out).unwrap(), b"old\n");
-    assert_eq!(fs::metadata(&out).unwrap().permissions().mode() & 0o777, 0o444);
+    assert_eq!(
+        fs::metadata(&out).unwrap().permissions().mode() & 0o777,
+        0o444
+    );
     // The grid's summary beside a writable CSV is checked as well, before any work.
     let csv = dir.path().join("g.csv");
     let json = dir.path().join("g.json");
@@ -217,7 +246,10 @@ fn a_read_only_file_stays_read_only_and_unchanged() {
     fs::set_permissions(&json, fs::Permissions::from_mode(0o400)).unwrap();
     let o = skyband(&["grid", s(&scene), "-o", s(&csv)]);
     assert_refused(&o, s(&json), "read-only");
-    assert!(!csv.exists(), "the CSV was written although the summary is refused");
+    assert!(
+        !csv.exists(),
+        "the CSV was written although the summary is refused"
+    );
 }
 
 #[test]
@@ -233,11 +265,17 @@ fn a_symbolic_link_is_followed_to_its_file_and_stays_a_link() {
     std::os::unix::fs::symlink(&real, &link).unwrap();
     let o = points_to(&scene, &points, s(&link));
     assert!(o.status.success(), "{}", stderr(&o));
-    assert!(fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+    assert!(fs::symlink_metadata(&link)
+        .unwrap()
+        .file_type()
+        .is_symlink());
     let text = fs::read_to_string(&real).unwrap();
     assert!(text.starts_with("x,y,z,nx,ny,nz,sky_lux"), "{text}");
     // The replaced file keeps its permissions.
-    assert_eq!(fs::metadata(&real).unwrap().permissions().mode() & 0o777, 0o640);
+    assert_eq!(
+        fs::metadata(&real).unwrap().permissions().mode() & 0o777,
+        0o640
+    );
     assert_no_temp(dir.path());
     assert_no_temp(&real_dir);
 
@@ -245,7 +283,11 @@ fn a_symbolic_link_is_followed_to_its_file_and_stays_a_link() {
     let dangling = dir.path().join("dangling.csv");
     std::os::unix::fs::symlink(dir.path().join("nowhere.csv"), &dangling).unwrap();
     let o = points_to(&scene, &points, s(&dangling));
-    assert_refused(&o, s(&dangling), "symbolic link to a file that does not exist");
+    assert_refused(
+        &o,
+        s(&dangling),
+        "symbolic link to a file that does not exist",
+    );
     assert!(!dir.path().join("nowhere.csv").exists());
 }
 
@@ -258,13 +300,20 @@ fn every_output_extension_is_checked_before_any_work() {
         let o = points_to(&scene, &points, s(&out));
         let e = stderr(&o);
         assert_eq!(o.status.code(), Some(1), "{e}");
-        assert!(e.contains(&format!("{}: expected a CSV file name", out.display())), "{e}");
+        assert!(
+            e.contains(&format!("{}: expected a CSV file name", out.display())),
+            "{e}"
+        );
         assert!(!out.exists());
     }
     // The grid's CSV name: `-o x.json` would have had the summary overwrite the CSV.
     let json = dir.path().join("x.json");
     let o = skyband(&["grid", s(&scene), "-o", s(&json)]);
-    assert!(stderr(&o).contains("expected a CSV file name"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("expected a CSV file name"),
+        "{}",
+        stderr(&o)
+    );
     assert!(!json.exists());
     // Upper case is a CSV too; the summary and map go beside it under their own names.
     let upper = dir.path().join("G.CSV");
@@ -274,9 +323,17 @@ fn every_output_extension_is_checked_before_any_work() {
     assert!(dir.path().join("G.yard.png").is_file());
     // Images: png, hdr, exr.
     let o = skyband(&["render", s(&scene), "-o", s(&dir.path().join("v.tiff"))]);
-    assert!(stderr(&o).contains("unknown image format"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("unknown image format"),
+        "{}",
+        stderr(&o)
+    );
     let o = skyband(&["sky", s(&scene), "-o", "-"]);
-    assert!(stderr(&o).contains("written to a file only"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("written to a file only"),
+        "{}",
+        stderr(&o)
+    );
 }
 
 #[test]
@@ -298,7 +355,11 @@ fn dash_writes_the_csv_to_standard_output() {
     let o = skyband(&["grid", s(&scene), "-o", "-"]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(o.stdout, fs::read(&gfile).unwrap());
-    assert!(stderr(&o).contains("summary and colour maps are not written"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("summary and colour maps are not written"),
+        "{}",
+        stderr(&o)
+    );
     let after: Vec<_> = fs::read_dir(dir.path()).unwrap().collect();
     assert_eq!(before.len(), after.len(), "-o - wrote a file");
 }
@@ -331,7 +392,10 @@ fn colliding_map_names_and_long_names_are_refused_before_work() {
     let long = dir.path().join("long.toml");
     fs::write(
         &long,
-        format!("[sky]\nmodel = \"uniform\"\nzenith_luminance = 100.0\n{}", grid(&"n".repeat(300))),
+        format!(
+            "[sky]\nmodel = \"uniform\"\nzenith_luminance = 100.0\n{}",
+            grid(&"n".repeat(300))
+        ),
     )
     .unwrap();
     let out = dir.path().join("l.csv");

@@ -21,7 +21,6 @@ use toml::Spanned;
 
 use crate::error::SceneFileError;
 use crate::limits::LoadGuard;
-use crate::LoadOptions;
 use crate::locate::{key_path_at, key_segment, line_col, line_of};
 use crate::obj::{read_obj, ObjData};
 use crate::schema::{
@@ -30,6 +29,7 @@ use crate::schema::{
 };
 use crate::schema::{NumberOrWord, RenderTable, SiteTable};
 use crate::site::{atmosphere, site_sun, to_utc, CivilDateTime, SiteSpec, SiteTime};
+use crate::LoadOptions;
 use crate::RenderSpec;
 use crate::{CameraSpec, LoadedScene, Projection};
 use skyband::render::Exposure;
@@ -1293,13 +1293,16 @@ impl Ctx<'_> {
                 message,
             }
         };
-        let bytes = self.guard.read(&path).map_err(|source| SceneFileError::ObjRead {
-            file: self.file.to_path_buf(),
-            line: file_line,
-            key: file_key.clone(),
-            obj: path.clone(),
-            source,
-        })?;
+        let bytes = self
+            .guard
+            .read(&path)
+            .map_err(|source| SceneFileError::ObjRead {
+                file: self.file.to_path_buf(),
+                line: file_line,
+                key: file_key.clone(),
+                obj: path.clone(),
+                source,
+            })?;
         // OBJ files are ASCII in practice; stray Latin-1 in comments or names
         // should not stop the load.
         let text = String::from_utf8_lossy(&bytes);

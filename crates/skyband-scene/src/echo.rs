@@ -44,7 +44,10 @@ mod tests {
         let cut = shorten(&long);
         assert_eq!(cut.chars().count(), MAX_ECHO_CHARS + 1);
         assert!(cut.ends_with('…'));
-        let m = format!("x.toml:3: unknown key `{}`, expected one of `a`", "k".repeat(1 << 20));
+        let m = format!(
+            "x.toml:3: unknown key `{}`, expected one of `a`",
+            "k".repeat(1 << 20)
+        );
         let s = shorten_words(&m);
         assert!(s.len() < 400, "{}", s.len());
         assert!(s.starts_with("x.toml:3: unknown key `kkk"));

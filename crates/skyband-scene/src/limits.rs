@@ -175,8 +175,7 @@ impl Limits {
         }
         let capacity = if meta.is_file() { meta.len() } else { 0 };
         let mut bytes = Vec::with_capacity(capacity.min(limit) as usize);
-        file.take(limit.saturating_add(1))
-            .read_to_end(&mut bytes)?;
+        file.take(limit.saturating_add(1)).read_to_end(&mut bytes)?;
         if bytes.len() as u64 > limit {
             return Err(io::Error::new(
                 io::ErrorKind::FileTooLarge,
@@ -286,19 +285,19 @@ impl LoadGuard {
     pub fn add_triangles(&self, n: f64, what: &str) -> Result<(), String> {
         let total = self.triangles.get() + n;
         self.triangles.set(total);
-        self.limits.check(
-            TRIANGLES,
-            total,
-            &format!("the scene has, with {what},"),
-        )
+        self.limits
+            .check(TRIANGLES, total, &format!("the scene has, with {what},"))
     }
 
     /// Adds `n` calculation points (`what`: the grid) to the running total.
     pub fn add_points(&self, n: f64, what: &str) -> Result<(), String> {
         let total = self.points.get() + n;
         self.points.set(total);
-        self.limits
-            .check(POINTS, total, &format!("the scene's grids have, with {what},"))
+        self.limits.check(
+            POINTS,
+            total,
+            &format!("the scene's grids have, with {what},"),
+        )
     }
 
     /// The files read so far, in order (taken out).

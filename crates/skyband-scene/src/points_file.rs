@@ -62,7 +62,11 @@ pub fn parse_points(
         message,
     };
     let text = std::str::from_utf8(bytes).map_err(|e| {
-        let line = bytes[..e.valid_up_to()].iter().filter(|&&b| b == b'\n').count() + 1;
+        let line = bytes[..e.valid_up_to()]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count()
+            + 1;
         err(Some(line), format!("not UTF-8 text ({e})"))
     })?;
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
@@ -101,17 +105,26 @@ pub fn parse_points(
             let cell = record.get(i).unwrap_or("");
             let column = INPUT_COLUMNS[k];
             let x: f64 = cell.parse().map_err(|_| {
-                err(line, format!("column `{column}`: `{}` is not a number", shorten(cell)))
+                err(
+                    line,
+                    format!("column `{column}`: `{}` is not a number", shorten(cell)),
+                )
             })?;
             if !x.is_finite() {
-                return Err(err(line, format!("column `{column}`: `{cell}` is not finite")));
+                return Err(err(
+                    line,
+                    format!("column `{column}`: `{cell}` is not finite"),
+                ));
             }
             v[k] = x;
         }
         let n = DVec3::new(v[3], v[4], v[5]);
         // A normal too small to normalise (its square underflows) is as bad as zero.
         let unit = n.try_normalize().ok_or_else(|| {
-            err(line, "the normal (nx, ny, nz) is zero or too small to normalise".into())
+            err(
+                line,
+                "the normal (nx, ny, nz) is zero or too small to normalise".into(),
+            )
         })?;
         if file.points.len() as u64 >= limits.points {
             return Err(err(
@@ -126,7 +139,10 @@ pub fn parse_points(
         file.rows.push(record.iter().map(str::to_string).collect());
     }
     if file.points.is_empty() {
-        return Err(err(None, "no points (the file has a header but no rows)".into()));
+        return Err(err(
+            None,
+            "no points (the file has a header but no rows)".into(),
+        ));
     }
     Ok(file)
 }

@@ -21,7 +21,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 
 use fuzz::{check_line, example_seeds, fuzz, literal_seeds, Seed};
 use skyband_scene::points_file::parse_points;
-use skyband_scene::{parse_scene_str_with, LoadOptions, Limits, SceneFileError};
+use skyband_scene::{parse_scene_str_with, Limits, LoadOptions, SceneFileError};
 
 /// Cases per target in CI (about 0.3, 2 and 0.1 ms each).
 const SCENE_CASES: u32 = 30_000;
@@ -134,8 +134,13 @@ fn fuzz_scene_toml() {
         .map(|(_, s)| s)
         .collect();
     seeds.extend(literal_seeds("bad scene", BAD_SCENES));
-    fuzz("scene TOML", SCENE_CASES, &seeds, |input| check_scene(input, &base));
-    eprintln!("scene TOML: {} cases loaded", SCENES_LOADED.load(Ordering::Relaxed));
+    fuzz("scene TOML", SCENE_CASES, &seeds, |input| {
+        check_scene(input, &base)
+    });
+    eprintln!(
+        "scene TOML: {} cases loaded",
+        SCENES_LOADED.load(Ordering::Relaxed)
+    );
 }
 
 /// Bad OBJ files of the kind the tests use.
@@ -165,14 +170,22 @@ fn fuzz_obj() {
         .flat_map(|s| {
             String::from_utf8_lossy(&s.bytes)
                 .lines()
-                .filter_map(|l| l.trim().strip_prefix("usemtl ").map(|n| n.trim().to_owned()))
+                .filter_map(|l| {
+                    l.trim()
+                        .strip_prefix("usemtl ")
+                        .map(|n| n.trim().to_owned())
+                })
                 .collect::<Vec<_>>()
         })
         .collect();
     names.sort();
     names.dedup();
     let mut scene = String::from("[sky]\nmodel = \"uniform\"\nzenith_luminance = 100.0\n[materials.dflt]\nreflectance = 0.5\n");
-    for n in names.iter().filter(|n| !n.is_empty() && n.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')) {
+    for n in names.iter().filter(|n| {
+        !n.is_empty()
+            && n.chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-')
+    }) {
         scene.push_str(&format!("[materials.{n}]\nreflectance = 0.4\n"));
     }
     scene.push_str("[[mesh]]\nfile = \"m.obj\"\nmaterial = \"dflt\"\n");
@@ -228,8 +241,11 @@ fn fuzz_points_csv() {
         .collect();
     seeds.extend(literal_seeds("bad points", BAD_POINTS));
     let limits = small_limits();
-    fuzz("points CSV", POINTS_CASES, &seeds, |input| {
-        match parse_points(input, Path::new("p.csv"), &limits) {
+    fuzz(
+        "points CSV",
+        POINTS_CASES,
+        &seeds,
+        |input| match parse_points(input, Path::new("p.csv"), &limits) {
             Ok(file) => {
                 POINTS_LOADED.fetch_add(1, Ordering::Relaxed);
                 if file.points.len() != file.rows.len() {
@@ -252,7 +268,10 @@ fn fuzz_points_csv() {
                 }
                 Ok(())
             }
-        }
-    });
-    eprintln!("points CSV: {} cases loaded", POINTS_LOADED.load(Ordering::Relaxed));
+        },
+    );
+    eprintln!(
+        "points CSV: {} cases loaded",
+        POINTS_LOADED.load(Ordering::Relaxed)
+    );
 }

@@ -21,22 +21,97 @@ use std::path::{Path, PathBuf};
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestCaseError, TestRunner};
 
-
 /// Tokens inserted by mutations: the formats' syntax, numbers at and beyond
 /// the edges of their ranges, sizes that ask for too much, odd characters.
 pub const TOKENS: &[&str] = &[
-    "[", "]", "[[", "]]", "=", "\"", "'", ",", ".", "-", "#", "\n", "\r\n", "\t", " ", "\0",
-    "\u{feff}", "é", "\u{202e}", "{", "}", "[sky]", "[sun]", "[[mesh]]", "[[grid]]", "[[box]]",
-    "[[polygon]]", "[camera]", "[render]", "[settings]", "[site]", "[materials.x]",
-    "model = \"cie-general\"", "type = 17", "file = \"/dev/zero\"", "file = \"..\"",
-    "file = \"\"", "points = \"p.csv\"", "material = \"nope\"", "spacing = 1e-9",
-    "size = [1e9, 1e9]", "width = 65535", "height = 65535", "patch_size = 1e-9", "bands = 65536",
-    "refinement_depth = 20", "0", "-0", "1", "-1", "1e308", "1e309", "-1e309", "nan", "inf",
-    "-inf", "1e-320", "4294967296", "9223372036854775808", "0x10", "1_0", "true",
-    "1979-05-27T07:32:00Z", "v", "f", "f 1 2 3", "f -1 -2 -3", "f 0 0 0", "f 1/1/1 2//2 3",
-    "f 99999999999 1 2", "v 1e308 1e308 0", "v nan 0 0", "vt 0 0", "vn 0 0 1", "usemtl",
-    "usemtl x", "mtllib a.mtl", "g", "o", "l 1 2", "p 1", "s off", "\\", "x,y,z,nx,ny,nz",
-    "0,0,0,0,0,0", "1,2,3,0,0,1", "\"a,b\"", "\"\"\"",
+    "[",
+    "]",
+    "[[",
+    "]]",
+    "=",
+    "\"",
+    "'",
+    ",",
+    ".",
+    "-",
+    "#",
+    "\n",
+    "\r\n",
+    "\t",
+    " ",
+    "\0",
+    "\u{feff}",
+    "é",
+    "\u{202e}",
+    "{",
+    "}",
+    "[sky]",
+    "[sun]",
+    "[[mesh]]",
+    "[[grid]]",
+    "[[box]]",
+    "[[polygon]]",
+    "[camera]",
+    "[render]",
+    "[settings]",
+    "[site]",
+    "[materials.x]",
+    "model = \"cie-general\"",
+    "type = 17",
+    "file = \"/dev/zero\"",
+    "file = \"..\"",
+    "file = \"\"",
+    "points = \"p.csv\"",
+    "material = \"nope\"",
+    "spacing = 1e-9",
+    "size = [1e9, 1e9]",
+    "width = 65535",
+    "height = 65535",
+    "patch_size = 1e-9",
+    "bands = 65536",
+    "refinement_depth = 20",
+    "0",
+    "-0",
+    "1",
+    "-1",
+    "1e308",
+    "1e309",
+    "-1e309",
+    "nan",
+    "inf",
+    "-inf",
+    "1e-320",
+    "4294967296",
+    "9223372036854775808",
+    "0x10",
+    "1_0",
+    "true",
+    "1979-05-27T07:32:00Z",
+    "v",
+    "f",
+    "f 1 2 3",
+    "f -1 -2 -3",
+    "f 0 0 0",
+    "f 1/1/1 2//2 3",
+    "f 99999999999 1 2",
+    "v 1e308 1e308 0",
+    "v nan 0 0",
+    "vt 0 0",
+    "vn 0 0 1",
+    "usemtl",
+    "usemtl x",
+    "mtllib a.mtl",
+    "g",
+    "o",
+    "l 1 2",
+    "p 1",
+    "s off",
+    "\\",
+    "x,y,z,nx,ny,nz",
+    "0,0,0,0,0,0",
+    "1,2,3,0,0,1",
+    "\"a,b\"",
+    "\"\"\"",
 ];
 
 /// One edit of an input.
@@ -76,7 +151,10 @@ impl Mutation {
             }
             Mutation::DuplicateLine { at } => {
                 let at = pos(at).min(n);
-                let start = input[..at].iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+                let start = input[..at]
+                    .iter()
+                    .rposition(|&b| b == b'\n')
+                    .map_or(0, |i| i + 1);
                 let end = input[at..]
                     .iter()
                     .position(|&b| b == b'\n')
@@ -218,6 +296,8 @@ pub fn check_line(line: usize, input: &[u8], what: &str) -> Result<(), String> {
     if line >= 1 && line <= lines + 1 {
         Ok(())
     } else {
-        Err(format!("{what}: line {line} is not a line of the input ({lines} lines)"))
+        Err(format!(
+            "{what}: line {line} is not a line of the input ({lines} lines)"
+        ))
     }
 }
