@@ -207,18 +207,19 @@ fn over_message(l: Limit, limit: u64, size: f64, what: &str) -> String {
 
 /// Points of a rectangle grid, estimated without building it: per side
 /// ⌈(length − 2 · margin) / spacing⌉ (at least 1), 0 when the margins
-/// leave nothing (as `skyband::analysis::Grid`).
+/// leave nothing (as `skyband::analysis::Grid`). Laying the grid out also
+/// makes the list of cell centres along each side, even when the other side
+/// has none, so the estimate is the larger of the product and either side.
 pub fn rectangle_points(size: [f64; 2], spacing_m: f64, margin_m: f64) -> f64 {
-    size.iter()
-        .map(|&length| {
-            let usable = length - 2.0 * margin_m;
-            if usable > 0.0 {
-                (usable / spacing_m).ceil().max(1.0)
-            } else {
-                0.0
-            }
-        })
-        .product()
+    let sides = size.map(|length| {
+        let usable = length - 2.0 * margin_m;
+        if usable > 0.0 {
+            (usable / spacing_m).ceil().max(1.0)
+        } else {
+            0.0
+        }
+    });
+    (sides[0] * sides[1]).max(sides[0]).max(sides[1])
 }
 
 /// Triangles the faces of an OBJ text make once fan-triangulated (a face

@@ -275,3 +275,25 @@ fn fuzz_points_csv() {
         POINTS_LOADED.load(Ordering::Relaxed)
     );
 }
+
+// ----- regression tests: what the fuzzers found ---------------------------
+
+/// Found by `fuzz_scene_toml` (long run, 600 000 cases): a rectangle grid
+/// with no rows (its height is used up by the margins) but 10¹⁸ columns
+/// passed the points limit (0 points) and then aborted allocating the
+/// 10¹⁸ column centres (8 EB). The estimate now counts the cells of each
+/// side too.
+#[test]
+fn a_grid_with_no_rows_but_endless_columns_is_refused() {
+    let text = "[sky]\nmodel = \"uniform\"\nzenith_luminance = 100.0\n[[grid]]\nname = \"g\"\n\
+                origin = [0.0, 0.0]\nsize = [1.0, 0.5]\nheight = 0.0\nspacing = 1e-18\nmargin = 0.25\n";
+    let options = LoadOptions {
+        limits: small_limits(),
+        local_frame: false,
+    };
+    let e = parse_scene_str_with(text, Path::new("fuzz.toml"), Path::new("."), &options).unwrap_err();
+    let msg = e.to_string();
+    assert_eq!(e.line(), Some(4), "{msg}");
+    assert!(msg.contains("grid[0]") && msg.contains("SKYBAND_MAX_POINTS"), "{msg}");
+    assert!(msg.contains(", 499999999999999936 points, above the limit of 100000"), "{msg}");
+}
