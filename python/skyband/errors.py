@@ -132,13 +132,14 @@ class InputError(SkybandError, ValueError):
 class OutputError(SkybandError, OSError):
     """An output file (an image from :meth:`Scene.render` or
     :func:`write_image`) cannot be written: its folder is missing or not
-    writable, the disk is full, ... Files are written to a temporary sibling
+    writable, the disk is full, the path is a directory, a device or a
+    read-only file, ... Files are written to a temporary sibling
     and renamed into place, so nothing is left behind and an existing file
     of that name is as it was.
 
     ``str(error)`` is the message the command line prints, e.g.
-    ``cannot create out/.view.hdr.4242.tmp: No such file or directory (os
-    error 2)``.
+    ``cannot create out/view.hdr: No such file or directory (os error 2)``
+    or ``refusing to write out: it is a directory``.
 
     Attributes:
         message: the same as ``str(error)``.

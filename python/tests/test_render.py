@@ -380,19 +380,20 @@ def test_a_failed_write_leaves_what_was_there(box, tmp_path):
     out = tmp_path / "out"
     out.mkdir()
 
-    # A folder where the file should go: the rename fails.
+    # A folder where the file should go: refused before writing
+    # (docs/reliability.md: regular files and new paths only).
     target = out / "view.exr"
     target.mkdir()
     (target / "kept").write_bytes(b"kept")
     with pytest.raises(skyband.OutputError) as info:
         scene.render(output=target, width=4, height=3)
     e = info.value
-    assert isinstance(e, OSError) and e.filename == str(target) and e.errno is not None
-    assert str(e).startswith("cannot rename ") and e.message == str(e)
+    assert isinstance(e, OSError) and e.filename == str(target)
+    assert str(e).startswith("refusing to write ") and e.message == str(e)
     assert (target / "kept").read_bytes() == b"kept"
 
-    # An existing file whose temporary sibling (".NAME.PID.tmp") cannot be
-    # created, as its name is too long: the file stays as it was.
+    # A file name as long as the system allows: the temporary sibling's name
+    # is cut to fit, so the write succeeds.
     try:
         name_max = os.pathconf(out, "PC_NAME_MAX")
     except (OSError, ValueError):  # pragma: no cover
@@ -400,10 +401,8 @@ def test_a_failed_write_leaves_what_was_there(box, tmp_path):
     if name_max is not None and name_max < 1000:
         existing = out / ("k" * (name_max - 4) + ".hdr")
         existing.write_bytes(b"old")
-        with pytest.raises(skyband.OutputError) as info:
-            skyband.write_image(existing, image)
-        assert info.value.errno == errno.ENAMETOOLONG and info.value.filename == str(existing)
-        assert existing.read_bytes() == b"old"
+        skyband.write_image(existing, image)
+        assert existing.read_bytes().startswith(b"#?RADIANCE")
         existing.unlink()
 
     # A missing folder.

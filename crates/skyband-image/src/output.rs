@@ -283,18 +283,13 @@ mod tests {
         assert!(e.to_string().contains("unknown image format"), "{e}");
         assert_eq!(fs::read(&existing).unwrap(), b"old");
 
-        // A missing folder: refused, naming the folder.
+        // A missing folder: the system's error, before anything is written.
         let e = write_atomic(&dir.path().join("no/such/dir/x.png"), b"").unwrap_err();
-        assert!(
-            matches!(
-                e,
-                ImageError::Refused {
-                    reason: crate::Refusal::NoFolder(_),
-                    ..
-                }
-            ),
+        assert!(matches!(e, ImageError::Create { .. }), "{e:?}");
+        assert_eq!(
+            e.io_error().unwrap().kind(),
+            std::io::ErrorKind::NotFound,
             "{e:?}"
         );
-        assert!(e.to_string().contains("no/such/dir"), "{e}");
     }
 }

@@ -37,8 +37,6 @@ pub enum Refusal {
     Input(PathBuf),
     /// A symbolic link whose target does not exist.
     DanglingLink,
-    /// The folder the file would go in does not exist or is not a folder.
-    NoFolder(PathBuf),
 }
 
 impl std::fmt::Display for Refusal {
@@ -62,7 +60,6 @@ impl std::fmt::Display for Refusal {
                 input.display()
             ),
             Self::DanglingLink => write!(f, "it is a symbolic link to a file that does not exist"),
-            Self::NoFolder(dir) => write!(f, "the folder {} does not exist", dir.display()),
         }
     }
 }
@@ -94,7 +91,9 @@ impl FileId {
 
 /// Checks that `path` may be written, and that it is none of `inputs`
 /// (inputs that no longer exist are skipped). Returns the file to replace:
-/// `path` itself, or the file a symbolic link at `path` points to.
+/// `path` itself, or the file a symbolic link at `path` points to. A new
+/// path whose folder is missing (or not a folder) is
+/// [`ImageError::Create`] with the system's error.
 pub fn check_output(path: &Path, inputs: &[PathBuf]) -> Result<PathBuf, ImageError> {
     let refuse = |reason: Refusal| ImageError::Refused {
         path: path.to_path_buf(),
@@ -103,10 +102,12 @@ pub fn check_output(path: &Path, inputs: &[PathBuf]) -> Result<PathBuf, ImageErr
     let meta = match fs::symlink_metadata(path) {
         Ok(m) => m,
         Err(e) if e.kind() == io::ErrorKind::NotFound => {
-            let dir = folder_of(path);
-            return match fs::metadata(&dir) {
-                Ok(m) if m.is_dir() => Ok(path.to_path_buf()),
-                _ => Err(refuse(Refusal::NoFolder(dir))),
+            return match fs::read_dir(folder_of(path)) {
+                Ok(_) => Ok(path.to_path_buf()),
+                Err(source) => Err(ImageError::Create {
+                    path: path.to_path_buf(),
+                    source,
+                }),
             };
         }
         Err(source) => {
