@@ -291,9 +291,16 @@ fn a_grid_with_no_rows_but_endless_columns_is_refused() {
         limits: small_limits(),
         local_frame: false,
     };
-    let e = parse_scene_str_with(text, Path::new("fuzz.toml"), Path::new("."), &options).unwrap_err();
+    let e =
+        parse_scene_str_with(text, Path::new("fuzz.toml"), Path::new("."), &options).unwrap_err();
     let msg = e.to_string();
     assert_eq!(e.line(), Some(4), "{msg}");
-    assert!(msg.contains("grid[0]") && msg.contains("SKYBAND_MAX_POINTS"), "{msg}");
-    assert!(msg.contains(", 499999999999999936 points, above the limit of 100000"), "{msg}");
+    assert!(
+        msg.contains("grid[0]") && msg.contains("SKYBAND_MAX_POINTS"),
+        "{msg}"
+    );
+    assert!(
+        msg.contains(", 499999999999999936 points, above the limit of 100000"),
+        "{msg}"
+    );
 }
