@@ -30,7 +30,11 @@ use anyhow::{anyhow, Result};
 use clap::Args;
 use skyband::render::{self, Exposure, Stage};
 use skyband_image::{write_rendered, Format, Provenance};
+use skyband_scene::limits::PIXELS;
+use skyband_scene::Limits;
 use skyband_scene::{render_view, sun_description, RenderOptions, RenderSpec, ViewError};
+
+use crate::output::{check_file, refuse_stdout};
 
 #[derive(Args, Debug)]
 pub struct RenderArgs {
@@ -109,21 +113,20 @@ pub fn command_line() -> String {
         .join(" ")
 }
 
-pub fn run(args: &RenderArgs, quiet: bool) -> Result<()> {
-    // Check the output name before any work.
+pub fn run(args: &RenderArgs, limits: &Limits, quiet: bool) -> Result<()> {
+    // Check the output before any work.
+    refuse_stdout(&args.output, "an image")?;
     let format = Format::of(&args.output)?;
+    check_file(&args.output, std::slice::from_ref(&args.scene))?;
     if (args.belts || args.bands.is_some()) && format != Format::Png {
         return Err(anyhow!(
             "{}: colour belts are drawn on PNG images only (HDR and EXR hold luminance)",
             args.output.display()
         ));
     }
-    let loaded = skyband_scene::load_scene(&args.scene).map_err(|e| anyhow!("{e}"))?;
-    if !quiet {
-        for w in &loaded.warnings {
-            eprintln!("warning: {w}");
-        }
-    }
+    let loaded = crate::load(&args.scene, limits)?;
+    crate::print_warnings(&loaded.warnings, quiet);
+    check_file(&args.output, &loaded.inputs)?;
     let options = RenderOptions {
         width: args.width,
         height: args.height,
@@ -145,12 +148,16 @@ pub fn run(args: &RenderArgs, quiet: bool) -> Result<()> {
         e => anyhow!(e),
     })?;
     let camera = view.camera;
+    check_pixels(limits, camera.width, camera.height, "--width × --height")?;
 
     let started = Instant::now();
     let radiosity = progress::solve_interreflection(&loaded, quiet);
     let evaluator = loaded.evaluator(radiosity.as_ref());
     let spinner = spinner("rendering: kernel evaluations", quiet);
-    let rendered = render::render(&evaluator, &camera, &view.settings, &|stage, n| {
+    // The scene may be built about a local origin; the camera follows it.
+    let mut local_camera = camera;
+    local_camera.position -= loaded.origin_m;
+    let rendered = render::render(&evaluator, &local_camera, &view.settings, &|stage, n| {
         if stage == Stage::Illuminance {
             spinner.inc(n as u64);
         }
@@ -184,4 +191,16 @@ pub fn run(args: &RenderArgs, quiet: bool) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// Refuses an image of more pixels than the limit (`what`: the options
+/// that set the size).
+pub fn check_pixels(limits: &Limits, width: u32, height: u32, what: &str) -> Result<()> {
+    limits
+        .check(
+            PIXELS,
+            width as f64 * height as f64,
+            &format!("{what}: the image of {width} × {height} has"),
+        )
+        .map_err(|m| anyhow!(m))
 }

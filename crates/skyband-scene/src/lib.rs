@@ -79,10 +79,14 @@
 //! ```
 
 mod build;
+pub mod echo;
 mod error;
 mod import;
+pub mod limits;
+pub mod local_frame;
 mod locate;
 mod perez;
+pub mod points_file;
 mod schema;
 pub mod site;
 pub mod view;
@@ -90,6 +94,7 @@ pub mod view;
 use std::path::{Path, PathBuf};
 
 pub use error::SceneFileError;
+pub use limits::Limits;
 pub use view::{
     render_view, sun_description, RenderOptions, RenderView, ViewError, MAX_IMAGE_SIZE,
 };
@@ -118,6 +123,15 @@ pub struct LoadedScene {
     /// Things worth telling the user that do not stop the calculation, each
     /// starting with `FILE:LINE: KEY:` where there is one.
     pub warnings: Vec<String>,
+    /// Every file the load read: the scene file (when read by
+    /// [`load_scene`]), then its OBJ and points files, as resolved paths.
+    /// Outputs must not be written over any of them.
+    pub inputs: Vec<PathBuf>,
+    /// Where the engine scene's origin lies in the file's coordinates: zero
+    /// unless [`LoadOptions::local_frame`] moved a scene far from the origin
+    /// (see [`local_frame`]). Subtract it from query points and the camera;
+    /// `grids` and `camera` stay in the file's coordinates.
+    pub origin_m: glam::DVec3,
     /// The scene file, as given (used in messages).
     pub source: PathBuf,
     /// The folder that relative paths in the file are taken from.
@@ -205,21 +219,54 @@ impl Projection {
 }
 
 /// Reads the scene file at `path`. Relative paths in it (OBJ files) are taken
-/// from the file's folder.
+/// from the file's folder. Sizes are checked against [`Limits::from_env`].
 pub fn load_scene(path: &Path) -> Result<LoadedScene, SceneFileError> {
-    let bytes = std::fs::read(path).map_err(|source| SceneFileError::Read {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    let text = String::from_utf8(bytes).map_err(|e| SceneFileError::Read {
-        path: path.to_path_buf(),
-        source: std::io::Error::new(std::io::ErrorKind::InvalidData, e.utf8_error()),
-    })?;
+    load_scene_with(path, &LoadOptions::from_env(path)?)
+}
+
+/// How a scene is loaded.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct LoadOptions {
+    /// Sizes refused above these.
+    pub limits: Limits,
+    /// Build the engine scene about a local origin near its centre
+    /// ([`local_frame`]; [`LoadedScene::origin_m`] says where).
+    pub local_frame: bool,
+}
+
+impl LoadOptions {
+    /// The limits of the environment ([`Limits::from_env`]), world frame.
+    pub fn from_env(path: &Path) -> Result<LoadOptions, SceneFileError> {
+        Ok(LoadOptions {
+            limits: env_limits(path)?,
+            local_frame: false,
+        })
+    }
+}
+
+/// [`load_scene`] with the options given.
+pub fn load_scene_with(path: &Path, options: &LoadOptions) -> Result<LoadedScene, SceneFileError> {
+    let text = options
+        .limits
+        .read_text(path)
+        .map_err(|source| SceneFileError::Read {
+            path: path.to_path_buf(),
+            source,
+        })?;
     let base_dir = match path.parent() {
         Some(dir) if !dir.as_os_str().is_empty() => dir,
         _ => Path::new("."),
     };
-    parse_scene_str(&text, path, base_dir)
+    let mut loaded = parse_scene_str_with(&text, path, base_dir, options)?;
+    loaded.inputs.insert(0, path.to_path_buf());
+    Ok(loaded)
+}
+
+fn env_limits(path: &Path) -> Result<Limits, SceneFileError> {
+    Limits::from_env().map_err(|source| SceneFileError::Limits {
+        path: path.to_path_buf(),
+        source,
+    })
 }
 
 /// Reads a scene from the text of a scene file. `path_for_messages` names it
@@ -230,5 +277,16 @@ pub fn parse_scene_str(
     path_for_messages: &Path,
     base_dir: &Path,
 ) -> Result<LoadedScene, SceneFileError> {
-    build::parse(text, path_for_messages, base_dir)
+    let options = LoadOptions::from_env(path_for_messages)?;
+    parse_scene_str_with(text, path_for_messages, base_dir, &options)
+}
+
+/// [`parse_scene_str`] with the options given.
+pub fn parse_scene_str_with(
+    text: &str,
+    path_for_messages: &Path,
+    base_dir: &Path,
+    options: &LoadOptions,
+) -> Result<LoadedScene, SceneFileError> {
+    build::parse(text, path_for_messages, base_dir, options)
 }

@@ -81,13 +81,16 @@ impl Ctx<'_> {
                 None => Ok(default),
             }
         };
+        let width = size(&t.width, "camera.width", DEFAULT_WIDTH)?;
+        let height = size(&t.height, "camera.height", DEFAULT_HEIGHT)?;
+        self.check_pixels(table, width, height)?;
         Ok(CameraSpec {
             position: position.to_array(),
             look_at: look_at.to_array(),
             up: up.to_array(),
             fov_deg,
-            width: size(&t.width, "camera.width", DEFAULT_WIDTH)?,
-            height: size(&t.height, "camera.height", DEFAULT_HEIGHT)?,
+            width,
+            height,
             projection,
         })
     }

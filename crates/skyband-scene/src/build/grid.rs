@@ -39,6 +39,7 @@ impl Ctx<'_> {
                 None => self.rectangle_layout(table, &key)?,
             };
             let grid = Grid { name, layout };
+            self.check_grid_size(table, &key, &grid)?;
             if grid.points().is_empty() {
                 return Err(self.invalid(
                     &table.span(),
@@ -150,7 +151,7 @@ impl Ctx<'_> {
         key: &str,
     ) -> Result<Vec<(DVec3, DVec3)>> {
         let path = self.base_dir.join(file.get_ref());
-        let text = std::fs::read_to_string(&path).map_err(|e| {
+        let text = self.guard.read_text(&path).map_err(|e| {
             self.invalid(
                 &file.span(),
                 key,

@@ -95,14 +95,27 @@ impl Ctx<'_> {
         };
         let placement = self.placement(t, key)?;
         let file_line = self.line(&t.file.span());
-        let bytes = std::fs::read(&path).map_err(|source| SceneFileError::ObjRead {
-            file: self.file.to_path_buf(),
-            line: file_line,
-            key: file_key.clone(),
-            obj: path.clone(),
-            format: format.name(),
-            source,
-        })?;
+        let bytes = self
+            .guard
+            .read(&path)
+            .map_err(|source| SceneFileError::ObjRead {
+                file: self.file.to_path_buf(),
+                line: file_line,
+                key: file_key.clone(),
+                obj: path.clone(),
+                format: format.name(),
+                source,
+            })?;
+        if matches!(format, MeshFormat::Obj) {
+            // Bound the parse itself: an OBJ's face lines tell its size.
+            let what = format!("{file_key} ({})", path.display());
+            self.guard
+                .add_triangles(
+                    crate::limits::obj_triangles(&String::from_utf8_lossy(&bytes)),
+                    &what,
+                )
+                .map_err(|m| self.invalid(&t.file.span(), &file_key, m))?;
+        }
         let imported = format.read(&bytes, &path).map_err(|p| {
             self.obj_error(
                 &path,
@@ -112,6 +125,13 @@ impl Ctx<'_> {
                 problem_text(&p),
             )
         })?;
+        if !matches!(format, MeshFormat::Obj) {
+            let triangles: usize = imported.groups.iter().map(|(_, g)| g.len()).sum();
+            let what = format!("{file_key} ({})", path.display());
+            self.guard
+                .add_triangles(triangles as f64, &what)
+                .map_err(|m| self.invalid(&t.file.span(), &file_key, m))?;
+        }
         Ok(MeshFile {
             mesh,
             key: key.to_owned(),

@@ -18,6 +18,7 @@ mod render;
 mod scene;
 mod settings;
 mod site;
+mod sizes;
 mod sky;
 mod sun;
 mod values;
@@ -28,14 +29,16 @@ use serde::Deserialize;
 use toml::de::{DeTable, Deserializer};
 
 use crate::error::SceneFileError;
+use crate::limits::LoadGuard;
 use crate::locate::{key_path_at, line_col, line_of};
 use crate::schema::SceneFile;
-use crate::LoadedScene;
+use crate::{LoadOptions, LoadedScene};
 
 pub(crate) fn parse(
     text: &str,
     file: &Path,
     base_dir: &Path,
+    options: &LoadOptions,
 ) -> Result<LoadedScene, SceneFileError> {
     // A byte-order mark is on line 1 and shifts no line number.
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
@@ -59,6 +62,8 @@ pub(crate) fn parse(
         file,
         base_dir,
         warnings: Vec::new(),
+        guard: LoadGuard::new(options.limits),
+        options: *options,
     };
     ctx.scene(&scene_file)
 }
@@ -95,6 +100,9 @@ struct Ctx<'a> {
     file: &'a Path,
     base_dir: &'a Path,
     warnings: Vec<String>,
+    /// Files read and sizes asked for, against the limits (`crate::limits`).
+    guard: LoadGuard,
+    options: LoadOptions,
 }
 
 type Result<T, E = SceneFileError> = std::result::Result<T, E>;

@@ -34,14 +34,17 @@ type MeshGrid = (usize, Grid);
 
 /// The scene builder, taking the geometry tables' triangles in order and
 /// recording where each run came from.
-struct Geometry<'b> {
-    builder: &'b mut SceneBuilder,
+struct Geometry {
     kinds: Vec<MaterialKind>,
     origins: Vec<Origin>,
-    count: usize,
+    /// The triangles, added to the builder once the local origin is known.
+    pending: Vec<([DVec3; 3], MaterialId)>,
+    /// Patch cells the triangles ask for at the given patch size (limits).
+    patch_cells: f64,
+    patch_size_m: Option<f64>,
 }
 
-impl Geometry<'_> {
+impl Geometry {
     fn add(
         &mut self,
         key: String,
@@ -49,21 +52,23 @@ impl Geometry<'_> {
         label: String,
         triangles: Vec<([DVec3; 3], MaterialId)>,
     ) {
-        let start = self.count;
+        let start = self.pending.len();
         let mut degenerate = 0;
         for (t, m) in triangles {
             let is_opening = matches!(self.kinds[m as usize], MaterialKind::Opening);
             if !is_opening && Triangle::new(t[0], t[1], t[2], m).is_degenerate() {
                 degenerate += 1;
             }
-            self.builder.triangle(t, m);
-            self.count += 1;
+            if let (false, Some(h)) = (is_opening, self.patch_size_m) {
+                self.patch_cells += crate::limits::triangle_cells(&t, h);
+            }
+            self.pending.push((t, m));
         }
         self.origins.push(Origin {
             key,
             line,
             label,
-            triangles: start..self.count,
+            triangles: start..self.pending.len(),
             degenerate,
         });
     }
@@ -119,7 +124,18 @@ impl Ctx<'_> {
         let daylight = Daylight::new(sky, sun.and_then(|(_, sun)| sun));
         let mut builder = Scene::builder();
         builder.ground_reflectance(ground_reflectance);
-        let (origins, file_grids) = self.geometry(f, &mut builder)?;
+        self.check_primitive_sizes(f)?;
+        let (geometry, file_grids) = self.geometry(f, &mut builder, settings.patch_size_m)?;
+        self.check_patches(geometry.patch_cells, f)?;
+        let origin_m = if self.options.local_frame {
+            crate::local_frame::local_origin(geometry.pending.iter().map(|(t, _)| t))
+        } else {
+            DVec3::ZERO
+        };
+        for (t, m) in geometry.pending {
+            builder.triangle(t.map(|v| v - origin_m), m);
+        }
+        let origins = geometry.origins;
         let scene = settings
             .validate()
             .and_then(|()| builder.build())
@@ -136,6 +152,8 @@ impl Ctx<'_> {
             render,
             grids,
             warnings: std::mem::take(&mut self.warnings),
+            inputs: self.guard.take_inputs(),
+            origin_m,
             source: self.file.to_path_buf(),
             base_dir: self.base_dir.to_path_buf(),
             sky_description,
@@ -149,7 +167,8 @@ impl Ctx<'_> {
         &mut self,
         f: &SceneFile,
         builder: &mut SceneBuilder,
-    ) -> Result<(Vec<Origin>, Vec<MeshGrid>)> {
+        patch_size_m: Option<f64>,
+    ) -> Result<(Geometry, Vec<MeshGrid>)> {
         let scene_materials = self.materials(&f.materials)?;
         let mut files = Vec::with_capacity(f.mesh.len());
         for (i, mesh) in f.mesh.iter().enumerate() {
@@ -164,10 +183,11 @@ impl Ctx<'_> {
         }
         let materials = Materials { ids, kinds };
         let mut geometry = Geometry {
-            builder,
             kinds: materials.kinds.clone(),
             origins: Vec::new(),
-            count: 0,
+            pending: Vec::new(),
+            patch_cells: 0.0,
+            patch_size_m,
         };
         let mut grids = Vec::new();
         for (i, (mesh, file)) in f.mesh.iter().zip(&files).enumerate() {
@@ -190,7 +210,7 @@ impl Ctx<'_> {
             let triangles = self.cuboid(b.get_ref(), &key, &materials)?;
             geometry.add(key.clone(), line, key, triangles);
         }
-        Ok((geometry.origins, grids))
+        Ok((geometry, grids))
     }
 
     /// The scene's materials by name: those of `[materials.*]`, and those
