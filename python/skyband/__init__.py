@@ -23,6 +23,8 @@ degrees clockwise from north; luminance in cd/m², illuminance in lux.
 * :meth:`Scene.render`, :func:`write_image`: images of the scene's camera in
   cd/m², and the ``.hdr``/``.exr``/``.png`` files of ``skyband render``;
 * :mod:`skyband.sky`: sky models as objects; :class:`SunPosition`;
+* :mod:`skyband.annual`, :func:`read_epw`: EPW weather files and the annual
+  metrics (DA, cDA, UDI, sDA, ASE, EN 17037) on numpy arrays;
 * :mod:`skyband.errors`: exceptions by kind;
 * :mod:`skyband.plot` (``pip install skyband[plot]``): sky fisheyes and
   daylight-factor maps.
@@ -33,7 +35,8 @@ from typing import List, TypedDict
 import numpy as np
 import numpy.typing as npt
 
-from skyband import _skyband, errors, sky
+from skyband import _skyband, annual, errors, sky
+from skyband.annual import read_epw
 from skyband._skyband import (
     OUTPUT_COLUMNS,
     Scene,
@@ -91,6 +94,8 @@ __all__ = [
     "sun_position",
     "write_image",
     "sky",
+    "annual",
+    "read_epw",
     "errors",
     "SkybandError",
     "SceneError",

@@ -9,6 +9,8 @@ import numpy.typing as npt
 
 from skyband import errors as errors
 from skyband import sky as sky
+from skyband import annual as annual
+from skyband.annual import read_epw as read_epw
 from skyband.errors import InputError as InputError
 from skyband.errors import OutputError as OutputError
 from skyband.errors import SceneError as SceneError
@@ -29,6 +31,8 @@ __all__ = [
     "sun_position",
     "write_image",
     "sky",
+    "annual",
+    "read_epw",
     "errors",
     "SkybandError",
     "SceneError",

@@ -64,7 +64,8 @@ fn open_ground_under_a_perez_sky() {
     for line in lines {
         let row: Vec<f64> = line.split(',').map(|v| v.parse().unwrap()).collect();
         let (sky_lux, sun_lux) = (row[col("sky_lux")], row[col("sun_lux")]);
-        assert!((sky_lux / dv - 1.0).abs() < 1e-4, "sky {sky_lux} vs {dv}");
+        // The band kernel on a sky with a circumsolar peak: 3.0e-6 measured.
+        assert!((sky_lux / dv - 1.0).abs() < 1e-5, "sky {sky_lux} vs {dv}");
         assert!((sun_lux / sun - 1.0).abs() < 1e-6, "sun {sun_lux} vs {sun}");
         // The daylight factor is relative to the sky's own E_h = Dv.
         assert!((row[col("daylight_factor")] - 100.0 * sky_lux / dv).abs() < 0.01);

@@ -16,11 +16,13 @@
 //! * `sun`: `sun_position(latitude, longitude, when)`, NREL SPA for a
 //!   timezone-aware `datetime`;
 //! * [`dict`]: a Python mapping written as scene-file TOML;
+//! * [`annual`]: `read_epw` and the annual metrics (`skyband.annual`);
 //! * [`arrays`]: (..., 3) arrays in, float64 arrays out;
 //! * [`errors`]: Rust errors to the exceptions of `skyband.errors`.
 
 use pyo3::prelude::*;
 
+pub mod annual;
 pub mod arrays;
 pub mod dict;
 pub mod errors;
@@ -42,6 +44,13 @@ fn _skyband(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(sun::sun_position, m)?)?;
     m.add_function(wrap_pyfunction!(scene::scene_to_toml, m)?)?;
     m.add_function(wrap_pyfunction!(image::write_image, m)?)?;
+    m.add_function(wrap_pyfunction!(annual::read_epw, m)?)?;
+    m.add_function(wrap_pyfunction!(annual::annual_occupied_hours, m)?)?;
+    m.add_function(wrap_pyfunction!(annual::annual_point_metric, m)?)?;
+    m.add_function(wrap_pyfunction!(annual::annual_sda, m)?)?;
+    m.add_function(wrap_pyfunction!(annual::annual_ase, m)?)?;
+    m.add_function(wrap_pyfunction!(annual::annual_daylight_hours, m)?)?;
+    m.add_function(wrap_pyfunction!(annual::annual_en17037, m)?)?;
     m.add_class::<sky::PySunPosition>()?;
     m.add_class::<sky::PySky>()?;
     m.add_class::<sky::PyUniform>()?;

@@ -120,7 +120,8 @@ impl SkyModel {
 
     /// L/Lz in the world direction `dir` (unit vector, Z up, X east, Y north;
     /// the models are defined for dir.z > 0 — below the horizon each returns
-    /// its horizon limit). Exactly 1 at the zenith for every model.
+    /// its horizon limit). Exactly 1 at the zenith for every model (except a
+    /// Perez sky whose fitted model is nearly dark there, see [`perez`]).
     #[inline]
     pub fn relative_luminance(&self, dir: DVec3) -> f64 {
         match self {
