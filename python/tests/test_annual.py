@@ -185,3 +185,34 @@ def test_against_honeybee_radiance_postprocess():
         assert list(hours) == list(hb_hours)
         assert 250 not in set(hours)
         assert pct == pytest.approx(hb_pct)
+
+
+def test_perez_scene_from_python():
+    """A Perez sky in a scene dict: open ground gets the efficacy model's
+    diffuse illuminance (computed here by hand, bin 6) and the sky object
+    is the base Sky class."""
+    import math
+
+    s = skyband.Scene.from_dict(
+        {
+            "sky": {
+                "model": "perez",
+                "direct_normal_irradiance": 600.0,
+                "diffuse_horizontal_irradiance": 120.0,
+                "day_of_year": 172,
+            },
+            "sun": {"altitude": 40.0, "azimuth": 180.0},
+            "ground": {"reflectance": 0.0},
+        }
+    )
+    z = math.radians(50.0)
+    m = 1.0 / (math.cos(z) + 0.15 * (93.885 - 50.0) ** -1.253)
+    g = 2.0 * math.pi * 171 / 365
+    e0 = 1.00011 + 0.034221 * math.cos(g) + 0.00128 * math.sin(g) + 0.000719 * math.cos(2 * g) + 0.000077 * math.sin(2 * g)
+    delta = 120.0 * m / (1367.0 * e0)
+    dv = 120.0 * (106.42 + 3.83 * 2.0 - 36.15 * math.cos(z) - 28.83 * math.log(delta))
+    assert s.horizontal_illuminance == pytest.approx(dv, rel=1e-12)
+    r = s.illuminance([[0.0, 0.0, 0.0]], [0.0, 0.0, 1.0])
+    assert r["sky_lux"][0] == pytest.approx(dv, rel=1e-5)
+    assert type(s.sky).__name__ == "Sky"
+    assert 'model="perez"' in repr(s.sky)
