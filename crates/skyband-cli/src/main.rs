@@ -5,6 +5,7 @@
 //! skyband render SCENE.toml -o OUT.(png|hdr|exr)          # an image of the [camera] view
 //! skyband sky SCENE.toml -o sky.(png|hdr|exr)             # the sky's luminance, fisheye
 //! skyband sun SCENE.toml | --latitude … --time …          # solar altitude and azimuth (SPA)
+//! skyband annual SCENE.toml --weather W.epw -o OUT.csv    # sDA, ASE, UDI, EN 17037 over a year
 //! ```
 //!
 //! The binary only reads files, shows progress and writes results; all
@@ -16,7 +17,9 @@
 //! the limits of `skyband_scene::limits` before any work
 //! (`docs/reliability.md`).
 
+mod annual;
 mod grid;
+mod npy;
 mod output;
 mod points;
 mod progress;
@@ -100,6 +103,9 @@ enum Command {
     Sky(sky_cmd::SkyArgs),
     /// The sun's altitude and azimuth for a site and time (NREL SPA).
     Sun(sun_cmd::SunArgs),
+    /// Climate-based annual daylight (sDA, ASE, UDI, EN 17037) from an EPW
+    /// weather file, at points or on the scene's grids.
+    Annual(annual::AnnualArgs),
 }
 
 /// Loads a scene within `limits`, about a local origin when it lies far
@@ -170,6 +176,7 @@ fn main() -> ExitCode {
         Command::Render(args) => render::run(args, &limits, cli.quiet),
         Command::Sky(args) => sky_cmd::run(args, &limits, cli.quiet),
         Command::Sun(args) => sun_cmd::run(args, cli.quiet),
+        Command::Annual(args) => annual::run(args, &limits, cli.quiet),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

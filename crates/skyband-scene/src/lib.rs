@@ -78,6 +78,7 @@
 //! # Ok::<(), skyband_scene::SceneFileError>(())
 //! ```
 
+pub mod annual;
 mod build;
 pub mod echo;
 mod error;

@@ -8,7 +8,8 @@
 //! the same patches), to
 //! within 1 % at every sensor (docs/annual.md), under all
 //! fifteen ISO general skies and the CIE overcast sky, with and without
-//! interreflection, and the direct sun alone equals the kernel's sun part.
+//! interreflection, and under Perez all-weather skies from overcast to clear
+//! with their direct sun; the direct sun alone equals the kernel's sun part.
 
 mod common;
 
@@ -17,7 +18,7 @@ use skyband::annual::{Coefficients, HourLight};
 use skyband::bands::settings::SignatureEdges;
 use skyband::bands::BandSettings;
 use skyband::geometry::Material;
-use skyband::sky::{Normalisation, Sky, SkyModel};
+use skyband::sky::{Normalisation, Perez, PerezInput, Sky, SkyModel};
 use skyband::sun::{Sun, SunPosition};
 use skyband::{Daylight, Evaluator, Scene, Settings};
 
@@ -56,7 +57,7 @@ fn hours() -> Vec<HourLight> {
         let sun = SunPosition::new(10.0 + 5.0 * (k % 12) as f64, 100.0 + 23.0 * k as f64);
         let model = SkyModel::cie_general(t, sun).unwrap();
         let sky = Sky::new(model, Normalisation::ZenithLuminance(5000.0), Some(sun)).unwrap();
-        let direct = (t >= 7 && t <= 15).then_some(Sun {
+        let direct = (7..=15).contains(&t).then_some(Sun {
             position: sun,
             direct_normal_illuminance_lux: 60_000.0,
         });
