@@ -126,6 +126,17 @@ class Scene:
         `threads` sets the worker threads.
         Raises SceneError without a camera, InputError for bad options,
         OutputError when the file cannot be written."""
+    def annual(
+        self,
+        weather: _Path,
+        points: _Vectors,
+        normals: _Vectors,
+        *,
+        threads: Optional[int] = None,
+    ) -> dict[str, Any]:
+        """A year of daylight from an EPW file, as `skyband annual`:
+        `total_lux` and `direct_sun_lux` float32 (N, 8760) (NaN where the
+        weather file has no value), `diffuse_horizontal_lux` (8760,), `site`."""
     @property
     def grid_names(self) -> list[str]:
         """Names of the scene's [[grid]] tables, in file order."""

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import csv
 import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -97,3 +98,42 @@ def test_scene_errors_read_like_the_cli(cli, tmp_path):
     with pytest.raises(skyband.SceneError) as info:
         skyband.load_scene(bad)
     assert proc.stderr.strip() == f"error: {info.value}"
+
+
+def test_annual_matches_the_command_line(cli, tmp_path):
+    """`Scene.annual` gives the hourly matrix of `skyband annual --hourly`,
+    bit for bit, and the metrics of the command line follow from it."""
+    from skyband import annual
+
+    scene_path = tmp_path / "room.toml"
+    obj = Path(__file__).resolve().parents[2] / "examples" / "room" / "room.obj"
+    scene_path.write_text(
+        '[sky]\nmodel = "cie-overcast"\nzenith_luminance = 8000.0\n'
+        '[materials.floor]\nreflectance = 0.3\n[materials.wall]\nreflectance = 0.6\n'
+        '[materials.ceiling]\nreflectance = 0.8\n[materials.window]\nkind = "opening"\n'
+        f'[[mesh]]\nfile = {str(obj)!r}\n'.replace("'", '"'),
+        encoding="utf-8",
+    )
+    epw = Path(__file__).resolve().parents[2] / "examples" / "annual" / "make_weather.py"
+    weather = tmp_path / "w.epw"
+    subprocess.run([sys.executable, str(epw), str(weather)], check=True)
+    points = np.array([[2.0, 0.5, 0.76], [2.0, 3.5, 0.76]])
+    pts_csv = tmp_path / "p.csv"
+    pts_csv.write_text(
+        "x,y,z,nx,ny,nz\n" + "".join(f"{x},{y},{z},0,0,1\n" for x, y, z in points),
+        encoding="utf-8",
+    )
+    out, npy = tmp_path / "a.csv", tmp_path / "a.npy"
+    subprocess.run(
+        [cli, "--quiet", "annual", str(scene_path), "--weather", str(weather),
+         "--points", str(pts_csv), "-o", str(out), "--hourly", str(npy)],
+        check=True, capture_output=True,
+    )
+    result = skyband.load_scene(scene_path).annual(weather, points, [0.0, 0.0, 1.0])
+    assert result["total_lux"].shape == (2, 8760) and result["total_lux"].dtype == np.float32
+    np.testing.assert_array_equal(result["total_lux"], np.load(npy))
+    with open(out, newline="", encoding="utf-8") as f:
+        rows = list(csv.DictReader(f))
+    occupied = annual.occupied_hours()
+    da = annual.da(result["total_lux"], occupied)
+    np.testing.assert_allclose([float(r["da_300"]) for r in rows], da, rtol=0, atol=1e-9)

@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, OnceLock};
 
-use numpy::{PyArray3, PyArrayDyn};
+use numpy::{IntoPyArray, PyArray3, PyArrayDyn};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use skyband::radiosity::Radiosity;
@@ -106,6 +106,42 @@ pub fn scene_to_toml(py: Python<'_>, d: &Bound<'_, PyAny>) -> PyResult<String> {
     dict_to_toml(py, d)
 }
 
+/// `points` (N, 3) and `normals` (N, 3) or (3,) as (point, unit normal)
+/// pairs; `InputError` for bad shapes, non-finite values or zero normals.
+fn point_pairs(
+    py: Python<'_>,
+    points: &Bound<'_, PyAny>,
+    normals: &Bound<'_, PyAny>,
+) -> PyResult<Vec<(glam::DVec3, glam::DVec3)>> {
+    let p = read_vectors(py, points, "points")?;
+    if p.shape.len() != 1 {
+        return Err(input_error(
+            py,
+            format!(
+                "points must have shape (N, 3), got {} axes",
+                p.shape.len() + 1
+            ),
+        ));
+    }
+    check_finite(py, &p, "points")?;
+    let n = normalised(py, read_vectors(py, normals, "normals")?, "normals")?;
+    let count = p.data.len();
+    let pairs: Vec<_> = match n.shape.as_slice() {
+        [] => p.data.iter().map(|x| (*x, n.data[0])).collect(),
+        [m] if *m == count => p.data.iter().copied().zip(n.data).collect(),
+        _ => {
+            return Err(input_error(
+                py,
+                format!(
+                    "normals must have shape ({count}, 3) like points, or (3,), got {:?}",
+                    n.shape.iter().chain([&3]).collect::<Vec<_>>()
+                ),
+            ))
+        }
+    };
+    Ok(pairs)
+}
+
 #[pymethods]
 impl PyScene {
     /// A scene from a dict of the scene-file schema (what `tomllib.load`
@@ -148,32 +184,8 @@ impl PyScene {
         normals: &Bound<'py, PyAny>,
         threads: Option<usize>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let p = read_vectors(py, points, "points")?;
-        if p.shape.len() != 1 {
-            return Err(input_error(
-                py,
-                format!(
-                    "points must have shape (N, 3), got {} axes",
-                    p.shape.len() + 1
-                ),
-            ));
-        }
-        check_finite(py, &p, "points")?;
-        let n = normalised(py, read_vectors(py, normals, "normals")?, "normals")?;
-        let count = p.data.len();
-        let pairs: Vec<_> = match n.shape.as_slice() {
-            [] => p.data.iter().map(|x| (*x, n.data[0])).collect(),
-            [m] if *m == count => p.data.iter().copied().zip(n.data).collect(),
-            _ => {
-                return Err(input_error(
-                    py,
-                    format!(
-                        "normals must have shape ({count}, 3) like points, or (3,), got {:?}",
-                        n.shape.iter().chain([&3]).collect::<Vec<_>>()
-                    ),
-                ))
-            }
-        };
+        let pairs = point_pairs(py, points, normals)?;
+        let count = pairs.len();
         let pool = thread_pool(py, threads)?;
         let mut out: [Vec<f64>; 6] = std::array::from_fn(|_| Vec::with_capacity(count));
         for chunk in pairs.chunks(POINTS_PER_CHUNK) {
@@ -243,6 +255,90 @@ impl PyScene {
             exposure,
         };
         render(py, self, args)
+    }
+
+    /// A year of daylight at points from the EPW weather file `weather`
+    /// (as `skyband annual`): `points` and `normals` as for
+    /// `illuminance()`. Returns a dict with `total_lux` and `direct_sun_lux`,
+    /// float32 arrays of shape (N, 8760) (0 at night, NaN where the weather
+    /// file has no value), `diffuse_horizontal_lux` (8760,) of the sky, and
+    /// `site` (latitude, longitude, elevation). The scene's site is its
+    /// `[site]`, else the weather file's location. The GIL is released.
+    #[pyo3(signature = (weather, points, normals, *, threads = None))]
+    fn annual<'py>(
+        &self,
+        py: Python<'py>,
+        weather: PathBuf,
+        points: &Bound<'py, PyAny>,
+        normals: &Bound<'py, PyAny>,
+        threads: Option<usize>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let pairs = point_pairs(py, points, normals)?;
+        let w = py
+            .detach(|| skyband_weather::Weather::read(&weather))
+            .map_err(|e| input_error(py, e.to_string()))?;
+        let loaded = &self.loaded;
+        let site = loaded.site.as_ref().map(|s| s.site).unwrap_or_else(|| {
+            let l = w.location();
+            skyband::sun::position::Site {
+                latitude_deg: l.latitude_deg,
+                longitude_deg: l.longitude_deg,
+                elevation_m: l.elevation_m,
+            }
+        });
+        let options = loaded
+            .site
+            .as_ref()
+            .map_or_else(Default::default, |s| s.options);
+        let pool = thread_pool(py, threads)?;
+        let (hourly, year) = py
+            .detach(|| {
+                let run = || -> Result<_, String> {
+                    let year = skyband_scene::annual::annual_daylight(&w, &site, &options)
+                        .map_err(|e| e.to_string())?;
+                    let c = skyband::annual::Coefficients::compute(
+                        &loaded.scene,
+                        &pairs,
+                        &loaded.settings,
+                        &|_, _| {},
+                    );
+                    let mut h = c.hourly(&loaded.scene, &year.hours, &|_| {});
+                    let nh = h.hours;
+                    for (k, valid) in year.valid.iter().enumerate() {
+                        if !valid {
+                            for p in 0..pairs.len() {
+                                h.total_lux[p * nh + k] = f32::NAN;
+                                h.direct_sun_lux[p * nh + k] = f32::NAN;
+                            }
+                        }
+                    }
+                    Ok((h, year))
+                };
+                match &pool {
+                    Some(pool) => pool.install(run),
+                    None => run(),
+                }
+            })
+            .map_err(|e| input_error(py, e))?;
+        let n = pairs.len();
+        let d = PyDict::new(py);
+        let m = |v: Vec<f32>| {
+            numpy::ndarray::Array2::from_shape_vec((n, hourly.hours), v)
+                .map(|a| a.into_pyarray(py))
+                .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))
+        };
+        d.set_item("total_lux", m(hourly.total_lux.clone())?)?;
+        d.set_item("direct_sun_lux", m(hourly.direct_sun_lux.clone())?)?;
+        d.set_item(
+            "diffuse_horizontal_lux",
+            year.diffuse_horizontal_lux.clone().into_pyarray(py),
+        )?;
+        let s = PyDict::new(py);
+        s.set_item("latitude", site.latitude_deg)?;
+        s.set_item("longitude", site.longitude_deg)?;
+        s.set_item("elevation", site.elevation_m)?;
+        d.set_item("site", s)?;
+        Ok(d)
     }
 
     /// The names of the scene's `[[grid]]` tables, in file order.
