@@ -9,4 +9,6 @@ cargo fmt --all -- --check
 echo "== cargo clippy -D warnings"
 cargo clippy --workspace --all-targets --release -- -D warnings
 echo "== cargo doc -D warnings"
-RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --release
+# The binary is left out: its doc comments are its --help text (with
+# scene-file [tables] in brackets), and it has no library API to document.
+RUSTDOCFLAGS="-D warnings" cargo doc --workspace --exclude skyband-cli --no-deps --release

@@ -66,6 +66,23 @@ fn hours() -> Vec<HourLight> {
             sun: direct,
         });
     }
+    // Perez all-weather skies, overcast to clear, with their direct sun.
+    for (k, (dni, dhi)) in [(0.0, 120.0), (150.0, 250.0), (450.0, 180.0), (850.0, 90.0)]
+        .into_iter()
+        .enumerate()
+    {
+        let sun = SunPosition::new(20.0 + 12.0 * k as f64, 140.0 + 30.0 * k as f64);
+        let input = PerezInput::Irradiance {
+            direct_normal_w_m2: dni,
+            diffuse_horizontal_w_m2: dhi,
+        };
+        let perez = Perez::new(sun, 80 + 60 * k as u16, input, Some(8.0)).unwrap();
+        let direct = perez.direct_sun();
+        out.push(HourLight {
+            sky: Some(perez.sky().unwrap()),
+            sun: (direct.direct_normal_illuminance_lux > 0.0).then_some(direct),
+        });
+    }
     out
 }
 

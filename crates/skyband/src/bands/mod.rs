@@ -21,8 +21,8 @@
 //!   (the paper's "existing range of each object", step 3), and only the
 //!   planes inside that range descend into it.
 //!
-//! Files: [`settings`] (the band settings and their presets), [`kernel`]
-//! (base bands, refinement, integration per plane), [`traverse`] (the BVH
+//! Files: [`settings`] (the band settings and their presets), `kernel`
+//! (base bands, refinement, integration per plane), `traverse` (the BVH
 //! walk that finds each plane's segments), [`plane`] (visibility along one
 //! plane), [`occlusion`] (what nearer surfaces already hide), [`integrate`]
 //! (quadrature along a line), [`frame`] (the point's axes).

@@ -122,7 +122,7 @@ impl Aabb {
 }
 
 /// A node: an inner node has `count == 0` and children `first` and `first + 1`;
-/// a leaf holds `count` triangle indices starting at `first` in [`Bvh::indices`].
+/// a leaf holds `count` triangle indices starting at `first` in the BVH's index list ([`Bvh::leaf_triangles`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Node {
     pub bounds: Aabb,
