@@ -133,7 +133,10 @@ pub fn run(args: &AnnualArgs, limits: &Limits, quiet: bool) -> Result<()> {
             }
         }
     }
+    let (start, end) = loaded.annual.occupied_hours;
+    let occupied = OccupiedHours::window(start, end).map_err(|e| anyhow!("{e}"))?;
     let metrics = Metrics::of(
+        &occupied,
         &hourly.total_lux,
         &hourly.direct_sun_lux,
         local.len(),
@@ -146,6 +149,7 @@ pub fn run(args: &AnnualArgs, limits: &Limits, quiet: bool) -> Result<()> {
         "ase_1000_250_percent": metrics.ase,
         "udi_100_3000_mean_percent": metrics.udi_mean,
         "occupied_hours": metrics.occupied_hours,
+        "occupied_window": [start, end],
         "points": local.len(),
         "hours": nh,
         "en17037": metrics.en17037,
@@ -250,6 +254,7 @@ struct Metrics {
 
 impl Metrics {
     fn of(
+        occ: &OccupiedHours,
         total: &[f32],
         direct: &[f32],
         points: usize,
@@ -258,7 +263,6 @@ impl Metrics {
     ) -> Result<Metrics> {
         let e = Hourly::new(total, points, hours).map_err(|e| anyhow!("{e}"))?;
         let d = Hourly::new(direct, points, hours).map_err(|e| anyhow!("{e}"))?;
-        let occ = OccupiedHours::lm83_default();
         let err = |e: skyband::analysis::annual::AnnualError| anyhow!("{e}");
         let da = daylight_autonomy(&e, &occ, DA_THRESHOLD_LUX).map_err(err)?;
         let cda = continuous_daylight_autonomy(&e, &occ, DA_THRESHOLD_LUX).map_err(err)?;

@@ -195,3 +195,52 @@ fn annual_refuses_bad_input_and_writes_nothing() {
     assert!(!o.status.success());
     assert!(!Path::new(&out).exists());
 }
+
+#[test]
+fn annual_occupied_hours_come_from_the_scene() {
+    let dir = tempfile::tempdir().unwrap();
+    let (scene, points, epw) = setup(dir.path());
+    let text = fs::read_to_string(&scene).unwrap();
+    let custom = dir.path().join("custom.toml");
+    fs::write(
+        &custom,
+        format!("{text}[annual]\noccupied_hours = [9, 17]\n"),
+    )
+    .unwrap();
+    let out = dir.path().join("c.csv").display().to_string();
+    let o = skyband(&[
+        "annual",
+        &custom.display().to_string(),
+        "--weather",
+        &epw,
+        "--points",
+        &points,
+        "-o",
+        &out,
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let json: serde_json::Value =
+        serde_json::from_str(&fs::read_to_string(dir.path().join("c.json")).unwrap()).unwrap();
+    assert_eq!(json["occupied_hours"], 365 * 8);
+    // A window that ends before it starts: file, line and key.
+    let bad = dir.path().join("bad.toml");
+    fs::write(&bad, format!("{text}[annual]\noccupied_hours = [18, 8]\n")).unwrap();
+    let o = skyband(&[
+        "annual",
+        &bad.display().to_string(),
+        "--weather",
+        &epw,
+        "--points",
+        &points,
+        "-o",
+        &out,
+    ]);
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    let line = text.lines().count() + 2;
+    assert!(
+        err.contains(&format!("bad.toml:{line}")) && err.contains("annual.occupied_hours"),
+        "{err}"
+    );
+}

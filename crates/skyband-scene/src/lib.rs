@@ -118,6 +118,8 @@ pub struct LoadedScene {
     pub site: Option<site::SiteSpec>,
     /// The `[render]` table (all `None` when absent).
     pub render: RenderSpec,
+    /// The `[annual]` table.
+    pub annual: AnnualSpec,
     /// The `[[grid]]` tables, in file order, then the sensor grids of the
     /// `[[mesh]]` files (HBJSON), in mesh order.
     pub grids: Vec<skyband::analysis::Grid>,
@@ -185,6 +187,25 @@ pub struct CameraSpec {
 
 /// The `[render]` table: image settings for `skyband render` (each `None`
 /// when not given, so that command-line options and defaults apply).
+/// `[annual]`: settings of annual runs.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct AnnualSpec {
+    /// Occupied hours `[start, end)` of local standard time, every day
+    /// (default 08:00 to 18:00, IES LM-83's analysis period: 3650 hours).
+    pub occupied_hours: (u32, u32),
+}
+
+impl Default for AnnualSpec {
+    fn default() -> Self {
+        AnnualSpec {
+            occupied_hours: (
+                skyband::analysis::annual::occupancy::DEFAULT_START_HOUR,
+                skyband::analysis::annual::occupancy::DEFAULT_END_HOUR,
+            ),
+        }
+    }
+}
+
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct RenderSpec {
     /// Anti-aliasing samples per axis at edges, 1..=16.

@@ -32,6 +32,15 @@ pub(crate) struct SceneFile {
     pub render: Option<Spanned<RenderTable>>,
     #[serde(default)]
     pub grid: Vec<Spanned<GridTable>>,
+    pub annual: Option<Spanned<AnnualTable>>,
+}
+
+/// `[annual]`: settings of `skyband annual`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct AnnualTable {
+    /// `[start, end]`, hours of local standard time.
+    pub occupied_hours: Option<Spanned<Vec<Spanned<i64>>>>,
 }
 
 /// `[sky]`: a sky model and its absolute level.

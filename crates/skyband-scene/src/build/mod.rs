@@ -7,6 +7,7 @@
 //! holds the checks every table uses (numbers in range, points, messages
 //! with their line).
 
+mod annual;
 mod camera;
 mod cuboid;
 mod grid;

@@ -120,6 +120,7 @@ impl Ctx<'_> {
             .transpose()?
             .unwrap_or_default();
         let mut grids = self.grids(&f.grid)?;
+        let annual = self.annual_table(f.annual.as_ref())?;
 
         let daylight = Daylight::new(sky, sun.and_then(|(_, sun)| sun));
         let mut builder = Scene::builder();
@@ -151,6 +152,7 @@ impl Ctx<'_> {
             site,
             render,
             grids,
+            annual,
             warnings: std::mem::take(&mut self.warnings),
             inputs: self.guard.take_inputs(),
             origin_m,
