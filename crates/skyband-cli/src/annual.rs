@@ -264,13 +264,13 @@ impl Metrics {
         let e = Hourly::new(total, points, hours).map_err(|e| anyhow!("{e}"))?;
         let d = Hourly::new(direct, points, hours).map_err(|e| anyhow!("{e}"))?;
         let err = |e: skyband::analysis::annual::AnnualError| anyhow!("{e}");
-        let da = daylight_autonomy(&e, &occ, DA_THRESHOLD_LUX).map_err(err)?;
-        let cda = continuous_daylight_autonomy(&e, &occ, DA_THRESHOLD_LUX).map_err(err)?;
+        let da = daylight_autonomy(&e, occ, DA_THRESHOLD_LUX).map_err(err)?;
+        let cda = continuous_daylight_autonomy(&e, occ, DA_THRESHOLD_LUX).map_err(err)?;
         let udi =
-            useful_daylight_illuminance(&e, &occ, UDI_LOWER_LUX, UDI_UPPER_LUX).map_err(err)?;
-        let sunlit = sunlit_hours(&d, &occ, ASE_THRESHOLD_LUX).map_err(err)?;
-        let sun = direct_sun_hours(&d, &occ).map_err(err)?;
-        let mean = mean_illuminance(&e, &occ).map_err(err)?;
+            useful_daylight_illuminance(&e, occ, UDI_LOWER_LUX, UDI_UPPER_LUX).map_err(err)?;
+        let sunlit = sunlit_hours(&d, occ, ASE_THRESHOLD_LUX).map_err(err)?;
+        let sun = direct_sun_hours(&d, occ).map_err(err)?;
+        let mean = mean_illuminance(&e, occ).map_err(err)?;
         let per_point = (0..points)
             .map(|p| {
                 [
