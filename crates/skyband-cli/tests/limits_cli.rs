@@ -187,17 +187,21 @@ fn dev_zero_as_scene_mesh_or_points_fails_fast() {
             "SKYBAND_MAX_INPUT_BYTES",
         ],
     );
+    // A mesh file is chosen by its extension: /dev/zero behind an .obj name.
+    let zero = dir.path().join("zero.obj");
+    std::os::unix::fs::symlink("/dev/zero", &zero).unwrap();
     let mesh = write(
         dir.path(),
         "m.toml",
-        &format!("{SKY}[materials.m]\nreflectance = 0.5\n[[mesh]]\nfile = \"/dev/zero\"\nmaterial = \"m\"\n"),
+        &format!("{SKY}[materials.m]\nreflectance = 0.5\n[[mesh]]\nfile = \"zero.obj\"\nmaterial = \"m\"\n"),
     );
     let r = skyband(&["points", &mesh, "--points", &pts, "-o", out]);
     assert_refused(
         &r,
         &[
             "m.toml:7: mesh[0].file",
-            "cannot read OBJ file /dev/zero",
+            "cannot read OBJ file",
+            "zero.obj",
             "SKYBAND_MAX_INPUT_BYTES",
         ],
     );
