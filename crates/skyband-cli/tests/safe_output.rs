@@ -188,19 +188,21 @@ fn an_input_is_never_an_output_whatever_its_name() {
     let o = skyband(&["grid", s(&scene), "-o", s(&scene_link)]);
     assert_refused(&o, s(&scene_link), "input of this run");
 
-    // A mesh file: an OBJ may have any name.
-    let mesh = dir.path().join("geometry.csv");
+    // A mesh file, named .csv through a link.
+    let mesh = dir.path().join("geometry.obj");
     fs::write(&mesh, "v 0 5 0\nv 1 5 0\nv 0 5 1\nf 1 2 3\n").unwrap();
     let with_mesh = dir.path().join("mesh.toml");
     fs::write(
         &with_mesh,
         "[sky]\nmodel = \"uniform\"\nzenith_luminance = 100.0\n[materials.m]\nreflectance = 0.5\n\
-         [[mesh]]\nfile = \"geometry.csv\"\nmaterial = \"m\"\n",
+         [[mesh]]\nfile = \"geometry.obj\"\nmaterial = \"m\"\n",
     )
     .unwrap();
     let mesh_text = fs::read(&mesh).unwrap();
-    let o = points_to(&with_mesh, &points, s(&mesh));
-    assert_refused(&o, s(&mesh), "input of this run");
+    let mesh_link = dir.path().join("geometry.csv");
+    std::os::unix::fs::symlink(&mesh, &mesh_link).unwrap();
+    let o = points_to(&with_mesh, &points, s(&mesh_link));
+    assert_refused(&o, s(&mesh_link), "input of this run");
 
     // A grid's points file, as the grid command's output.
     let grid_points = dir.path().join("gp.csv");
