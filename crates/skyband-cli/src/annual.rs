@@ -143,7 +143,7 @@ pub fn run(args: &AnnualArgs, limits: &Limits, quiet: bool) -> Result<()> {
         nh,
         &year.diffuse_horizontal_lux,
     )?;
-    dest_write(&dest, &csv(&sensors, &metrics)?)?;
+    write_atomic(&dest, &csv(&sensors, &metrics)?)?;
     let summary = json!({
         "sda_300_50_percent": metrics.sda,
         "ase_1000_250_percent": metrics.ase,
@@ -183,10 +183,6 @@ pub fn run(args: &AnnualArgs, limits: &Limits, quiet: bool) -> Result<()> {
         );
     }
     Ok(())
-}
-
-fn dest_write(path: &Path, bytes: &[u8]) -> Result<()> {
-    Ok(write_atomic(path, bytes)?)
 }
 
 /// The site: the scene's `[site]`, else the weather file's location.

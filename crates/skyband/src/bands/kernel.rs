@@ -10,11 +10,10 @@ use super::frame::Frame;
 use super::integrate::{band_weights, sin2_integral, LineIntegrator};
 use super::occlusion::Coverage;
 use super::plane::{
-    alpha_of_pseudo, resolve, signature_triangle, ResolveScratch, Run, Seen, Segment,
+    alpha_of_pseudo, glass_factor, resolve, signature_triangle, ResolveScratch, Run, Seen, Segment,
 };
 use super::settings::{BandSettings, SignatureEdges};
 use super::{alpha_rule, DiffuseParts, SurfaceLuminance};
-use crate::geometry::glazing::Glazing;
 use crate::geometry::plane_query::{pseudo_angle, COPLANAR_EPS_M};
 use crate::{Daylight, Scene};
 
@@ -526,20 +525,8 @@ impl<'a> Kernel<'a> {
         let triangles = self.scene.triangles();
         for r in runs {
             let (a0, a1) = (alpha_of_pseudo(r.p0), alpha_of_pseudo(r.p1));
-            // Angular transmittance of the glass in front (docs/formulas.md §10), relative
-            // to the normal-incidence product already in `r.transmittance`.
             let layers = &r.glass[..r.glass_layers as usize];
-            let glass = |w: DVec3| -> f64 {
-                layers
-                    .iter()
-                    .map(|&i| {
-                        let seg = &segments[i as usize];
-                        let t0 = seg.glass.unwrap_or(1.0);
-                        let n = triangles[seg.triangle as usize].normal();
-                        Glazing::with_normal_transmittance(t0).transmittance(w.dot(n)) / t0
-                    })
-                    .product()
-            };
+            let glass = |w: DVec3| glass_factor(r, segments, triangles, w);
             match r.seen {
                 Seen::Open if layers.is_empty() => match region {
                     Region::Sky => {

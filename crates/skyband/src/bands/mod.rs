@@ -47,12 +47,11 @@ use std::sync::OnceLock;
 
 use glam::DVec3;
 
-use crate::geometry::glazing::Glazing;
 use crate::{Daylight, Scene};
 use frame::Frame;
 use integrate::{GaussRule, LineIntegrator, GL_ORDER_ALPHA};
 use kernel::{Kernel, Scratch};
-use plane::{alpha_of_pseudo, Seen};
+use plane::{alpha_of_pseudo, glass_factor, Seen};
 pub use settings::{BandSettings, DEFAULT_BASE_BANDS, DEFAULT_MAX_DEPTH, REFINE_TOLERANCE};
 
 /// Offset along the normal for rays leaving a surface point (metres).
@@ -160,7 +159,7 @@ pub fn record(
         let parts = kernel.run(s);
         record_samples(scene, daylight, &frame, s, samples);
         if let Some(view) = open {
-            record_open(scene, &frame, s, view);
+            record_open(scene, daylight, &frame, s, view);
         }
         parts
     })
@@ -186,19 +185,9 @@ fn record_samples(
             let Seen::Surface(tri) = r.seen else { continue };
             let seg = &segs[r.segment as usize];
             let (a0, a1) = (alpha_of_pseudo(r.p0), alpha_of_pseudo(r.p1));
-            let layers = &r.glass[..r.glass_layers as usize];
             record_line.for_nodes(a0, a1, |alpha, node_weight| {
                 let w = frame.direction(alpha, plane.delta);
-                let g: f64 = layers
-                    .iter()
-                    .map(|&i| {
-                        let gs = &segs[i as usize];
-                        let t0 = gs.glass.unwrap_or(1.0);
-                        Glazing::with_normal_transmittance(t0)
-                            .transmittance(w.dot(triangles[gs.triangle as usize].normal()))
-                            / t0
-                    })
-                    .product();
+                let g = glass_factor(r, segs, triangles, w);
                 let sa = alpha.sin();
                 samples.push(SurfaceSample {
                     triangle: tri,
@@ -232,9 +221,9 @@ pub struct SkyView {
 }
 
 /// The open (sky and ground) runs of an evaluated, recording kernel.
-fn record_open(scene: &Scene, frame: &Frame, s: &Scratch, view: &mut SkyView) {
+fn record_open(scene: &Scene, daylight: &Daylight, frame: &Frame, s: &Scratch, view: &mut SkyView) {
     let triangles = scene.triangles();
-    let rule = alpha_rule();
+    let line = LineIntegrator::new(daylight.sky(), alpha_rule());
     for plane in s.planes.iter().filter(|q| q.evaluated && q.weight != 0.0) {
         let runs =
             &s.rec_runs[plane.rec_runs.0 as usize..(plane.rec_runs.0 + plane.rec_runs.1) as usize];
@@ -246,18 +235,7 @@ fn record_open(scene: &Scene, frame: &Frame, s: &Scratch, view: &mut SkyView) {
             }
             let (a0, a1) = (alpha_of_pseudo(r.p0), alpha_of_pseudo(r.p1));
             let layers = &r.glass[..r.glass_layers as usize];
-            let glass = |w: DVec3| -> f64 {
-                layers
-                    .iter()
-                    .map(|&i| {
-                        let gs = &segs[i as usize];
-                        let t0 = gs.glass.unwrap_or(1.0);
-                        Glazing::with_normal_transmittance(t0)
-                            .transmittance(w.dot(triangles[gs.triangle as usize].normal()))
-                            / t0
-                    })
-                    .product()
-            };
+            let glass = |w: DVec3| glass_factor(r, segs, triangles, w);
             let sky = plane.is_sky();
             if !sky && layers.is_empty() {
                 view.ground_factor += plane.weight
@@ -265,7 +243,7 @@ fn record_open(scene: &Scene, frame: &Frame, s: &Scratch, view: &mut SkyView) {
                     * (integrate::sin2_integral(a1) - integrate::sin2_integral(a0));
                 continue;
             }
-            pieces_nodes(rule, a0, a1, |alpha, node_weight| {
+            line.for_nodes(a0, a1, |alpha, node_weight| {
                 let w = frame.direction(alpha, plane.delta);
                 let sa = alpha.sin();
                 let weight = plane.weight * node_weight * r.transmittance * glass(w) * sa * sa;
@@ -278,22 +256,6 @@ fn record_open(scene: &Scene, frame: &Frame, s: &Scratch, view: &mut SkyView) {
                     view.ground_factor += weight;
                 }
             });
-        }
-    }
-}
-
-/// Gauss–Legendre nodes over pieces no longer than
-/// [`integrate::MAX_GL_PIECE_RAD`].
-fn pieces_nodes(rule: &GaussRule, alpha0: f64, alpha1: f64, mut f: impl FnMut(f64, f64)) {
-    let n = ((alpha1 - alpha0) / integrate::MAX_GL_PIECE_RAD)
-        .ceil()
-        .max(1.0) as usize;
-    let step = (alpha1 - alpha0) / n as f64;
-    for k in 0..n {
-        let a = alpha0 + step * k as f64;
-        let (h, m) = (0.5 * step, a + 0.5 * step);
-        for (x, w) in rule.nodes.iter().zip(&rule.weights) {
-            f(m + h * x, w * h);
         }
     }
 }

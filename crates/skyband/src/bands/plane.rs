@@ -211,6 +211,28 @@ pub struct Run {
     pub segment: u32,
 }
 
+/// The angular transmittance of the glass in front of `run` along the unit
+/// direction `w`, relative to the normal-incidence product already in
+/// `run.transmittance` (two-interface panes, docs/formulas.md §10); 1 with
+/// no glass.
+pub fn glass_factor(
+    run: &Run,
+    segments: &[Segment],
+    triangles: &[crate::geometry::Triangle],
+    w: DVec3,
+) -> f64 {
+    run.glass[..run.glass_layers as usize]
+        .iter()
+        .map(|&i| {
+            let seg = &segments[i as usize];
+            let t0 = seg.glass.unwrap_or(1.0);
+            let n = triangles[seg.triangle as usize].normal();
+            crate::geometry::glazing::Glazing::with_normal_transmittance(t0).transmittance(w.dot(n))
+                / t0
+        })
+        .product()
+}
+
 /// Reusable buffers for [`resolve`].
 #[derive(Default, Debug)]
 pub struct ResolveScratch {
