@@ -101,14 +101,15 @@ pub fn run(a: GridArgs) -> Result<()> {
             .map(|&(p, n)| (to_local(p, loaded.origin_m), n))
             .collect();
         let results = evaluator.illuminance_many(&local, &|n| bar.inc(n as u64));
-        for ((p, n), e) in points.iter().zip(&results) {
+        for (k, ((p, n), e)) in points.iter().zip(&results).enumerate() {
             let mut rec = vec![g.name.clone()];
             rec.extend(
                 [p.x, p.y, p.z, n.x, n.y, n.z]
                     .iter()
                     .map(|v| format!("{v}")),
             );
-            rec.extend(result_values(e).iter().map(|v| format!("{v}")));
+            let what = || format!("grid \"{}\", point {} at {p}", g.name, k + 1);
+            rec.extend(result_values(e, what)?.iter().map(|v| format!("{v}")));
             w.write_record(&rec)?;
         }
         let df: Vec<f64> = results.iter().map(|e| e.daylight_factor).collect();

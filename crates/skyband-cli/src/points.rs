@@ -23,9 +23,21 @@ use crate::progress;
 /// Columns the command appends.
 pub const OUTPUT_COLUMNS: [&str; 6] = skyband::Illuminance::COLUMNS;
 
-/// The output values of one point, in the order of [`OUTPUT_COLUMNS`].
-pub fn result_values(e: &skyband::Illuminance) -> [f64; 6] {
-    e.values()
+/// The output values of one point, in the order of [`OUTPUT_COLUMNS`];
+/// an error naming `what` (the point) when one is not finite.
+pub fn result_values(e: &skyband::Illuminance, what: impl Fn() -> String) -> Result<[f64; 6]> {
+    if let Some(column) = e.non_finite_column() {
+        bail!(
+            "{}: the result `{column}` is not finite ({}); the inputs are out of the \
+             range the engine computes in (a sky level or coordinates far too large?)",
+            what(),
+            e.values()[OUTPUT_COLUMNS
+                .iter()
+                .position(|c| *c == column)
+                .unwrap_or(0)]
+        );
+    }
+    Ok(e.values())
 }
 
 /// Reads the points file, refusing input columns the output would repeat.
@@ -43,14 +55,19 @@ pub fn read_points(path: &Path, limits: &Limits) -> Result<PointsFile> {
 }
 
 /// Formats the result table (input columns, then the output columns).
-pub fn format_results(file: &PointsFile, results: &[skyband::Illuminance]) -> Result<Vec<u8>> {
+pub fn format_results(
+    path: &Path,
+    file: &PointsFile,
+    results: &[skyband::Illuminance],
+) -> Result<Vec<u8>> {
     let mut w = csv::Writer::from_writer(Vec::new());
     let mut header = file.headers.clone();
     header.extend(OUTPUT_COLUMNS.iter().map(|s| s.to_string()));
     w.write_record(&header)?;
-    for (row, e) in file.rows.iter().zip(results) {
+    for (k, (row, e)) in file.rows.iter().zip(results).enumerate() {
         let mut rec = row.clone();
-        for x in result_values(e) {
+        let what = || format!("{}: point {} of the file", path.display(), k + 1);
+        for x in result_values(e, what)? {
             rec.push(format!("{x}"));
         }
         w.write_record(&rec)?;
@@ -85,7 +102,7 @@ pub fn run(
         .collect();
     let results = evaluator.illuminance_many(&local, &|n| bar.inc(n as u64));
     bar.finish_and_clear();
-    let bytes = format_results(&file, &results)?;
+    let bytes = format_results(points_path, &file, &results)?;
     dest.write(&bytes)?;
     if !quiet {
         eprintln!("wrote {} points to {}", results.len(), dest.describe());

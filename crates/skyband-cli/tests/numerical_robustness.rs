@@ -234,3 +234,54 @@ fn needle_and_sliver_triangles_change_nothing_they_cannot_block() {
     let slivers = run(dir.path(), &path, "slivers", |p| p);
     assert_same(&plain, &slivers, "slivers", RELATIVE);
 }
+
+/// Inputs that would overflow are refused with the file, line and key, and
+/// nothing is written; a normal of any finite magnitude is a direction
+/// like any other (a normal of 1e155 has a square that overflows).
+#[test]
+fn overflowing_inputs_are_errors_and_huge_normals_are_directions() {
+    let dir = tempfile::tempdir().unwrap();
+    let scene = room_scene(dir.path(), "room.toml", "", "");
+    let big = fs::read_to_string(&scene)
+        .unwrap()
+        .replace("zenith_luminance = 8000.0", "zenith_luminance = 1e308");
+    let big_path = dir.path().join("big.toml");
+    fs::write(&big_path, big).unwrap();
+    let points = dir.path().join("p.csv");
+    fs::write(
+        &points,
+        "x,y,z,nx,ny,nz\n2,1,0.85,0,0,1e155\n2,1,0.85,0,0,1\n",
+    )
+    .unwrap();
+    let out = dir.path().join("out.csv");
+    let o = Command::new(env!("CARGO_BIN_EXE_skyband"))
+        .args(["points", big_path.to_str().unwrap(), "--points"])
+        .arg(&points)
+        .arg("-o")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success(), "{err}");
+    assert!(
+        err.contains("big.toml:3") && err.contains("zenith_luminance"),
+        "{err}"
+    );
+    assert!(!out.exists());
+    let o = Command::new(env!("CARGO_BIN_EXE_skyband"))
+        .args(["points", &scene, "--points"])
+        .arg(&points)
+        .arg("-o")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let text = fs::read_to_string(&out).unwrap();
+    let rows: Vec<Vec<&str>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').collect())
+        .collect();
+    assert_eq!(rows[0][6..], rows[1][6..], "{text}");
+    assert!(rows[0][6].parse::<f64>().unwrap().is_finite());
+}

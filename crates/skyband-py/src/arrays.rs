@@ -93,13 +93,12 @@ pub fn check_finite(py: Python<'_>, v: &Vectors, what: &str) -> PyResult<()> {
 pub fn normalised(py: Python<'_>, mut v: Vectors, what: &str) -> PyResult<Vectors> {
     check_finite(py, &v, what)?;
     for (i, d) in v.data.iter_mut().enumerate() {
-        if d.length() == 0.0 {
-            return Err(input_error(
+        *d = skyband::geometry::unit_direction(*d).ok_or_else(|| {
+            input_error(
                 py,
                 format!("{what}{} is the zero vector", index_text(&v.shape, i)),
-            ));
-        }
-        *d = d.normalize();
+            )
+        })?;
     }
     Ok(v)
 }

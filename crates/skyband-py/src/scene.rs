@@ -64,12 +64,29 @@ impl PyScene {
             .clone()
     }
 
-    /// Illuminance at `points` under the scene's daylight.
-    fn illuminance_many(&self, points: &[(glam::DVec3, glam::DVec3)]) -> Vec<Illuminance> {
+    /// Illuminance at `points` under the scene's daylight, or a message
+    /// naming the first point whose result is not finite.
+    fn illuminance_many(
+        &self,
+        points: &[(glam::DVec3, glam::DVec3)],
+        first_index: usize,
+    ) -> Result<Vec<Illuminance>, String> {
         let radiosity = self.radiosity();
-        self.loaded
+        let results = self
+            .loaded
             .evaluator(radiosity.as_deref())
-            .illuminance_many(points, &|_| {})
+            .illuminance_many(points, &|_| {});
+        for (k, e) in results.iter().enumerate() {
+            if let Some(column) = e.non_finite_column() {
+                return Err(format!(
+                    "the result `{column}` at point {} {} is not finite; the inputs are out \
+                     of the range the engine computes in",
+                    first_index + k,
+                    points[k].0
+                ));
+            }
+        }
+        Ok(results)
     }
 }
 
@@ -188,14 +205,16 @@ impl PyScene {
         let count = pairs.len();
         let pool = thread_pool(py, threads)?;
         let mut out: [Vec<f64>; 6] = std::array::from_fn(|_| Vec::with_capacity(count));
-        for chunk in pairs.chunks(POINTS_PER_CHUNK) {
-            let results = py.detach(|| {
-                let run = || self.illuminance_many(chunk);
-                match &pool {
-                    Some(pool) => pool.install(run),
-                    None => run(),
-                }
-            });
+        for (c, chunk) in pairs.chunks(POINTS_PER_CHUNK).enumerate() {
+            let results = py
+                .detach(|| {
+                    let run = || self.illuminance_many(chunk, c * POINTS_PER_CHUNK);
+                    match &pool {
+                        Some(pool) => pool.install(run),
+                        None => run(),
+                    }
+                })
+                .map_err(|m| input_error(py, m))?;
             for e in &results {
                 for (column, x) in out.iter_mut().zip(columns(e)) {
                     column.push(x);
@@ -370,7 +389,9 @@ impl PyScene {
             ));
         };
         let points = grid.points();
-        let results = py.detach(|| self.illuminance_many(&points));
+        let results = py
+            .detach(|| self.illuminance_many(&points, 0))
+            .map_err(|m| input_error(py, m))?;
         let count = points.len();
         let dict = PyDict::new(py);
         let flat = |f: &dyn Fn(&(glam::DVec3, glam::DVec3)) -> glam::DVec3| -> Vec<f64> {

@@ -119,13 +119,8 @@ pub fn parse_points(
             v[k] = x;
         }
         let n = DVec3::new(v[3], v[4], v[5]);
-        // A normal too small to normalise (its square underflows) is as bad as zero.
-        let unit = n.try_normalize().ok_or_else(|| {
-            err(
-                line,
-                "the normal (nx, ny, nz) is zero or too small to normalise".into(),
-            )
-        })?;
+        let unit = skyband::geometry::unit_direction(n)
+            .ok_or_else(|| err(line, "the normal (nx, ny, nz) is zero".into()))?;
         if file.points.len() as u64 >= limits.points {
             return Err(err(
                 line,

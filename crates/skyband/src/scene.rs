@@ -102,11 +102,13 @@ impl SceneBuilder {
         }
         let mesh = TriangleMesh { triangles: kept };
         let bvh = Bvh::build(&mesh.triangles);
+        let free_edges = crate::geometry::edges::free_edge_masks(&mesh.triangles, &self.materials);
         Ok(Scene {
             ground_reflectance: self.ground_reflectance,
             materials: self.materials.clone(),
             mesh,
             bvh,
+            free_edges,
             dropped_degenerate: degenerate,
         })
     }
@@ -152,6 +154,18 @@ impl Illuminance {
             self.daylight_factor,
         ]
     }
+
+    /// The first column whose value is infinite or NaN, if any. The engine
+    /// computes in f64 and the inputs it accepts keep every result finite
+    /// (docs/reliability.md, "Non-finite results"); callers refuse to write
+    /// a result that is not, rather than print NaN.
+    pub fn non_finite_column(&self) -> Option<&'static str> {
+        Self::COLUMNS
+            .iter()
+            .zip(self.values())
+            .find(|(_, v)| !v.is_finite())
+            .map(|(name, _)| *name)
+    }
 }
 
 /// A scene ready for calculation: triangles, materials, BVH and the ground's
@@ -162,6 +176,9 @@ pub struct Scene {
     materials: Vec<Material>,
     mesh: TriangleMesh,
     bvh: Bvh,
+    /// Per triangle, which of its edges are free
+    /// ([`crate::geometry::edges::free_edge_masks`]).
+    free_edges: Vec<u8>,
     dropped_degenerate: usize,
 }
 
@@ -182,6 +199,11 @@ impl Scene {
     }
     pub fn triangles(&self) -> &[Triangle] {
         &self.mesh.triangles
+    }
+    /// Per triangle, a mask of its free edges (bit e for edge e), in the
+    /// order of [`Self::triangles`].
+    pub fn free_edges(&self) -> &[u8] {
+        &self.free_edges
     }
     pub fn bvh(&self) -> &Bvh {
         &self.bvh

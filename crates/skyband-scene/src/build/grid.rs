@@ -193,10 +193,9 @@ impl Ctx<'_> {
                     .ok_or_else(|| bad(ln, format!("`{cell}` is not a finite number")))?;
             }
             let n = DVec3::new(v[3], v[4], v[5]);
-            if n.length() == 0.0 {
-                return Err(bad(ln, "the normal (nx, ny, nz) is zero".into()));
-            }
-            pts.push((DVec3::new(v[0], v[1], v[2]), n.normalize()));
+            let n = skyband::geometry::unit_direction(n)
+                .ok_or_else(|| bad(ln, "the normal (nx, ny, nz) is zero".into()))?;
+            pts.push((DVec3::new(v[0], v[1], v[2]), n));
         }
         Ok(pts)
     }

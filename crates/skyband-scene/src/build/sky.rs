@@ -3,7 +3,9 @@
 
 use std::ops::Range;
 
-use skyband::sky::{Normalisation, Sky, SkyError, SkyModel};
+use skyband::sky::{
+    Normalisation, Sky, SkyError, SkyModel, MAX_HORIZONTAL_ILLUMINANCE_LUX, MAX_LUMINANCE_CD_M2,
+};
 use skyband::sun::SunPosition;
 use toml::Spanned;
 
@@ -46,8 +48,8 @@ impl Ctx<'_> {
                 Normalisation::ZenithLuminance(self.number(
                     z,
                     "sky.zenith_luminance",
-                    |z| z > 0.0,
-                    "cd/m² > 0",
+                    |z| z > 0.0 && z <= MAX_LUMINANCE_CD_M2,
+                    "cd/m² > 0, at most 1e10 (the solar disc is about 1.6e9)",
                 )?),
                 "zenith luminance given",
             ),
@@ -55,8 +57,8 @@ impl Ctx<'_> {
                 Normalisation::HorizontalIlluminance(self.number(
                     h,
                     "sky.horizontal_illuminance",
-                    |h| h > 0.0,
-                    "lux > 0",
+                    |h| h > 0.0 && h <= MAX_HORIZONTAL_ILLUMINANCE_LUX,
+                    "lux > 0, at most π·1e10",
                 )?),
                 "horizontal illuminance given",
             ),

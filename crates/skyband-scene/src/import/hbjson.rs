@@ -382,14 +382,10 @@ impl Reader<'_> {
                     }
                     Ok(DVec3::new(c[0], c[1], c[2]))
                 };
-                let dir = xyz("dir")?;
-                if dir.length() == 0.0 {
-                    return Err(ImportProblem::path(
-                        format!("{s_at}.dir"),
-                        "the direction is zero",
-                    ));
-                }
-                points.push((xyz("pos")? * self.scale, dir.normalize()));
+                let dir = skyband::geometry::unit_direction(xyz("dir")?).ok_or_else(|| {
+                    ImportProblem::path(format!("{s_at}.dir"), "the direction is zero")
+                })?;
+                points.push((xyz("pos")? * self.scale, dir));
             }
             if points.is_empty() {
                 return Err(ImportProblem::path(&at, "a sensor grid without sensors"));

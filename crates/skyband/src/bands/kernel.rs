@@ -30,6 +30,9 @@ const KINK_MERGE_RAD: f64 = 1e-7;
 /// (radians); the sliver between is left out, an error below 1e-8 of the
 /// band's share.
 const KINK_OFFSET_RAD: f64 = 1e-9;
+/// A vertex tilt this close to a plane lies on it (radians): well below
+/// [`KINK_OFFSET_RAD`], so an offset plane is never taken for the vertex.
+const KINK_AT_PLANE_RAD: f64 = 0.25 * KINK_OFFSET_RAD;
 /// Regions narrower than this (radians of tilt) are dropped.
 const MIN_REGION_RAD: f64 = 1e-12;
 /// The sun's plane splits a region only this far (radians) inside it.
@@ -86,6 +89,9 @@ pub(crate) struct Scratch {
     signatures: Vec<u64>,
     signature: Vec<u64>,
     kinks: Vec<f64>,
+    /// Triangles whose boundaries differ between a band's planes.
+    changed: Vec<u32>,
+    sorted_signatures: Vec<u64>,
     /// Opaque coverage per query position, for occlusion culling.
     pub(super) coverage: Vec<Coverage>,
     pub(super) rec_runs: Vec<Run>,
@@ -311,27 +317,56 @@ impl<'a> Kernel<'a> {
     }
 
     /// Where the planes see different edges, G changes form at the tilts of
-    /// the vertices of the triangles that bound the open parts (a kink, or a
-    /// jump where an edge lies in a sample plane). Collects those strictly
-    /// inside the band into `s.kinks` and says whether the band's ends
-    /// carry one.
+    /// the vertices of the triangles whose edges bound what is seen (a kink,
+    /// or a jump where an edge lies in a sample plane). Only the boundaries
+    /// that are not the same on all three planes can change inside the
+    /// band; the vertices of their triangles strictly inside it go into
+    /// `s.kinks`, and the result says whether the band's ends carry one.
     fn collect_kinks(&self, s: &mut Scratch, band: &Band) -> (bool, bool) {
+        let mut kinks = std::mem::take(&mut s.kinks);
+        let mut changed = std::mem::take(&mut s.changed);
+        let mut sorted = std::mem::take(&mut s.sorted_signatures);
         let (pa, pm, pb) = (
             &s.planes[band.a as usize],
             &s.planes[band.m as usize],
             &s.planes[band.b as usize],
         );
         let (da, db) = (pa.delta, pb.delta);
-        let mut kinks = std::mem::take(&mut s.kinks);
         kinks.clear();
         let (mut start_kink, mut end_kink) = (false, false);
         let margin = 4.0 * KINK_MERGE_RAD;
         let (pseudo_lo, pseudo_hi) = (pa.pseudo - margin, pb.pseudo + margin);
-        for q in [pa, pm, pb] {
-            for &entry in Self::signature(s, q) {
-                let Some(t) = signature_triangle(entry) else {
-                    continue;
-                };
+        let (sa, sm, sb) = (
+            Self::signature(s, pa),
+            Self::signature(s, pm),
+            Self::signature(s, pb),
+        );
+        changed.clear();
+        // Boundaries on all three planes are the same edge throughout:
+        // sorted copies find the others in n log n.
+        sorted.clear();
+        for sig in [sa, sm, sb] {
+            let start = sorted.len();
+            sorted.extend_from_slice(sig);
+            sorted[start..].sort_unstable();
+        }
+        let (na, nm) = (sa.len(), sm.len());
+        let (ka, km, kb) = (&sorted[..na], &sorted[na..na + nm], &sorted[na + nm..]);
+        for &entry in sa.iter().chain(sm).chain(sb) {
+            let Some(t) = signature_triangle(entry) else {
+                continue;
+            };
+            let common = ka.binary_search(&entry).is_ok()
+                && km.binary_search(&entry).is_ok()
+                && kb.binary_search(&entry).is_ok();
+            if !common {
+                changed.push(t);
+            }
+        }
+        changed.sort_unstable();
+        changed.dedup();
+        {
+            for &t in &changed {
                 for v in self.scene.triangles()[t as usize].vertices {
                     let l = self.frame.local(v);
                     if l.z <= COPLANAR_EPS_M {
@@ -344,17 +379,23 @@ impl<'a> Kernel<'a> {
                         continue;
                     }
                     let d = l.z.atan2(l.y);
-                    if (d - da).abs() <= KINK_MERGE_RAD {
+                    // A vertex at an end plane (within rounding) needs that
+                    // plane re-evaluated a hair inside; one within the merge
+                    // distance of an end (as where the end plane is itself
+                    // the offset plane of an earlier split) is that end.
+                    if (d - da).abs() <= KINK_AT_PLANE_RAD {
                         start_kink = true;
-                    } else if (d - db).abs() <= KINK_MERGE_RAD {
+                    } else if (d - db).abs() <= KINK_AT_PLANE_RAD {
                         end_kink = true;
-                    } else if d > da && d < db {
+                    } else if d > da + KINK_MERGE_RAD && d < db - KINK_MERGE_RAD {
                         kinks.push(d);
                     }
                 }
             }
         }
         s.kinks = kinks;
+        s.changed = changed;
+        s.sorted_signatures = sorted;
         (start_kink, end_kink)
     }
 
@@ -491,6 +532,7 @@ impl<'a> Kernel<'a> {
                 &mut s.runs,
                 &mut s.signature,
                 self.bands.signature_edges,
+                self.scene.free_edges(),
             );
             let plane = &s.planes[pi as usize];
             let (g, gg, gs) =

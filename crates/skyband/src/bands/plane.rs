@@ -253,6 +253,7 @@ pub fn resolve(
     runs: &mut Vec<Run>,
     signature: &mut Vec<u64>,
     edges: SignatureEdges,
+    free_edges: &[u8],
 ) {
     runs.clear();
     signature.clear();
@@ -269,7 +270,7 @@ pub fn resolve(
         return;
     }
     sweep(segments, scratch, runs);
-    sign(segments, runs, signature, edges);
+    sign(segments, runs, signature, edges, free_edges);
 }
 
 /// Which transitions along a line a plane's signature records.
@@ -279,10 +280,13 @@ pub enum SignatureEdges {
     /// and ends), and changes of glazing.
     #[default]
     OpenBoundaries,
-    /// Also between two surfaces: an opening that exists only between two
-    /// planes (a sliver of sky between a window head and an obstruction,
-    /// both seen edge-on) then still changes the neighbouring planes'
-    /// signatures, so the bands are split at the edges' tilts.
+    /// Also between two surfaces, one of which has a free edge
+    /// ([`crate::geometry::edges`]): an opening that exists only between
+    /// two planes (a sliver of sky between a window head and an
+    /// obstruction, both seen edge-on) then still changes the neighbouring
+    /// planes' signatures, so the bands are split at the edges' tilts.
+    /// Between triangles of closed surfaces nothing can open, and nothing
+    /// is recorded.
     AllBoundaries,
 }
 
@@ -435,7 +439,14 @@ fn glass_in_front(
 /// runs, by the edge that makes them; changes of transmittance within open
 /// runs, by the glass edge; and whether the ends of the line are open, so an
 /// occluder that grows over an end is noticed.
-fn sign(segments: &[Segment], runs: &[Run], signature: &mut Vec<u64>, edges: SignatureEdges) {
+fn sign(
+    segments: &[Segment],
+    runs: &[Run],
+    signature: &mut Vec<u64>,
+    edges: SignatureEdges,
+    free_edges: &[u8],
+) {
+    let has_free_edge = |s: &Segment| free_edges.get(s.triangle as usize).is_none_or(|&m| m != 0);
     let key = |s: &Segment, e: EdgeCode| ((s.triangle as u64) << 8) | ((e as u64) << 1);
     let mut prev_open: Option<bool> = None;
     for (k, r) in runs.iter().enumerate() {
@@ -446,7 +457,7 @@ fn sign(segments: &[Segment], runs: &[Run], signature: &mut Vec<u64>, edges: Sig
                     &segments[runs[k - 1].segment as usize],
                     &segments[r.segment as usize],
                 );
-                if a.triangle != b.triangle {
+                if a.triangle != b.triangle && (has_free_edge(a) || has_free_edge(b)) {
                     signature.push(key(a, a.edge1));
                     signature.push(key(b, b.edge0));
                 }
@@ -507,6 +518,7 @@ mod tests {
             &mut runs,
             &mut sig,
             SignatureEdges::OpenBoundaries,
+            &[],
         );
         let seen: Vec<_> = runs.iter().map(|r| r.seen).collect();
         assert_eq!(

@@ -60,7 +60,9 @@ pub struct BandSettings {
     /// the band's share of the hemisphere ([`REFINE_TOLERANCE`] by default).
     pub refine_tolerance: f64,
     /// Which transitions along a line tell neighbouring planes apart
-    /// ([`SignatureEdges::OpenBoundaries`] by default).
+    /// ([`SignatureEdges::AllBoundaries`] by default: planes that see
+    /// different boundaries are split at their vertices however small the
+    /// error estimate, docs/method.md, "Exact splits").
     pub signature_edges: SignatureEdges,
 }
 
@@ -72,17 +74,20 @@ impl Default for BandSettings {
             max_depth: DEFAULT_MAX_DEPTH,
             occlusion_culling: true,
             refine_tolerance: REFINE_TOLERANCE,
-            signature_edges: SignatureEdges::OpenBoundaries,
+            signature_edges: SignatureEdges::AllBoundaries,
         }
     }
 }
 
 impl BandSettings {
     /// The preset of image pixels: these settings with the looser
-    /// [`IMAGE_REFINE_TOLERANCE`].
+    /// [`IMAGE_REFINE_TOLERANCE`], telling planes apart by the boundaries
+    /// of open sky and ground only ([`SignatureEdges::OpenBoundaries`]),
+    /// which keeps an image's kernel time where it was.
     pub fn for_images(self) -> Self {
         Self {
             refine_tolerance: IMAGE_REFINE_TOLERANCE,
+            signature_edges: SignatureEdges::OpenBoundaries,
             ..self
         }
     }
@@ -100,9 +105,8 @@ impl BandSettings {
 
     /// The preset of the sky-independent sensor runs of annual
     /// coefficients ([`COEFFICIENT_BAND_FACTOR`], [`COEFFICIENT_EXTRA_DEPTH`],
-    /// [`COEFFICIENT_TOLERANCE_FACTOR`]), telling planes apart by every
-    /// boundary between surfaces too ([`SignatureEdges::AllBoundaries`]):
-    /// they must find every opening, however thin, for every hour's sky.
+    /// [`COEFFICIENT_TOLERANCE_FACTOR`]): they are refined for a reference
+    /// sky and must hold for every hour's sky.
     pub fn for_coefficients(self) -> Self {
         Self {
             base_bands: self.base_bands * COEFFICIENT_BAND_FACTOR,

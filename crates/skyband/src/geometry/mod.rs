@@ -15,11 +15,14 @@
 //! ```
 
 pub mod bvh;
+pub mod direction;
+pub mod edges;
 pub mod glazing;
 pub mod material;
 pub mod mesh;
 pub mod plane_query;
 
 pub use bvh::{Aabb, Bvh, FrontToBack, Node, RayHit};
+pub use direction::unit_direction;
 pub use material::{Material, MaterialId, MaterialKind};
 pub use mesh::{Triangle, TriangleMesh};

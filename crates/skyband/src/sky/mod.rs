@@ -247,7 +247,10 @@ pub enum SkyError {
     UnknownSkyType(u8),
     #[error("blend weight {0} is outside [0, 1]")]
     BlendWeight(f64),
-    #[error("{what} must be positive and finite, got {value}")]
+    #[error(
+        "{what} must be positive and finite, and no brighter than the solar disc \
+         (at most 1e10 cd/m², or π·1e10 lux on the horizontal), got {value}"
+    )]
     InvalidLevel { what: &'static str, value: f64 },
     #[error("normalisation by solar altitude of the {model} sky needs a sun position, and none was given")]
     NeedsSun { model: String },
@@ -294,8 +297,17 @@ fn validate_sun(sun: SunPosition) -> Result<(), SkyError> {
     }
 }
 
-fn positive_finite(what: &'static str, value: f64) -> Result<f64, SkyError> {
-    if value.is_finite() && value > 0.0 {
+/// The brightest sky luminance accepted (cd/m²): no part of a sky is
+/// brighter than the solar disc, about 1.6 × 10⁹ cd/m² seen from the ground
+/// (docs/formulas.md §1.4). A level beyond it is an input error, and would
+/// let the illuminances overflow.
+pub const MAX_LUMINANCE_CD_M2: f64 = 1e10;
+/// The brightest horizontal sky illuminance accepted (lux): π times
+/// [`MAX_LUMINANCE_CD_M2`], that of a uniform sky at that luminance.
+pub const MAX_HORIZONTAL_ILLUMINANCE_LUX: f64 = std::f64::consts::PI * MAX_LUMINANCE_CD_M2;
+
+fn positive_finite(what: &'static str, value: f64, max: f64) -> Result<f64, SkyError> {
+    if value.is_finite() && value > 0.0 && value <= max {
         Ok(value)
     } else {
         Err(SkyError::InvalidLevel { what, value })
@@ -360,11 +372,15 @@ impl Sky {
         let factor = model.horizontal_factor();
         let (zenith_luminance_cd_m2, horizontal_illuminance_lux) = match normalisation {
             Normalisation::ZenithLuminance(lz) => {
-                let lz = positive_finite("zenith luminance (cd/m²)", lz)?;
+                let lz = positive_finite("zenith luminance (cd/m²)", lz, MAX_LUMINANCE_CD_M2)?;
                 (lz, lz * factor)
             }
             Normalisation::HorizontalIlluminance(eh) => {
-                let eh = positive_finite("horizontal illuminance (lux)", eh)?;
+                let eh = positive_finite(
+                    "horizontal illuminance (lux)",
+                    eh,
+                    MAX_HORIZONTAL_ILLUMINANCE_LUX,
+                )?;
                 (eh / factor, eh)
             }
             Normalisation::SolarAltitude => {

@@ -4,6 +4,7 @@
 #![allow(dead_code)]
 
 pub mod lit;
+pub mod rooms;
 
 #[allow(unused_imports)]
 pub use lit::{lit, Lit};
