@@ -135,6 +135,41 @@ impl Room {
         room
     }
 
+    /// A façade room with a thin wall and an optional overhang
+    /// (height of its underside, depth, and how far it reaches past each
+    /// jamb), turned by `turn_rad` about the vertical.
+    pub fn facade_with(
+        size: DVec3,
+        hole: [f64; 4],
+        overhang: Option<(f64, f64, f64)>,
+        turn_rad: f64,
+    ) -> Room {
+        let mut room = Room {
+            size,
+            host: Host::Facade,
+            hole,
+            wall: 0.0,
+            shell: Vec::new(),
+            occluders: Vec::new(),
+            opening: [DVec3::ZERO; 4],
+            turn_rad,
+            shift: DVec3::ZERO,
+        };
+        room.shell_except(Host::Facade);
+        room.strips(size.x, size.z, |u, v| DVec3::new(u, 0.0, v));
+        let [u0, u1, v0, v1] = hole;
+        let at = |u: f64, v: f64| DVec3::new(u, 0.0, v);
+        room.opening = [at(u0, v0), at(u1, v0), at(u1, v1), at(u0, v1)];
+        if let Some((z, depth, reach)) = overhang {
+            room.occluders.push(quad(
+                DVec3::new(u0 - reach, 0.0, z),
+                DVec3::X * (u1 - u0 + 2.0 * reach),
+                DVec3::new(0.0, -depth, 0.0),
+            ));
+        }
+        room
+    }
+
     /// The box's faces except the host, and the host with its hole.
     fn shell_except(&mut self, host: Host) {
         let s = self.size;
