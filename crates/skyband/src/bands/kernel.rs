@@ -10,7 +10,8 @@ use super::frame::Frame;
 use super::integrate::{band_weights, sin2_integral, LineIntegrator};
 use super::occlusion::Coverage;
 use super::plane::{
-    alpha_of_pseudo, glass_factor, resolve, signature_triangle, ResolveScratch, Run, Seen, Segment,
+    alpha_of_pseudo, glass_factor, is_surfaces_entry, resolve, signature_triangle, ResolveScratch,
+    Run, Seen, Segment,
 };
 use super::settings::{BandSettings, SignatureEdges};
 use super::{alpha_rule, DiffuseParts, SurfaceLuminance};
@@ -92,6 +93,8 @@ pub(crate) struct Scratch {
     /// Triangles whose boundaries differ between a band's planes.
     changed: Vec<u32>,
     sorted_signatures: Vec<u64>,
+    /// Vertices of changed triangles inside a band: pseudo tilt, y, n.
+    inside: Vec<(f64, f64, f64)>,
     /// Opaque coverage per query position, for occlusion culling.
     pub(super) coverage: Vec<Coverage>,
     pub(super) rec_runs: Vec<Run>,
@@ -271,10 +274,14 @@ impl<'a> Kernel<'a> {
             self.bands.refine_tolerance
         };
         let small = error <= tolerance * scale * weight * 0.5;
-        // Telling planes apart by every boundary, a band whose planes see
-        // different things is split at the edges' tilts even when its error
-        // estimate is small: what lies between the planes cannot show in it.
-        let strict = self.bands.signature_edges == SignatureEdges::AllBoundaries;
+        // Where the planes see different boundaries between surfaces (one
+        // with a free edge), the band is split at the edges' tilts even
+        // when its error estimate is small: an opening between the planes
+        // cannot show in it. A change of open boundaries does show.
+        let surfaces = |q: &PlaneEval| sig(q).iter().copied().filter(|&e| is_surfaces_entry(e));
+        let strict = self.bands.signature_edges == SignatureEdges::AllBoundaries
+            && !same
+            && !(surfaces(pa).eq(surfaces(pm)) && surfaces(pm).eq(surfaces(pb)));
         if band.depth >= self.bands.max_depth || (!gaps && small && (same || !strict)) {
             return Verdict::Accept;
         }
@@ -365,34 +372,39 @@ impl<'a> Kernel<'a> {
         }
         changed.sort_unstable();
         changed.dedup();
-        {
-            for &t in &changed {
-                for v in self.scene.triangles()[t as usize].vertices {
-                    let l = self.frame.local(v);
-                    if l.z <= COPLANAR_EPS_M {
-                        continue;
-                    }
-                    // Cheap rejection of tilts well outside the band (the
-                    // pseudo tilt is monotone, within a factor of 2 of radians).
-                    let pv = pseudo_angle(l.y, l.z);
-                    if pv < pseudo_lo || pv > pseudo_hi {
-                        continue;
-                    }
-                    let d = l.z.atan2(l.y);
-                    // A vertex at an end plane (within rounding) needs that
-                    // plane re-evaluated a hair inside; one within the merge
-                    // distance of an end (as where the end plane is itself
-                    // the offset plane of an earlier split) is that end.
-                    if (d - da).abs() <= KINK_AT_PLANE_RAD {
-                        start_kink = true;
-                    } else if (d - db).abs() <= KINK_AT_PLANE_RAD {
-                        end_kink = true;
-                    } else if d > da + KINK_MERGE_RAD && d < db - KINK_MERGE_RAD {
-                        kinks.push(d);
-                    }
+        // Vertices inside the band (by the cheap, monotone pseudo tilt),
+        // each once however many triangles share it.
+        let mut inside = std::mem::take(&mut s.inside);
+        inside.clear();
+        for &t in &changed {
+            for v in self.scene.triangles()[t as usize].vertices {
+                let l = self.frame.local(v);
+                if l.z <= COPLANAR_EPS_M {
+                    continue;
+                }
+                let pv = pseudo_angle(l.y, l.z);
+                if pv >= pseudo_lo && pv <= pseudo_hi {
+                    inside.push((pv, l.y, l.z));
                 }
             }
         }
+        inside.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
+        inside.dedup_by(|a, b| a.1 == b.1 && a.2 == b.2);
+        for &(_, y, z) in &inside {
+            let d = z.atan2(y);
+            // A vertex at an end plane (within rounding) needs that plane
+            // re-evaluated a hair inside; one within the merge distance of
+            // an end (as where the end plane is itself the offset plane of
+            // an earlier split) is that end.
+            if (d - da).abs() <= KINK_AT_PLANE_RAD {
+                start_kink = true;
+            } else if (d - db).abs() <= KINK_AT_PLANE_RAD {
+                end_kink = true;
+            } else if d > da + KINK_MERGE_RAD && d < db - KINK_MERGE_RAD {
+                kinks.push(d);
+            }
+        }
+        s.inside = inside;
         s.kinks = kinks;
         s.changed = changed;
         s.sorted_signatures = sorted;

@@ -56,11 +56,22 @@ pub const SIGNATURE_KIND_MASK: u64 = 3 << 62;
 pub const SIGNATURE_BOUNDARY: u64 = 0;
 pub const SIGNATURE_GLASS: u64 = 1 << 62;
 pub const SIGNATURE_ENDS: u64 = 2 << 62;
+/// A boundary between two surfaces (one with a free edge), named like a
+/// boundary entry: where an opening may appear on a neighbouring plane.
+pub const SIGNATURE_SURFACES: u64 = 3 << 62;
 
 /// The triangle named by a boundary entry of a signature.
 #[inline]
 pub fn signature_triangle(entry: u64) -> Option<u32> {
-    (entry & SIGNATURE_KIND_MASK == SIGNATURE_BOUNDARY).then_some((entry >> 8) as u32)
+    let kind = entry & SIGNATURE_KIND_MASK;
+    (kind == SIGNATURE_BOUNDARY || kind == SIGNATURE_SURFACES)
+        .then_some(((entry & !SIGNATURE_KIND_MASK) >> 8) as u32)
+}
+
+/// Whether a signature entry is a boundary between two surfaces.
+#[inline]
+pub fn is_surfaces_entry(entry: u64) -> bool {
+    entry & SIGNATURE_KIND_MASK == SIGNATURE_SURFACES
 }
 
 /// A triangle's trace in a sample plane.
@@ -458,8 +469,8 @@ fn sign(
                     &segments[r.segment as usize],
                 );
                 if a.triangle != b.triangle && (has_free_edge(a) || has_free_edge(b)) {
-                    signature.push(key(a, a.edge1));
-                    signature.push(key(b, b.edge0));
+                    signature.push(SIGNATURE_SURFACES | key(a, a.edge1));
+                    signature.push(SIGNATURE_SURFACES | key(b, b.edge0));
                 }
             } else if po != open {
                 let edge = if open {
