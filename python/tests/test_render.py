@@ -357,6 +357,15 @@ def test_bad_options_are_input_errors(box, options, message):
         scene.render(**options)
 
 
+def test_an_image_over_the_pixel_limit_is_refused_before_any_work(box, monkeypatch):
+    _, scene = box
+    monkeypatch.setenv("SKYBAND_MAX_PIXELS", "100")
+    with pytest.raises(skyband.InputError, match=r"width × height: the image of 20 × 10"):
+        scene.render(width=20, height=10)
+    image = scene.render(width=10, height=10)
+    assert image.shape == (10, 10, 3)
+
+
 def test_bad_images_are_input_errors(tmp_path):
     ok = np.zeros((2, 2, 3), dtype=np.float32)
     cases = [

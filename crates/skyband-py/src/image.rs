@@ -21,10 +21,11 @@ use pyo3::types::{PyBool, PyFloat, PyInt, PyString};
 use skyband::render::tonemap::{AUTO_EXPOSURE_WORD, EXPOSURE_EXPECTED};
 use skyband::render::{self, Exposure, Image, MAX_SAMPLES};
 use skyband_image::{write_image as write_file, write_rendered, Format, Provenance};
-use skyband_scene::LoadedScene;
+use skyband_scene::limits::PIXELS;
 use skyband_scene::{
     render_view, sun_description, RenderOptions, RenderSpec, ViewError, MAX_IMAGE_SIZE,
 };
+use skyband_scene::{Limits, LoadedScene};
 
 use crate::errors::{image_error, input_error, path_string, scene_key_error};
 use crate::scene::{thread_pool, PyScene};
@@ -47,6 +48,27 @@ pub struct RenderArgs<'a, 'py> {
 /// [`MAX_IMAGE_SIZE`] (so negative and huge values are clamped to those).
 fn size(v: Option<i64>) -> Option<u32> {
     v.map(|v| v.clamp(0, MAX_IMAGE_SIZE as i64 + 1) as u32)
+}
+
+/// Refuses an image of more pixels than the limit in force
+/// (`SKYBAND_MAX_PIXELS`, as `skyband render` does), before any work.
+fn check_pixels(py: Python<'_>, width: u32, height: u32) -> PyResult<()> {
+    let limits = Limits::from_env().map_err(|e| {
+        input_error(
+            py,
+            format!(
+                "{}={}: not a whole number of at least 1",
+                e.variable, e.value
+            ),
+        )
+    })?;
+    limits
+        .check(
+            PIXELS,
+            width as f64 * height as f64,
+            &format!("width × height: the image of {width} × {height} has"),
+        )
+        .map_err(|m| input_error(py, m))
 }
 
 /// `exposure`: None, `"auto"` or a factor k > 0 in 1/(cd/m²).
@@ -164,6 +186,7 @@ pub fn render<'py>(
         },
     };
     let view = render_view(loaded, &options).map_err(|e| view_error(py, e))?;
+    check_pixels(py, view.camera.width, view.camera.height)?;
     let pool = thread_pool(py, args.threads)?;
     let rendered = py
         .detach(|| {

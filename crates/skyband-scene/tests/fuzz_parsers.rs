@@ -4,15 +4,12 @@
 //! * the scene TOML loader, seeded with every example scene and the bad
 //!   scenes of the tests;
 //! * the OBJ reader, seeded with the example meshes and bad OBJ files;
-//! * the points CSV reader, seeded with the example points and bad rows.
+//! * the points CSV reader, seeded with the example points and bad rows;
+//! * the EPW weather reader, seeded with the synthetic example year and
+//!   bad headers and rows.
 //!
 //! Invariants: no panic; an error names the file, and its line is a line of
 //! the input; what loads is finite geometry within the limits.
-//!
-//! The EPW weather reader plugs in the same way when it exists: a test
-//! `fuzz_epw` calling `fuzz::fuzz("EPW", &seeds, |bytes| ...)` with the
-//! example weather files as seeds, checking that an error names the file
-//! and a line of it.
 
 mod fuzz;
 
@@ -27,6 +24,8 @@ use skyband_scene::{parse_scene_str_with, Limits, LoadOptions, SceneFileError};
 const SCENE_CASES: u32 = 30_000;
 const OBJ_CASES: u32 = 5_000;
 const POINTS_CASES: u32 = 60_000;
+/// EPW cases (a whole year is parsed per case, about 5 ms).
+const EPW_CASES: u32 = 400;
 
 /// Limits that keep every case fast (a mutation may ask for 10¹⁸ points).
 fn small_limits() -> Limits {
@@ -303,4 +302,39 @@ fn a_grid_with_no_rows_but_endless_columns_is_refused() {
         msg.contains(", 499999999999999936 points, above the limit of 100000"),
         "{msg}"
     );
+}
+
+/// Bad weather files of the kind the EPW tests use.
+const BAD_EPW: &[&str] = &[
+    "",
+    "LOCATION,x\n",
+    "LOCATION,Here,,,,,91.0,0,0,0\nDESIGN CONDITIONS,0\n",
+    "LOCATION,Here,,,,,40.0,-105.0,-7.0,1600.0\nDESIGN CONDITIONS,0\nTYPICAL/EXTREME PERIODS,0\n\
+     GROUND TEMPERATURES,0\nHOLIDAYS/DAYLIGHT SAVINGS,No,0,0,0\nCOMMENTS 1,\nCOMMENTS 2,\n\
+     DATA PERIODS,1,1,Data,Friday, 1/ 1,12/31\n1999,1,1,1,60,x,1,2,3\n",
+];
+
+#[test]
+fn fuzz_epw() {
+    let mut seeds = vec![Seed {
+        name: "example year".into(),
+        bytes: skyband_weather::example_epw().into_bytes(),
+    }];
+    seeds.extend(literal_seeds("bad EPW", BAD_EPW));
+    fuzz("EPW", EPW_CASES, &seeds, |input| {
+        let text = String::from_utf8_lossy(input);
+        match skyband_weather::Weather::parse(&text, "w.epw") {
+            Ok(_) => Ok(()),
+            Err(e) => {
+                let msg = e.to_string();
+                if !msg.starts_with("w.epw") {
+                    return Err(format!("the error does not name the file: {msg}"));
+                }
+                if let skyband_weather::EpwError::Invalid { line, .. } = e {
+                    check_line(line, input, &msg)?;
+                }
+                Ok(())
+            }
+        }
+    });
 }
