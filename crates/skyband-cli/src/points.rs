@@ -26,15 +26,11 @@ pub const OUTPUT_COLUMNS: [&str; 6] = skyband::Illuminance::COLUMNS;
 /// The output values of one point, in the order of [`OUTPUT_COLUMNS`];
 /// an error naming `what` (the point) when one is not finite.
 pub fn result_values(e: &skyband::Illuminance, what: impl Fn() -> String) -> Result<[f64; 6]> {
-    if let Some(column) = e.non_finite_column() {
+    if let Some((column, value)) = e.non_finite_column() {
         bail!(
-            "{}: the result `{column}` is not finite ({}); the inputs are out of the \
+            "{}: the result `{column}` is not finite ({value}); the inputs are out of the \
              range the engine computes in (a sky level or coordinates far too large?)",
-            what(),
-            e.values()[OUTPUT_COLUMNS
-                .iter()
-                .position(|c| *c == column)
-                .unwrap_or(0)]
+            what()
         );
     }
     Ok(e.values())

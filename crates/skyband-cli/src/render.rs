@@ -30,7 +30,6 @@ use anyhow::{anyhow, Result};
 use clap::Args;
 use skyband::render::{self, Exposure, Stage};
 use skyband_image::{write_rendered, Format, Provenance};
-use skyband_scene::limits::PIXELS;
 use skyband_scene::Limits;
 use skyband_scene::{render_view, sun_description, RenderOptions, RenderSpec, ViewError};
 
@@ -197,10 +196,6 @@ pub fn run(args: &RenderArgs, limits: &Limits, quiet: bool) -> Result<()> {
 /// that set the size).
 pub fn check_pixels(limits: &Limits, width: u32, height: u32, what: &str) -> Result<()> {
     limits
-        .check(
-            PIXELS,
-            width as f64 * height as f64,
-            &format!("{what}: the image of {width} × {height} has"),
-        )
+        .check_pixels(width, height, what)
         .map_err(|m| anyhow!(m))
 }

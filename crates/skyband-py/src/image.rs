@@ -21,7 +21,6 @@ use pyo3::types::{PyBool, PyFloat, PyInt, PyString};
 use skyband::render::tonemap::{AUTO_EXPOSURE_WORD, EXPOSURE_EXPECTED};
 use skyband::render::{self, Exposure, Image, MAX_SAMPLES};
 use skyband_image::{write_image as write_file, write_rendered, Format, Provenance};
-use skyband_scene::limits::PIXELS;
 use skyband_scene::{
     render_view, sun_description, RenderOptions, RenderSpec, ViewError, MAX_IMAGE_SIZE,
 };
@@ -63,11 +62,7 @@ fn check_pixels(py: Python<'_>, width: u32, height: u32) -> PyResult<()> {
         )
     })?;
     limits
-        .check(
-            PIXELS,
-            width as f64 * height as f64,
-            &format!("width × height: the image of {width} × {height} has"),
-        )
+        .check_pixels(width, height, "width × height")
         .map_err(|m| input_error(py, m))
 }
 

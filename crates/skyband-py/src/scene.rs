@@ -77,7 +77,7 @@ impl PyScene {
             .evaluator(radiosity.as_deref())
             .illuminance_many(points, &|_| {});
         for (k, e) in results.iter().enumerate() {
-            if let Some(column) = e.non_finite_column() {
+            if let Some((column, _)) = e.non_finite_column() {
                 return Err(format!(
                     "the result `{column}` at point {} {} is not finite; the inputs are out \
                      of the range the engine computes in",

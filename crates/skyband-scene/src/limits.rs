@@ -154,6 +154,16 @@ impl Limits {
         }
     }
 
+    /// Refuses an image of `width` × `height` over the pixel limit; `what`
+    /// names what set the size (the options, the keys).
+    pub fn check_pixels(&self, width: u32, height: u32, what: &str) -> Result<(), String> {
+        self.check(
+            PIXELS,
+            width as f64 * height as f64,
+            &format!("{what}: the image of {width} × {height} has"),
+        )
+    }
+
     /// Reads the file at `path`, refusing one of more than
     /// [`Limits::input_bytes`] (the size of a regular file is checked before
     /// reading; a device or pipe is read up to the limit and then refused).

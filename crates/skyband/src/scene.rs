@@ -155,16 +155,16 @@ impl Illuminance {
         ]
     }
 
-    /// The first column whose value is infinite or NaN, if any. The engine
+    /// The first column whose value is infinite or NaN, with that value, if
+    /// any. The engine
     /// computes in f64 and the inputs it accepts keep every result finite
     /// (docs/reliability.md, "Non-finite results"); callers refuse to write
     /// a result that is not, rather than print NaN.
-    pub fn non_finite_column(&self) -> Option<&'static str> {
+    pub fn non_finite_column(&self) -> Option<(&'static str, f64)> {
         Self::COLUMNS
-            .iter()
+            .into_iter()
             .zip(self.values())
             .find(|(_, v)| !v.is_finite())
-            .map(|(name, _)| *name)
     }
 }
 

@@ -13,7 +13,7 @@ use super::plane::{
     alpha_of_pseudo, glass_factor, is_surfaces_entry, resolve, signature_triangle, ResolveScratch,
     Run, Seen, Segment,
 };
-use super::settings::{BandSettings, SignatureEdges};
+use super::settings::BandSettings;
 use super::{alpha_rule, DiffuseParts, SurfaceLuminance};
 use crate::geometry::plane_query::{pseudo_angle, COPLANAR_EPS_M};
 use crate::{Daylight, Scene};
@@ -278,11 +278,10 @@ impl<'a> Kernel<'a> {
         // with a free edge), the band is split at the edges' tilts even
         // when its error estimate is small: an opening between the planes
         // cannot show in it. A change of open boundaries does show.
+        // (Only `SignatureEdges::AllBoundaries` records those boundaries.)
         let surfaces = |q: &PlaneEval| sig(q).iter().copied().filter(|&e| is_surfaces_entry(e));
-        let strict = self.bands.signature_edges == SignatureEdges::AllBoundaries
-            && !same
-            && !(surfaces(pa).eq(surfaces(pm)) && surfaces(pm).eq(surfaces(pb)));
-        if band.depth >= self.bands.max_depth || (!gaps && small && (same || !strict)) {
+        let strict = !(surfaces(pa).eq(surfaces(pm)) && surfaces(pm).eq(surfaces(pb)));
+        if band.depth >= self.bands.max_depth || (!gaps && small && !strict) {
             return Verdict::Accept;
         }
         if gaps || same {

@@ -155,17 +155,9 @@ impl Room {
             turn_rad,
             shift: DVec3::ZERO,
         };
-        room.shell_except(Host::Facade);
-        room.strips(size.x, size.z, |u, v| DVec3::new(u, 0.0, v));
-        let [u0, u1, v0, v1] = hole;
-        let at = |u: f64, v: f64| DVec3::new(u, 0.0, v);
-        room.opening = [at(u0, v0), at(u1, v0), at(u1, v1), at(u0, v1)];
+        room.facade_walls();
         if let Some((z, depth, reach)) = overhang {
-            room.occluders.push(quad(
-                DVec3::new(u0 - reach, 0.0, z),
-                DVec3::X * (u1 - u0 + 2.0 * reach),
-                DVec3::new(0.0, -depth, 0.0),
-            ));
+            room.overhang(z, depth, hole[0] - reach, hole[1] + reach);
         }
         room
     }
@@ -202,7 +194,9 @@ impl Room {
         }
     }
 
-    fn facade(&mut self, rng: &mut Rng) {
+    /// The façade's walls: the box, the façade around the hole, its
+    /// reveals, and the opening's outer face.
+    fn facade_walls(&mut self) {
         self.shell_except(Host::Facade);
         let s = self.size;
         self.strips(s.x, s.z, |u, v| DVec3::new(u, 0.0, v));
@@ -226,6 +220,23 @@ impl Room {
             at(u1, -t, v1),
             at(u0, -t, v1),
         ];
+    }
+
+    /// A horizontal overhang on the façade's outer face at height `z`,
+    /// over x ∈ [a, b], `depth` deep: its front edge parallel to the façade.
+    fn overhang(&mut self, z: f64, depth: f64, a: f64, b: f64) {
+        self.occluders.push(quad(
+            DVec3::new(a, -self.wall, z),
+            DVec3::X * (b - a),
+            DVec3::new(0.0, -depth, 0.0),
+        ));
+    }
+
+    fn facade(&mut self, rng: &mut Rng) {
+        self.facade_walls();
+        let [u0, u1, v0, v1] = self.hole;
+        let t = self.wall;
+        let at = |u: f64, y: f64, v: f64| DVec3::new(u, y, v);
         if rng.chance(0.6) {
             // Overhang: its front edge parallel to the façade.
             let depth = rng.range(0.1, 1.5);
@@ -237,11 +248,7 @@ impl Room {
                 };
             let (e0, e1) = (rng.range(-0.2, 1.0), rng.range(-0.2, 1.0));
             let (a, b) = ((u0 - e0).max(-1.0), (u1 + e1).max(u0 - e0 + 0.05));
-            self.occluders.push(quad(
-                at(a, -t, z),
-                DVec3::X * (b - a),
-                DVec3::new(0.0, -depth, 0.0),
-            ));
+            self.overhang(z, depth, a, b);
         }
         if rng.chance(0.4) {
             // Fins on both sides.

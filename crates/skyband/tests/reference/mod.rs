@@ -61,6 +61,14 @@ impl Parts {
     pub fn total(&self) -> f64 {
         self.sky_lux + self.ground_lux
     }
+
+    /// Uniform sky and ground luminances over cosine-weighted solid angles (sky, ground).
+    fn uniform((sky_sr, ground_sr): (f64, f64), sky_luminance: f64, ground_luminance: f64) -> Self {
+        Parts {
+            sky_lux: sky_luminance * sky_sr,
+            ground_lux: ground_luminance * ground_sr,
+        }
+    }
 }
 
 /// Options of the adaptive sky integration.
@@ -149,17 +157,23 @@ pub fn illuminance_uniform(
     sky_luminance: f64,
     ground_luminance: f64,
 ) -> Parts {
-    let vis = visible_regions(p, n, opening, false);
-    Parts {
-        sky_lux: sky_luminance * vis.region_omega(&vis.sky),
-        ground_lux: ground_luminance * vis.region_omega(&vis.ground),
-    }
+    Parts::uniform(
+        cosine_solid_angles(p, n, opening),
+        sky_luminance,
+        ground_luminance,
+    )
 }
 
 /// Cosine-weighted solid angles (sr) of the visible sky and ground regions: the uniform case
 /// with unit luminances.
 pub fn cosine_solid_angles(p: DVec3, n: DVec3, opening: &Opening) -> (f64, f64) {
-    let vis = visible_regions(p, n, opening, false);
+    solid_angles(p, n, opening, false)
+}
+
+/// Cosine-weighted solid angles (sky, ground), the regions from `geo` or, with `exact`, from the
+/// exact convex decomposition.
+fn solid_angles(p: DVec3, n: DVec3, opening: &Opening, exact: bool) -> (f64, f64) {
+    let vis = visible_regions(p, n, opening, exact);
     (vis.region_omega(&vis.sky), vis.region_omega(&vis.ground))
 }
 
@@ -594,8 +608,7 @@ fn subtract_occluders_exact(
 /// Cosine-weighted solid angles (sky, ground) from the exact convex decomposition (no `geo`);
 /// agrees with [`cosine_solid_angles`] up to `geo`'s snapping (~1e-8 of the opening's value).
 pub fn cosine_solid_angles_exact(p: DVec3, n: DVec3, opening: &Opening) -> (f64, f64) {
-    let vis = visible_regions(p, n, opening, true);
-    (vis.region_omega(&vis.sky), vis.region_omega(&vis.ground))
+    solid_angles(p, n, opening, true)
 }
 
 /// [`illuminance_uniform`] with the exact convex decomposition instead of `geo` (no snapping:
@@ -607,11 +620,11 @@ pub fn illuminance_uniform_exact(
     sky_luminance: f64,
     ground_luminance: f64,
 ) -> Parts {
-    let (s, g) = cosine_solid_angles_exact(p, n, opening);
-    Parts {
-        sky_lux: sky_luminance * s,
-        ground_lux: ground_luminance * g,
-    }
+    Parts::uniform(
+        cosine_solid_angles_exact(p, n, opening),
+        sky_luminance,
+        ground_luminance,
+    )
 }
 
 fn bbox2(p: &[[f64; 2]]) -> ([f64; 2], [f64; 2]) {
