@@ -1,11 +1,13 @@
 //! Numerical robustness of `skyband points`: daylight depends on the
 //! geometry, not on where it stands or on the unit it is drawn in. The
 //! example room (interreflection on) moved to UTM-like coordinates (10⁶ m),
-//! scaled down to a model and up to a hall, and given a glazing quad in the
-//! plane of a wall must give the same results to 1e-6 relative (the
-//! tolerance the issue asks for: results are printed to 16 digits, and the
-//! kernel's adaptive quadrature stops at 1e-5 of the illuminance scale, so
-//! any larger change is the geometry being read differently).
+//! scaled by powers of two down to a model and up to a hall, and given a
+//! glazing quad in the plane of a wall must give the same results to 1e-6
+//! relative (results are printed to 16 digits, and the kernel's adaptive
+//! quadrature stops at 1e-5 of the illuminance scale, so any larger change
+//! is the geometry being read differently). Scalings that round the
+//! coordinates are a different scene in the last bit and are held to a
+//! tenth of the kernel's tolerance (docs/reliability.md).
 
 use std::fs;
 use std::path::Path;
@@ -129,14 +131,6 @@ fn a_room_a_million_metres_from_the_origin_gives_the_same_results() {
     }
 }
 
-/// A hall 1024 times the room (4 km across) agrees to this: the kernel's
-/// absolute lengths (the 1e-6 m surface offset, the 1e-9 m coplanarity
-/// tolerance) are a smaller fraction of it, which moves the interreflection's
-/// adaptive decisions at the level of the kernel's refinement tolerance
-/// (`skyband::bands::REFINE_TOLERANCE`, 1e-5 of the illuminance scale).
-/// Measured: 3.0e-6.
-const HUGE_RELATIVE: f64 = 1e-5;
-
 #[test]
 fn a_model_and_a_hall_of_the_same_shape_give_the_same_daylight_factors() {
     let dir = tempfile::tempdir().unwrap();
@@ -147,17 +141,63 @@ fn a_model_and_a_hall_of_the_same_shape_give_the_same_daylight_factors() {
         |p| p,
     );
     // Powers of two, so that the scaled coordinates are exact: the same
-    // shape, not a rounded copy of it.
-    for (tag, k, tolerance) in [
-        ("model", 0.0078125, RELATIVE),
-        ("hall", 1024.0, HUGE_RELATIVE),
-    ] {
-        let keys = format!("scale = {k}");
-        let scene = room_scene(dir.path(), &format!("{tag}.toml"), &keys, "");
-        let scaled = run(dir.path(), &scene, tag, |p| [p[0] * k, p[1] * k, p[2] * k]);
-        // Illuminances do not depend on the size (only angles matter).
-        assert_same(&near, &scaled, tag, tolerance);
+    // shape, not a rounded copy of it. Illuminances do not depend on the
+    // size (only angles matter).
+    for (tag, k) in [("model", 0.0078125), ("hall", 1024.0)] {
+        let scaled = run_scaled(dir.path(), tag, k);
+        assert_same(&near, &scaled, tag, RELATIVE);
     }
+}
+
+/// The unobstructed horizontal illuminance of the test sky (CIE overcast,
+/// zenith 8000 cd/m²: 7π/9 × 8000 lux), the scale the kernel's refinement
+/// tolerance is a fraction of.
+const SKY_LUX: f64 = 7.0 * std::f64::consts::PI / 9.0 * 8000.0;
+/// A rounded copy agrees to this fraction of [`SKY_LUX`] (1e-4 percentage
+/// points of daylight factor): a tenth of the kernel's refinement tolerance
+/// (`skyband::bands::REFINE_TOLERANCE`, 1e-5 of the scale). A change of the
+/// geometry at the rounding level may flip a bisection decision of the
+/// adaptive quadrature, which moves a result by less than the tolerance;
+/// no smaller bound holds for an adaptive method.
+const ROUNDED_OF_SKY: f64 = 1e-6;
+
+#[test]
+fn a_rounded_copy_differs_by_far_less_than_the_kernels_tolerance() {
+    // Scale factors that are not powers of two round every coordinate: the
+    // room drawn in millimetres or in inches, a 400 km "room", and the room
+    // stretched by 1e-12 (one part in 10¹², a few units in the last place).
+    let dir = tempfile::tempdir().unwrap();
+    let near = run(
+        dir.path(),
+        &room_scene(dir.path(), "one.toml", "", ""),
+        "one",
+        |p| p,
+    );
+    for (tag, k) in [
+        ("millimetres", 1000.0),
+        ("inches", 0.0254),
+        ("huge", 1e5),
+        ("stretched", 1.0 + 1e-12),
+    ] {
+        let scaled = run_scaled(dir.path(), tag, k);
+        let mut worst: f64 = 0.0;
+        for (ra, rb) in near.iter().zip(&scaled) {
+            for (j, (&x, &y)) in ra.iter().zip(rb).enumerate() {
+                // Column 5 is the daylight factor, per cent of SKY_LUX.
+                let to_lux = if j == 5 { SKY_LUX / 100.0 } else { 1.0 };
+                worst = worst.max((x - y).abs() * to_lux / SKY_LUX);
+            }
+        }
+        eprintln!("{tag}: largest difference {worst:.2e} of the sky's illuminance");
+        assert!(worst <= ROUNDED_OF_SKY, "{tag}: {worst:.2e}");
+    }
+}
+
+/// The room scaled by `k` about the origin, at the points scaled alike.
+fn run_scaled(dir: &Path, tag: &str, k: f64) -> Vec<Vec<f64>> {
+    let keys = format!("scale = {k}");
+    let scene = room_scene(dir, &format!("{tag}.toml"), &keys, "");
+    run(dir, &scene, tag, |p| [p[0] * k, p[1] * k, p[2] * k])
 }
 
 /// Two walls of a corner, with a glazing quad at `offset_m` in front of
@@ -202,6 +242,53 @@ fn glazing_in_the_plane_of_an_opaque_wall_does_not_flicker() {
             |p| p,
         );
         assert_eq!(with_pane, wall, "pane at {offset} m");
+    }
+}
+
+/// The example room without interreflection, its window glazed by a pane
+/// at `y_m` spanning `margin_m` beyond the opening on every side.
+fn glazed_room(dir: &Path, tag: &str, y_m: f64, margin_m: f64) -> String {
+    let (x0, x1, z0, z1) = (
+        1.0 - margin_m,
+        3.0 + margin_m,
+        1.0 - margin_m,
+        2.0 + margin_m,
+    );
+    let pane = format!(
+        "[[polygon]]\nvertices = [[{x0}, {y_m}, {z0}], [{x1}, {y_m}, {z0}], [{x1}, {y_m}, {z1}], [{x0}, {y_m}, {z1}]]\nmaterial = \"pane\"\n"
+    );
+    let path = room_scene(dir, &format!("{tag}.toml"), "", &pane);
+    let text = fs::read_to_string(&path)
+        .unwrap()
+        .replace("interreflection = true", "interreflection = false");
+    fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn a_pane_set_off_its_opening_lets_light_through_the_gap_only() {
+    // A pane in the opening's plane filters every ray through the opening.
+    // One 1 cm outside that overlaps the opening by 1 m on every side still
+    // meets every such ray, once and at the same angle, so it must give the
+    // same results; one of the opening's own size leaves a 1 cm gap at its
+    // rim, through which rays at grazing angles pass unfiltered, so every
+    // point that sees the window gets more.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let flush = run(d, &glazed_room(d, "flush", 0.0, 0.0), "flush", |p| p);
+    let covering = run(
+        d,
+        &glazed_room(d, "covering", -0.01, 1.0),
+        "covering",
+        |p| p,
+    );
+    assert_same(&flush, &covering, "covering pane 1 cm out", RELATIVE);
+    let exact = run(d, &glazed_room(d, "gap", -0.01, 0.0), "gap", |p| p);
+    for (i, (f, g)) in flush.iter().zip(&exact).enumerate() {
+        // Column 0 is sky_lux; the point on the window wall sees no sky.
+        if f[0] > 0.0 {
+            assert!(g[0] > f[0], "point {i}: {} not above {}", g[0], f[0]);
+        }
     }
 }
 
