@@ -26,6 +26,8 @@ degrees clockwise from north; luminance in cd/m², illuminance in lux.
 * :mod:`skyband.annual`, :func:`read_epw`: EPW weather files and the annual
   metrics (DA, cDA, UDI, sDA, ASE, EN 17037) on numpy arrays;
 * :mod:`skyband.errors`: exceptions by kind;
+* :mod:`skyband.cluster` (``pip install skyband[dask]``): large point sets
+  and annual runs on a Dask cluster, the same bits as one local call;
 * :mod:`skyband.plot` (``pip install skyband[plot]``): sky fisheyes and
   daylight-factor maps.
 """

@@ -169,6 +169,9 @@ class Scene:
     @property
     def source(self) -> str: ...
     @property
+    def inputs(self) -> list[str]:
+        """Every file the scene was read from (scene file, meshes, points files)."""
+    @property
     def triangle_count(self) -> int: ...
     @property
     def triangles(self) -> npt.NDArray[np.float64]:

@@ -40,6 +40,11 @@ pub struct PyScene {
     /// The interreflection under the scene's daylight, solved on first use
     /// (when the settings ask for it).
     radiosity: OnceLock<Option<Arc<Radiosity>>>,
+    /// What the surfaces see for annual runs (the sky grid and, with
+    /// interreflection, the form factors), computed on first use and kept
+    /// for every later `Scene.annual` call (a cluster worker computes it
+    /// once for all its chunks of points).
+    surface_views: OnceLock<Arc<skyband::annual::SurfaceViews>>,
 }
 
 impl PyScene {
@@ -48,6 +53,7 @@ impl PyScene {
             loaded,
             from_dict,
             radiosity: OnceLock::new(),
+            surface_views: OnceLock::new(),
         }
     }
 
@@ -315,7 +321,15 @@ impl PyScene {
                 let run = || -> Result<_, String> {
                     let year = skyband_scene::annual::annual_daylight(&w, &site, &options)
                         .map_err(|e| e.to_string())?;
-                    let c = skyband::annual::Coefficients::compute(
+                    let surfaces = self.surface_views.get_or_init(|| {
+                        Arc::new(skyband::annual::SurfaceViews::compute(
+                            &loaded.scene,
+                            &loaded.settings,
+                            &|_, _| {},
+                        ))
+                    });
+                    let c = skyband::annual::Coefficients::for_sensors(
+                        surfaces,
                         &loaded.scene,
                         &pairs,
                         &loaded.settings,
@@ -546,6 +560,13 @@ impl PyScene {
     #[getter]
     fn source(&self) -> String {
         path_string(&self.loaded.source)
+    }
+
+    /// Every file the scene was read from: the scene file (none for a
+    /// dict), then the mesh and points files it names, as resolved paths.
+    #[getter]
+    fn inputs(&self) -> Vec<String> {
+        self.loaded.inputs.iter().map(|p| path_string(p)).collect()
     }
 
     /// Number of triangles in the scene (openings and degenerate ones removed).

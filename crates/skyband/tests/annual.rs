@@ -173,3 +173,35 @@ fn dark_hours_give_zero() {
     let (total, sun) = c.hour(&scene, &HourLight::default());
     assert!(total.iter().chain(&sun).all(|&x| x == 0.0));
 }
+
+/// Sensors computed in chunks against one [`SurfaceViews`] (as the workers
+/// of a cluster compute them) and joined are the same bits as all of them
+/// at once, for coefficients and hourly results, with interreflection.
+#[test]
+fn sensors_computed_in_chunks_are_the_same_bits_as_all_at_once() {
+    use skyband::annual::SurfaceViews;
+    let scene = scene();
+    let points = sensors();
+    let settings = Settings {
+        interreflection: true,
+        ..Settings::default()
+    };
+    let hours = hours();
+    let whole = Coefficients::compute(&scene, &points, &settings, &|_, _| {}).hourly(
+        &scene,
+        &hours,
+        &|_| {},
+    );
+    let surfaces = SurfaceViews::compute(&scene, &settings, &|_, _| {});
+    let (mut total, mut sun) = (Vec::new(), Vec::new());
+    for chunk in points.chunks(3) {
+        let part = Coefficients::for_sensors(&surfaces, &scene, chunk, &settings, &|_, _| {})
+            .hourly(&scene, &hours, &|_| {});
+        total.extend(part.total_lux);
+        sun.extend(part.direct_sun_lux);
+    }
+    let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    assert!(whole.total_lux.iter().any(|&x| x > 0.0));
+    assert_eq!(bits(&whole.total_lux), bits(&total));
+    assert_eq!(bits(&whole.direct_sun_lux), bits(&sun));
+}

@@ -69,30 +69,35 @@ impl Coefficients {
         settings: &Settings,
         progress: &(dyn Fn(usize, usize) + Sync),
     ) -> Coefficients {
-        let grid = SkyGrid::new();
+        let surfaces = SurfaceViews::compute(scene, settings, progress);
+        Self::for_sensors(&surfaces, scene, points, settings, progress)
+    }
+
+    /// The coefficients of `points` given the scene's [`SurfaceViews`]
+    /// (computed once for any number of sensor sets). Each sensor's
+    /// coefficients depend on that sensor alone, so sets computed apart and
+    /// joined are the same bits as one set.
+    pub fn for_sensors(
+        surfaces: &SurfaceViews,
+        scene: &Scene,
+        points: &[(DVec3, DVec3)],
+        settings: &Settings,
+        progress: &(dyn Fn(usize, usize) + Sync),
+    ) -> Coefficients {
         let reference = reference_daylight();
-        let transport = settings.interreflection.then(|| {
-            Transport::build(
-                scene,
-                &reference,
-                settings.patch_size_for(scene),
-                settings.bands.for_coefficients(),
-                progress,
-            )
-        });
-        let nodes = transport.as_ref().map(|t| NodeViews::new(t, &grid));
         let evaluator =
             Evaluator::new(scene, &reference).with_bands(settings.bands.for_coefficients());
         let done = std::sync::atomic::AtomicUsize::new(0);
         let per_point: Vec<(Vec<f32>, f64, Vec<f32>)> = points
             .par_iter()
             .map(|&(p, n)| {
-                let out = sensor(&evaluator, &grid, transport.as_ref(), nodes.as_ref(), p, n);
+                let out = sensor(&evaluator, surfaces, p, n);
                 let finished = 1 + done.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
                 progress(finished, points.len());
                 out
             })
             .collect();
+        let grid = surfaces.grid.clone();
         let mut sky = Vec::with_capacity(points.len() * grid.len());
         let mut ground = Vec::with_capacity(points.len());
         let mut weights = Vec::new();
@@ -101,12 +106,12 @@ impl Coefficients {
             ground.push(g);
             weights.extend(z);
         }
-        let reflected_sun = match (&transport, &nodes) {
-            (Some(t), Some(nv)) => ReflectedSun {
+        let reflected_sun = match &surfaces.interreflection {
+            Some((t, nv)) => ReflectedSun {
                 sides: nv.lit.iter().map(|&i| t.node_side(i)).collect(),
                 weights,
             },
-            _ => ReflectedSun::default(),
+            None => ReflectedSun::default(),
         };
         Coefficients {
             grid,
@@ -142,7 +147,47 @@ impl Coefficients {
     }
 }
 
+/// What the scene's surfaces see, independent of the sky and of the
+/// sensors: the sky grid and, with interreflection, the form factors
+/// between the element nodes and each lit node side's view of the sky and
+/// the ground. Computed once per scene and settings; [`Coefficients::for_sensors`]
+/// folds it into any set of sensors.
+#[derive(Debug)]
+pub struct SurfaceViews {
+    grid: SkyGrid,
+    interreflection: Option<(Transport, NodeViews)>,
+}
+
+impl SurfaceViews {
+    /// The surfaces of `scene` under `settings` (nothing to compute but the
+    /// grid without interreflection). `progress(finished, total)` counts
+    /// the form factors' kernel runs.
+    pub fn compute(
+        scene: &Scene,
+        settings: &Settings,
+        progress: &(dyn Fn(usize, usize) + Sync),
+    ) -> SurfaceViews {
+        let grid = SkyGrid::new();
+        let interreflection = settings.interreflection.then(|| {
+            let t = Transport::build(
+                scene,
+                &reference_daylight(),
+                settings.patch_size_for(scene),
+                settings.bands.for_coefficients(),
+                progress,
+            );
+            let nodes = NodeViews::new(&t, &grid);
+            (t, nodes)
+        });
+        SurfaceViews {
+            grid,
+            interreflection,
+        }
+    }
+}
+
 /// The node sides' views projected onto the grid, for the lit sides.
+#[derive(Debug)]
 struct NodeViews {
     /// Node sides that can receive daylight (not inside a closed shell).
     lit: Vec<usize>,
@@ -187,12 +232,11 @@ fn sparse_projection(view: &SkyView, grid: &SkyGrid) -> Vec<(u32, f64)> {
 /// weights (one per lit node side).
 fn sensor(
     evaluator: &Evaluator<'_>,
-    grid: &SkyGrid,
-    transport: Option<&Transport>,
-    nodes: Option<&NodeViews>,
+    surfaces: &SurfaceViews,
     p: DVec3,
     n: DVec3,
 ) -> (Vec<f32>, f64, Vec<f32>) {
+    let grid = &surfaces.grid;
     let mut samples: Vec<SurfaceSample> = Vec::new();
     let mut view = SkyView::default();
     evaluator.record(p, n, &mut samples, &mut view);
@@ -202,7 +246,7 @@ fn sensor(
     }
     let mut ground = view.ground_factor;
     let mut weights = Vec::new();
-    if let (Some(t), Some(nv)) = (transport, nodes) {
+    if let Some((t, nv)) = &surfaces.interreflection {
         let z = t.response(&t.gather(&samples));
         weights.reserve(nv.lit.len());
         for (&i, (coef, g)) in nv.lit.iter().zip(&nv.views) {

@@ -17,6 +17,6 @@ pub mod coefficients;
 pub mod hourly;
 pub mod sky_grid;
 
-pub use coefficients::Coefficients;
+pub use coefficients::{Coefficients, SurfaceViews};
 pub use hourly::{HourLight, HourlyResults};
 pub use sky_grid::SkyGrid;
