@@ -3,7 +3,8 @@
 # (make_weather.py: not a real climate, see there) and computes a year of
 # daylight on the room's work plane: out/annual/room.csv (DA, cDA, UDI,
 # ASE hours, sun hours, mean lux per point), out/annual/room.json (sDA300/50%,
-# ASE1000/250h, mean UDI, EN 17037 level) and out/annual/room.npy (hourly lux).
+# ASE1000/250h, mean UDI, EN 17037 level), out/annual/room.npy (hourly lux)
+# and the maps out/annual/room.work-plane.{da_300,ase_hours,udi_100_3000}.png.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 cargo build --release -p skyband-cli

@@ -10,6 +10,9 @@
 //! alone above 1000 lx), `sun_hours`, `mean_lux`. OUT.json beside it: sDA,
 //! ASE, mean UDI, EN 17037 daylight provision, the hours, the weather file
 //! and the site. OUT.npy: float32 (points, 8760), total illuminance in lux.
+//! On the scene's grids, top-view maps beside the CSV (unless `--no-maps`):
+//! `OUT.<grid>.da_300.png`, `OUT.<grid>.ase_hours.png` and
+//! `OUT.<grid>.udi_100_3000.png`.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -30,8 +33,12 @@ use skyband_scene::local_frame::to_local;
 use skyband_scene::{Limits, LoadedScene};
 use skyband_weather::Weather;
 
-use crate::output::{check_file, require_extension, Destination};
+use crate::output::{
+    check_file, require_extension, safe_name, sibling, write_png_rgb8, Destination,
+};
 use crate::{npy, points, progress};
+use skyband::analysis::map::grid_map;
+use skyband::analysis::palette::Palette;
 use skyband_image::write_atomic;
 
 /// Columns the command writes per point, after the point's own.
@@ -62,13 +69,47 @@ pub struct AnnualArgs {
     /// Hourly total illuminance, float32 (points, 8760), NumPy .npy.
     #[arg(long)]
     pub hourly: Option<PathBuf>,
+    /// Do not write the maps of the grids (OUT.<grid>.<metric>.png).
+    #[arg(long)]
+    pub no_maps: bool,
 }
+
+/// A map drawn per grid: the metric's column, its legend title and band
+/// edges.
+struct MapKind {
+    column: &'static str,
+    title: &'static str,
+    bands: &'static [f64],
+}
+
+/// The maps of a grid. DA300's 50 % edge is the sDA criterion (a point
+/// counts towards sDA300/50% at or above it), ASE's 250 h edge the ASE
+/// limit (a point counts towards ASE1000/250h above it), UDI in fifths.
+static MAPS: [MapKind; 3] = [
+    MapKind {
+        column: "da_300",
+        title: "DA300 (%)",
+        bands: &[10.0, 25.0, 50.0, 75.0, 90.0],
+    },
+    MapKind {
+        column: "ase_hours",
+        title: "ASE (H)",
+        bands: &[50.0, 100.0, 250.0, 500.0, 1000.0],
+    },
+    MapKind {
+        column: "udi_100_3000",
+        title: "UDI (%)",
+        bands: &[20.0, 40.0, 60.0, 80.0],
+    },
+];
 
 /// The points of a run: their labels (leading CSV columns) and geometry.
 struct Sensors {
     headers: Vec<String>,
     rows: Vec<Vec<String>>,
     points: Vec<(DVec3, DVec3)>,
+    /// Per grid (none for a points file): its name and its points' range.
+    grids: Vec<(String, std::ops::Range<usize>)>,
 }
 
 pub fn run(args: &AnnualArgs, limits: &Limits, quiet: bool) -> Result<()> {
@@ -92,9 +133,15 @@ pub fn run(args: &AnnualArgs, limits: &Limits, quiet: bool) -> Result<()> {
     let mut inputs = loaded.inputs.clone();
     inputs.extend([args.scene.clone(), args.weather.clone()]);
     inputs.extend(args.points.clone());
+    let maps = if args.no_maps {
+        Vec::new()
+    } else {
+        map_files(&dest, &sensors)?
+    };
     for out in [Some(&dest), Some(&json_path), args.hourly.as_ref()]
         .into_iter()
         .flatten()
+        .chain(maps.iter().map(|(p, _, _)| p))
     {
         check_file(out, &inputs)?;
     }
@@ -170,6 +217,22 @@ pub fn run(args: &AnnualArgs, limits: &Limits, quiet: bool) -> Result<()> {
     if let Some(h) = &args.hourly {
         write_atomic(h, &npy::f32_matrix(local.len(), nh, &hourly.total_lux))?;
     }
+    for (path, kind, range) in &maps {
+        let column = METRIC_COLUMNS.iter().position(|c| *c == kind.column);
+        let column = column.expect("a map of a written column");
+        let values: Vec<f64> = metrics.per_point[range.clone()]
+            .iter()
+            .map(|m| m[column])
+            .collect();
+        let palette = Palette::new(kind.bands.to_vec()).map_err(|e| anyhow!("{e}"))?;
+        let img = grid_map(
+            &sensors.points[range.clone()],
+            &values,
+            &palette,
+            kind.title,
+        );
+        write_png_rgb8(path, img.width, img.height, &img.pixels)?;
+    }
     if !quiet {
         eprintln!(
             "wrote {} and {} ({} points × {} hours, sDA300/50% {:.1} %, ASE1000/250h {:.1} %, {:.1} s)",
@@ -183,6 +246,28 @@ pub fn run(args: &AnnualArgs, limits: &Limits, quiet: bool) -> Result<()> {
         );
     }
     Ok(())
+}
+
+/// The maps of every grid beside `dest` (`OUT.<grid>.<column>.png`),
+/// refusing two grids whose names give one file.
+fn map_files(
+    dest: &Path,
+    sensors: &Sensors,
+) -> Result<Vec<(PathBuf, &'static MapKind, std::ops::Range<usize>)>> {
+    let mut out: Vec<(PathBuf, &'static MapKind, std::ops::Range<usize>)> = Vec::new();
+    for (name, range) in &sensors.grids {
+        for kind in &MAPS {
+            let path = sibling(dest, &format!(".{}.{}.png", safe_name(name), kind.column));
+            if out.iter().any(|(p, _, _)| p == &path) {
+                return Err(anyhow!(
+                    "two grids would both be drawn to {} (names are made file-safe with `_`); rename one, or give --no-maps",
+                    path.display()
+                ));
+            }
+            out.push((path, kind, range.clone()));
+        }
+    }
+    Ok(out)
 }
 
 /// The site: the scene's `[site]`, else the weather file's location.
@@ -208,6 +293,7 @@ fn sensors(loaded: &LoadedScene, points_file: Option<&Path>, limits: &Limits) ->
             headers: f.headers,
             rows: f.rows,
             points: f.points,
+            grids: Vec::new(),
         });
     }
     if loaded.grids.is_empty() {
@@ -222,8 +308,10 @@ fn sensors(loaded: &LoadedScene, points_file: Option<&Path>, limits: &Limits) ->
             .to_vec(),
         rows: Vec::new(),
         points: Vec::new(),
+        grids: Vec::new(),
     };
     for g in &loaded.grids {
+        let start = s.points.len();
         for (p, n) in g.points() {
             let mut row = vec![g.name.clone()];
             row.extend(
@@ -234,6 +322,7 @@ fn sensors(loaded: &LoadedScene, points_file: Option<&Path>, limits: &Limits) ->
             s.rows.push(row);
             s.points.push((p, n));
         }
+        s.grids.push((g.name.clone(), start..s.points.len()));
     }
     Ok(s)
 }

@@ -20,11 +20,11 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{anyhow, bail, Result};
 use serde_json::json;
-use skyband::analysis::map::grid_map;
+use skyband::analysis::map::{grid_map, DF_TITLE};
 use skyband::analysis::{GridSummary, Palette};
 use skyband_scene::local_frame::to_local;
 
-use crate::output::{check_file, write_png_rgb8, Destination};
+use crate::output::{check_file, safe_name, sibling, write_png_rgb8, Destination};
 use crate::points::{result_values, OUTPUT_COLUMNS};
 use crate::progress;
 
@@ -37,14 +37,6 @@ pub struct GridArgs<'a> {
     pub maps: bool,
     pub limits: &'a skyband_scene::Limits,
     pub quiet: bool,
-}
-
-fn sibling(output: &Path, suffix: &str) -> PathBuf {
-    let stem = output
-        .file_stem()
-        .map(|s| s.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "grid".into());
-    output.with_file_name(format!("{stem}{suffix}"))
 }
 
 pub fn run(a: GridArgs) -> Result<()> {
@@ -130,7 +122,7 @@ pub fn run(a: GridArgs) -> Result<()> {
             },
         }));
         if let Some(path) = files.maps.get(maps.len()) {
-            maps.push((path.clone(), grid_map(&points, &df, &palette)));
+            maps.push((path.clone(), grid_map(&points, &df, &palette, DF_TITLE)));
         }
     }
     bar.finish_and_clear();
@@ -212,17 +204,4 @@ fn side_files(
         }
     }
     Ok(files)
-}
-
-/// A grid name made safe for a file name.
-fn safe_name(name: &str) -> String {
-    name.chars()
-        .map(|c| {
-            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
-                c
-            } else {
-                '_'
-            }
-        })
-        .collect()
 }

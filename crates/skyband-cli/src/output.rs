@@ -103,3 +103,26 @@ pub fn require_extension(path: &Path, allowed: &[&str], expected: &str) -> Resul
         _ => bail!("{}: expected {expected}", path.display()),
     }
 }
+
+/// The file beside `output` named by its stem and `suffix` (`out.csv`,
+/// `.json` → `out.json`).
+pub fn sibling(output: &Path, suffix: &str) -> PathBuf {
+    let stem = output
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "grid".into());
+    output.with_file_name(format!("{stem}{suffix}"))
+}
+
+/// A grid name made safe for a file name.
+pub fn safe_name(name: &str) -> String {
+    name.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}

@@ -244,3 +244,84 @@ fn annual_occupied_hours_come_from_the_scene() {
         "{err}"
     );
 }
+
+/// On the scene's grids, `skyband annual` draws a map per metric beside the
+/// CSV, each cell in the colour of its value's band; `--no-maps` and a
+/// points file draw none.
+#[test]
+fn annual_maps_of_a_grid_show_each_points_band() {
+    use skyband::analysis::palette::Palette;
+    let dir = tempfile::tempdir().unwrap();
+    let (scene, points, epw) = setup(dir.path());
+    let text = fs::read_to_string(&scene).unwrap();
+    let gridded = dir.path().join("gridded.toml");
+    fs::write(
+        &gridded,
+        format!(
+            "{text}[[grid]]\nname = \"desk\"\norigin = [0.0, 0.0]\nsize = [4.0, 4.0]\n\
+             height = 0.76\nspacing = 1.0\nmargin = 0.5\n"
+        ),
+    )
+    .unwrap();
+    let out = dir.path().join("g.csv");
+    let o = skyband(&[
+        "annual",
+        &gridded.display().to_string(),
+        "--weather",
+        &epw,
+        "-o",
+        &out.display().to_string(),
+        "--quiet",
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let csv = fs::read_to_string(&out).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    // The legend's band edges of each map (the command's presentation).
+    for (column, bands) in [
+        ("da_300", vec![10.0, 25.0, 50.0, 75.0, 90.0]),
+        ("ase_hours", vec![50.0, 100.0, 250.0, 500.0, 1000.0]),
+        ("udi_100_3000", vec![20.0, 40.0, 60.0, 80.0]),
+    ] {
+        let c = header.iter().position(|h| *h == column).unwrap();
+        let values: Vec<f64> = csv
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').nth(c).unwrap().parse().unwrap())
+            .collect();
+        assert_eq!(
+            values.len(),
+            9,
+            "3 × 3 cells of 1 m in the 3 m within the margins"
+        );
+        let img = image::open(dir.path().join(format!("g.desk.{column}.png")))
+            .unwrap()
+            .to_rgb8();
+        let palette = Palette::new(bands).unwrap();
+        let count = |rgb: [u8; 3]| img.pixels().filter(|p| p.0 == rgb).count();
+        for v in &values {
+            // A cell is 160 px square (3 × 3 points over 480 px), far more
+            // than its legend swatch (24 × 18 px).
+            let colour = palette.colour(palette.band(*v));
+            assert!(
+                count(colour) > 10_000,
+                "{column} = {v}: colour {colour:?} missing"
+            );
+        }
+    }
+    let quiet = dir.path().join("n.csv");
+    for extra in [vec!["--no-maps"], vec!["--points", points.as_str()]] {
+        let mut args = vec![
+            "annual",
+            gridded.to_str().unwrap(),
+            "--weather",
+            &epw,
+            "-o",
+            quiet.to_str().unwrap(),
+            "--quiet",
+        ];
+        args.extend(extra);
+        let o = skyband(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        assert!(!dir.path().join("n.desk.da_300.png").exists());
+    }
+}

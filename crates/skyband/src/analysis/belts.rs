@@ -12,7 +12,7 @@
 //! belt_thresholds = [0.5, 1.0, 2.0, 3.0, 5.0, 10.0]   # percent (the default)
 //! ```
 
-use super::map::{draw_legend, legend_height, legend_width, RgbImage};
+use super::map::{draw_legend, legend_height, legend_width, RgbImage, DF_TITLE};
 use super::palette::Palette;
 
 /// Weight of the band colour in a belt pixel (the rest is the shaded
@@ -48,7 +48,7 @@ pub fn draw_belts(
         v.is_finite().then(|| palette.band(v as f64))
     };
     let bands: Vec<Option<usize>> = (0..w * h).map(band).collect();
-    let legend_w = legend_width(palette);
+    let legend_w = legend_width(palette, DF_TITLE);
     let legend_h = legend_height(palette);
     let out_w = width + legend_w + 2 * PANEL_MARGIN_PX;
     let out_h = height.max(legend_h + 2 * PANEL_MARGIN_PX);
@@ -83,6 +83,7 @@ pub fn draw_belts(
         PANEL_MARGIN_PX,
         palette,
         PANEL_BACKGROUND,
+        DF_TITLE,
     );
     out
 }

@@ -86,6 +86,7 @@ fn glyph(c: char) -> [u8; 7] {
         'R' => [0x1E, 0x11, 0x11, 0x1E, 0x14, 0x12, 0x11],
         'S' => [0x0F, 0x10, 0x10, 0x0E, 0x01, 0x01, 0x1E],
         'T' => [0x1F, 0x04, 0x04, 0x04, 0x04, 0x04, 0x04],
+        'U' => [0x11, 0x11, 0x11, 0x11, 0x11, 0x11, 0x0E],
         'Y' => [0x11, 0x11, 0x11, 0x0A, 0x04, 0x04, 0x04],
         _ => [0; 7],
     }
@@ -113,12 +114,13 @@ pub fn draw_text(img: &mut RgbImage, x: u32, y: u32, text: &str, c: [u8; 3]) {
 }
 
 /// Width in pixels of the legend drawn by [`draw_legend`].
-pub fn legend_width(palette: &Palette) -> u32 {
+pub fn legend_width(palette: &Palette, title: &str) -> u32 {
     let longest = (0..palette.band_count())
         .map(|k| palette.label(k).len())
         .max()
         .unwrap_or(1)
-        .max(7) as u32;
+        .max(7)
+        .max(title.chars().count().saturating_sub(3)) as u32;
     20 + 24 + 8 + longest * (GLYPH_W + 1) * TEXT_SCALE
 }
 
@@ -130,24 +132,29 @@ pub fn legend_height(palette: &Palette) -> u32 {
     LEGEND_LINE_PX * (palette.band_count() as u32 + 1) + 10
 }
 
-/// Draws the legend (title "DF (%)", a swatch and a label per band, highest
-/// on top) with its top-left corner at (x, y); returns its height.
+/// Legend title of daylight-factor pictures.
+pub const DF_TITLE: &str = "DF (%)";
+
+/// Draws the legend (`title`, e.g. [`DF_TITLE`], then a swatch and a label
+/// per band, highest on top) with its top-left corner at (x, y); returns
+/// its height.
 pub fn draw_legend(
     img: &mut RgbImage,
     x: u32,
     y: u32,
     palette: &Palette,
     background: [u8; 3],
+    title: &str,
 ) -> u32 {
     let line = LEGEND_LINE_PX;
     let height = legend_height(palette);
-    img.fill_rect(x, y, legend_width(palette), height, background);
+    img.fill_rect(x, y, legend_width(palette, title), height, background);
     let ink = if background.iter().map(|&c| c as u32).sum::<u32>() > 3 * 128 {
         [0, 0, 0]
     } else {
         [255, 255, 255]
     };
-    draw_text(img, x + 10, y + 8, "DF (%)", ink);
+    draw_text(img, x + 10, y + 8, title, ink);
     for (row, k) in (0..palette.band_count()).rev().enumerate() {
         let ty = y + 8 + line * (row as u32 + 1);
         img.fill_rect(
@@ -164,12 +171,20 @@ pub fn draw_legend(
 
 /// Background of the grid map.
 const MAP_BACKGROUND: [u8; 3] = [255, 255, 255];
+/// Cells of points without a value (NaN: no valid hour of a year).
+const NO_VALUE: [u8; 3] = [200, 200, 200];
 /// Pixels along the map's longer side (before the legend).
 const MAP_SIZE_PX: f64 = 480.0;
 
 /// A top view (x to the right, y up) of grid points coloured by the band of
-/// their value, each point a square cell, with the legend to the right.
-pub fn grid_map(points: &[(DVec3, DVec3)], values: &[f64], palette: &Palette) -> RgbImage {
+/// their value (grey for NaN), each point a square cell, with the legend
+/// (headed `title`) to the right.
+pub fn grid_map(
+    points: &[(DVec3, DVec3)],
+    values: &[f64],
+    palette: &Palette,
+    title: &str,
+) -> RgbImage {
     let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
     for (p, _) in points {
         lo = lo.min(*p);
@@ -187,7 +202,7 @@ pub fn grid_map(points: &[(DVec3, DVec3)], values: &[f64], palette: &Palette) ->
         (w_m * scale).ceil() as u32 + 20,
         (h_m * scale).ceil() as u32 + 20,
     );
-    let legend = legend_width(palette);
+    let legend = legend_width(palette, title);
     let legend_h = legend_height(palette);
     let mut img = RgbImage::new(w + legend + 10, h.max(legend_h + 20), MAP_BACKGROUND);
     let cell_px = (cell_m * scale).ceil().max(1.0) as u32;
@@ -195,9 +210,14 @@ pub fn grid_map(points: &[(DVec3, DVec3)], values: &[f64], palette: &Palette) ->
         let x = ((p.x - lo.x) * scale + 10.0).round() as u32;
         // y grows up in the world, down in the image.
         let y = ((hi.y - p.y) * scale + 10.0).round() as u32;
-        img.fill_rect(x, y, cell_px, cell_px, palette.colour(palette.band(v)));
+        let c = if v.is_nan() {
+            NO_VALUE
+        } else {
+            palette.colour(palette.band(v))
+        };
+        img.fill_rect(x, y, cell_px, cell_px, c);
     }
-    draw_legend(&mut img, w + 5, 10, palette, MAP_BACKGROUND);
+    draw_legend(&mut img, w + 5, 10, palette, MAP_BACKGROUND, title);
     img
 }
 
@@ -212,7 +232,7 @@ mod tests {
             .collect();
         let values: Vec<f64> = (0..16).map(|k| k as f64).collect();
         let p = Palette::default();
-        let img = grid_map(&pts, &values, &p);
+        let img = grid_map(&pts, &values, &p, DF_TITLE);
         // The point (0, 0) (value 0) is at the bottom-left of the map.
         let at = |x: u32, y: u32| {
             let i = ((y * img.width + x) * 3) as usize;
