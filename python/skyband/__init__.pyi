@@ -137,6 +137,23 @@ class Scene:
         """A year of daylight from an EPW file, as `skyband annual`:
         `total_lux` and `direct_sun_lux` float32 (N, 8760) (NaN where the
         weather file has no value), `diffuse_horizontal_lux` (8760,), `site`."""
+    def glare(
+        self,
+        view: Optional[str] = None,
+        *,
+        position: Optional[_Vectors] = None,
+        direction: Optional[_Vectors] = None,
+        up: Optional[_Vectors] = None,
+        size: int = 800,
+        threads: Optional[int] = None,
+        output: Optional[_Path] = None,
+    ) -> dict[str, Any]:
+        """The glare of a [[view]] (by name) or of position/direction: `dgp`,
+        `class`, `ev_lux`, `sources` and the fisheye `image` (cd/m²), as
+        `skyband glare` computes them; `output` also writes the fisheye."""
+    @property
+    def view_names(self) -> list[str]:
+        """Names of the scene's [[view]] tables, in file order."""
     @property
     def grid_names(self) -> list[str]:
         """Names of the scene's [[grid]] tables, in file order."""

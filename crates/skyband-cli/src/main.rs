@@ -18,6 +18,7 @@
 //! (`docs/reliability.md`).
 
 mod annual;
+mod glare;
 mod grid;
 mod npy;
 mod output;
@@ -106,6 +107,10 @@ enum Command {
     /// Climate-based annual daylight (sDA, ASE, UDI, EN 17037) from an EPW
     /// weather file, at points or on the scene's grids.
     Annual(annual::AnnualArgs),
+    /// Daylight glare probability (DGP) and vertical eye illuminance of
+    /// views (the scene's [[view]]s or --position/--direction), each from a
+    /// 180° fisheye rendered from the eye.
+    Glare(glare::GlareArgs),
 }
 
 /// Loads a scene within `limits`, about a local origin when it lies far
@@ -177,6 +182,7 @@ fn main() -> ExitCode {
         Command::Sky(args) => sky_cmd::run(args, &limits, cli.quiet),
         Command::Sun(args) => sun_cmd::run(args, cli.quiet),
         Command::Annual(args) => annual::run(args, &limits, cli.quiet),
+        Command::Glare(args) => glare::run(args, &limits, cli.quiet),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -51,7 +51,7 @@ fn size(v: Option<i64>) -> Option<u32> {
 
 /// Refuses an image of more pixels than the limit in force
 /// (`SKYBAND_MAX_PIXELS`, as `skyband render` does), before any work.
-fn check_pixels(py: Python<'_>, width: u32, height: u32) -> PyResult<()> {
+pub(crate) fn check_pixels(py: Python<'_>, width: u32, height: u32) -> PyResult<()> {
     let limits = Limits::from_env().map_err(|e| {
         input_error(
             py,
@@ -109,14 +109,14 @@ fn view_error(py: Python<'_>, e: ViewError) -> PyErr {
 }
 
 /// The command line of the headers of files written from Python.
-fn made_by(what: &str, loaded: Option<&LoadedScene>) -> String {
+pub(crate) fn made_by(what: &str, loaded: Option<&LoadedScene>) -> String {
     match loaded {
         Some(l) => format!("python: skyband {what}, scene {}", path_string(&l.source)),
         None => format!("python: skyband {what}"),
     }
 }
 
-fn to_array<'py>(py: Python<'py>, image: &Image) -> PyResult<Bound<'py, PyArray3<f32>>> {
+pub(crate) fn to_array<'py>(py: Python<'py>, image: &Image) -> PyResult<Bound<'py, PyArray3<f32>>> {
     let flat: Vec<f32> = image.pixels.iter().flatten().copied().collect();
     let a = Array3::from_shape_vec((image.height as usize, image.width as usize, 3), flat)
         .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?;
@@ -124,7 +124,7 @@ fn to_array<'py>(py: Python<'py>, image: &Image) -> PyResult<Bound<'py, PyArray3
 }
 
 /// The file headers' provenance of an image of `loaded`.
-fn provenance(
+pub(crate) fn provenance(
     loaded: &LoadedScene,
     made_by: String,
     camera: Option<&render::Camera>,

@@ -26,6 +26,7 @@ pub mod annual;
 pub mod arrays;
 pub mod dict;
 pub mod errors;
+pub mod glare;
 pub mod image;
 pub mod scene;
 pub mod sky;

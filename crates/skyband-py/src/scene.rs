@@ -374,6 +374,49 @@ impl PyScene {
         Ok(d)
     }
 
+    /// The glare of a view: `view` names a `[[view]]` of the scene, or
+    /// `position` and `direction` (and `up`, default +Z) give one. The view
+    /// is rendered as a `size` × `size` 180° fisheye (as `skyband glare`,
+    /// the same numbers) and evaluated: a dict with `dgp` (daylight glare
+    /// probability), `class` ("imperceptible" … "intolerable"), `ev_lux`
+    /// (vertical eye illuminance), `sources` (luminance, solid_angle,
+    /// direction, position_index of each) and `image` ((size, size, 3)
+    /// float32, cd/m²). With `output` (.hdr, .exr, .png) the fisheye is
+    /// also written (an .hdr for evalglare). The GIL is released.
+    #[pyo3(signature = (view = None, *, position = None, direction = None, up = None, size = 800, threads = None, output = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn glare<'py>(
+        &self,
+        py: Python<'py>,
+        view: Option<String>,
+        position: Option<[f64; 3]>,
+        direction: Option<[f64; 3]>,
+        up: Option<[f64; 3]>,
+        size: i64,
+        threads: Option<usize>,
+        output: Option<PathBuf>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        crate::glare::glare(
+            py,
+            self,
+            crate::glare::GlareArgs {
+                view,
+                position,
+                direction,
+                up,
+                size,
+                threads,
+                output,
+            },
+        )
+    }
+
+    /// The names of the scene's `[[view]]` tables, in file order.
+    #[getter]
+    fn view_names(&self) -> Vec<String> {
+        self.loaded.views.iter().map(|v| v.name.clone()).collect()
+    }
+
     /// The names of the scene's `[[grid]]` tables, in file order.
     #[getter]
     fn grid_names(&self) -> Vec<String> {

@@ -123,6 +123,9 @@ pub struct LoadedScene {
     /// The `[[grid]]` tables, in file order, then the sensor grids of the
     /// `[[mesh]]` files (HBJSON), in mesh order.
     pub grids: Vec<skyband::analysis::Grid>,
+    /// The `[[view]]` tables (eye positions for `skyband glare`), in file
+    /// order, in the file's coordinates.
+    pub views: Vec<ViewSpec>,
     /// Things worth telling the user that do not stop the calculation, each
     /// starting with `FILE:LINE: KEY:` where there is one.
     pub warnings: Vec<String>,
@@ -142,6 +145,15 @@ pub struct LoadedScene {
     /// One line about the sky, e.g. `cie-overcast sky, zenith luminance 8000
     /// cd/m² (given), unobstructed horizontal illuminance 19548 lux`.
     pub sky_description: String,
+}
+
+/// An eye position and line of sight, from a `[[view]]` table.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ViewSpec {
+    pub name: String,
+    /// The view's position and directions (unit vectors, `up` not
+    /// parallel to `direction`).
+    pub view: skyband::analysis::glare::GlareView,
 }
 
 /// A camera, from the `[camera]` table. Units: metres and degrees; world

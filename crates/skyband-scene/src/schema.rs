@@ -33,6 +33,18 @@ pub(crate) struct SceneFile {
     #[serde(default)]
     pub grid: Vec<Spanned<GridTable>>,
     pub annual: Option<Spanned<AnnualTable>>,
+    #[serde(default)]
+    pub view: Vec<Spanned<ViewTable>>,
+}
+
+/// `[[view]]`: an eye position and line of sight for `skyband glare`.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct ViewTable {
+    pub name: Spanned<String>,
+    pub position: Spanned<Vec3>,
+    pub direction: Spanned<Vec3>,
+    pub up: Option<Spanned<Vec3>>,
 }
 
 /// `[annual]`: settings of `skyband annual`.

@@ -23,6 +23,7 @@ mod sizes;
 mod sky;
 mod sun;
 mod values;
+mod views;
 
 use std::path::Path;
 

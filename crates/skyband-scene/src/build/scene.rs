@@ -121,6 +121,7 @@ impl Ctx<'_> {
             .unwrap_or_default();
         let mut grids = self.grids(&f.grid)?;
         let annual = self.annual_table(f.annual.as_ref())?;
+        let views = self.views(&f.view)?;
 
         let daylight = Daylight::new(sky, sun.and_then(|(_, sun)| sun));
         let mut builder = Scene::builder();
@@ -153,6 +154,7 @@ impl Ctx<'_> {
             render,
             grids,
             annual,
+            views,
             warnings: std::mem::take(&mut self.warnings),
             inputs: self.guard.take_inputs(),
             origin_m,

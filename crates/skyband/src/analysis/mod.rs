@@ -13,6 +13,7 @@
 
 pub mod annual;
 pub mod belts;
+pub mod glare;
 pub mod grid;
 pub mod map;
 pub mod palette;

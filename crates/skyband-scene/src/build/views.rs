@@ -1,0 +1,71 @@
+//! `[[view]]`: eye positions and lines of sight for `skyband glare`.
+//!
+//! ```toml
+//! [[view]]
+//! name = "desk"
+//! position = [2.0, 1.5, 1.2]     # the eye, metres
+//! direction = [0.0, -1.0, 0.0]   # the line of sight
+//! up = [0.0, 0.0, 1.0]           # optional (default +Z)
+//! ```
+
+use glam::DVec3;
+use toml::Spanned;
+
+use super::{Ctx, Result};
+use crate::schema::ViewTable;
+use crate::ViewSpec;
+use skyband::analysis::glare::GlareView;
+use skyband::geometry::unit_direction;
+
+/// `up` within this sine of the line of sight is parallel to it.
+const PARALLEL_SINE: f64 = 1e-9;
+
+impl Ctx<'_> {
+    pub(super) fn views(&self, tables: &[Spanned<ViewTable>]) -> Result<Vec<ViewSpec>> {
+        let mut out: Vec<ViewSpec> = Vec::with_capacity(tables.len());
+        for (i, table) in tables.iter().enumerate() {
+            let t = table.get_ref();
+            let key = |k: &str| format!("view[{i}].{k}");
+            let name = t.name.get_ref().clone();
+            if name.is_empty() || out.iter().any(|v| v.name == name) {
+                return Err(self.invalid(
+                    &t.name.span(),
+                    &key("name"),
+                    format!("view names must be non-empty and unique: {name:?}"),
+                ));
+            }
+            let position = self.point(&t.position, &key("position"))?;
+            let direction = self.point(&t.direction, &key("direction"))?;
+            let direction = unit_direction(direction).ok_or_else(|| {
+                self.invalid(
+                    &t.direction.span(),
+                    &key("direction"),
+                    "the line of sight is zero",
+                )
+            })?;
+            let up = match &t.up {
+                Some(u) => self.point(u, &key("up"))?,
+                None => DVec3::Z,
+            };
+            let up = unit_direction(up)
+                .filter(|u| u.cross(direction).length() > PARALLEL_SINE)
+                .ok_or_else(|| {
+                    let span = t.up.as_ref().map_or(table.span(), |u| u.span());
+                    self.invalid(
+                        &span,
+                        &key("up"),
+                        "up is zero or parallel to the line of sight (give `up` for a view straight up or down)",
+                    )
+                })?;
+            out.push(ViewSpec {
+                name,
+                view: GlareView {
+                    position,
+                    direction,
+                    up,
+                },
+            });
+        }
+        Ok(out)
+    }
+}
