@@ -77,12 +77,18 @@ fn glare_of_the_scenes_views_with_images_and_sources() {
     // angular view evalglare needs in its header.
     let hdr = fs::read(dir.path().join("to_window.hdr")).unwrap();
     let head = String::from_utf8_lossy(&hdr[..hdr.len().min(600)]).into_owned();
-    assert!(head.contains("-vta") && head.contains("-vh 180 -vv 180"), "{head}");
+    assert!(
+        head.contains("-vta") && head.contains("-vh 180 -vv 180"),
+        "{head}"
+    );
     assert!(dir.path().join("away.hdr").exists());
     let sources = fs::read_to_string(&src).unwrap();
     let n: usize = rows[0][10].parse().unwrap();
     assert_eq!(
-        sources.lines().filter(|l| l.starts_with("to window,")).count(),
+        sources
+            .lines()
+            .filter(|l| l.starts_with("to window,"))
+            .count(),
         n
     );
 }
@@ -104,7 +110,11 @@ fn a_view_from_the_command_line_and_to_standard_output() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(text.starts_with("view,x,y,z"), "{text}");
-    assert!(text.lines().nth(1).unwrap().starts_with("view,2,-1,1.2,0,1,0,"));
+    assert!(text
+        .lines()
+        .nth(1)
+        .unwrap()
+        .starts_with("view,2,-1,1.2,0,1,0,"));
 }
 
 #[test]
@@ -116,18 +126,45 @@ fn bad_glare_requests_are_refused_and_write_nothing() {
     let o_arg = out.to_str().unwrap();
     let cases: Vec<(Vec<&str>, &str)> = vec![
         (vec!["glare", &plain, "-o", o_arg], "no [[view]] tables"),
-        (vec!["glare", &views, "--view", "desk", "-o", o_arg], "no such [[view]]"),
-        (vec!["glare", &plain, "--position", "1,1,1", "-o", o_arg], "go together"),
         (
-            vec!["glare", &plain, "--position", "1,1", "--direction", "0,1,0", "-o", o_arg],
+            vec!["glare", &views, "--view", "desk", "-o", o_arg],
+            "no such [[view]]",
+        ),
+        (
+            vec!["glare", &plain, "--position", "1,1,1", "-o", o_arg],
+            "go together",
+        ),
+        (
+            vec![
+                "glare",
+                &plain,
+                "--position",
+                "1,1",
+                "--direction",
+                "0,1,0",
+                "-o",
+                o_arg,
+            ],
             "three numbers",
         ),
         (
-            vec!["glare", &plain, "--position", "1,1,1", "--direction", "0,0,0", "-o", o_arg],
+            vec![
+                "glare",
+                &plain,
+                "--position",
+                "1,1,1",
+                "--direction",
+                "0,0,0",
+                "-o",
+                o_arg,
+            ],
             "non-zero",
         ),
         (vec!["glare", &views, "-o", &views], "CSV file name"),
-        (vec!["glare", &views, "--images", "/nonexistent/dir", "-o", o_arg], "not a folder"),
+        (
+            vec!["glare", &views, "--images", "/nonexistent/dir", "-o", o_arg],
+            "not a folder",
+        ),
     ];
     for (args, needle) in cases {
         let o = skyband(&args);
@@ -151,5 +188,8 @@ fn bad_glare_requests_are_refused_and_write_nothing() {
     fs::write(&bad_path, &bad).unwrap();
     let o = skyband(&["glare", bad_path.to_str().unwrap(), "-o", o_arg]);
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("bad.toml:") && err.contains("view[2].up"), "{err}");
+    assert!(
+        err.contains("bad.toml:") && err.contains("view[2].up"),
+        "{err}"
+    );
 }

@@ -17,7 +17,10 @@
 //!    indices only, `usemtl NAME`, and nothing else (no texture coordinates,
 //!    normals, vertex colours, lines, points or groups, which skyband does not
 //!    use and which could otherwise fail the load).
-//! 2. [`tobj`] loads the canonical copy (triangulating polygons as fans). A
+//! 2. [`tobj`] loads the canonical copy, and each polygon of more than three
+//!    vertices is cut into triangles by ear clipping
+//!    ([`super::triangulate`]: a convex face gives its fan, a concave one
+//!    triangles that stay inside it). A
 //!    synthetic `mtllib` line at its top makes tobj's material loader return one
 //!    empty material per `usemtl` name seen, so every face's material id maps
 //!    back to its `usemtl` name, whether or not the original file had an
@@ -30,6 +33,7 @@ use std::path::Path;
 
 use glam::DVec3;
 
+use super::triangulate::triangulate;
 use super::{mtl, ImportProblem, Imported, Place};
 
 /// What a checked OBJ file holds.
@@ -100,7 +104,7 @@ pub(crate) fn read_obj(text: &str) -> Result<ObjData, ObjProblem> {
         .map(|(i, name)| (name.clone(), i))
         .collect();
     let options = tobj::LoadOptions {
-        triangulate: true,
+        triangulate: false,
         ignore_points: true,
         ignore_lines: true,
         ..Default::default()
@@ -119,6 +123,7 @@ pub(crate) fn read_obj(text: &str) -> Result<ObjData, ObjProblem> {
         })?;
     let loaded_materials = loaded_materials.unwrap_or_default();
 
+    let mut face = 0;
     for model in models {
         let mesh = &model.mesh;
         if mesh.indices.is_empty() {
@@ -147,8 +152,29 @@ pub(crate) fn read_obj(text: &str) -> Result<ObjData, ObjProblem> {
             }
         };
         let mut triangles = Vec::with_capacity(mesh.indices.len() / 3);
-        for t in mesh.indices.chunks_exact(3) {
-            triangles.push([vertex(t[0])?, vertex(t[1])?, vertex(t[2])?]);
+        // tobj lists no arities when every face is a triangle.
+        let arities: Vec<u32> = if mesh.face_arities.is_empty() {
+            vec![3; mesh.indices.len() / 3]
+        } else {
+            mesh.face_arities.clone()
+        };
+        let mut start = 0;
+        for n in arities {
+            let corners = mesh.indices[start..start + n as usize]
+                .iter()
+                .map(|&i| vertex(i))
+                .collect::<Result<Vec<DVec3>, _>>()?;
+            start += n as usize;
+            let line = scan.face_lines.get(face).copied();
+            face += 1;
+            let cut = triangulate(&corners).map_err(|message| ObjProblem {
+                line,
+                message: format!("face of {n} vertices: {message}"),
+            })?;
+            triangles.extend(
+                cut.into_iter()
+                    .map(|[a, b, c]| [corners[a], corners[b], corners[c]]),
+            );
         }
         match data.groups.last_mut() {
             Some((last, tris)) if *last == name => tris.extend(triangles),
@@ -211,6 +237,8 @@ struct Scan {
     used_materials: Vec<(String, usize)>,
     first_face_without_material: Option<usize>,
     face_count: usize,
+    /// The line of every face of three or more vertices, in file order.
+    face_lines: Vec<usize>,
     skipped_elements: usize,
     mtllibs: Vec<(usize, String)>,
 }
@@ -444,6 +472,7 @@ impl Scanner {
             used_materials,
             first_face_without_material: self.first_face_without_material,
             face_count: self.face_count,
+            face_lines: self.face_max_index.iter().map(|&(line, _)| line).collect(),
             skipped_elements: self.skipped_elements,
             mtllibs: self.mtllibs,
         })
@@ -493,6 +522,26 @@ mod tests {
                 DVec3::new(0.0, 2.0, 0.0)
             ]
         );
+    }
+
+    #[test]
+    fn concave_faces_are_cut_inside_themselves() {
+        // An L of area 3 (a 2 × 2 square without its top-right quarter),
+        // listed from the reflex corner so that its fan would cover the
+        // missing quarter and count area twice.
+        let obj = "v 1 1 0\nv 1 2 0\nv 0 2 0\nv 0 0 0\nv 2 0 0\nv 2 1 0\nf 1 2 3 4 5 6\n";
+        let data = read_obj(obj).unwrap();
+        let tris = &data.groups[0].1;
+        assert_eq!(tris.len(), 4);
+        let area: f64 = tris
+            .iter()
+            .map(|[a, b, c]| 0.5 * (*b - *a).cross(*c - *a).length())
+            .sum();
+        assert!((area - 3.0).abs() < 1e-12, "area {area}");
+        for [a, b, c] in tris {
+            let m = (*a + *b + *c) / 3.0;
+            assert!(!(m.x > 1.0 && m.y > 1.0), "a triangle outside the L: {m}");
+        }
     }
 
     #[test]
