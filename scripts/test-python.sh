@@ -35,10 +35,17 @@ if ! pip install --quiet -r python/requirements-plot.txt; then
 fi
 
 echo "== the command line (for the bit-for-bit comparison)"
-cargo build --release -p skyband-cli
-target_dir=$(cargo metadata --format-version 1 --no-deps \
-    | "$py" -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')
-export SKYBAND_CLI="$target_dir/release/skyband" SKYBAND_REQUIRE_CLI=1
+# SKYBAND_CLI: an up-to-date release binary the caller built (scripts/test.sh
+# passes the one `cargo test --release` built); otherwise build it here.
+if [ -n "${SKYBAND_CLI:-}" ] && [ -x "$SKYBAND_CLI" ]; then
+    echo "using $SKYBAND_CLI"
+else
+    cargo build --release -p skyband-cli
+    target_dir=$(cargo metadata --format-version 1 --no-deps \
+        | "$py" -c 'import json, sys; print(json.load(sys.stdin)["target_directory"])')
+    SKYBAND_CLI="$target_dir/release/skyband"
+fi
+export SKYBAND_CLI SKYBAND_REQUIRE_CLI=1
 
 echo "== the wheel"
 wheels="$venv/wheels"
