@@ -20,6 +20,11 @@ use crate::radiosity::transport::Transport;
 use crate::sky::{Normalisation, Sky, SkyModel};
 use crate::{Daylight, Evaluator, Scene, Settings};
 
+/// Sensors whose interreflection responses share one pass over the form
+/// factors (enough to read the matrix once for many, few enough that a
+/// block's iterates stay in cache).
+const RESPONSE_BLOCK: usize = 32;
+
 /// Zenith luminance of the reference sky that steers the refinement, cd/m²
 /// (any positive value: refinement is relative to the sky's level).
 const REFERENCE_ZENITH_LUMINANCE_CD_M2: f64 = 1000.0;
@@ -51,8 +56,14 @@ pub struct ReflectedSun {
 pub struct Coefficients {
     grid: SkyGrid,
     points: Vec<(DVec3, DVec3)>,
-    /// Sensor-major: `sky[p · grid.len() + j]`, lux per cd/m² of node j.
-    sky: Vec<f32>,
+    /// Per sensor, its grid nodes with a non-zero coefficient (lux per
+    /// cd/m² of the node), in node order: sensor p's are
+    /// `sky_nodes[sky_start[p]..sky_start[p + 1]]` (a sensor sees the sky
+    /// through its openings only, so most are zero and the hourly product
+    /// skips them; the sum is the same bits as over every node).
+    sky_start: Vec<usize>,
+    sky_nodes: Vec<u32>,
+    sky_weights: Vec<f32>,
     /// Per sensor, lux per cd/m² of the (uniform) ground.
     ground: Vec<f64>,
     reflected_sun: ReflectedSun,
@@ -88,21 +99,51 @@ impl Coefficients {
         let evaluator =
             Evaluator::new(scene, &reference).with_bands(settings.bands.for_coefficients());
         let done = std::sync::atomic::AtomicUsize::new(0);
-        let per_point: Vec<(Vec<f32>, f64, Vec<f32>)> = points
+        let seen: Vec<(Vec<SurfaceSample>, SkyView)> = points
             .par_iter()
             .map(|&(p, n)| {
-                let out = sensor(&evaluator, surfaces, p, n);
+                let mut samples = Vec::new();
+                let mut view = SkyView::default();
+                evaluator.record(p, n, &mut samples, &mut view);
                 let finished = 1 + done.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
                 progress(finished, points.len());
-                out
+                (samples, view)
             })
             .collect();
+        // The interreflection responses, a block of sensors per pass over
+        // the form factors (each sensor's the same bits as alone).
+        let responses: Vec<Option<Vec<f64>>> = match &surfaces.interreflection {
+            Some((t, _)) => seen
+                .par_chunks(RESPONSE_BLOCK)
+                .map(|block| {
+                    let rows: Vec<_> = block.iter().map(|(s, _)| t.gather(s)).collect();
+                    t.response_many(&rows)
+                })
+                .collect::<Vec<_>>()
+                .into_iter()
+                .flatten()
+                .map(Some)
+                .collect(),
+            None => vec![None; seen.len()],
+        };
+        let per_point: Vec<(Vec<f32>, f64, Vec<f32>)> = seen
+            .par_iter()
+            .zip(responses.par_iter())
+            .map(|((_, view), z)| sensor(surfaces, view, z.as_deref()))
+            .collect();
         let grid = surfaces.grid.clone();
-        let mut sky = Vec::with_capacity(points.len() * grid.len());
+        let mut sky_start = vec![0];
+        let (mut sky_nodes, mut sky_weights) = (Vec::new(), Vec::new());
         let mut ground = Vec::with_capacity(points.len());
         let mut weights = Vec::new();
         for (s, g, z) in per_point {
-            sky.extend(s);
+            for (j, w) in s.into_iter().enumerate() {
+                if w != 0.0 {
+                    sky_nodes.push(j as u32);
+                    sky_weights.push(w);
+                }
+            }
+            sky_start.push(sky_nodes.len());
             ground.push(g);
             weights.extend(z);
         }
@@ -116,7 +157,9 @@ impl Coefficients {
         Coefficients {
             grid,
             points: points.to_vec(),
-            sky,
+            sky_start,
+            sky_nodes,
+            sky_weights,
             ground,
             reflected_sun,
         }
@@ -128,10 +171,11 @@ impl Coefficients {
     pub fn points(&self) -> &[(DVec3, DVec3)] {
         &self.points
     }
-    /// The grid coefficients of sensor `p`.
-    pub fn sky(&self, p: usize) -> &[f32] {
-        let n = self.grid.len();
-        &self.sky[p * n..(p + 1) * n]
+    /// The grid nodes with a non-zero coefficient for sensor `p`, and
+    /// those coefficients.
+    pub fn sky(&self, p: usize) -> (&[u32], &[f32]) {
+        let (a, b) = (self.sky_start[p], self.sky_start[p + 1]);
+        (&self.sky_nodes[a..b], &self.sky_weights[a..b])
     }
     /// The ground coefficient of sensor `p`.
     pub fn ground(&self, p: usize) -> f64 {
@@ -229,25 +273,17 @@ fn sparse_projection(view: &SkyView, grid: &SkyGrid) -> Vec<(u32, f64)> {
 }
 
 /// One sensor's grid coefficients, ground coefficient and reflected-sun
-/// weights (one per lit node side).
-fn sensor(
-    evaluator: &Evaluator<'_>,
-    surfaces: &SurfaceViews,
-    p: DVec3,
-    n: DVec3,
-) -> (Vec<f32>, f64, Vec<f32>) {
+/// weights (one per lit node side), from what its kernel run recorded and,
+/// with interreflection, its response `z` to the node sides' direct light.
+fn sensor(surfaces: &SurfaceViews, view: &SkyView, z: Option<&[f64]>) -> (Vec<f32>, f64, Vec<f32>) {
     let grid = &surfaces.grid;
-    let mut samples: Vec<SurfaceSample> = Vec::new();
-    let mut view = SkyView::default();
-    evaluator.record(p, n, &mut samples, &mut view);
     let mut sky = vec![0.0f64; grid.len()];
-    for (j, w) in sparse_projection(&view, grid) {
+    for (j, w) in sparse_projection(view, grid) {
         sky[j as usize] += w;
     }
     let mut ground = view.ground_factor;
     let mut weights = Vec::new();
-    if let Some((t, nv)) = &surfaces.interreflection {
-        let z = t.response(&t.gather(&samples));
+    if let (Some((_, nv)), Some(z)) = (&surfaces.interreflection, z) {
         weights.reserve(nv.lit.len());
         for (&i, (coef, g)) in nv.lit.iter().zip(&nv.views) {
             let zi = z[i];

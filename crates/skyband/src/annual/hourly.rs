@@ -86,11 +86,11 @@ impl Coefficients {
         for p in 0..np {
             let mut e = ground_lum * self.ground(p);
             if !grid_lum.is_empty() {
-                e += self
-                    .sky(p)
+                let (nodes, weights) = self.sky(p);
+                e += nodes
                     .iter()
-                    .zip(&grid_lum)
-                    .map(|(&c, &l)| c as f64 * l)
+                    .zip(weights)
+                    .map(|(&j, &c)| c as f64 * grid_lum[j as usize])
                     .sum::<f64>();
             }
             if !node_sun.is_empty() {

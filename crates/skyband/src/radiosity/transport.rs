@@ -106,29 +106,62 @@ impl Transport {
     /// illuminance is `Σ_i z_i E₀_i` for any direct illuminance `E₀` of the
     /// node sides. Gauss–Seidel on `u = r/π + (ρ F / π)ᵀ u`, `z = ρ ∘ u`.
     pub fn response(&self, r: &Row) -> Vec<f64> {
+        self.response_many(std::slice::from_ref(r))
+            .pop()
+            .expect("one response per row")
+    }
+
+    /// [`Self::response`] of several sensors at once: one pass over the
+    /// form factors per sweep serves every sensor of the block (the
+    /// matrix is read once per sweep, not once per sensor and sweep). Each
+    /// sensor takes the same Gauss–Seidel steps in the same order as on its
+    /// own and stops at its own convergence, so its response is the same
+    /// bits whatever the block.
+    pub fn response_many(&self, rows: &[Row]) -> Vec<Vec<f64>> {
         let inv_pi = 1.0 / std::f64::consts::PI;
-        let n = self.unknowns();
-        let mut source = vec![0.0; n];
-        for &(j, w) in r {
-            source[j as usize] += w * inv_pi;
+        let (n, m) = (self.unknowns(), rows.len());
+        // Node side major: u[j · m + s] for sensor s.
+        let mut source = vec![0.0; n * m];
+        for (s, r) in rows.iter().enumerate() {
+            for &(j, w) in r {
+                source[j as usize * m + s] += w * inv_pi;
+            }
         }
         let mut u = source.clone();
+        let mut active: Vec<usize> = (0..m).collect();
+        let (mut change, mut largest) = (vec![0.0f64; m], vec![0.0f64; m]);
+        let mut gathered = vec![0.0f64; m];
         for _ in 0..SOLVER_MAX_SWEEPS {
-            let (mut change, mut largest): (f64, f64) = (0.0, 0.0);
-            for j in 0..n {
-                let gathered: f64 = self.columns[j]
-                    .iter()
-                    .map(|&(i, f)| self.rho[i as usize] * f * u[i as usize])
-                    .sum();
-                let new = source[j] + gathered * inv_pi;
-                change = change.max((new - u[j]).abs());
-                largest = largest.max(new.abs());
-                u[j] = new;
-            }
-            if change <= RESPONSE_TOLERANCE * largest {
+            if active.is_empty() {
                 break;
             }
+            for &s in &active {
+                change[s] = 0.0;
+                largest[s] = 0.0;
+            }
+            for j in 0..n {
+                for &s in &active {
+                    gathered[s] = 0.0;
+                }
+                for &(i, f) in &self.columns[j] {
+                    let rf = self.rho[i as usize] * f;
+                    let ui = &u[i as usize * m..(i as usize + 1) * m];
+                    for &s in &active {
+                        gathered[s] += rf * ui[s];
+                    }
+                }
+                for &s in &active {
+                    let k = j * m + s;
+                    let new = source[k] + gathered[s] * inv_pi;
+                    change[s] = change[s].max((new - u[k]).abs());
+                    largest[s] = largest[s].max(new.abs());
+                    u[k] = new;
+                }
+            }
+            active.retain(|&s| change[s] > RESPONSE_TOLERANCE * largest[s]);
         }
-        u.iter().zip(&self.rho).map(|(u, rho)| u * rho).collect()
+        (0..m)
+            .map(|s| (0..n).map(|j| u[j * m + s] * self.rho[j]).collect())
+            .collect()
     }
 }
