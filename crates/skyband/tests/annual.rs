@@ -89,10 +89,11 @@ fn hours() -> Vec<HourLight> {
 /// Below this fraction of the global horizontal illuminance a difference
 /// counts against the illuminance scale, not against the value.
 const FLOOR: f64 = 1e-4;
-/// Allowed difference in the interreflected part, as a fraction of it:
-/// what two form-factor quadratures of the same patches differ by (the
-/// form-factor preset's Simpson bands and 4-point Gauss–Legendre along
-/// surfaces, measured 2.3 % at worst on this room).
+/// Allowed difference in the interreflected part of an hour with direct
+/// sun, as a fraction of it: the sun reflected by surfaces is carried by
+/// the element nodes' direct sun in both solutions, which differ near the
+/// sharp edge of a sun patch (measured 3.0 % at worst on this room). Hours
+/// without direct sun get no allowance: within 1 % (measured 0.4 %).
 const INTERREFLECTION_ALLOWANCE: f64 = 0.03;
 
 fn compare(interreflection: bool) {
@@ -128,15 +129,17 @@ fn compare(interreflection: bool) {
             let want = evaluator.illuminance(pos, n);
             let got = results.total_lux[p * hours.len() + h] as f64;
             let sun = results.direct_sun_lux[p * hours.len() + h] as f64;
-            // 1 % of the value; a floor of 1e-4 of the global horizontal
-            // illuminance for points that get almost nothing.
-            // 1 % of the value (a floor for points that get almost
-            // nothing), and INTERREFLECTION_ALLOWANCE of its interreflected
-            // part: the two solutions share their patches but not their
-            // form-factor quadrature (each refines its own sample planes), which
-            // is the accuracy of the interreflected part itself.
+            // 1 % of the value, with a floor of 1e-4 of the global
+            // horizontal illuminance for points that get almost nothing;
+            // in hours with direct sun also INTERREFLECTION_ALLOWANCE of
+            // the interreflected part.
+            let sunny = light.sun.is_some();
             let allowed = 0.01 * (want.total_lux.abs() + FLOOR * eh)
-                + INTERREFLECTION_ALLOWANCE * want.interreflected_lux;
+                + if sunny {
+                    INTERREFLECTION_ALLOWANCE * want.interreflected_lux
+                } else {
+                    0.0
+                };
             let err = 0.01 * (got - want.total_lux).abs() / allowed;
             if err > worst {
                 worst = err;

@@ -23,6 +23,11 @@ use crate::sky::Sky;
 pub const ALTITUDE_BANDS_DEG: [(f64, f64); 3] = [(6.0, 0.5), (20.0, 1.0), (90.0, 2.0)];
 /// Grid spacing in azimuth, degrees.
 pub const AZIMUTH_STEP_DEG: f64 = 2.0;
+/// The horizon ring's luminance is the sky's limit at the horizon, taken
+/// this far above it (radians): the sky itself is zero at and below the
+/// horizon, and a zero there would pull the interpolation down across the
+/// first cell, where walls facing a window see most of their sky.
+pub const HORIZON_LIMIT_ALTITUDE_RAD: f64 = 1e-9;
 
 /// The grid: rings of altitude from 0° to 90° ([`ALTITUDE_BANDS_DEG`]) with
 /// the same azimuth nodes 0°, 2°, …, 358° on each (clockwise from north).
@@ -107,9 +112,17 @@ impl SkyGrid {
         ]
     }
 
-    /// The luminance of `sky` at every node, cd/m².
+    /// The luminance of `sky` at every node, cd/m² (on the horizon ring,
+    /// its limit from above, [`HORIZON_LIMIT_ALTITUDE_RAD`]).
     pub fn luminance_cd_m2(&self, sky: &Sky, out: &mut Vec<f64>) {
         out.clear();
-        out.extend(self.directions.iter().map(|&d| sky.luminance_cd_m2(d)));
+        let (s, c) = HORIZON_LIMIT_ALTITUDE_RAD.sin_cos();
+        out.extend(self.directions.iter().map(|&d| {
+            if d.z > 0.0 {
+                sky.luminance_cd_m2(d)
+            } else {
+                sky.luminance_cd_m2(DVec3::new(d.x * c, d.y * c, s))
+            }
+        }));
     }
 }
