@@ -31,13 +31,18 @@ What it does, in the work folder (default: a new temporary folder):
    pure Monte Carlo is its default) to measure its run-to-run noise;
 5. repeats 2-4 with the window as an open hole in both models (a copy of the
    scene with `kind = "opening"`; the Radiance room without the window);
-6. diagnostics, each changing one modelling difference on one side:
-   the sun in patches against an exact direct sun (Radiance: DC(-ab 6) * sky
+6. diagnostics, each changing one modelling difference on one side
+   (--no-diagnostics skips them; they take most of the run time):
+   the sun in patches against an exact direct sun (DC(-ab 6) * sky
    - DC(-ab 1) * sun-only patches + the direct sun of gendaymtx's own suns,
-   `gendaymtx -D`, traced with `rcontrib -ab 0`), -ab 12 against -ab 6, the
-   Reinhart MF 4 sky against MF 1 (sky without sun), and skyband with the
-   dew point of every hour set to 11 C (gendaymtx's fixed value for .wea
-   input) against the weather file's dew point;
+   `gendaymtx -D`, traced with `rcontrib -ab 0`); -ab 6 against -ab 12 at
+   -ad 65536; the Tregenza (MF 1) sky against Reinhart MF 4 (sky without
+   sun); the sun's interreflected light from MF 1 against MF 4 patches;
+   skyband with every hour's dew point at 11 C (gendaymtx's fixed value for
+   .wea input). Then a Radiance reference (MF 4, -ab 12 -ad 65536, exact
+   direct sun) against which both programs are compared; the same year
+   without direct sun (DNI = 0) in both programs; and skyband's annual hours
+   against single-instant `skyband points` runs of the same hours;
 7. prints Markdown tables: times (wall and CPU seconds of the child
    processes), per-point annual mean illuminance and DA300 over the occupied
    hours (EPW hours 9..18, 3650 a year) compared point by point, Radiance's
@@ -199,6 +204,38 @@ def set_dew_point(src: Path, dst: Path, dew: float) -> None:
         f[6] = f"{max(float(f[6]), dew):.1f}"
         out.append(",".join(f))
     dst.write_text("\n".join(out) + "\n")
+
+
+def set_no_direct(src: Path, dst: Path) -> None:
+    """A copy of an EPW without direct sun: DNI = 0 and GHI = DHI in every hour."""
+    lines = src.read_text().splitlines()
+    out = lines[:8]
+    for ln in lines[8:]:
+        f = ln.split(",")
+        f[14] = "0"
+        f[13] = f[15]
+        out.append(",".join(f))
+    dst.write_text("\n".join(out) + "\n")
+
+
+def hour_scene(src: Path, dst: Path, site: dict, scene: dict, mo: int, da: int, hr: int,
+               dni: float, dhi: float, dew: float) -> Path:
+    """`src` for one weather hour: a Perez sky of that hour's DNI/DHI/dew point and the sun at the
+    middle of the hour (local standard time), as `skyband annual` takes it; mesh paths made absolute."""
+    text = src.read_text()
+    sky = "[sky]\n" + "".join(f"{k} = {v!r}\n".replace("'", '"') for k, v in scene["sky"].items())
+    assert sky in text, "the scene's [sky] table is not where expected"
+    tz = site["tz"]
+    off = f"{'+' if tz >= 0 else '-'}{int(abs(tz)):02d}:{int(round(abs(tz) % 1 * 60)):02d}"
+    text = text.replace(sky, f"[site]\nlatitude = {site['lat']}\nlongitude = {site['lon']}\nelevation = {site['elev']}\n"
+                             f"date_time = \"2021-{mo:02d}-{da:02d}T{hr - 1:02d}:30:00{off}\"\n\n"
+                             f"[sky]\nmodel = \"perez\"\ndirect_normal_irradiance = {dni}\n"
+                             f"diffuse_horizontal_irradiance = {dhi}\ndew_point = {dew}\n")
+    mesh = 'file = "../room/room.obj"'
+    if mesh in text:
+        text = text.replace(mesh, f'file = "{(SCENE.parent / "../room/room.obj").resolve()}"')
+    dst.write_text(text)
+    return dst
 
 
 def opening_scene(work: Path) -> Path:
@@ -379,7 +416,7 @@ def main() -> None:
     # ---- inputs
     run.run("make_weather", [sys.executable, MAKE_WEATHER, work / "W.epw"])
     loc = (work / "W.epw").read_text().splitlines()[0].split(",")
-    site = dict(lat=float(loc[6]), lon=float(loc[7]), tz=float(loc[8]))
+    site = dict(lat=float(loc[6]), lon=float(loc[7]), tz=float(loc[8]), elev=float(loc[9]))
     pts = write_points(work)
     npts = len(pts)
 
@@ -482,12 +519,25 @@ def main() -> None:
         extra_info["sun_check"] = np.abs(sun_lux[ok] / patch_lux[hour_of_mod[ok]] - 1).max() if ok.any() else 0
         hi12 = ["-I+", "-ab", "12", "-lr", "-14", "-ad", args.hi_ad, "-lw", args.hi_lw, "-n", "2"]
         hi6 = with_option(with_option(hi12, "-ab", "6"), "-lr", "-10")
+        ab1 = ["-I+", "-ab", "1", "-ad", "65536", "-lw", "1e-6", "-n", "2"]
         extra_info["hi12"], extra_info["hi6"] = hi12, hi6
+        (work / "sky4.rad").write_text(SKY_RAD.format(mf=4))
+        # the same year without direct sun (DNI = 0, GHI = DHI): a sky-only year for both programs
+        set_no_direct(work / "W.epw", work / "W_nodni.epw")
+        run.run("epw2wea_nodni", ["epw2wea", work / "W_nodni.epw", work / "W_nodni.wea"])
+        skies4 = {}
+        for lab, flags, wea in (("sky4", [], "W.wea"), ("sky4_sun", ["-d"], "W.wea"), ("sky4_nosun", ["-s"], "W.wea"),
+                                ("sky4_nodni", [], "W_nodni.wea")):
+            run.run(f"gendaymtx_{lab}", ["gendaymtx", "-m", "4", "-g", g, g, g, *flags, "-of", work / wea],
+                    stdout=work / f"{lab}.mtx")
+            skies4[lab] = read_rmtx(work / f"{lab}.mtx")
+            (work / f"{lab}.mtx").unlink()  # 240 MB each
+        skies4["sky4_sun"][0] = 0.0
         for cfg in ("glazed", "opening"):
             # direct view of the patches (-ab 1), many samples (low noise)
             log(f"  {cfg}: direct view of the patches, exact suns ...")
-            dc1 = rflux(f"{cfg}_ab1", rooms[cfg], ab_args=["-I+", "-ab", "1", "-ad", "65536", "-lw", "1e-6",
-                                                          "-n", "2"])
+            dc1 = rflux(f"{cfg}_ab1", rooms[cfg], ab_args=ab1)
+            dc1_4 = rflux(f"{cfg}_ab1_mf4", rooms[cfg], ab_args=ab1, mf=4)
             oct_ = work / f"suns_{cfg}.oct"
             run.run(f"oconv_suns_{cfg}", ["oconv", rooms[cfg], work / "suns.rad"], stdout=oct_)
             run.run(f"rcontrib_suns_{cfg}", ["rcontrib", "-I+", "-ab", "0", "-dc", "1", "-dt", "0", "-dj", "0",
@@ -499,44 +549,51 @@ def main() -> None:
             direct = np.zeros((npts, 8760))
             np.add.at(direct, (slice(None), hour_of_mod), sd)
             patch_direct = dc_times_sky(dc1, sky_sun)
-            exact_sun = rad[cfg] - patch_direct + direct
-            diag.append((f"sun in 4 patches (two-phase) vs exact direct sun, {cfg}", "Radiance",
-                         compare(rad[cfg], exact_sun, occ)))
+            diag.append((f"sun in 4 patches (two-phase, run 1) vs exact direct sun, {cfg}", "Radiance",
+                         compare(rad[cfg], rad[cfg] - patch_direct + direct, occ)))
             # direct-sun hours: skyband's sun_hours / ase_hours against Radiance's exact direct sun
             dsun = direct[:, occ]
             extra_info[f"sunhours_{cfg}"] = (sb_csv[cfg]["sun_hours"], (dsun > 0).sum(axis=1),
                                              sb_csv[cfg]["ase_hours"], (dsun >= 1000).sum(axis=1))
             extra_info[f"direct_sum_{cfg}"] = (patch_direct[:, occ].sum(), direct[:, occ].sum())
             # -ab 6 against -ab 12, both with many samples
-            log(f"  {cfg}: rfluxmtx {' '.join(hi12)} (and -ab 6) ...")
+            log(f"  {cfg}: rfluxmtx {' '.join(hi12)} (and -ab 6; MF 1 and MF 4) ...")
             dc12 = rflux(f"{cfg}_hi12", rooms[cfg], ab_args=hi12)
             dc6 = rflux(f"{cfg}_hi6", rooms[cfg], ab_args=hi6)
-            r12 = dc_times_sky(dc12, sky)
             diag.append((f"-ab 6 vs -ab 12 (-ad {args.hi_ad}), {cfg}", "Radiance",
-                         compare(dc_times_sky(dc6, sky), r12, occ)))
+                         compare(dc_times_sky(dc6, sky), dc_times_sky(dc12, sky), occ)))
+            # the reference: Reinhart MF 4, -ab 12, the direct sun exact
+            dc12_4 = rflux(f"{cfg}_hi12_mf4", rooms[cfg], mf=4, ab_args=hi12)
+            ref = lambda d4: (dc_times_sky(d4, skies4["sky4"]) - dc_times_sky(dc1_4, skies4["sky4_sun"])  # noqa: E731
+                              + direct)
+            r_ref = ref(dc12_4)
             if cfg == "glazed":
                 time.sleep(1.1)
-                dc12b = rflux(f"{cfg}_hi12_2", rooms[cfg], ab_args=hi12)
-                r12b = dc_times_sky(dc12b, sky)
-                noise_res["reference"] = noise(r12 - patch_direct + direct, r12b - patch_direct + direct, occ)
-                r12 = 0.5 * (r12 + r12b)
-                # MF 4 against MF 1, sky without sun
-                log("  glazed: Reinhart MF 4 ...")
-                (work / "sky4.rad").write_text(SKY_RAD.format(mf=4))
-                run.run("gendaymtx_m4", ["gendaymtx", "-m", "4", "-g", g, g, g, "-s", "-of", work / "W.wea"],
-                        stdout=work / "sky4_nosun.mtx")
-                dc4 = rflux("glazed_hi12_mf4", rooms["glazed"], mf=4, ab_args=hi12)
-                r4 = dc_times_sky(dc4, read_rmtx(work / "sky4_nosun.mtx"))
-                r1 = dc_times_sky(dc12, sky_nosun)
+                dc12_4b = rflux(f"{cfg}_hi12_mf4_2", rooms[cfg], mf=4, ab_args=hi12)
+                r_refb = ref(dc12_4b)
+                noise_res["reference"] = noise(r_ref, r_refb, occ)
+                dc12_4 = 0.5 * (dc12_4 + dc12_4b)
+                r_ref = 0.5 * (r_ref + r_refb)
                 diag.append((f"Tregenza MF 1 vs Reinhart MF 4 sky, no sun (-ab 12 -ad {args.hi_ad}), glazed",
-                             "Radiance", compare(r1, r4, occ)))
-            rad[cfg + "_ref"] = r12 - patch_direct + direct
+                             "Radiance", compare(dc_times_sky(dc12, sky_nosun),
+                                                 dc_times_sky(dc12_4, skies4["sky4_nosun"]), occ)))
+            # the sun's interreflected light from MF 1 patches (4 nearest) instead of MF 4 patches
+            r_ref1 = dc_times_sky(dc12, sky) - patch_direct + direct
+            diag.append((f"sun's interreflected light from MF 1 vs MF 4 patches (direct sun exact), {cfg}",
+                         "Radiance", compare(r_ref1, r_ref, occ)))
+            rad[cfg + "_ref"] = r_ref
+            rad[cfg + "_ref_parts"] = (dc_times_sky(dc12_4, skies4["sky4_nosun"]),
+                                       dc_times_sky(dc12_4 - dc1_4, skies4["sky4_sun"]), direct)
+            rad[cfg + "_nodni"] = dc_times_sky(dc12_4, skies4["sky4_nodni"])
+        del skies4
         # dew point
         set_dew_point(work / "W.epw", work / "W_dew11.epw", 11.0)
-        log("skyband annual (dew point 11 C) ...")
+        log("skyband annual (dew point 11 C; no direct sun) ...")
         sb["glazed_dew11"] = skyband_run("skyband_dew11", SCENE, work / "W_dew11.epw", "out_dew11")
         diag.append(("EPW dew point vs 11 C everywhere (gendaymtx's .wea value), glazed", "skyband",
                      compare(sb["glazed"], sb["glazed_dew11"], occ)))
+        for cfg, sc in (("glazed", SCENE), ("opening", work / "scene_opening.toml")):
+            sb[cfg + "_nodni"] = skyband_run(f"skyband_nodni_{cfg}", sc, work / "W_nodni.epw", f"out_nodni_{cfg}")
         for cfg in ("glazed", "opening"):
             resid.append((f"Radiance two-phase (run 1) vs the Radiance reference, {cfg}",
                           compare(rad[cfg], rad[cfg + "_ref"], occ)))
@@ -544,6 +601,29 @@ def main() -> None:
             resid.append((f"skyband vs the Radiance reference, {cfg}", compare(sb[cfg], rad[cfg + "_ref"], occ)))
         resid.append(("skyband with the dew point at 11 C vs the Radiance reference, glazed",
                       compare(sb["glazed_dew11"], rad["glazed_ref"], occ)))
+        for cfg in ("glazed", "opening"):
+            resid.append((f"no direct sun all year (DNI = 0): skyband vs Radiance DC (MF 4, -ab 12), {cfg}",
+                          compare(sb[cfg + "_nodni"], rad[cfg + "_nodni"], occ)))
+        # skyband's annual hours against single-instant `skyband points` runs of the same hours
+        log("skyband points, single hours ...")
+        single = []
+        wlines = (work / "W.epw").read_text().splitlines()[8:]
+        for cfg, sc in (("glazed", SCENE), ("opening", work / "scene_opening.toml")):
+            for (mo, da, hr), nodni in (((6, 21, 13), True), ((7, 27, 13), False), ((11, 8, 13), False)):
+                idx = next(i for i, ln in enumerate(wlines) if ln.split(",")[1:4] == [str(mo), str(da), str(hr)])
+                f = wlines[idx].split(",")
+                dni, dhi, dew = (0.0 if nodni else float(f[14])), float(f[15]), float(f[7])
+                st = hour_scene(sc, work / f"hour_{cfg}_{idx}.toml", site, scene, mo, da, hr, dni, dhi, dew)
+                out = work / f"hour_{cfg}_{idx}.csv"
+                run.run(f"skyband_points_{cfg}_{idx}", [skyband, "points", st, "--points", work / "P.csv", "-o", out])
+                rows = out.read_text().splitlines()
+                hdr = rows[0].split(",")
+                col = lambda k: np.array([float(r.split(",")[hdr.index(k)]) for r in rows[1:]])  # noqa: E731
+                tot, ir = col("total_lux"), col("interreflected_lux")
+                ann = (sb[cfg + "_nodni"] if nodni else sb[cfg])[:, idx]
+                single.append((cfg, f"2021-{mo:02d}-{da:02d} EPW hour {hr}, DNI {dni:g}, DHI {dhi:g} W/m²",
+                               tot, ir, ann, rad[cfg + "_nodni"][:, idx] if nodni else None))
+        extra_info["single"] = single
 
     # ---- report
     t = run.times
@@ -626,7 +706,7 @@ def main() -> None:
           f"| {100 * q['rms_rel']:.2f} % / {q['rms_dd']:.2f} pp |")
     if "reference" in noise_res:
         n = noise_res["reference"]
-        P(f"| glazed, the reference below (rfluxmtx {' '.join(extra_info['hi12'])}, exact direct sun), 2 runs (the reference is their mean) "
+        P(f"| glazed, the reference below (rfluxmtx {' '.join(extra_info['hi12'])}, MF 4, exact direct sun), 2 runs (the reference is their mean) "
           f"| {100 * n['rms_rel']:.2f} % | {100 * n['max_rel']:.2f} % | {n['rms_dd']:.2f} | {n['max_dd']:.2f} | |")
     P("\n(The RMS difference of two independent runs is √2 × one run's RMS error.)\n")
     if diag:
@@ -637,11 +717,12 @@ def main() -> None:
             P(f"| {what} | {side} | {pct(c['mean_rel'])} | {100 * c['mean_abs_rel']:.2f} % | {pct(c['worst_rel'])} "
               f"| {c['mean_dd']:+.2f} | {c['mean_abs_dd']:.2f} | {c['worst_dd']:+.2f} |")
         P("")
-        P("### Against a Radiance reference with the sun and bounce differences removed\n")
-        P(f"Reference: DC(rfluxmtx {' '.join(extra_info['hi12'])}; glazed: the mean of two runs) × the "
-          "gendaymtx -m 1 sky, minus DC(-ab 1 -ad 65536) × the sun-only patches (gendaymtx -d), plus the direct "
-          "sun of gendaymtx's own sun positions and intensities (gendaymtx -D, rcontrib -ab 0, one 0.533° source "
-          "per hour), i.e. the direct sun exact and the sun's interreflected light still from its patches.\n")
+        P("### Against a Radiance reference with the sun, patch and bounce differences removed\n")
+        P(f"Reference: DC(rfluxmtx {' '.join(extra_info['hi12'])}, Reinhart MF 4 receiver, 2305 + 1 patches; "
+          "glazed: the mean of two runs) × the gendaymtx -m 4 sky with its sun in the 4 nearest MF 4 patches, "
+          "minus DC(-ab 1 -ad 65536, MF 4) × the sun-only patches (gendaymtx -m 4 -d), plus the exact direct sun "
+          "of gendaymtx's own sun positions and intensities (gendaymtx -D, rcontrib -ab 0, one 0.533° source per "
+          "hour): the direct sun exact, the sun's interreflected light from MF 4 patches, up to 12 bounces.\n")
         P("| comparison | mean rel. diff. | mean abs rel. | worst rel. | mean DA300 diff. (pp) | mean abs (pp) | worst (pp) |")
         P("|---|---:|---:|---:|---:|---:|---:|")
         for what, c in resid:
@@ -663,6 +744,24 @@ def main() -> None:
               f"y {(j + 0.5) * ROOM[1] / NY:.2f}: {ma.reshape(NY, NX)[j, NX // 2 - 1]:.0f} / "
               f"{mb.reshape(NY, NX)[j, NX // 2 - 1]:.0f} / "
               f"{metrics(rad['glazed'], occ)[0].reshape(NY, NX)[j, NX // 2 - 1]:.0f}" for j in range(NY)) + ".\n")
+        P("The reference's parts (glazed; mean over the occupied hours, lx) by depth y: "
+          + "; ".join(f"y {(j + 0.5) * ROOM[1] / NY:.2f}: sky {v[0]:.0f}, sun interreflected {v[1]:.0f}, "
+                      f"direct sun {v[2]:.0f}" for j, v in enumerate(zip(*[metrics(x, occ)[0].reshape(NY, NX).mean(axis=1)
+                                                                          for x in rad['glazed_ref_parts']]))) + ".\n")
+        P("### skyband's annual hours against single-instant `skyband points` runs of the same hours\n")
+        P("Relative difference (%) of the annual run's hour against `skyband points` with that hour's Perez sky and "
+          "sun (the same scene, points, site and sun time), by depth y (row means); for the hour of the year without "
+          "direct sun also `skyband points` against Radiance (DC MF 4, -ab 12 -ad " + args.hi_ad + ", that hour). "
+          "IR = interreflected light of the single-instant run (share of its total).\n")
+        P("| window | hour | compared | " + " | ".join(f"y {(j + 0.5) * ROOM[1] / NY:.2f}" for j in range(NY)) + " |")
+        P("|---|---|---" + "|---:" * NY + "|")
+        rowm = lambda x: x.reshape(NY, NX).mean(axis=1)  # noqa: E731
+        for cfg, what, tot, ir, ann, radh in extra_info["single"]:
+            P(f"| {cfg} | {what} | annual vs single | " + " | ".join(f"{v:+.2f}" for v in 100 * (rowm(ann) / rowm(tot) - 1)) + " |")
+            P(f"| | | IR share of single | " + " | ".join(f"{v:.0f} %" for v in 100 * rowm(ir) / rowm(tot)) + " |")
+            if radh is not None:
+                P(f"| | | single vs Radiance | " + " | ".join(f"{v:+.2f}" for v in 100 * (rowm(tot) / rowm(radh) - 1)) + " |")
+        P("")
         P("### Direct-sun hours (occupied), skyband vs Radiance's exact direct sun (gendaymtx's sun positions)\n")
         P("| window | sum of sun hours skyband / Radiance | max per-point diff. | hours ≥ 1000 lx skyband / Radiance "
           "| max per-point diff. |")
