@@ -3,19 +3,10 @@
 //! each other, and bad input.
 
 use std::fs;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
 
-fn skyband(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_skyband"))
-        .args(args)
-        .output()
-        .expect("run skyband")
-}
-
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+mod common;
+use common::{repo, skyband};
 
 /// The example room (no interreflection, to keep the test short) and a
 /// synthetic weather year.

@@ -3,19 +3,11 @@
 //! sources file, and bad input refused with nothing written.
 
 use std::fs;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
+use std::process::Command;
 
-fn skyband(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_skyband"))
-        .args(args)
-        .output()
-        .expect("run skyband")
-}
-
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+mod common;
+use common::{repo, skyband};
 
 /// The example room under a clear sky with the sun at 30° in the south,
 /// with two views.

@@ -52,6 +52,16 @@ const POINTS: [([f64; 3], [f64; 3]); 8] = [
     ([3.0, 0.01, 0.5], [0.0, 1.0, 0.0]),
 ];
 
+/// The results of the room as drawn, at the origin.
+fn room_at_origin(dir: &Path) -> Vec<Vec<f64>> {
+    run(
+        dir,
+        &room_scene(dir, "origin.toml", "", ""),
+        "origin",
+        |p| p,
+    )
+}
+
 /// Runs `skyband points` on `scene` at the points mapped by `place`.
 fn run(dir: &Path, scene: &str, tag: &str, place: impl Fn([f64; 3]) -> [f64; 3]) -> Vec<Vec<f64>> {
     let mut csv = String::from("x,y,z,nx,ny,nz\n");
@@ -113,12 +123,7 @@ fn assert_same(a: &[Vec<f64>], b: &[Vec<f64>], what: &str, relative: f64) -> f64
 #[test]
 fn a_room_a_million_metres_from_the_origin_gives_the_same_results() {
     let dir = tempfile::tempdir().unwrap();
-    let near = run(
-        dir.path(),
-        &room_scene(dir.path(), "near.toml", "", ""),
-        "near",
-        |p| p,
-    );
+    let near = room_at_origin(dir.path());
     assert!(near[0][5] > 1.0, "the floor by the window sees the sky");
     // UTM-like: 500 km east, 5 000 km north; and 1e6 m on every axis.
     for (tag, t) in [("utm", [5e5, 5e6, 0.0]), ("far", [1e6, 1e6, 1e6])] {
@@ -134,12 +139,7 @@ fn a_room_a_million_metres_from_the_origin_gives_the_same_results() {
 #[test]
 fn a_model_and_a_hall_of_the_same_shape_give_the_same_daylight_factors() {
     let dir = tempfile::tempdir().unwrap();
-    let near = run(
-        dir.path(),
-        &room_scene(dir.path(), "one.toml", "", ""),
-        "one",
-        |p| p,
-    );
+    let near = room_at_origin(dir.path());
     // Powers of two, so that the scaled coordinates are exact: the same
     // shape, not a rounded copy of it. Illuminances do not depend on the
     // size (only angles matter).
@@ -167,12 +167,7 @@ fn a_rounded_copy_differs_by_far_less_than_the_kernels_tolerance() {
     // room drawn in millimetres or in inches, a 400 km "room", and the room
     // stretched by 1e-12 (one part in 10¹², a few units in the last place).
     let dir = tempfile::tempdir().unwrap();
-    let near = run(
-        dir.path(),
-        &room_scene(dir.path(), "one.toml", "", ""),
-        "one",
-        |p| p,
-    );
+    let near = room_at_origin(dir.path());
     for (tag, k) in [
         ("millimetres", 1000.0),
         ("inches", 0.0254),

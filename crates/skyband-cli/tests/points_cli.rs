@@ -1,19 +1,10 @@
 //! `skyband points` end to end, as a user runs it.
 
 use std::fs;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::path::Path;
 
-fn skyband(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_skyband"))
-        .args(args)
-        .output()
-        .expect("run skyband")
-}
-
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
+mod common;
+use common::{repo, skyband};
 
 fn example_scene() -> String {
     repo()
