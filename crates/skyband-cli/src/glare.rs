@@ -18,7 +18,7 @@ use anyhow::{anyhow, bail, Result};
 use clap::Args;
 use glam::DVec3;
 use skyband::analysis::glare::{
-    glare_of_view, GlareClass, GlareSettings, GlareView, DEFAULT_GLARE_SIZE_PX,
+    glare_of_view, GlareClass, GlareSettings, GlareView, GlareViewError, DEFAULT_GLARE_SIZE_PX,
 };
 use skyband::render::{Exposure, Stage};
 use skyband_image::{write_rendered, Provenance};
@@ -94,20 +94,16 @@ fn views(a: &GlareArgs, loaded: &skyband_scene::LoadedScene) -> Result<Vec<(Stri
             if !a.views.is_empty() {
                 bail!("--view and --position are alternatives: give one");
             }
-            let direction = skyband::geometry::unit_direction(v3(d))
-                .ok_or_else(|| anyhow!("--direction must be a non-zero vector"))?;
             let up = a.up.as_ref().map_or(DVec3::Z, v3);
-            if !v3(p).is_finite() || !up.is_finite() {
-                bail!("--position and --up must be finite");
-            }
-            Ok(vec![(
-                "view".into(),
-                GlareView {
-                    position: v3(p),
-                    direction,
-                    up,
-                },
-            )])
+            let view = GlareView::new(v3(p), v3(d), up).map_err(|e| {
+                let option = match e {
+                    GlareViewError::Position => "--position",
+                    GlareViewError::Direction => "--direction",
+                    GlareViewError::Up => "--up",
+                };
+                anyhow!("{option}: {e}")
+            })?;
+            Ok(vec![("view".into(), view)])
         }
         (Some(_), None) | (None, Some(_)) => bail!("--position and --direction go together"),
         (None, None) => {
@@ -216,7 +212,6 @@ pub fn run(a: &GlareArgs, limits: &Limits, quiet: bool) -> Result<()> {
         rec.push(format!("{}", glare.sources.len()));
         w.write_record(&rec)?;
         for s in &glare.sources {
-            let term = s.luminance_cd_m2.powi(2) * s.solid_angle_sr / s.position_index.powi(2);
             let mut rec = vec![name.clone()];
             rec.extend(
                 [
@@ -226,7 +221,7 @@ pub fn run(a: &GlareArgs, limits: &Limits, quiet: bool) -> Result<()> {
                     s.direction.y,
                     s.direction.z,
                     s.position_index,
-                    term,
+                    s.dgp_term(),
                 ]
                 .map(|v| format!("{v}")),
             );

@@ -51,22 +51,12 @@ fn view_of(py: Python<'_>, scene: &PyScene, a: &GlareArgs) -> PyResult<GlareView
                     ),
                 )
             }),
-        (None, Some(p), Some(d)) => {
-            let (p, up) = (
-                DVec3::from_array(p),
-                DVec3::from_array(a.up.unwrap_or([0.0, 0.0, 1.0])),
-            );
-            let d = skyband::geometry::unit_direction(DVec3::from_array(d))
-                .ok_or_else(|| input_error(py, "direction must be a non-zero vector"))?;
-            if !p.is_finite() || !up.is_finite() {
-                return Err(input_error(py, "position and up must be finite"));
-            }
-            Ok(GlareView {
-                position: p,
-                direction: d,
-                up,
-            })
-        }
+        (None, Some(p), Some(d)) => GlareView::new(
+            DVec3::from_array(p),
+            DVec3::from_array(d),
+            DVec3::from_array(a.up.unwrap_or([0.0, 0.0, 1.0])),
+        )
+        .map_err(|e| input_error(py, e.to_string())),
         _ => Err(input_error(
             py,
             "give a [[view]] name, or position and direction (not both)",

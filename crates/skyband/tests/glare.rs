@@ -6,8 +6,7 @@
 
 use glam::DVec3;
 use skyband::analysis::glare::{
-    evaluate, pixels, position_index, GlareSettings, ViewFrame, DGP_C1, DGP_C2, DGP_C3,
-    DGP_EV_EXPONENT,
+    evaluate, position_index, GlareSettings, ViewFrame, DGP_C1, DGP_C2, DGP_C3, DGP_EV_EXPONENT,
 };
 use skyband::render::{Camera, Projection};
 use std::f64::consts::PI;
@@ -32,7 +31,7 @@ fn map(cam: &Camera, background: f64, discs: &[(DVec3, f64, f64)]) -> Vec<f64> {
     let n = cam.width as usize;
     let mut out = vec![background; n * n];
     for (i, l) in out.iter_mut().enumerate() {
-        let d = pixels::direction(cam, (i % n) as f64 + 0.5, (i / n) as f64 + 0.5);
+        let d = cam.fisheye_direction((i % n) as f64 + 0.5, (i / n) as f64 + 0.5);
         for &(c, radius_deg, value) in discs {
             if d.dot(c.normalize()) >= radius_deg.to_radians().cos() {
                 *l = value;

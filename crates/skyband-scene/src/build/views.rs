@@ -14,11 +14,7 @@ use toml::Spanned;
 use super::{Ctx, Result};
 use crate::schema::ViewTable;
 use crate::ViewSpec;
-use skyband::analysis::glare::GlareView;
-use skyband::geometry::unit_direction;
-
-/// `up` within this sine of the line of sight is parallel to it.
-const PARALLEL_SINE: f64 = 1e-9;
+use skyband::analysis::glare::{GlareView, GlareViewError};
 
 impl Ctx<'_> {
     pub(super) fn views(&self, tables: &[Spanned<ViewTable>]) -> Result<Vec<ViewSpec>> {
@@ -36,35 +32,19 @@ impl Ctx<'_> {
             }
             let position = self.point(&t.position, &key("position"))?;
             let direction = self.point(&t.direction, &key("direction"))?;
-            let direction = unit_direction(direction).ok_or_else(|| {
-                self.invalid(
-                    &t.direction.span(),
-                    &key("direction"),
-                    "the line of sight is zero",
-                )
-            })?;
             let up = match &t.up {
                 Some(u) => self.point(u, &key("up"))?,
                 None => DVec3::Z,
             };
-            let up = unit_direction(up)
-                .filter(|u| u.cross(direction).length() > PARALLEL_SINE)
-                .ok_or_else(|| {
-                    let span = t.up.as_ref().map_or(table.span(), |u| u.span());
-                    self.invalid(
-                        &span,
-                        &key("up"),
-                        "up is zero or parallel to the line of sight (give `up` for a view straight up or down)",
-                    )
-                })?;
-            out.push(ViewSpec {
-                name,
-                view: GlareView {
-                    position,
-                    direction,
-                    up,
-                },
-            });
+            let view = GlareView::new(position, direction, up).map_err(|e| {
+                let (span, k) = match e {
+                    GlareViewError::Direction => (t.direction.span(), "direction"),
+                    GlareViewError::Position => (t.position.span(), "position"),
+                    GlareViewError::Up => (t.up.as_ref().map_or(table.span(), |u| u.span()), "up"),
+                };
+                self.invalid(&span, &key(k), e.to_string())
+            })?;
+            out.push(ViewSpec { name, view });
         }
         Ok(out)
     }

@@ -178,22 +178,33 @@ impl Camera {
                 Some(self.forward + self.right * (sx * t) + self.up * (sy * t))
             }
             Projection::Fisheye => {
-                let r = (sx * sx + sy * sy).sqrt();
-                let theta = r * self.fov_deg.to_radians() / 2.0;
+                let theta = (sx * sx + sy * sy).sqrt() * self.fov_deg.to_radians() / 2.0;
                 if theta > self.fov_deg.to_radians() / 2.0 + FISHEYE_EDGE_EPS_RAD
                     || theta > std::f64::consts::PI
                 {
                     return None;
                 }
-                let (st, ct) = theta.sin_cos();
-                let (c, s) = if r > 0.0 {
-                    (sx / r, sy / r)
-                } else {
-                    (1.0, 0.0)
-                };
-                Some(self.forward * ct + (self.right * c + self.up * s) * st)
+                Some(self.fisheye_direction(x, y))
             }
         }
+    }
+
+    /// The unit direction of image point (x, y) under the angular fisheye
+    /// mapping of this camera's field of view, continued beyond the
+    /// fisheye's rim (where [`Self::ray`] sees nothing): the corners of a
+    /// rim pixel lie a little outside it.
+    #[inline]
+    pub fn fisheye_direction(&self, x: f64, y: f64) -> DVec3 {
+        let (sx, sy) = self.screen(x, y);
+        let r = (sx * sx + sy * sy).sqrt();
+        let theta = r * self.fov_deg.to_radians() / 2.0;
+        let (st, ct) = theta.sin_cos();
+        let (c, s) = if r > 0.0 {
+            (sx / r, sy / r)
+        } else {
+            (1.0, 0.0)
+        };
+        self.forward * ct + (self.right * c + self.up * s) * st
     }
 
     /// Where the world point `p` appears in the image (continuous

@@ -84,13 +84,17 @@ pub struct Glare {
     pub sources: Vec<GlareSource>,
 }
 
+impl GlareSource {
+    /// Its term of the DGP sum, Lₛ² ωₛ / Pₛ².
+    pub fn dgp_term(&self) -> f64 {
+        self.luminance_cd_m2.powi(2) * self.solid_angle_sr / self.position_index.powi(2)
+    }
+}
+
 /// DGP from the vertical illuminance and the sources (capped at 1).
 pub fn dgp(vertical_illuminance_lux: f64, sources: &[GlareSource]) -> f64 {
     let ev = vertical_illuminance_lux;
-    let sum: f64 = sources
-        .iter()
-        .map(|s| s.luminance_cd_m2.powi(2) * s.solid_angle_sr / s.position_index.powi(2))
-        .sum();
+    let sum: f64 = sources.iter().map(GlareSource::dgp_term).sum();
     let contrast = if ev > 0.0 {
         DGP_C2 * (1.0 + sum / ev.powf(DGP_EV_EXPONENT)).log10()
     } else {
@@ -135,20 +139,18 @@ pub fn evaluate(
     let sources = clusters
         .iter()
         .map(|c| {
-            let (mut omega, mut lw, mut xw, mut yw, mut ww) = (0.0, 0.0, 0.0, 0.0, 0.0);
+            let (mut omega, mut lw, mut xw, mut yw) = (0.0, 0.0, 0.0, 0.0);
             for &k in &c.members {
                 let p = &px[k];
-                let o = p.solid_angle_sr;
-                omega += o;
-                lw += luminance[p.index] * o;
+                let light = luminance[p.index] * p.solid_angle_sr;
+                omega += p.solid_angle_sr;
+                lw += light;
                 // The centre of the source's light: evalglare 3.06 places
                 // a source there (docs/glare.md, "Glare sources").
-                let wt = o * luminance[p.index];
-                xw += ((p.index % w) as f64 + 0.5) * wt;
-                yw += ((p.index / w) as f64 + 0.5) * wt;
-                ww += wt;
+                xw += ((p.index % w) as f64 + 0.5) * light;
+                yw += ((p.index / w) as f64 + 0.5) * light;
             }
-            let direction = pixels::direction(camera, xw / ww, yw / ww);
+            let direction = camera.fisheye_direction(xw / lw, yw / lw);
             GlareSource {
                 luminance_cd_m2: lw / omega,
                 solid_angle_sr: omega,
@@ -177,6 +179,20 @@ pub struct GlareView {
     pub up: DVec3,
 }
 
+/// Why a position, line of sight and up direction make no view.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum GlareViewError {
+    #[error("the position must be finite")]
+    Position,
+    #[error("the line of sight must be a non-zero, finite vector")]
+    Direction,
+    #[error("up must be a non-zero, finite vector not parallel to the line of sight (give `up` for a view straight up or down)")]
+    Up,
+}
+
+/// `up` within this sine of the line of sight is parallel to it.
+const PARALLEL_UP_SINE: f64 = 1e-9;
+
 /// Why a view's glare cannot be computed.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum GlareError {
@@ -189,6 +205,24 @@ pub enum GlareError {
 }
 
 impl GlareView {
+    /// A view at `position` along `direction` (any length), head up `up`
+    /// (any length, not parallel to the line of sight).
+    pub fn new(position: DVec3, direction: DVec3, up: DVec3) -> Result<GlareView, GlareViewError> {
+        if !position.is_finite() {
+            return Err(GlareViewError::Position);
+        }
+        let direction =
+            crate::geometry::unit_direction(direction).ok_or(GlareViewError::Direction)?;
+        let up = crate::geometry::unit_direction(up)
+            .filter(|u| u.cross(direction).length() > PARALLEL_UP_SINE)
+            .ok_or(GlareViewError::Up)?;
+        Ok(GlareView {
+            position,
+            direction,
+            up,
+        })
+    }
+
     /// The square 180° angular fisheye of this view, `size_px` on a side.
     pub fn camera(&self, size_px: u32) -> Result<Camera, crate::render::CameraError> {
         Camera::new(

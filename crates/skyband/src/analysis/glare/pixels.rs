@@ -55,28 +55,6 @@ pub fn check_camera(camera: &Camera) -> Result<(), GlareImageError> {
     Ok(())
 }
 
-/// The direction of image point (x, y) of the angular fisheye, continued
-/// beyond its rim (a corner of a rim pixel lies a little outside it).
-pub fn direction(camera: &Camera, x: f64, y: f64) -> DVec3 {
-    let half = camera.width as f64 / 2.0;
-    let (sx, sy) = ((x - half) / half, (camera.height as f64 / 2.0 - y) / half);
-    let r = (sx * sx + sy * sy).sqrt();
-    let theta = r * GLARE_FOV_DEG.to_radians() / 2.0;
-    let (s, c) = theta.sin_cos();
-    let (cx, cy) = if r > 0.0 {
-        (sx / r, sy / r)
-    } else {
-        (1.0, 0.0)
-    };
-    camera.forward * c + (camera.right * cx + camera.up * cy) * s
-}
-
-/// Whether a direction is in front of the eye (the hemisphere the image
-/// covers), given its angle from the view direction.
-fn in_hemisphere(camera: &Camera, d: DVec3) -> bool {
-    d.dot(camera.forward) >= 0.0
-}
-
 /// Solid angle of the spherical triangle of unit vectors a, b, c (Van
 /// Oosterom and Strackee 1983: tan(Ω/2) = |a·(b×c)| / (1 + a·b + b·c + c·a)).
 fn triangle_sr(a: DVec3, b: DVec3, c: DVec3) -> f64 {
@@ -85,19 +63,19 @@ fn triangle_sr(a: DVec3, b: DVec3, c: DVec3) -> f64 {
     2.0 * num.atan2(den)
 }
 
-/// Every pixel whose centre lies in the hemisphere in front of the eye.
+/// Every pixel whose centre lies in the hemisphere in front of the eye
+/// (within the fisheye's circle).
 pub fn hemisphere_pixels(camera: &Camera) -> Vec<Pixel> {
     let (w, h) = (camera.width as usize, camera.height as usize);
+    let half = camera.width as f64 / 2.0;
     let mut out = Vec::with_capacity(w * h);
     for y in 0..h {
         for x in 0..w {
-            let d = direction(camera, x as f64 + 0.5, y as f64 + 0.5);
-            let half = camera.width as f64 / 2.0;
-            let r = ((x as f64 + 0.5 - half).powi(2) + (y as f64 + 0.5 - half).powi(2)).sqrt();
-            if r > half || !in_hemisphere(camera, d) {
+            let (cx, cy) = (x as f64 + 0.5, y as f64 + 0.5);
+            if (cx - half).hypot(cy - half) > half {
                 continue;
             }
-            let corner = |dx: f64, dy: f64| direction(camera, x as f64 + dx, y as f64 + dy);
+            let corner = |dx: f64, dy: f64| camera.fisheye_direction(x as f64 + dx, y as f64 + dy);
             let (a, b, c, e) = (
                 corner(0.0, 0.0),
                 corner(1.0, 0.0),
@@ -106,7 +84,7 @@ pub fn hemisphere_pixels(camera: &Camera) -> Vec<Pixel> {
             );
             out.push(Pixel {
                 index: y * w + x,
-                direction: d,
+                direction: camera.fisheye_direction(cx, cy),
                 solid_angle_sr: triangle_sr(a, b, c) + triangle_sr(a, c, e),
             });
         }
