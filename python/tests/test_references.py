@@ -174,6 +174,15 @@ def test_horizontal_illuminance_is_the_integral_of_luminance():
 # -- §7: CIE 171:2006 case 5.11 ---------------------------------------------
 
 
+def cie171_components(d):
+    """The components CIE 171 defines: the sky component and the externally
+    reflected one from a uniform ground (skyband's default lights the ground
+    as the room shadows it, and adds interreflection)."""
+    d["ground"]["model"] = "uniform"
+    d["settings"] = {"interreflection": False}
+    return d
+
+
 @pytest.mark.parametrize("opening, hole", [("2x1", [1.0, 3.0, 1.0, 2.0]), ("4x3", [0.0, 4.0, 0.0, 3.0])])
 def test_cie171_case_5_11(cie171, opening, hole):
     """Façade openings under all 16 skies, sun altitude 60° azimuth 180°,
@@ -186,7 +195,7 @@ def test_cie171_case_5_11(cie171, opening, hole):
     failures = []
     for t in range(1, 17):
         sky = {"model": "cie-general", "type": t, "zenith_luminance": LZ}
-        scene = skyband.Scene.from_dict(room_5_11(hole, sky=sky, sun={"altitude": 60.0, "azimuth": 180.0}))
+        scene = skyband.Scene.from_dict(cie171_components(room_5_11(hole, sky=sky, sun={"altitude": 60.0, "azimuth": 180.0})))
         df = scene.illuminance(points, normals)["daylight_factor"]
         for (name, _, _), got in zip(pts, df):
             want = computed[str(t)].get(name)

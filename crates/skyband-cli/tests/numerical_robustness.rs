@@ -125,8 +125,10 @@ fn a_room_a_million_metres_from_the_origin_gives_the_same_results() {
     let dir = tempfile::tempdir().unwrap();
     let near = room_at_origin(dir.path());
     assert!(near[0][5] > 1.0, "the floor by the window sees the sky");
-    // UTM-like: 500 km east, 5 000 km north; and 1e6 m on every axis.
-    for (tag, t) in [("utm", [5e5, 5e6, 0.0]), ("far", [1e6, 1e6, 1e6])] {
+    // UTM-like: 500 km east, 5 000 km north; and 1e6 m west and north.
+    // (Not up: the ground is z = 0, so a room moved up is a room in the
+    // air, which sees other ground.)
+    for (tag, t) in [("utm", [5e5, 5e6, 0.0]), ("far", [-1e6, 1e6, 0.0])] {
         let keys = format!("translate = [{}, {}, {}]", t[0], t[1], t[2]);
         let scene = room_scene(dir.path(), &format!("{tag}.toml"), &keys, "");
         let far = run(dir.path(), &scene, tag, |p| {
@@ -196,10 +198,12 @@ fn run_scaled(dir: &Path, tag: &str, k: f64) -> Vec<Vec<f64>> {
 }
 
 /// Two walls of a corner, with a glazing quad at `offset_m` in front of
-/// (positive: inside) the south wall, or none.
+/// (positive: inside) the south wall, or none. The kernel alone (no
+/// interreflection): these tests are of how it reads the geometry.
 fn corner_scene(dir: &Path, tag: &str, glass_offset_m: Option<f64>) -> String {
     let mut text = String::from(
         "[sky]\nmodel = \"cie-overcast\"\nzenith_luminance = 8000.0\n\
+         [settings]\ninterreflection = false\n\
          [materials.wall]\nreflectance = 0.6\n\
          [materials.pane]\nkind = \"glass\"\ntransmittance = 0.8\n\
          [[polygon]]\nvertices = [[0, 0, 0], [4, 0, 0], [4, 0, 3], [0, 0, 3]]\nmaterial = \"wall\"\n\

@@ -21,6 +21,7 @@ fn bare_room(dir: &Path) -> String {
         "[sky]\nmodel = \"cie-overcast\"\nzenith_luminance = 8000.0\n[ground]\nreflectance = 0.2\n\
          [materials.floor]\nreflectance = 0.3\n[materials.ceiling]\nreflectance = 0.8\n\
          [materials.wall]\nreflectance = 0.6\n[materials.window]\nkind = \"opening\"\n\
+         [settings]\ninterreflection = false\n\
          [[mesh]]\nfile = {:?}\n",
         obj.display().to_string()
     );

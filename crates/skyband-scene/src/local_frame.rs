@@ -1,7 +1,9 @@
 //! Scenes far from the origin (a site in UTM coordinates, 10⁶ m and more)
 //! are built about a local origin: the centre of their bounding box rounded
-//! to a whole [`ORIGIN_STEP_M`] on each axis. A scene within half a step of
-//! the origin is not moved. The kernel's geometry is then the same numbers
+//! to a whole [`ORIGIN_STEP_M`] on each horizontal axis. Heights are never
+//! moved: the ground is the plane z = 0 (docs/conventions.md), and the lit
+//! ground near the scene is built there. A scene within half a step of the
+//! origin is not moved. The kernel's geometry is then the same numbers
 //! it would be near the origin (subtracting a whole multiple of 1000 m from
 //! a coordinate within 500 m of it is exact in floating point, Sterbenz's
 //! lemma), so its adaptive decisions, and the results, are too. Without it,
@@ -18,7 +20,7 @@ use glam::DVec3;
 pub const ORIGIN_STEP_M: f64 = 1000.0;
 
 /// The local origin of triangles: the centre of their bounding box rounded
-/// to whole [`ORIGIN_STEP_M`] (zero for no triangles).
+/// to whole [`ORIGIN_STEP_M`] in x and y, and z = 0 (zero for no triangles).
 pub fn local_origin<'a>(triangles: impl Iterator<Item = &'a [DVec3; 3]>) -> DVec3 {
     let mut lo = DVec3::splat(f64::INFINITY);
     let mut hi = DVec3::splat(f64::NEG_INFINITY);
@@ -32,7 +34,8 @@ pub fn local_origin<'a>(triangles: impl Iterator<Item = &'a [DVec3; 3]>) -> DVec
     if !centre.is_finite() {
         return DVec3::ZERO;
     }
-    (centre / ORIGIN_STEP_M).round() * ORIGIN_STEP_M
+    let origin = (centre / ORIGIN_STEP_M).round() * ORIGIN_STEP_M;
+    DVec3::new(origin.x, origin.y, 0.0)
 }
 
 /// `p` in the engine scene's frame.
@@ -57,6 +60,12 @@ mod tests {
             let local = to_local(v, o);
             assert_eq!(local + o, v, "the subtraction lost bits");
         }
+        let high = [
+            DVec3::Z * 1e6,
+            DVec3::Z * 1e6 + DVec3::X,
+            DVec3::Z * 1e6 + DVec3::Y,
+        ];
+        assert_eq!(local_origin([high].iter()), DVec3::ZERO, "heights stay");
         let near = [DVec3::ZERO, DVec3::X * 400.0, DVec3::Y];
         assert_eq!(local_origin([near].iter()), DVec3::ZERO);
         assert_eq!(local_origin(std::iter::empty()), DVec3::ZERO);

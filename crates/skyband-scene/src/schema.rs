@@ -133,6 +133,7 @@ pub(crate) struct SunTable {
 #[serde(deny_unknown_fields)]
 pub(crate) struct GroundTable {
     pub reflectance: Option<Spanned<f64>>,
+    pub model: Option<Spanned<String>>,
 }
 
 #[derive(Debug, Deserialize)]

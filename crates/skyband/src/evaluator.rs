@@ -32,6 +32,8 @@ pub struct Evaluator<'a> {
     daylight: &'a Daylight,
     surfaces: Option<&'a dyn SurfaceLuminance>,
     bands: BandSettings,
+    /// Whether recording runs list the open ground seen as samples.
+    ground_samples: bool,
 }
 
 impl std::fmt::Debug for Evaluator<'_> {
@@ -52,6 +54,7 @@ impl<'a> Evaluator<'a> {
             daylight,
             surfaces: None,
             bands: BandSettings::default(),
+            ground_samples: false,
         }
     }
 
@@ -64,6 +67,16 @@ impl<'a> Evaluator<'a> {
     /// for this daylight ([`Radiosity::solve`]); `None` for none.
     pub fn with_interreflection(self, radiosity: Option<&'a Radiosity>) -> Self {
         self.with_surfaces(radiosity.map(|r| r as &dyn SurfaceLuminance))
+    }
+
+    /// The same, with recording runs ([`Self::surface_samples`],
+    /// [`Self::record`]) listing the open ground they see as samples
+    /// ([`bands::GROUND_SAMPLE`]) for a lit ground.
+    pub fn with_ground_samples(self, ground_samples: bool) -> Self {
+        Evaluator {
+            ground_samples,
+            ..self
+        }
     }
 
     /// The same with any surface luminance (tests light rooms this way).
@@ -112,7 +125,15 @@ impl<'a> Evaluator<'a> {
         normal: DVec3,
         samples: &mut Vec<SurfaceSample>,
     ) -> DiffuseParts {
-        bands::surface_samples(self.scene, self.daylight, self.bands, p, normal, samples)
+        bands::surface_samples(
+            self.scene,
+            self.daylight,
+            self.bands,
+            p,
+            normal,
+            samples,
+            self.ground_samples,
+        )
     }
 
     /// As [`Self::surface_samples`], and what the point sees of the open sky
@@ -134,6 +155,7 @@ impl<'a> Evaluator<'a> {
             normal,
             samples,
             Some(open),
+            self.ground_samples,
         )
     }
 

@@ -62,5 +62,6 @@ pub mod sun;
 
 pub use daylight::Daylight;
 pub use evaluator::Evaluator;
+pub use radiosity::GroundModel;
 pub use scene::{Illuminance, Scene, SceneBuilder, SceneError};
 pub use settings::Settings;

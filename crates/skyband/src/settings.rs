@@ -3,19 +3,35 @@
 //! The defaults meet the accuracy targets; nobody has to tune them.
 
 use crate::bands::BandSettings;
-use crate::radiosity::{self, Radiosity};
+use crate::radiosity::{self, GroundModel, Radiosity};
 use crate::{Daylight, Scene};
 
-/// Settings of a calculation, as a scene file's `[settings]` table gives them.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+/// Settings of a calculation, as a scene file's `[settings]` and
+/// `[ground]` tables give them. The default is the physically complete
+/// answer: interreflection on, the ground lit as it is.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Settings {
     /// The sample-plane bands of the kernel (exact results by default).
     pub bands: BandSettings,
-    /// Light reflected between surfaces (radiosity, [`crate::radiosity`]).
+    /// Light reflected between surfaces (radiosity, [`crate::radiosity`]);
+    /// off, the sky and ground components alone (the ground uniform).
     pub interreflection: bool,
     /// Patch size for interreflection, metres (default: a tenth of the
     /// scene's bounding-box diagonal, [`crate::radiosity::Radiosity::default_patch_size`]).
     pub patch_size_m: Option<f64>,
+    /// How the ground is lit when interreflection is on.
+    pub ground: GroundModel,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            bands: BandSettings::default(),
+            interreflection: true,
+            patch_size_m: None,
+            ground: GroundModel::Lit,
+        }
+    }
 }
 
 impl Settings {
@@ -52,6 +68,7 @@ impl Settings {
                 daylight,
                 self.patch_size_for(scene),
                 self.bands,
+                self.ground,
                 progress,
             )
         })

@@ -263,6 +263,7 @@ fn office(patch: Option<f64>, bands: Option<BandSettings>) -> common::Lit {
         interreflection: true,
         patch_size_m: patch,
         bands: bands.unwrap_or_default(),
+        ..Settings::default()
     });
     common::furnished_room(&mut b);
     b.build().unwrap()

@@ -1,6 +1,7 @@
-//! `[ground]`: the ground's reflectance.
+//! `[ground]`: the ground's reflectance and how it is lit.
 
 use skyband::scene::DEFAULT_GROUND_REFLECTANCE;
+use skyband::GroundModel;
 use toml::Spanned;
 
 use super::{Ctx, Result};
@@ -16,6 +17,22 @@ impl Ctx<'_> {
                 "a reflectance in [0, 1]",
             ),
             None => Ok(DEFAULT_GROUND_REFLECTANCE),
+        }
+    }
+
+    /// `[ground] model`: `"lit"` (the default) or `"uniform"`.
+    pub(super) fn ground_model(&self, table: Option<&Spanned<GroundTable>>) -> Result<GroundModel> {
+        let Some(m) = table.and_then(|g| g.get_ref().model.as_ref()) else {
+            return Ok(GroundModel::default());
+        };
+        match m.get_ref().as_str() {
+            "lit" => Ok(GroundModel::Lit),
+            "uniform" => Ok(GroundModel::Uniform),
+            other => Err(self.invalid(
+                &m.span(),
+                "ground.model",
+                format!("unknown ground model {other:?} (expected one of: \"lit\", \"uniform\")"),
+            )),
         }
     }
 }

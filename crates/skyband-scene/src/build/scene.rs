@@ -108,10 +108,11 @@ impl Ctx<'_> {
             (sky, description, sun)
         };
         let ground_reflectance = self.ground_reflectance(f.ground.as_ref())?;
-        let settings = match &f.settings {
+        let mut settings = match &f.settings {
             Some(s) => self.settings(s.get_ref())?,
             None => Settings::default(),
         };
+        settings.ground = self.ground_model(f.ground.as_ref())?;
         let camera = f.camera.as_ref().map(|c| self.camera(c)).transpose()?;
         let render = f
             .render

@@ -91,7 +91,7 @@ impl Ctx<'_> {
             .settings
             .as_ref()
             .and_then(|s| s.get_ref().interreflection)
-            .unwrap_or(false);
+            .unwrap_or(true);
         if !interreflection {
             return Ok(());
         }

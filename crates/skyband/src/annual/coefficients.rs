@@ -14,9 +14,11 @@
 use glam::DVec3;
 use rayon::prelude::*;
 
+use super::ground_sun::GroundSun;
 use super::sky_grid::SkyGrid;
 use crate::bands::{SkyView, SurfaceSample};
 use crate::radiosity::transport::Transport;
+use crate::radiosity::Row;
 use crate::sky::{Normalisation, Sky, SkyModel};
 use crate::{Daylight, Evaluator, Scene, Settings};
 
@@ -67,6 +69,9 @@ pub struct Coefficients {
     /// Per sensor, lux per cd/m² of the (uniform) ground.
     ground: Vec<f64>,
     reflected_sun: ReflectedSun,
+    /// The exact sun on the lit ground each sensor sees, where a shadow's
+    /// edge crosses a ground cell.
+    ground_sun: GroundSun,
 }
 
 impl Coefficients {
@@ -96,10 +101,15 @@ impl Coefficients {
         progress: &(dyn Fn(usize, usize) + Sync),
     ) -> Coefficients {
         let reference = reference_daylight();
-        let evaluator =
-            Evaluator::new(scene, &reference).with_bands(settings.bands.for_coefficients());
+        let lit_ground = surfaces
+            .interreflection
+            .as_ref()
+            .is_some_and(|(t, _)| t.lights_ground());
+        let evaluator = Evaluator::new(scene, &reference)
+            .with_bands(settings.bands.for_coefficients())
+            .with_ground_samples(lit_ground);
         let done = std::sync::atomic::AtomicUsize::new(0);
-        let seen: Vec<(Vec<SurfaceSample>, SkyView)> = points
+        let mut seen: Vec<(Vec<SurfaceSample>, SkyView)> = points
             .par_iter()
             .map(|&(p, n)| {
                 let mut samples = Vec::new();
@@ -112,13 +122,24 @@ impl Coefficients {
             .collect();
         // The interreflection responses, a block of sensors per pass over
         // the form factors (each sensor's the same bits as alone).
-        let responses: Vec<Option<Vec<f64>>> = match &surfaces.interreflection {
+        // The ground a sensor sees near the scene is in its gather row (a
+        // lit ground's unknowns), so its uniform ground factor keeps only
+        // the far ground.
+        let rows: Vec<Row> = match &surfaces.interreflection {
             Some((t, _)) => seen
-                .par_chunks(RESPONSE_BLOCK)
-                .map(|block| {
-                    let rows: Vec<_> = block.iter().map(|(s, _)| t.gather(s)).collect();
-                    t.response_many(&rows)
+                .par_iter_mut()
+                .map(|(s, view)| {
+                    let (row, near_ground) = t.gather(s);
+                    view.ground_factor -= near_ground;
+                    row
                 })
+                .collect(),
+            None => Vec::new(),
+        };
+        let responses: Vec<Option<Vec<f64>>> = match &surfaces.interreflection {
+            Some((t, _)) => rows
+                .par_chunks(RESPONSE_BLOCK)
+                .map(|block| t.response_many(block))
                 .collect::<Vec<_>>()
                 .into_iter()
                 .flatten()
@@ -147,6 +168,12 @@ impl Coefficients {
             ground.push(g);
             weights.extend(z);
         }
+        let ground_sun = match &surfaces.interreflection {
+            Some((t, nv)) if lit_ground => {
+                GroundSun::new(t, &nv.lit, seen.iter().map(|(s, _)| s.as_slice()))
+            }
+            _ => GroundSun::none(points.len()),
+        };
         let reflected_sun = match &surfaces.interreflection {
             Some((t, nv)) => ReflectedSun {
                 sides: nv.lit.iter().map(|&i| t.node_side(i)).collect(),
@@ -162,7 +189,13 @@ impl Coefficients {
             sky_weights,
             ground,
             reflected_sun,
+            ground_sun,
         }
+    }
+
+    /// The exact sun on the lit ground, per sensor.
+    pub fn ground_sun(&self) -> &GroundSun {
+        &self.ground_sun
     }
 
     pub fn grid(&self) -> &SkyGrid {
@@ -218,6 +251,7 @@ impl SurfaceViews {
                 &reference_daylight(),
                 settings.patch_size_for(scene),
                 settings.bands.for_coefficients(),
+                settings.ground,
                 progress,
             );
             let nodes = NodeViews::new(&t, &grid);

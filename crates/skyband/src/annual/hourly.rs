@@ -83,6 +83,9 @@ impl Coefficients {
         }
         let ground_lum = scene.ground_reflectance() * e_global / std::f64::consts::PI;
         let node_sun = self.reflected_sun_on_sides(scene, sun);
+        // The hour's sun averaged over the ground cells a shadow's edge
+        // crosses, computed when a sensor first needs it.
+        let mut ground_cells = vec![None; self.ground_sun().cells()];
         for p in 0..np {
             let mut e = ground_lum * self.ground(p);
             if !grid_lum.is_empty() {
@@ -100,6 +103,16 @@ impl Coefficients {
                     .zip(&node_sun)
                     .map(|(&z, &s)| z as f64 * s)
                     .sum::<f64>();
+            }
+            if let (Some(s), false) = (&sun, node_sun.is_empty()) {
+                e += self.ground_sun().correction_lux(
+                    scene,
+                    s,
+                    &node_sun,
+                    scene.ground_reflectance(),
+                    p,
+                    &mut ground_cells,
+                );
             }
             let d = sun.map_or(0.0, |s| direct_sun_lux(scene, &s, self.points()[p]));
             total[p] = (e + d) as f32;

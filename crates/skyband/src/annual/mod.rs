@@ -14,6 +14,7 @@
 //! [`crate::analysis`].
 
 pub mod coefficients;
+pub mod ground_sun;
 pub mod hourly;
 pub mod sky_grid;
 

@@ -14,7 +14,7 @@ use super::plane::{
     Run, Seen, Segment,
 };
 use super::settings::BandSettings;
-use super::{alpha_rule, DiffuseParts, SurfaceLuminance};
+use super::{alpha_rule, ground_point, DiffuseParts, SurfaceLuminance};
 use crate::geometry::plane_query::{pseudo_angle, COPLANAR_EPS_M};
 use crate::{Daylight, Scene};
 
@@ -566,6 +566,45 @@ impl<'a> Kernel<'a> {
         s.query = query;
     }
 
+    /// What the lit ground near the scene adds over the uniform plane along
+    /// an open ground run α ∈ [a0, a1] of the plane at tilt `delta`
+    /// (cd/m² · rad; zero without a lit ground), each direction weighted by
+    /// `glass` (docs/method.md, "The ground as it is lit"). The run is split
+    /// where the sun on the ground it sees comes or goes (a shadow's edge),
+    /// so that each piece's integrand is smooth.
+    fn lit_ground_excess(&self, delta: f64, a0: f64, a1: f64, glass: &dyn Fn(DVec3) -> f64) -> f64 {
+        let Some(lum) = self.surfaces.filter(|l| l.lights_ground()) else {
+            return 0.0;
+        };
+        if self.frame.origin.z <= 0.0 {
+            return 0.0;
+        }
+        let at = |alpha: f64| ground_point(self.frame.origin, self.frame.direction(alpha, delta));
+        let mut breaks = vec![a0];
+        shadow_edges(
+            a0,
+            a1,
+            &|alpha| at(alpha).and_then(|q| lum.ground_sun_visible(self.scene, q)),
+            &mut breaks,
+        );
+        breaks.push(a1);
+        breaks
+            .windows(2)
+            .map(|w| {
+                self.line.pieces(w[0], w[1], |alpha| {
+                    let w = self.frame.direction(alpha, delta);
+                    let Some(l) = ground_point(self.frame.origin, w)
+                        .and_then(|q| lum.ground_luminance_cd_m2(self.scene, q))
+                    else {
+                        return 0.0;
+                    };
+                    let sa = alpha.sin();
+                    (l - self.ground_luminance) * glass(w) * sa * sa
+                })
+            })
+            .sum()
+    }
+
     /// G(δ) split into sky, ground and surface parts (cd/m² · rad).
     fn integrate_plane(
         &self,
@@ -587,8 +626,8 @@ impl<'a> Kernel<'a> {
                     }
                     Region::Ground => {
                         ground += r.transmittance
-                            * self.ground_luminance
-                            * (sin2_integral(a1) - sin2_integral(a0))
+                            * (self.ground_luminance * (sin2_integral(a1) - sin2_integral(a0))
+                                + self.lit_ground_excess(delta, a0, a1, &|_| 1.0))
                     }
                 },
                 Seen::Open => {
@@ -604,7 +643,10 @@ impl<'a> Kernel<'a> {
                         });
                     match region {
                         Region::Sky => sky += value,
-                        Region::Ground => ground += value,
+                        Region::Ground => {
+                            ground += value
+                                + r.transmittance * self.lit_ground_excess(delta, a0, a1, &glass)
+                        }
                     }
                 }
                 Seen::Surface(tri) => {
@@ -623,5 +665,42 @@ impl<'a> Kernel<'a> {
             }
         }
         (sky, ground, surface)
+    }
+}
+
+/// Probes along an open ground run for a shadow's edge.
+const GROUND_SUN_PROBES: usize = 16;
+/// Bisections that place a shadow's edge along a run (to 2⁻⁴⁰ of the probe
+/// spacing).
+const SHADOW_EDGE_BISECTIONS: usize = 40;
+
+/// The tilts α in (a0, a1) where `sun(α)` (whether the sun reaches the
+/// ground seen there; `None` where it does not say) changes, found among
+/// [`GROUND_SUN_PROBES`] probes and placed by bisection; appended in order.
+fn shadow_edges(a0: f64, a1: f64, sun: &dyn Fn(f64) -> Option<bool>, out: &mut Vec<f64>) {
+    let step = (a1 - a0) / GROUND_SUN_PROBES as f64;
+    let mut prev = (a0, sun(a0));
+    for i in 1..=GROUND_SUN_PROBES {
+        let a = if i == GROUND_SUN_PROBES {
+            a1
+        } else {
+            a0 + step * i as f64
+        };
+        let here = sun(a);
+        if let (Some(x), Some(y)) = (prev.1, here) {
+            if x != y {
+                let (mut lo, mut hi) = (prev.0, a);
+                for _ in 0..SHADOW_EDGE_BISECTIONS {
+                    let mid = 0.5 * (lo + hi);
+                    match sun(mid) {
+                        Some(v) if v == x => lo = mid,
+                        Some(_) => hi = mid,
+                        None => break,
+                    }
+                }
+                out.push(0.5 * (lo + hi));
+            }
+        }
+        prev = (a, here);
     }
 }

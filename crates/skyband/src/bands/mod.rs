@@ -50,8 +50,8 @@ use glam::DVec3;
 use crate::{Daylight, Scene};
 use frame::Frame;
 use integrate::{GaussRule, LineIntegrator, GL_ORDER_ALPHA};
-use kernel::{Kernel, Scratch};
-use plane::{alpha_of_pseudo, glass_factor, Seen};
+use kernel::{Kernel, PlaneEval, Scratch};
+use plane::{alpha_of_pseudo, glass_factor, Run, Seen, Segment};
 pub use settings::{BandSettings, DEFAULT_BASE_BANDS, DEFAULT_MAX_DEPTH, REFINE_TOLERANCE};
 
 /// Offset along the normal for rays leaving a surface point (metres).
@@ -72,6 +72,39 @@ pub trait SurfaceLuminance: Sync + Send {
     /// Luminance (cd/m²) of triangle `triangle` at world point `point`, on the
     /// side facing direction `-towards_viewer`.
     fn luminance_cd_m2(&self, triangle: u32, point: DVec3, towards_viewer: DVec3) -> f64;
+
+    /// Luminance (cd/m²) of the ground plane z = 0 of `scene` at `point`
+    /// where it is lit as it is near the scene (docs/method.md, "The ground
+    /// as it is lit"); `None` where the uniform infinite plane holds.
+    fn ground_luminance_cd_m2(&self, _scene: &Scene, _point: DVec3) -> Option<f64> {
+        None
+    }
+
+    /// Whether the sun reaches the lit ground at `point` (`None` off the
+    /// lit ground or without sun): the kernel splits its runs over the
+    /// ground where this changes, at a shadow's edge.
+    fn ground_sun_visible(&self, _scene: &Scene, _point: DVec3) -> Option<bool> {
+        None
+    }
+
+    /// Whether [`Self::ground_luminance_cd_m2`] is ever `Some`.
+    fn lights_ground(&self) -> bool {
+        false
+    }
+}
+
+/// [`SurfaceSample::triangle`] of a sample on the ground plane z = 0 (no
+/// scene triangle there).
+pub const GROUND_SAMPLE: u32 = u32::MAX;
+
+/// Where the sight line from `origin` along `direction` (downwards) meets
+/// the ground plane z = 0, if it does.
+#[inline]
+pub fn ground_point(origin: DVec3, direction: DVec3) -> Option<DVec3> {
+    (origin.z > 0.0 && direction.z < 0.0).then(|| {
+        let t = -origin.z / direction.z;
+        DVec3::new(origin.x + t * direction.x, origin.y + t * direction.y, 0.0)
+    })
 }
 
 /// Gauss–Legendre order along surface runs when recording form factors.
@@ -125,6 +158,10 @@ pub struct SurfaceSample {
     /// Direction of sight from the calculation point (unit).
     pub direction: DVec3,
     pub weight: f64,
+    /// For a ground sample, the two sides of the patch of ground it stands
+    /// for (across its sample plane and along it; the patch is
+    /// `point + u·spread[0] + v·spread[1]`, u, v ∈ [−½, ½]); zero otherwise.
+    pub spread: [DVec3; 2],
 }
 
 /// The diffuse illuminance from sky and ground at `p`, and the surface points
@@ -137,12 +174,16 @@ pub fn surface_samples(
     p: DVec3,
     normal: DVec3,
     samples: &mut Vec<SurfaceSample>,
+    ground: bool,
 ) -> DiffuseParts {
-    record(scene, daylight, bands, p, normal, samples, None)
+    record(scene, daylight, bands, p, normal, samples, None, ground)
 }
 
 /// As [`surface_samples`], and with `open` also what the point sees of the
-/// open sky and the ground ([`SkyView`]), from the same kernel run.
+/// open sky and the ground ([`SkyView`]), from the same kernel run. With
+/// `ground`, the open ground seen is listed as samples too
+/// ([`GROUND_SAMPLE`]), on top of its uniform factor.
+#[allow(clippy::too_many_arguments)]
 pub fn record(
     scene: &Scene,
     daylight: &Daylight,
@@ -151,13 +192,14 @@ pub fn record(
     normal: DVec3,
     samples: &mut Vec<SurfaceSample>,
     open: Option<&mut SkyView>,
+    ground: bool,
 ) -> DiffuseParts {
     SCRATCH.with(|s| {
         let s = &mut s.borrow_mut();
         let frame = Frame::at(p, normal);
         let kernel = Kernel::new(scene, daylight, frame, None, true, bands);
         let parts = kernel.run(s);
-        record_samples(scene, daylight, &frame, s, samples);
+        record_samples(scene, daylight, &frame, s, samples, ground);
         if let Some(view) = open {
             record_open(scene, daylight, &frame, s, view);
         }
@@ -173,15 +215,38 @@ fn record_samples(
     frame: &Frame,
     s: &Scratch,
     samples: &mut Vec<SurfaceSample>,
+    ground: bool,
 ) {
     let triangles = scene.triangles();
     let record_line = LineIntegrator::new(daylight.sky(), record_rule());
-    for plane in s.planes.iter().filter(|q| q.evaluated && q.weight != 0.0) {
+    let ground = ground && frame.origin.z > 0.0;
+    // The ground's samples take the final gather's rule: a shadow's edge on
+    // the ground is a step along the run, which the record rule's four
+    // nodes would place less well than the gather's (docs/annual.md, "The
+    // lit ground").
+    let ground_line = LineIntegrator::new(daylight.sky(), alpha_rule());
+    let widths = if ground { plane_widths(s) } else { Vec::new() };
+    for (k, plane) in s
+        .planes
+        .iter()
+        .filter(|q| q.evaluated && q.weight != 0.0)
+        .enumerate()
+    {
         let runs =
             &s.rec_runs[plane.rec_runs.0 as usize..(plane.rec_runs.0 + plane.rec_runs.1) as usize];
         let segs =
             &s.rec_segs[plane.rec_segs.0 as usize..(plane.rec_segs.0 + plane.rec_segs.1) as usize];
         for r in runs {
+            if ground && matches!(r.seen, Seen::Open) && !plane.is_sky() {
+                let ground_run = GroundRun {
+                    frame,
+                    plane,
+                    width: widths[k],
+                    run: r,
+                };
+                ground_run.record(segs, triangles, &ground_line, samples);
+                continue;
+            }
             let Seen::Surface(tri) = r.seen else { continue };
             let seg = &segs[r.segment as usize];
             let (a0, a1) = (alpha_of_pseudo(r.p0), alpha_of_pseudo(r.p1));
@@ -194,9 +259,85 @@ fn record_samples(
                     point: frame.origin + w * seg.depth(alpha),
                     direction: w,
                     weight: plane.weight * node_weight * r.transmittance * g * sa * sa,
+                    spread: [DVec3::ZERO; 2],
                 });
             });
         }
+    }
+}
+
+/// Per weighted plane (in the order of `s.planes`), the width in tilt it
+/// stands for: half the distance between its neighbours.
+fn plane_widths(s: &Scratch) -> Vec<f64> {
+    let deltas: Vec<f64> = s
+        .planes
+        .iter()
+        .filter(|q| q.evaluated && q.weight != 0.0)
+        .map(|q| q.delta)
+        .collect();
+    let mut order: Vec<usize> = (0..deltas.len()).collect();
+    order.sort_by(|&a, &b| deltas[a].total_cmp(&deltas[b]));
+    let mut widths = vec![0.0; deltas.len()];
+    for (i, &k) in order.iter().enumerate() {
+        let lo = if i > 0 {
+            deltas[order[i - 1]]
+        } else {
+            deltas[k]
+        };
+        let hi = if i + 1 < order.len() {
+            deltas[order[i + 1]]
+        } else {
+            deltas[k]
+        };
+        widths[k] = 0.5 * (hi - lo);
+    }
+    widths
+}
+
+/// An open run of a ground-looking plane, to be listed as samples on z = 0.
+struct GroundRun<'a> {
+    frame: &'a Frame,
+    plane: &'a PlaneEval,
+    /// The tilt width the plane stands for.
+    width: f64,
+    run: &'a Run,
+}
+
+impl GroundRun<'_> {
+    fn record(
+        &self,
+        segs: &[Segment],
+        triangles: &[crate::geometry::Triangle],
+        line: &LineIntegrator<'_>,
+        samples: &mut Vec<SurfaceSample>,
+    ) {
+        let (frame, plane, r) = (self.frame, self.plane, self.run);
+        let at = |alpha: f64, delta: f64| ground_point(frame.origin, frame.direction(alpha, delta));
+        let (a0, a1) = (alpha_of_pseudo(r.p0), alpha_of_pseudo(r.p1));
+        line.for_nodes(a0, a1, |alpha, node_weight| {
+            let w = frame.direction(alpha, plane.delta);
+            let Some(point) = ground_point(frame.origin, w) else {
+                return;
+            };
+            let side = |p: Option<DVec3>, q: Option<DVec3>| match (p, q) {
+                (Some(p), Some(q)) => q - p,
+                _ => DVec3::ZERO,
+            };
+            let (dd, da) = (0.5 * self.width, 0.5 * node_weight);
+            let spread = [
+                side(at(alpha, plane.delta - dd), at(alpha, plane.delta + dd)),
+                side(at(alpha - da, plane.delta), at(alpha + da, plane.delta)),
+            ];
+            let g = glass_factor(r, segs, triangles, w);
+            let sa = alpha.sin();
+            samples.push(SurfaceSample {
+                triangle: GROUND_SAMPLE,
+                point,
+                direction: w,
+                weight: plane.weight * node_weight * r.transmittance * g * sa * sa,
+                spread,
+            });
+        });
     }
 }
 

@@ -39,6 +39,7 @@
 //! ```
 
 pub mod closed;
+pub mod ground;
 pub mod patches;
 pub mod proximity;
 pub mod transport;
@@ -46,9 +47,10 @@ pub mod transport;
 use glam::DVec3;
 use rayon::prelude::*;
 
-use crate::bands::{BandSettings, SkyView, SurfaceLuminance, SurfaceSample};
+use crate::bands::{BandSettings, SkyView, SurfaceLuminance, SurfaceSample, GROUND_SAMPLE};
 use crate::geometry::MaterialKind;
 use crate::{Daylight, Evaluator, Scene};
+pub use ground::{GroundField, GroundModel};
 use patches::{Elements, Node, Sizing, CONSTANT_BIT};
 
 /// Gauss–Seidel stops when no exitance changes by more than this fraction
@@ -89,6 +91,15 @@ pub struct Radiosity {
     direct: Vec<f64>,
     /// (b − a) × (c − a) per scene triangle: which side a direction sees.
     crosses: Vec<DVec3>,
+    /// The lit ground near the scene: its unknowns follow the elements'
+    /// (node side 2·(nodes + k) faces up, 2·(nodes + k) + 1 is never lit).
+    ground: Option<GroundField>,
+    /// Per ground unknown: the exitance its direct sun gives, ρ_g E_sun,
+    /// and whether the sun reaches it.
+    ground_sun: Vec<(f64, bool)>,
+    /// The sun's direction and unshadowed horizontal illuminance (lux),
+    /// for the ground's sun where a shadow's edge crosses a cell.
+    sun: Option<(DVec3, f64)>,
     /// Gauss–Seidel sweeps the solve took.
     pub sweeps: usize,
     /// Kernel runs made (node sides not inside a closed shell).
@@ -111,6 +122,7 @@ struct Lighting<'a> {
     /// The light comes from outside, so the insides of closed shells are
     /// dark and need not be computed.
     closed_shells_dark: bool,
+    ground: GroundModel,
 }
 
 /// Per-thread buffers of the form-factor rows.
@@ -164,12 +176,14 @@ impl Radiosity {
         daylight: &Daylight,
         patch_size_m: f64,
         bands: BandSettings,
+        ground: GroundModel,
         progress: Progress<'_>,
     ) -> Radiosity {
         let lit = Lighting {
             daylight,
             direct: &|_, _, parts_lux| parts_lux,
             closed_shells_dark: true,
+            ground,
         };
         Self::solve_lit(scene, patch_size_m, bands, &lit, progress)
     }
@@ -177,7 +191,8 @@ impl Radiosity {
     /// Solves with the direct illuminance given by `direct(point, normal,
     /// kernel_lux)`, where `kernel_lux` is what the sky, ground and sun of
     /// `daylight` give there (used by tests to light a room by a point
-    /// source instead; the insides of closed shells are then computed too).
+    /// source instead; the insides of closed shells are then computed too;
+    /// the ground is uniform).
     pub fn solve_with(
         scene: &Scene,
         daylight: &Daylight,
@@ -189,6 +204,7 @@ impl Radiosity {
             daylight,
             direct,
             closed_shells_dark: false,
+            ground: GroundModel::Uniform,
         };
         Self::solve_lit(scene, patch_size_m, bands, &lit, &|_, _| {})
     }
@@ -200,7 +216,7 @@ impl Radiosity {
         lit: &Lighting<'_>,
         progress: Progress<'_>,
     ) -> Radiosity {
-        let mut rad = Self::elements_of(scene, patch_size_m, lit.closed_shells_dark);
+        let mut rad = Self::elements_of(scene, patch_size_m, lit.closed_shells_dark, lit.ground);
         let evaluator = Evaluator::new(scene, lit.daylight).with_bands(bands.for_form_factors());
         let rows: Vec<(f64, Row)> = rad.map_rows(progress, |rad, r, w| {
             rad.row(&evaluator, r, lit.direct, w, None)
@@ -210,6 +226,7 @@ impl Radiosity {
             .filter(|r| r.0 != 0.0 || !r.1.is_empty())
             .count();
         rad.direct = rows.iter().map(|r| r.0).collect();
+        rad.light_ground_sun(scene, &evaluator);
         let unknowns = rows.len();
         let rho = rad.reflectances(scene);
         // Gauss–Seidel on M = ρ (E₀ + Σ F M / π).
@@ -237,8 +254,14 @@ impl Radiosity {
     }
 
     /// The elements of `scene` (cells sized by `patch_size_m`, refined where
-    /// other surfaces come close), with nothing solved yet.
-    fn elements_of(scene: &Scene, patch_size_m: f64, closed_shells_dark: bool) -> Radiosity {
+    /// other surfaces come close) and, for a lit ground, its grid, with
+    /// nothing solved yet.
+    fn elements_of(
+        scene: &Scene,
+        patch_size_m: f64,
+        closed_shells_dark: bool,
+        ground: GroundModel,
+    ) -> Radiosity {
         let tris = scene.triangles();
         let materials = scene.materials();
         let opaque: Vec<bool> = tris
@@ -259,9 +282,14 @@ impl Radiosity {
         let mut elements = Elements::new(tris, &opaque, &inside, sizing);
         Self::refine(scene, &mut elements);
         elements.finish();
+        let ground = match ground {
+            GroundModel::Lit => GroundField::new(scene, patch_size_m),
+            GroundModel::Uniform => None,
+        };
         Radiosity {
             elements,
             crosses: tris.iter().map(|t| t.cross()).collect(),
+            ground,
             ..Default::default()
         }
     }
@@ -269,6 +297,7 @@ impl Radiosity {
     /// Luminous reflectance per node side.
     fn reflectances(&self, scene: &Scene) -> Vec<f64> {
         let (tris, materials) = (scene.triangles(), scene.materials());
+        let rho_g = scene.ground_reflectance();
         self.elements
             .nodes
             .iter()
@@ -277,7 +306,50 @@ impl Radiosity {
                 let rho = materials[t.material as usize].reflectance_luminous();
                 [rho, rho]
             })
+            .chain((0..self.ground_len()).flat_map(|_| [rho_g, rho_g]))
             .collect()
+    }
+
+    /// The direct sun on the ground unknowns (see [`Self::ground_sun`]).
+    fn light_ground_sun(&mut self, scene: &Scene, evaluator: &Evaluator<'_>) {
+        let Some(ground) = &self.ground else {
+            return;
+        };
+        let Some(sun) = evaluator.daylight().sun() else {
+            return;
+        };
+        let rho_g = scene.ground_reflectance();
+        self.sun = Some((sun.position.direction(), sun.horizontal_illuminance_lux()));
+        self.ground_sun = (0..ground.len())
+            .map(|k| {
+                let e = evaluator.direct_sun_lux(ground.point(k), DVec3::Z);
+                (rho_g * e, e > 0.0)
+            })
+            .collect();
+    }
+
+    /// Number of ground unknowns (node pairs after the elements').
+    fn ground_len(&self) -> usize {
+        self.ground.as_ref().map_or(0, GroundField::len)
+    }
+
+    /// Number of node sides (the unknowns).
+    pub fn unknowns(&self) -> usize {
+        2 * (self.elements.nodes.len() + self.ground_len())
+    }
+
+    /// The lit ground's grid, when the ground is lit.
+    pub fn ground(&self) -> Option<&GroundField> {
+        self.ground.as_ref()
+    }
+
+    /// Whether node side `r` never receives daylight (inside a closed
+    /// shell, or the underside of the ground).
+    pub fn is_inside(&self, r: usize) -> bool {
+        match self.elements.nodes.get(r / 2) {
+            Some(node) => node.inside == Some((r % 2) as u8),
+            None => r % 2 == 1,
+        }
     }
 
     /// `f(self, node side, work)` for every node side, in parallel, in order.
@@ -286,7 +358,7 @@ impl Radiosity {
         progress: Progress<'_>,
         f: impl Fn(&Self, usize, &mut RowWork) -> T + Sync,
     ) -> Vec<T> {
-        let unknowns = 2 * self.elements.nodes.len();
+        let unknowns = self.unknowns();
         let (n_cells, n_points) = (self.elements.cells.len(), self.elements.points.len());
         let done = std::sync::atomic::AtomicUsize::new(0);
         (0..unknowns)
@@ -361,33 +433,43 @@ impl Radiosity {
         w: &mut RowWork,
         open: Option<&mut SkyView>,
     ) -> (f64, Row) {
-        let node = &self.elements.nodes[r / 2];
-        if node.inside == Some((r % 2) as u8) {
+        if self.is_inside(r) {
             return (0.0, Row::new());
         }
-        let (c, n) = (
-            node.point,
-            if r.is_multiple_of(2) {
-                node.normal
-            } else {
-                -node.normal
-            },
-        );
+        let (c, n) = self.node_side(r);
+        let evaluator = evaluator.with_ground_samples(self.ground.is_some());
         let mut samples = std::mem::take(&mut w.samples);
         samples.clear();
-        let parts = match open {
+        let mut open = open;
+        let parts = match open.as_deref_mut() {
             Some(view) => evaluator.record(c, n, &mut samples, view),
             None => evaluator.surface_samples(c, n, &mut samples),
         };
-        let kernel = parts.sky_lux + parts.ground_lux + evaluator.direct_sun_lux(c, n);
+        let (row, near_ground) = self.gather(&samples, w);
+        // The ground near the scene is unknowns of the row: only the far
+        // ground stays uniform light.
+        if let Some(view) = open {
+            view.ground_factor -= near_ground;
+        }
+        let kernel = parts.sky_lux + parts.ground_lux
+            - evaluator.ground_luminance_cd_m2() * near_ground
+            + evaluator.direct_sun_lux(c, n);
         let e0 = direct(c, n, kernel);
-        let row = self.gather(&samples, w);
         w.samples = samples;
         (e0, row)
     }
 
     /// The node point and the normal of side `r` (index 2·node + side).
     fn node_side(&self, r: usize) -> (DVec3, DVec3) {
+        let n_elements = self.elements.nodes.len();
+        if let Some(ground) = self.ground.as_ref().filter(|_| r / 2 >= n_elements) {
+            let up = if r.is_multiple_of(2) {
+                DVec3::Z
+            } else {
+                -DVec3::Z
+            };
+            return (ground.point(r / 2 - n_elements), up);
+        }
         let node = &self.elements.nodes[r / 2];
         let n = if r.is_multiple_of(2) {
             node.normal
@@ -397,10 +479,35 @@ impl Radiosity {
         (node.point, n)
     }
 
-    /// The weights over node sides of surface samples: `E = Σ weight · M_j / π`.
-    fn gather(&self, samples: &[SurfaceSample], w: &mut RowWork) -> Row {
+    /// The weights over node sides of surface samples: `E = Σ weight · M_j / π`,
+    /// and the weight of the ground samples that fell on the lit ground
+    /// (which the uniform ground factor then no longer holds).
+    fn gather(&self, samples: &[SurfaceSample], w: &mut RowWork) -> (Row, f64) {
+        let ground_base = 2 * self.elements.nodes.len();
+        let mut near_ground = 0.0;
         // Samples → shape-weighted sums per leaf cell (and constant) side ...
         for s in samples {
+            if s.triangle == GROUND_SAMPLE {
+                let Some(weights) = self
+                    .ground
+                    .as_ref()
+                    .and_then(|g| g.weights(s.point.x, s.point.y))
+                else {
+                    continue;
+                };
+                near_ground += s.weight;
+                for (k, wk) in weights {
+                    let j = ground_base + 2 * k as usize;
+                    if wk == 0.0 {
+                        continue;
+                    }
+                    if w.acc[j] == 0.0 {
+                        w.touched.push(j as u32);
+                    }
+                    w.acc[j] += s.weight * wk;
+                }
+                continue;
+            }
             let Some((leaf, shape)) = self.elements.shape_at(s.triangle as usize, s.point) else {
                 continue;
             };
@@ -456,7 +563,7 @@ impl Radiosity {
             .filter(|e| e.1 != 0.0)
             .collect();
         w.touched.clear();
-        row
+        (row, near_ground)
     }
 
     /// The side (canonical numbering) of scene triangle `tri` seen along
@@ -488,6 +595,41 @@ impl Radiosity {
     }
 }
 
+/// What the corners of a ground cell say about the sun.
+enum CellSun {
+    /// All corners that count agree: lit or not.
+    Agreed(bool),
+    /// A shadow's edge crosses the cell.
+    Mixed,
+}
+
+impl Radiosity {
+    /// The sun at the corners (with non-zero `weights`) of a ground cell;
+    /// `None` without sun.
+    fn cell_sun(&self, weights: &[(u32, f64); 4]) -> Option<CellSun> {
+        self.sun?;
+        let mut corners = weights
+            .iter()
+            .filter(|e| e.1 > 0.0)
+            .map(|&(k, _)| self.ground_sun[k as usize].1);
+        let first = corners.next()?;
+        Some(if corners.all(|lit| lit == first) {
+            CellSun::Agreed(first)
+        } else {
+            CellSun::Mixed
+        })
+    }
+
+    /// The direct sun (lux) on the ground at `point`, by a shadow ray.
+    fn exact_ground_sun(&self, scene: &Scene, point: DVec3) -> f64 {
+        let Some((dir, e_h)) = self.sun else {
+            return 0.0;
+        };
+        let origin = point + DVec3::Z * crate::bands::SURFACE_OFFSET_M;
+        e_h * scene.transmittance_to_infinity(origin, dir)
+    }
+}
+
 impl SurfaceLuminance for Radiosity {
     fn luminance_cd_m2(&self, triangle: u32, point: DVec3, towards_viewer: DVec3) -> f64 {
         let side = self.side_seen(triangle, towards_viewer);
@@ -498,5 +640,37 @@ impl SurfaceLuminance for Radiosity {
             });
         // Quadratics may undershoot a little next to a sharp change.
         m.max(0.0) / std::f64::consts::PI
+    }
+
+    /// Bilinear in the ground's nodes, but where the sun reaches some
+    /// corners of the cell and not others (a shadow's edge crosses it), the
+    /// direct sun is the exact one, by a shadow ray from `point`.
+    fn ground_luminance_cd_m2(&self, scene: &Scene, point: DVec3) -> Option<f64> {
+        let weights = self.ground.as_ref()?.weights(point.x, point.y)?;
+        let base = 2 * self.elements.nodes.len();
+        let m_at = |k: u32| self.exitance[base + 2 * k as usize];
+        let m: f64 = match self.cell_sun(&weights) {
+            Some(CellSun::Mixed) => {
+                let diffuse: f64 = weights
+                    .iter()
+                    .map(|&(k, w)| w * (m_at(k) - self.ground_sun[k as usize].0))
+                    .sum();
+                diffuse + scene.ground_reflectance() * self.exact_ground_sun(scene, point)
+            }
+            _ => weights.iter().map(|&(k, w)| w * m_at(k)).sum(),
+        };
+        Some(m.max(0.0) / std::f64::consts::PI)
+    }
+
+    fn ground_sun_visible(&self, scene: &Scene, point: DVec3) -> Option<bool> {
+        let weights = self.ground.as_ref()?.weights(point.x, point.y)?;
+        match self.cell_sun(&weights)? {
+            CellSun::Agreed(lit) => Some(lit),
+            CellSun::Mixed => Some(self.exact_ground_sun(scene, point) > 0.0),
+        }
+    }
+
+    fn lights_ground(&self) -> bool {
+        self.ground.is_some()
     }
 }

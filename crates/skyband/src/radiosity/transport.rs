@@ -16,7 +16,7 @@
 
 use glam::DVec3;
 
-use super::{Progress, Radiosity, Row, RowWork, SOLVER_MAX_SWEEPS};
+use super::{GroundModel, Progress, Radiosity, Row, RowWork, SOLVER_MAX_SWEEPS};
 use crate::bands::{BandSettings, SkyView, SurfaceSample};
 use crate::{Daylight, Evaluator, Scene};
 
@@ -40,15 +40,17 @@ impl Transport {
     /// The elements of `scene` with patches of `patch_size_m`, their form
     /// factors and open views; the bands are refined as for `reference`
     /// (the weights themselves do not depend on its sky), with the
-    /// form-factor preset of `bands`, as single-instant solves.
+    /// form-factor preset of `bands`, as single-instant solves; the ground
+    /// near the scene is lit as `ground` says.
     pub fn build(
         scene: &Scene,
         reference: &Daylight,
         patch_size_m: f64,
         bands: BandSettings,
+        ground: GroundModel,
         progress: Progress<'_>,
     ) -> Transport {
-        let base = Radiosity::elements_of(scene, patch_size_m, true);
+        let base = Radiosity::elements_of(scene, patch_size_m, true, ground);
         let evaluator = Evaluator::new(scene, reference).with_bands(bands.for_form_factors());
         let no_direct = |_: DVec3, _: DVec3, _: f64| 0.0;
         let rows: Vec<(Row, SkyView)> = base.map_rows(progress, |rad, r, w| {
@@ -89,14 +91,35 @@ impl Transport {
         &self.views[i]
     }
 
-    /// Whether node side `i` is inside a closed shell (never lit).
+    /// Whether node side `i` is never lit (inside a closed shell, the
+    /// ground's underside).
     pub fn is_inside(&self, i: usize) -> bool {
-        let node = &self.base.elements.nodes[i / 2];
-        node.inside == Some((i % 2) as u8)
+        self.base.is_inside(i)
     }
 
-    /// The gather row of a sensor's surface samples (`E_ir = Σ w M_j / π`).
-    pub fn gather(&self, samples: &[SurfaceSample]) -> Row {
+    /// Whether the ground near the scene is unknowns (a lit ground): then
+    /// sensors must record the ground they see ([`crate::Evaluator::with_ground_samples`]).
+    pub fn lights_ground(&self) -> bool {
+        self.base.ground.is_some()
+    }
+
+    /// The grid cell of the lit ground at ground point (x, y) and its
+    /// corners as (node side, bilinear weight); `None` off the lit ground.
+    pub fn ground_cell(&self, x: f64, y: f64) -> Option<(u32, [(usize, f64); 4])> {
+        let (cell, w) = self.base.ground.as_ref()?.cell_weights(x, y)?;
+        let base = 2 * self.base.elements.nodes.len();
+        Some((cell, w.map(|(k, b)| (base + 2 * k as usize, b))))
+    }
+
+    /// The extent (x₀, x₁, y₀, y₁) of a cell of [`Self::ground_cell`].
+    pub fn ground_cell_bounds(&self, cell: u32) -> Option<(f64, f64, f64, f64)> {
+        Some(self.base.ground.as_ref()?.cell_bounds(cell))
+    }
+
+    /// The gather row of a sensor's surface samples (`E_ir = Σ w M_j / π`),
+    /// and the weight of its ground samples that fell on the lit ground
+    /// (to be taken off its uniform ground factor).
+    pub fn gather(&self, samples: &[SurfaceSample]) -> (Row, f64) {
         let e = &self.base.elements;
         let mut w = RowWork::new(e.cells.len(), e.points.len(), self.unknowns());
         self.base.gather(samples, &mut w)

@@ -21,13 +21,17 @@ pub struct LitBuilder {
     settings: Settings,
 }
 
-/// A builder for a scene under `sky`.
+/// A builder for a scene under `sky`, with the sky and ground components
+/// alone (the tests of interreflection ask for it with [`LitBuilder::settings`]).
 pub fn lit(sky: Sky) -> LitBuilder {
     LitBuilder {
         builder: Scene::builder(),
         sky,
         sun: None,
-        settings: Settings::default(),
+        settings: Settings {
+            interreflection: false,
+            ..Settings::default()
+        },
     }
 }
 

@@ -1,0 +1,276 @@
+//! The ground as it is lit (docs/method.md, "The ground as it is lit").
+//!
+//! Near the scene the ground plane z = 0 is a field of the interreflection
+//! like any surface: its exitance is bilinear on a tensor grid of nodes,
+//! each lit by the sky and sun with the scene's shadows and by the light
+//! the scene reflects onto it. Beyond the grid, where the scene no longer
+//! matters, the ground is the uniform infinite plane (ρ_g E_h / π).
+//!
+//! The grid covers the scene's footprint widened by [`GroundField::reach_m`]
+//! on every side: the distance beyond which the scene blocks less than
+//! [`FAR_OBSTRUCTION`] of a ground point's sky (a wall of width W and height
+//! H at distance d ≫ W, H has the configuration factor W H² / (2π d³) from
+//! a horizontal point), and at least the shadow the scene casts with the
+//! sun [`SHADOW_SUN_ALTITUDE_DEG`] above the horizon. Lines are
+//! [`NEAR_SPACING_OF_PATCH`] of a patch apart over the footprint and grow
+//! geometrically, by [`SPACING_GROWTH`] of their distance from it, outside:
+//! the field varies on the scale of that distance there.
+//!
+//! Nodes lying on a surface at the ground's level (a floor at z = 0, a
+//! ground mesh of the user's own) are not unknowns; the bilinear weights
+//! are spread over the other corners of a cell.
+
+use glam::DVec3;
+
+use crate::Scene;
+
+/// How the ground below the horizon is lit.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum GroundModel {
+    /// Near the scene, shadowed by it and lit by the light it reflects;
+    /// uniform far away. Used with interreflection.
+    #[default]
+    Lit,
+    /// The uniform infinite plane everywhere: CIE 171's assumption for the
+    /// externally reflected component and Radiance's ground glow.
+    Uniform,
+}
+
+/// Fraction of a far ground point's sky that the scene may block.
+pub const FAR_OBSTRUCTION: f64 = 1e-3;
+/// The grid reaches at least the shadow of the sun at this altitude.
+pub const SHADOW_SUN_ALTITUDE_DEG: f64 = 10.0;
+/// Line spacing over the footprint, as a fraction of the patch size (the
+/// element nodes of the surfaces are a patch size apart; bilinear nodes
+/// need twice as many for the same error as quadratics) ...
+pub const NEAR_SPACING_OF_PATCH: f64 = 0.5;
+/// ... and at most this fraction of the scene's height: in front of a wall
+/// of height H the lit fraction of the sky, (1 + cos ε)/2 with
+/// tan ε = H / x, has |f''| ≤ 0.43 / H², so bilinear nodes 0.2 H apart
+/// miss it by at most 0.054 · 0.2² ≈ 0.2 % of the sky's light.
+pub const NEAR_SPACING_OF_HEIGHT: f64 = 0.2;
+/// Outside the footprint a line is this fraction of its distance from the
+/// footprint beyond the previous one.
+pub const SPACING_GROWTH: f64 = 0.4;
+/// Grid lines stand this fraction of the near spacing outside the
+/// footprint's box, so that nodes never lie in the plane of a wall there.
+const FOOTPRINT_MARGIN: f64 = 1e-3;
+/// Scenes reaching below z = −this fraction of their size cut the ground
+/// plane: the ground stays uniform for them.
+const BELOW_GROUND_FRACTION: f64 = 1e-6;
+/// A surface within this fraction of the scene's size of a node's height
+/// covers the node.
+const COVER_FRACTION: f64 = 1e-6;
+/// Most grid lines along an axis (a guard against degenerate extents).
+const MAX_LINES: usize = 4096;
+
+/// The grid of ground nodes near a scene.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GroundField {
+    /// Grid lines (m), increasing.
+    xs: Vec<f64>,
+    ys: Vec<f64>,
+    /// Per grid node (index i + j · xs.len()): its unknown, or `None` when
+    /// a surface lies on it.
+    unknown: Vec<Option<u32>>,
+    /// Per unknown: its grid node.
+    nodes: Vec<u32>,
+    reach_m: f64,
+}
+
+impl GroundField {
+    /// The lit ground of `scene` with patches of `patch_size_m`, or `None`
+    /// when the uniform plane is exact or the only choice: no geometry
+    /// above the ground, a black ground, or a scene that reaches below it.
+    pub fn new(scene: &Scene, patch_size_m: f64) -> Option<GroundField> {
+        let tris = scene.triangles();
+        if tris.is_empty() || scene.ground_reflectance() == 0.0 {
+            return None;
+        }
+        let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+        for v in tris.iter().flat_map(|t| t.vertices) {
+            lo = lo.min(v);
+            hi = hi.max(v);
+        }
+        let size = (hi - lo).length();
+        if lo.z < -BELOW_GROUND_FRACTION * size || hi.z <= BELOW_GROUND_FRACTION * size {
+            return None;
+        }
+        let reach_m = Self::reach(hi.x - lo.x, hi.y - lo.y, hi.z);
+        let near = (NEAR_SPACING_OF_PATCH * patch_size_m).min(NEAR_SPACING_OF_HEIGHT * hi.z);
+        let xs = grid_lines(lo.x, hi.x, near, reach_m)?;
+        let ys = grid_lines(lo.y, hi.y, near, reach_m)?;
+        let cover = COVER_FRACTION * size;
+        let (mut unknown, mut nodes) = (Vec::new(), Vec::new());
+        for (j, &y) in ys.iter().enumerate() {
+            for (i, &x) in xs.iter().enumerate() {
+                let below = DVec3::new(x, y, -cover);
+                let covered = scene
+                    .bvh()
+                    .closest_hit(tris, below, DVec3::Z, 2.0 * cover)
+                    .is_some();
+                if covered {
+                    unknown.push(None);
+                } else {
+                    unknown.push(Some(nodes.len() as u32));
+                    nodes.push((i + j * xs.len()) as u32);
+                }
+            }
+        }
+        Some(GroundField {
+            xs,
+            ys,
+            unknown,
+            nodes,
+            reach_m,
+        })
+    }
+
+    /// How far beyond a footprint of `width_m` × `depth_m` and a height of
+    /// `height_m` the ground is modelled (see the module docs).
+    pub fn reach(width_m: f64, depth_m: f64, height_m: f64) -> f64 {
+        let w = width_m.max(depth_m).max(height_m);
+        let obstruction =
+            (w * height_m * height_m / (2.0 * std::f64::consts::PI * FAR_OBSTRUCTION)).cbrt();
+        let shadow = height_m / SHADOW_SUN_ALTITUDE_DEG.to_radians().tan();
+        obstruction.max(shadow)
+    }
+
+    /// The distance the grid reaches beyond the footprint (m).
+    pub fn reach_m(&self) -> f64 {
+        self.reach_m
+    }
+
+    /// Number of ground unknowns.
+    pub fn len(&self) -> usize {
+        self.nodes.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.nodes.is_empty()
+    }
+
+    /// The point of ground unknown `k` (on z = 0).
+    pub fn point(&self, k: usize) -> DVec3 {
+        let g = self.nodes[k] as usize;
+        let nx = self.xs.len();
+        DVec3::new(self.xs[g % nx], self.ys[g / nx], 0.0)
+    }
+
+    /// Bilinear weights of the ground unknowns at ground point (x, y),
+    /// spread over the cell's corners that are unknowns; `None` outside
+    /// the grid or where no corner is one.
+    pub fn weights(&self, x: f64, y: f64) -> Option<[(u32, f64); 4]> {
+        self.cell_weights(x, y).map(|(_, w)| w)
+    }
+
+    /// The extent (x₀, x₁, y₀, y₁) of grid cell `cell` (as
+    /// [`Self::cell_weights`] numbers them).
+    pub fn cell_bounds(&self, cell: u32) -> (f64, f64, f64, f64) {
+        let nx = self.xs.len();
+        let (i, j) = (cell as usize % nx, cell as usize / nx);
+        (self.xs[i], self.xs[i + 1], self.ys[j], self.ys[j + 1])
+    }
+
+    /// [`Self::weights`] with the index of the grid cell holding (x, y).
+    pub fn cell_weights(&self, x: f64, y: f64) -> Option<(u32, [(u32, f64); 4])> {
+        let (i, fx) = locate(&self.xs, x)?;
+        let (j, fy) = locate(&self.ys, y)?;
+        let nx = self.xs.len();
+        let corners = [
+            (i + j * nx, (1.0 - fx) * (1.0 - fy)),
+            (i + 1 + j * nx, fx * (1.0 - fy)),
+            (i + (j + 1) * nx, (1.0 - fx) * fy),
+            (i + 1 + (j + 1) * nx, fx * fy),
+        ];
+        let mut out = [(0u32, 0.0); 4];
+        let mut total = 0.0;
+        for (slot, (g, w)) in out.iter_mut().zip(corners) {
+            if let Some(u) = self.unknown[g] {
+                *slot = (u, w);
+                total += w;
+            }
+        }
+        if total <= 0.0 {
+            return None;
+        }
+        for slot in &mut out {
+            slot.1 /= total;
+        }
+        Some(((i + j * nx) as u32, out))
+    }
+}
+
+/// Grid lines over [lo, hi] at most `near` apart, then outwards on both
+/// sides with spacing growing with the distance, to `reach` beyond.
+fn grid_lines(lo: f64, hi: f64, near: f64, reach: f64) -> Option<Vec<f64>> {
+    if !(near > 0.0 && near.is_finite() && reach.is_finite()) {
+        return None;
+    }
+    let margin = FOOTPRINT_MARGIN * near;
+    let (a, b) = (lo - margin, hi + margin);
+    let inner = ((b - a) / near).ceil().max(1.0) as usize;
+    let mut outer = vec![0.0];
+    while *outer.last()? < reach && outer.len() < MAX_LINES {
+        let d = *outer.last()?;
+        outer.push(d + near.max(SPACING_GROWTH * d));
+    }
+    if inner + 2 * outer.len() > MAX_LINES {
+        return None;
+    }
+    let mut lines: Vec<f64> = outer.iter().rev().map(|d| a - d).collect();
+    lines.extend((1..inner).map(|k| a + (b - a) * k as f64 / inner as f64));
+    lines.extend(outer.iter().map(|d| b + d));
+    Some(lines)
+}
+
+/// The cell of sorted `lines` holding `x` and the fraction across it.
+fn locate(lines: &[f64], x: f64) -> Option<(usize, f64)> {
+    let (first, last) = (*lines.first()?, *lines.last()?);
+    if !(x >= first && x <= last) {
+        return None;
+    }
+    let i = lines.partition_point(|&l| l <= x).clamp(1, lines.len() - 1) - 1;
+    let f = (x - lines[i]) / (lines[i + 1] - lines[i]);
+    Some((i, f.clamp(0.0, 1.0)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lines_cover_the_footprint_finely_and_grow_outside() {
+        let lines = grid_lines(0.0, 10.0, 0.5, 40.0).unwrap();
+        assert!(lines.windows(2).all(|w| w[1] > w[0]));
+        assert!(lines[0] <= -40.0 && *lines.last().unwrap() >= 50.0);
+        let inside: Vec<_> = lines
+            .windows(2)
+            .filter(|w| w[0] >= 0.0 && w[1] <= 10.0)
+            .collect();
+        assert!(inside.iter().all(|w| w[1] - w[0] <= 0.5 + 1e-9));
+        // Far from the footprint the spacing grows with the distance.
+        let last = &lines[lines.len() - 2..];
+        assert!(last[1] - last[0] <= SPACING_GROWTH * (last[0] - 10.0) + 0.5 + 1e-9);
+        assert!(lines.len() < 60, "{} lines", lines.len());
+    }
+
+    #[test]
+    fn the_reach_bounds_the_far_obstruction() {
+        // A 10 m wide, 8 m high block: W H² / (2π d³) = 1e-3 at the reach.
+        let d = GroundField::reach(10.0, 6.0, 8.0);
+        let f = 10.0 * 64.0 / (2.0 * std::f64::consts::PI * d.powi(3));
+        assert!(f <= FAR_OBSTRUCTION * (1.0 + 1e-12));
+        assert!(d >= 8.0 / 10f64.to_radians().tan() - 1e-9);
+    }
+
+    #[test]
+    fn locate_finds_the_cell_and_refuses_outside() {
+        let lines = [0.0, 1.0, 3.0];
+        assert_eq!(locate(&lines, 2.0), Some((1, 0.5)));
+        assert_eq!(locate(&lines, 3.0), Some((1, 1.0)));
+        assert_eq!(locate(&lines, 0.0), Some((0, 0.0)));
+        assert_eq!(locate(&lines, 3.5), None);
+        assert_eq!(locate(&lines, f64::NAN), None);
+    }
+}

@@ -1,0 +1,344 @@
+//! The ground as it is lit, against references the code did not produce
+//! (docs/validation.md, "The lit ground"):
+//!
+//! * a long black wall under a uniform sky: the ground in front of it sees
+//!   the fraction (1 + cos ε)/2 of the sky, ε the elevation of the wall's
+//!   top (the configuration factor of an infinite strip), so a point on the
+//!   wall receives from the ground a one-dimensional integral computed here
+//!   by Gauss–Legendre quadrature — and with the sun behind the wall, the
+//!   same with the wall's shadow on the ground;
+//! * a white furnace: a white box on white ground under a uniform sky of
+//!   luminance L is lit by πL everywhere, whatever it sees;
+//! * a black ground reflects nothing, lit or uniform;
+//! * `GroundModel::Uniform` gives the uniform plane's ground light.
+
+mod common;
+
+use std::f64::consts::PI;
+
+use glam::DVec3;
+use skyband::geometry::Material;
+use skyband::radiosity::Radiosity;
+use skyband::sky::{Normalisation, Sky, SkyModel};
+use skyband::sun::{Sun, SunPosition};
+use skyband::{bands::BandSettings, Daylight, Evaluator, GroundModel, Scene};
+
+const SKY_LUMINANCE: f64 = 1000.0;
+const WALL_HEIGHT_M: f64 = 10.0;
+const WALL_LENGTH_M: f64 = 200.0;
+const GROUND_RHO: f64 = 0.5;
+
+fn uniform_sky() -> Sky {
+    Sky::new(
+        SkyModel::uniform(),
+        Normalisation::ZenithLuminance(SKY_LUMINANCE),
+        None,
+    )
+    .unwrap()
+}
+
+/// A black wall in the plane x = 0, along y, standing on the ground.
+fn wall() -> Scene {
+    let mut b = Scene::builder();
+    let black = b.material(Material::opaque("black", 0.0));
+    common::rect(
+        &mut b,
+        DVec3::new(0.0, -WALL_LENGTH_M / 2.0, 0.0),
+        DVec3::new(0.0, WALL_LENGTH_M / 2.0, WALL_HEIGHT_M),
+        black,
+    );
+    b.ground_reflectance(GROUND_RHO);
+    b.build().unwrap()
+}
+
+/// ∫₀^∞ f(x) dx by Gauss–Legendre on x = h tan θ, θ ∈ [0, π/2) split at
+/// `breaks` (the shadow's edge), 64 nodes per piece.
+fn integrate_to_infinity(h: f64, breaks: &[f64], f: impl Fn(f64) -> f64) -> f64 {
+    let mut cuts = vec![0.0];
+    cuts.extend(breaks.iter().map(|&x| (x / h).atan()));
+    cuts.push(PI / 2.0);
+    let (nodes, weights) = gauss_legendre(64);
+    let mut total = 0.0;
+    for w in cuts.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        for (t, wt) in nodes.iter().zip(&weights) {
+            let theta = 0.5 * (a + b) + 0.5 * (b - a) * t;
+            let x = h * theta.tan();
+            let dx = h / theta.cos().powi(2);
+            total += 0.5 * (b - a) * wt * f(x) * dx;
+        }
+    }
+    total
+}
+
+/// Gauss–Legendre nodes and weights on [−1, 1] (Newton on P_n).
+fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
+    let (mut x, mut w) = (vec![0.0; n], vec![0.0; n]);
+    for i in 0..n {
+        let mut z = (PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
+        for _ in 0..100 {
+            let (mut p0, mut p1) = (1.0, z);
+            for k in 2..=n {
+                let p2 = ((2 * k - 1) as f64 * z * p1 - (k - 1) as f64 * p0) / k as f64;
+                p0 = p1;
+                p1 = p2;
+            }
+            let dp = n as f64 * (z * p1 - p0) / (z * z - 1.0);
+            let dz = p1 / dp;
+            z -= dz;
+            if dz.abs() < 1e-15 {
+                let dp = n as f64 * (z * p1 - p0) / (z * z - 1.0);
+                x[i] = z;
+                w[i] = 2.0 / ((1.0 - z * z) * dp * dp);
+                break;
+            }
+        }
+    }
+    (x, w)
+}
+
+/// Illuminance from the ground at height `h` on the wall, facing +x, when
+/// the ground at distance x in front has luminance `l(x)` (independent of
+/// y): ∫ L cos θ_r cos θ_g / d² dA with the y integral done in closed form,
+/// ∫ dy / (x² + y² + h²)² = π / (2 (x² + h²)^{3/2}).
+fn ground_on_wall(h: f64, breaks: &[f64], l: impl Fn(f64) -> f64) -> f64 {
+    integrate_to_infinity(h, breaks, |x| {
+        l(x) * x * h * PI / (2.0 * (x * x + h * h).powf(1.5))
+    })
+}
+
+/// The fraction of a uniform sky that a ground point x in front of an
+/// infinite wall of height H sees: (1 + cos ε) / 2, tan ε = H / x.
+fn sky_fraction(x: f64) -> f64 {
+    0.5 * (1.0 + x / x.hypot(WALL_HEIGHT_M))
+}
+
+fn ground_lux_on_wall(scene: &Scene, daylight: &Daylight, ground: GroundModel, h: f64) -> f64 {
+    let patch = Radiosity::default_patch_size(scene);
+    let rad = Radiosity::solve(
+        scene,
+        daylight,
+        patch,
+        BandSettings::default(),
+        ground,
+        &|_, _| {},
+    );
+    Evaluator::new(scene, daylight)
+        .with_interreflection(Some(&rad))
+        .illuminance(DVec3::new(0.0, 0.0, h), DVec3::X)
+        .ground_lux
+}
+
+#[test]
+fn the_ground_in_front_of_a_wall_is_shadowed_by_it() {
+    let scene = wall();
+    let daylight = Daylight::new(uniform_sky(), None);
+    let sky_lux = PI * SKY_LUMINANCE;
+    for h in [0.5, 1.5, 4.0] {
+        let lit = ground_lux_on_wall(&scene, &daylight, GroundModel::Lit, h);
+        let reference = ground_on_wall(h, &[WALL_HEIGHT_M], |x| {
+            GROUND_RHO * sky_lux * sky_fraction(x) / PI
+        });
+        let uniform = ground_lux_on_wall(&scene, &daylight, GroundModel::Uniform, h);
+        let plane = GROUND_RHO * sky_lux / PI * PI / 2.0;
+        eprintln!(
+            "h {h}: lit {lit:.3} reference {reference:.3} ({:+.3} %), uniform {uniform:.3}",
+            100.0 * (lit / reference - 1.0)
+        );
+        assert!((uniform / plane - 1.0).abs() < 1e-6, "{uniform} vs {plane}");
+        assert!(reference < 0.9 * plane, "the wall's shadow matters");
+        // The target of docs/validation.md for overcast skies: 1 %.
+        assert!((lit / reference - 1.0).abs() < 0.01, "{lit} vs {reference}");
+    }
+}
+
+#[test]
+fn the_ground_in_the_walls_sun_shadow_is_dark() {
+    let scene = wall();
+    let altitude: f64 = 30.0;
+    // The sun in the west, behind the wall (which faces east, +x).
+    let sun = Sun {
+        position: SunPosition::new(altitude, 270.0),
+        direct_normal_illuminance_lux: 50_000.0,
+    };
+    let daylight = Daylight::new(uniform_sky(), Some(sun));
+    let sun_lux = 50_000.0 * altitude.to_radians().sin();
+    let shadow_m = WALL_HEIGHT_M / altitude.to_radians().tan();
+    let sky_lux = PI * SKY_LUMINANCE;
+    for h in [0.5, 1.5, 4.0] {
+        let lit = ground_lux_on_wall(&scene, &daylight, GroundModel::Lit, h);
+        let reference = ground_on_wall(h, &[WALL_HEIGHT_M, shadow_m], |x| {
+            let sun = if x > shadow_m { sun_lux } else { 0.0 };
+            GROUND_RHO * (sky_lux * sky_fraction(x) + sun) / PI
+        });
+        let plane = GROUND_RHO * (sky_lux + sun_lux) / 2.0;
+        eprintln!(
+            "h {h}: lit {lit:.3} reference {reference:.3} ({:+.3} %), plane {plane:.3}",
+            100.0 * (lit / reference - 1.0)
+        );
+        assert!(reference < 0.8 * plane, "the wall's shadow matters");
+        // The target of docs/validation.md with sun: 2 %.
+        assert!((lit / reference - 1.0).abs() < 0.02, "{lit} vs {reference}");
+    }
+}
+
+/// A white box on white ground under a uniform sky: everything has the
+/// sky's luminance, so every point receives πL from every direction.
+#[test]
+fn a_white_furnace_is_lit_by_pi_l_everywhere() {
+    let mut b = Scene::builder();
+    let white = b.material(Material::opaque("white", 1.0));
+    common::cuboid(
+        &mut b,
+        DVec3::new(-3.0, -2.0, 0.0),
+        DVec3::new(3.0, 2.0, 5.0),
+        white,
+    );
+    b.ground_reflectance(1.0);
+    let scene = b.build().unwrap();
+    let daylight = Daylight::new(uniform_sky(), None);
+    let rad = Radiosity::solve(
+        &scene,
+        &daylight,
+        Radiosity::default_patch_size(&scene),
+        BandSettings::default(),
+        GroundModel::Lit,
+        &|_, _| {},
+    );
+    assert!(rad.ground().is_some_and(|g| g.len() > 100));
+    let e = Evaluator::new(&scene, &daylight).with_interreflection(Some(&rad));
+    let expected = PI * SKY_LUMINANCE;
+    let points = [
+        (DVec3::new(3.0, 0.0, 0.2), DVec3::X),
+        (DVec3::new(0.0, -2.0, 2.5), -DVec3::Y),
+        (DVec3::new(-3.0, 1.9, 0.05), -DVec3::X),
+        (DVec3::new(4.0, 0.0, 0.0), DVec3::Z),
+        (DVec3::new(3.05, 2.05, 0.0), DVec3::Z),
+        (DVec3::new(0.0, 0.0, 5.0), DVec3::Z),
+    ];
+    for (p, n) in points {
+        let got = e.illuminance(p, n).sky_lux;
+        eprintln!(
+            "{p} {n}: {got:.3} ({:+.4} %)",
+            100.0 * (got / expected - 1.0)
+        );
+        // The form-factor preset's tolerance, amplified by the bounces of a
+        // white scene; 0.5 % is the meshing target of docs/validation.md.
+        assert!(
+            (got / expected - 1.0).abs() < 0.005,
+            "{p}: {got} vs {expected}"
+        );
+    }
+}
+
+#[test]
+fn a_black_ground_reflects_nothing_lit_or_uniform() {
+    let mut b = Scene::builder();
+    let grey = b.material(Material::opaque("grey", 0.5));
+    common::cuboid(&mut b, DVec3::ZERO, DVec3::new(4.0, 4.0, 4.0), grey);
+    b.ground_reflectance(0.0);
+    let scene = b.build().unwrap();
+    let daylight = Daylight::new(uniform_sky(), None);
+    let patch = Radiosity::default_patch_size(&scene);
+    let bands = BandSettings::default();
+    for model in [GroundModel::Lit, GroundModel::Uniform] {
+        let rad = Radiosity::solve(&scene, &daylight, patch, bands, model, &|_, _| {});
+        let e = Evaluator::new(&scene, &daylight).with_interreflection(Some(&rad));
+        let got = e.illuminance(DVec3::new(4.0, 2.0, 1.0), DVec3::X);
+        assert_eq!(got.ground_lux, 0.0, "{model:?}");
+    }
+}
+
+/// ∫ dx / (a² + u²)² with u = x − x₀, from u₀ to u₁ (closed form).
+fn inverse_square_squared(a2: f64, u0: f64, u1: f64) -> f64 {
+    let a = a2.sqrt();
+    let f = |u: f64| u / (2.0 * a2 * (a2 + u * u)) + (u / a).atan() / (2.0 * a2 * a);
+    f(u1) - f(u0)
+}
+
+/// A black room (CIE 171's 4 × 4 × 3 m box with a 2 × 1 m opening, sill
+/// 1 m, in its south wall) under a high sun from the north: the box's
+/// shadow covers the ground in front of the opening but for a strip, and
+/// a ceiling point sees that strip through the opening. The sky is
+/// negligible, so the point receives the sunlit ground alone: computed
+/// here in closed form across (the x integral of 1/d⁴) and by
+/// Gauss–Legendre along y, split where the shadow and the opening's
+/// outline cross.
+#[test]
+fn sunlit_ground_seen_through_a_window_matches_a_quadrature() {
+    let mut b = Scene::builder();
+    b.ground_reflectance(0.2);
+    common::room_5_11(&mut b, [1.0, 3.0, 1.0, 2.0]);
+    let scene = b.build().unwrap();
+    let position = SunPosition::new(65.0, 353.0);
+    let sun = Sun {
+        position,
+        direct_normal_illuminance_lux: 60_000.0,
+    };
+    let faint = Sky::new(
+        SkyModel::uniform(),
+        Normalisation::ZenithLuminance(1e-3),
+        None,
+    )
+    .unwrap();
+    let daylight = Daylight::new(faint, Some(sun));
+    let (p, n) = (DVec3::new(2.0, 0.75, 3.0), -DVec3::Z);
+    let got = ground_lux_at(&scene, &daylight, p, n);
+    // The reference. The ground point (x, y, 0) is seen through the
+    // opening (x 1–3, z 1–2 in the plane y = 0) for y ∈ [−1.5, −0.375] and
+    // |x − 2| ≤ t with t = (0.75 − y) / 0.75; the box's shadow is the hull
+    // of its footprint and its top cast along the sun, offset (sx, sy).
+    let d = position.direction();
+    let (sx, sy) = (-3.0 * d.x / d.z, -3.0 * d.y / d.z);
+    let e_h = sun.horizontal_illuminance_lux();
+    let lum = 0.2 * e_h / PI;
+    let row = |y: f64| {
+        let t = (0.75 - y) / 0.75;
+        let (x0, x1) = (2.0 - t, 2.0 + t);
+        let a2 = (y - 0.75).powi(2) + 9.0;
+        let mut seen = inverse_square_squared(a2, x0 - 2.0, x1 - 2.0);
+        if y > sy {
+            // Shadowed between the west wall's shadow, slanting from the
+            // box's corner (0, 0) to the top corner's (sx, sy), and the
+            // east one, x = 4 + sx (the top's east edge cast along the sun).
+            let (s0, s1) = (y / sy * sx, 4.0 + sx);
+            let (c0, c1) = (s0.max(x0), s1.min(x1));
+            if c1 > c0 {
+                seen -= inverse_square_squared(a2, c0 - 2.0, c1 - 2.0);
+            }
+        }
+        lum * 9.0 * seen
+    };
+    let (nodes, weights) = gauss_legendre(64);
+    let mut reference = 0.0;
+    for (lo, hi) in [(-1.5, sy), (sy, -0.375)] {
+        for (t, w) in nodes.iter().zip(&weights) {
+            reference += 0.5 * (hi - lo) * w * row(0.5 * (lo + hi) + 0.5 * (hi - lo) * t);
+        }
+    }
+    let plane = Evaluator::new(&scene, &daylight)
+        .illuminance(p, n)
+        .ground_lux;
+    eprintln!(
+        "lit {got:.3} reference {reference:.3} ({:+.3} %), uniform plane {plane:.3}",
+        100.0 * (got / reference - 1.0)
+    );
+    assert!(reference < 0.3 * plane, "the box's shadow matters");
+    // The target of docs/validation.md with sun: 2 %.
+    assert!((got / reference - 1.0).abs() < 0.02, "{got} vs {reference}");
+}
+
+fn ground_lux_at(scene: &Scene, daylight: &Daylight, p: DVec3, n: DVec3) -> f64 {
+    let rad = Radiosity::solve(
+        scene,
+        daylight,
+        Radiosity::default_patch_size(scene),
+        BandSettings::default(),
+        GroundModel::Lit,
+        &|_, _| {},
+    );
+    Evaluator::new(scene, daylight)
+        .with_interreflection(Some(&rad))
+        .illuminance(p, n)
+        .ground_lux
+}
