@@ -155,6 +155,14 @@ fn unknown_sky_model() {
 }
 
 #[test]
+fn unknown_ground_model() {
+    let text = format!("{SKY}[ground]\nreflectance = 0.2\nmodel = \"flat\"\n");
+    let (e, msg) = load_err(&text, &[]);
+    assert_located(&e, &msg, 6, "ground.model");
+    assert_mentions(&msg, &["unknown ground model \"flat\"", "lit, uniform"]);
+}
+
+#[test]
 fn both_zenith_luminance_and_horizontal_illuminance() {
     let text =
         "[sky]\nmodel = \"uniform\"\nzenith_luminance = 1000\nhorizontal_illuminance = 20000\n";

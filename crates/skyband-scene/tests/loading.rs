@@ -45,6 +45,17 @@ fn a_closed_box_gets_no_sky_light() {
 }
 
 #[test]
+fn the_defaults_are_interreflection_and_the_lit_ground() {
+    let loaded = load_ok(SKY, &[]);
+    assert!(loaded.settings.interreflection);
+    assert_eq!(loaded.settings.ground, skyband::GroundModel::Lit);
+    let text = format!("{SKY}[ground]\nmodel = \"uniform\"\n[settings]\ninterreflection = false\n");
+    let loaded = load_ok(&text, &[]);
+    assert!(!loaded.settings.interreflection);
+    assert_eq!(loaded.settings.ground, skyband::GroundModel::Uniform);
+}
+
+#[test]
 fn full_scene_with_obj_mtllib_and_usemtl() {
     let scene = r#"
 [sky]

@@ -31,7 +31,7 @@ impl Ctx<'_> {
             other => Err(self.invalid(
                 &m.span(),
                 "ground.model",
-                format!("unknown ground model {other:?} (expected one of: \"lit\", \"uniform\")"),
+                format!("unknown ground model {other:?} (expected one of: lit, uniform)"),
             )),
         }
     }
