@@ -9,7 +9,7 @@ path tracer").
 Needs the skyband Python package, numpy and mitsuba (3.x, PyPI; its LLVM
 back end `llvm_ad_mono`). The scene: a 10 x 6 x 8 m box (reflectance 0.6)
 on ground of reflectance 0.25, 480 x 320, under the CIE overcast sky or the
-CIE clear sky with its sun. Both renderers see the same sky: Mitsuba's is a
+CIE clear sky with its sun (altitude 35°, --sun-azimuth). Both renderers see the same sky: Mitsuba's is a
 latitude-longitude map of skyband's own sky luminance (its `luminance`
 function), 4096 x 2048, the sun a directional emitter of the same direct
 normal illuminance; the ground is a 20 km square. skyband renders with its
@@ -38,11 +38,16 @@ WIDTH, HEIGHT, FOV = 480, 320, 50.0
 EYE = np.array([-22.0, -30.0, 9.0])
 TARGET = np.array([0.0, 0.0, 3.0])
 ZENITH = 8000.0
-SUN = (35.0, 215.0)  # altitude, azimuth (degrees)
+SUN_ALTITUDE_DEG = 35.0
 SUN_DNI = 70_000.0
+# Ground farther than this from the box is left out of the comparison: there
+# a pixel spans metres of ground within a fraction of a degree of the
+# horizon, where Mitsuba's ground (a 20 km square) ends and skyband's
+# infinite plane does not.
+FAR_GROUND_M = 300.0
 
 
-def scene_dict(sky_name, ground_model):
+def scene_dict(sky_name, ground_model, sun_azimuth):
     x0, y0, z0 = BOX_LO
     x1, y1, z1 = BOX_HI
     faces = [
@@ -68,7 +73,7 @@ def scene_dict(sky_name, ground_model):
         d["sky"] = {"model": "cie-overcast", "zenith_luminance": ZENITH}
     else:
         d["sky"] = {"model": "cie-clear", "zenith_luminance": ZENITH}
-        d["sun"] = {"altitude": SUN[0], "azimuth": SUN[1], "direct_normal_illuminance": SUN_DNI}
+        d["sun"] = {"altitude": SUN_ALTITUDE_DEG, "azimuth": sun_azimuth, "direct_normal_illuminance": SUN_DNI}
     return d
 
 
@@ -122,6 +127,28 @@ def interior_mask():
     return same & (centre > 0), centre, points
 
 
+def sky_map(mi, sky, mono):
+    """A Mitsuba envmap bitmap of `sky`'s luminance (latitude-longitude,
+    4096 x 2048, zero below the horizon) and the transform that turns its
+    local frame (+Y up) to the world's (+Z up).
+
+    Mitsuba's envmap reads direction d at u = atan2(d.x, -d.z) / 2π,
+    v = acos(d.y) / π of its local frame; the transform maps local
+    (x, y, z) to world (x, -z, y)."""
+    w, h = 4096, 2048
+    jj, ii = np.mgrid[0:h, 0:w].astype(float)
+    theta = (jj + 0.5) / h * np.pi
+    phi = (ii + 0.5) / w * 2 * np.pi
+    local = np.stack([np.sin(theta) * np.sin(phi), np.cos(theta), -np.sin(theta) * np.cos(phi)], axis=-1)
+    world = np.stack([local[..., 0], -local[..., 2], local[..., 1]], axis=-1)
+    lum = np.zeros((h, w))
+    upper = world[..., 2] > 0
+    lum[upper] = sky.luminance(world[upper])
+    to_world = mi.ScalarTransform4f([[1, 0, 0, 0], [0, 0, -1, 0], [0, 1, 0, 0], [0, 0, 0, 1]])
+    channels = 1 if mono else 3
+    return mi.Bitmap(np.repeat(lum.astype(np.float32)[..., None], channels, axis=-1)), to_world
+
+
 def mitsuba_render(sky, sun, spp, seed):
     import mitsuba as mi
 
@@ -129,24 +156,7 @@ def mitsuba_render(sky, sun, spp, seed):
     # RGB with grey materials and a grey sky (equal channels).
     variant = "llvm_ad_mono" if "llvm_ad_mono" in mi.variants() else "llvm_ad_rgb"
     mi.set_variant(variant)
-    # Latitude-longitude map of the sky's luminance. Mitsuba's envmap: v from
-    # its local +Y (up) down, u around it; turned so that local +Y is world +Z
-    # and local -Z... is world +X would need care for azimuth, so the map is
-    # built in world directions through Mitsuba's own mapping.
-    w, h = 4096, 2048
-    jj, ii = np.mgrid[0:h, 0:w].astype(float)
-    theta = (jj + 0.5) / h * np.pi
-    phi = (ii + 0.5) / w * 2 * np.pi
-    # Mitsuba's envmap local direction for (u, v): (sin θ sin φ', cos θ, -sin θ cos φ')
-    # with φ' = 2π u (see mitsuba's envmap: sph. coords about +Y); with
-    # to_world mapping local (x, y, z) to world (x, -z, y): world
-    # (sin θ sin φ, sin θ cos φ, cos θ).
-    local = np.stack([np.sin(theta) * np.sin(phi), np.cos(theta), -np.sin(theta) * np.cos(phi)], axis=-1)
-    world = np.stack([local[..., 0], -local[..., 2], local[..., 1]], axis=-1)
-    lum = np.zeros((h, w))
-    upper = world[..., 2] > 0
-    lum[upper] = sky.luminance(world[upper])
-    to_world = mi.ScalarTransform4f([[1, 0, 0, 0], [0, 0, -1, 0], [0, 1, 0, 0], [0, 0, 0, 1]])
+    sky_bitmap, to_world = sky_map(mi, sky, variant.endswith("mono"))
     scene = {
         "type": "scene",
         "integrator": {"type": "path", "max_depth": 64, "rr_depth": 16},
@@ -160,9 +170,7 @@ def mitsuba_render(sky, sun, spp, seed):
         },
         "sky": {
             "type": "envmap",
-            "bitmap": mi.Bitmap(
-                np.repeat(lum.astype(np.float32)[..., None], 1 if variant.endswith("mono") else 3, axis=-1)
-            ),
+            "bitmap": sky_bitmap,
             "to_world": to_world,
         },
         "ground": {
@@ -196,6 +204,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--sky", choices=["overcast", "clear-sun"], default="overcast")
     ap.add_argument("--spp", type=int, default=4096)
+    ap.add_argument("--sun-azimuth", type=float, default=215.0, help="degrees; 80 puts both faces seen in shade")
     ap.add_argument("--ground", choices=["lit", "uniform"], default="lit")
     ap.add_argument("--no-interreflection", action="store_true")
     ap.add_argument("--work", default=None)
@@ -203,7 +212,7 @@ def main():
     work = args.work or tempfile.mkdtemp(prefix="skyband-mitsuba-")
     os.makedirs(work, exist_ok=True)
 
-    d = scene_dict(args.sky, args.ground)
+    d = scene_dict(args.sky, args.ground, args.sun_azimuth)
     if args.no_interreflection:
         d["settings"] = {"interreflection": False}
     scene = skyband.Scene.from_dict(d)
@@ -211,28 +220,30 @@ def main():
     ours = scene.render()
     wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     ours_l = 0.2126 * ours[..., 0] + 0.7152 * ours[..., 1] + 0.0722 * ours[..., 2]
-    print(f"skyband: {wall:.1f} s wall, {cpu:.1f} CPU-s (default settings, ground {args.ground})")
+    print(f"skyband: {wall:.1f} s wall, {cpu:.1f} CPU-s (ground {args.ground}, interreflection {not args.no_interreflection})")
 
-    ref_path = os.path.join(work, f"mitsuba_{args.sky}_{args.spp}.npy")
+    tag = args.sky if args.sky == "overcast" else f"{args.sky}{args.sun_azimuth:g}"
+    ref_path = os.path.join(work, f"mitsuba_{tag}_{args.spp}.npy")
     if os.path.exists(ref_path):
         halves = np.load(ref_path)
     else:
-        sun = SUN if args.sky == "clear-sun" else None
+        sun = (SUN_ALTITUDE_DEG, args.sun_azimuth) if args.sky == "clear-sun" else None
         t0 = time.perf_counter()
         halves = np.stack([mitsuba_render(scene.sky, sun, args.spp // 2, seed) for seed in (1, 2)])
         print(f"mitsuba: {time.perf_counter() - t0:.1f} s wall for {args.spp} spp")
         np.save(ref_path, halves)
     ref = halves.mean(axis=0)
     mask, ids, points = interior_mask()
+    dist = np.max(np.maximum(BOX_LO[:2] - points[..., :2], points[..., :2] - BOX_HI[:2]), axis=-1)
+    mask &= (ids != 1) | (dist < FAR_GROUND_M)
     noise = compare(halves[0], halves[1], mask)[0] / 2
     print(f"Mitsuba's own noise (halves): {100 * noise:.2f} % RMS per pixel")
     names = {1: "ground", 2: "west", 3: "east", 4: "south", 5: "north", 6: "bottom", 7: "roof"}
     rows = [("all surfaces", mask)]
     for k in sorted(set(ids[mask].tolist())):
         rows.append((names[k], mask & (ids == k)))
-    dist = np.max(np.maximum(BOX_LO[:2] - points[..., :2], points[..., :2] - BOX_HI[:2]), axis=-1)
-    rows.append(("ground within 1 m", mask & (ids == 1) & (dist < 1.0)))
-    rows.append(("ground 1-3 m", mask & (ids == 1) & (dist >= 1.0) & (dist < 3.0)))
+    for lo, hi in [(0, 1), (1, 3), (3, 10), (10, 50), (50, FAR_GROUND_M)]:
+        rows.append((f"ground {lo}-{hi:g} m", mask & (ids == 1) & (dist >= lo) & (dist < hi)))
     rows.append(("faces' lowest metre", mask & (ids >= 2) & (points[..., 2] < 1.0)))
     print(f"{'region':22s} {'pixels':>7s} {'RMS %':>7s} {'mean %':>7s}")
     for name, m in rows:
@@ -240,7 +251,7 @@ def main():
             continue
         rms, mean = compare(ours_l, ref, m)
         print(f"{name:22s} {int(m.sum()):7d} {100 * rms:7.2f} {100 * mean:+7.2f}")
-    np.save(os.path.join(work, f"skyband_{args.sky}_{args.ground}.npy"), ours_l)
+    np.save(os.path.join(work, f"skyband_{tag}_{args.ground}.npy"), ours_l)
 
 
 if __name__ == "__main__":
