@@ -200,17 +200,26 @@ def compare(a, b, mask):
     return float(np.sqrt(np.mean(r**2))), float(np.mean(r))
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--sky", choices=["overcast", "clear-sun"], default="overcast")
-    ap.add_argument("--spp", type=int, default=4096)
-    ap.add_argument("--sun-azimuth", type=float, default=215.0, help="degrees; 80 puts both faces seen in shade")
+def parse_args(doc, prefix, spp, extra=lambda ap: None):
+    """The options both benchmarks take (and `extra`'s), and the work folder."""
+    ap = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--spp", type=int, default=spp)
     ap.add_argument("--ground", choices=["lit", "uniform"], default="lit")
     ap.add_argument("--no-interreflection", action="store_true")
     ap.add_argument("--work", default=None)
+    extra(ap)
     args = ap.parse_args()
-    work = args.work or tempfile.mkdtemp(prefix="skyband-mitsuba-")
+    work = args.work or tempfile.mkdtemp(prefix=prefix)
     os.makedirs(work, exist_ok=True)
+    return args, work
+
+
+def main():
+    def extra(ap):
+        ap.add_argument("--sky", choices=["overcast", "clear-sun"], default="overcast")
+        ap.add_argument("--sun-azimuth", type=float, default=215.0, help="degrees; 80 puts both faces seen in shade")
+
+    args, work = parse_args(__doc__, "skyband-mitsuba-", 4096, extra)
 
     d = scene_dict(args.sky, args.ground, args.sun_azimuth)
     if args.no_interreflection:

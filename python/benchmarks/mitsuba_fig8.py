@@ -16,17 +16,15 @@ geometry (normal and distance) agree, so anti-aliased edges are left out;
 ground farther than 300 m from the building too (see mitsuba_box.py).
 """
 
-import argparse
 import os
 import re
-import tempfile
 import time
 import tomllib
 
 import numpy as np
 
 import skyband
-from mitsuba_box import FAR_GROUND_M, GROUND_RHO, compare, sky_map
+from mitsuba_box import FAR_GROUND_M, compare, parse_args, sky_map
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 FIG8 = os.path.join(HERE, "..", "..", "examples", "fig8")
@@ -125,14 +123,7 @@ def geometry_mask(mi, scene_dict, width, height):
 def main():
     import mitsuba as mi
 
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--spp", type=int, default=8192)
-    ap.add_argument("--ground", choices=["lit", "uniform"], default="lit")
-    ap.add_argument("--no-interreflection", action="store_true")
-    ap.add_argument("--work", default=None)
-    args = ap.parse_args()
-    work = args.work or tempfile.mkdtemp(prefix="skyband-fig8-")
-    os.makedirs(work, exist_ok=True)
+    args, work = parse_args(__doc__, "skyband-fig8-", 8192)
     path = os.path.join(FIG8, "b_overcast.toml")
     with open(path, "rb") as f:
         scene_toml = tomllib.load(f)

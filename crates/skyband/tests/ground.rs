@@ -16,6 +16,7 @@ mod common;
 
 use std::f64::consts::PI;
 
+use common::quadrature::gauss_legendre;
 use glam::DVec3;
 use skyband::geometry::Material;
 use skyband::radiosity::Radiosity;
@@ -69,32 +70,6 @@ fn integrate_to_infinity(h: f64, breaks: &[f64], f: impl Fn(f64) -> f64) -> f64 
         }
     }
     total
-}
-
-/// Gauss–Legendre nodes and weights on [−1, 1] (Newton on P_n).
-fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
-    let (mut x, mut w) = (vec![0.0; n], vec![0.0; n]);
-    for i in 0..n {
-        let mut z = (PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
-        for _ in 0..100 {
-            let (mut p0, mut p1) = (1.0, z);
-            for k in 2..=n {
-                let p2 = ((2 * k - 1) as f64 * z * p1 - (k - 1) as f64 * p0) / k as f64;
-                p0 = p1;
-                p1 = p2;
-            }
-            let dp = n as f64 * (z * p1 - p0) / (z * z - 1.0);
-            let dz = p1 / dp;
-            z -= dz;
-            if dz.abs() < 1e-15 {
-                let dp = n as f64 * (z * p1 - p0) / (z * z - 1.0);
-                x[i] = z;
-                w[i] = 2.0 / ((1.0 - z * z) * dp * dp);
-                break;
-            }
-        }
-    }
-    (x, w)
 }
 
 /// Illuminance from the ground at height `h` on the wall, facing +x, when

@@ -181,7 +181,7 @@ impl GroundSun {
     /// The illuminance (lux) to add to sensor `p` in an hour with `sun`,
     /// where the direct sun of the lit node sides is `side_sun` and the
     /// ground's reflectance `rho_g`; `cache` holds the hour's
-    /// [`Self::sub_sun`] per cell (one slot per cell, `None` until
+    /// sub-cell sun per cell (one slot per cell, `None` until
     /// computed).
     pub fn correction_lux(
         &self,

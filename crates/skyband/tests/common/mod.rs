@@ -4,6 +4,7 @@
 #![allow(dead_code)]
 
 pub mod lit;
+pub mod quadrature;
 pub mod rooms;
 
 #[allow(unused_imports)]
