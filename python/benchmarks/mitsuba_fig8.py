@@ -5,7 +5,7 @@ against Mitsuba 3 path traced to convergence (docs/benchmarks.md, "Images
 against a path tracer").
 
     python python/benchmarks/mitsuba_fig8.py [--spp 8192] [--work DIR]
-        [--ground lit|uniform] [--no-interreflection]
+        [--ground lit|uniform] [--no-interreflection] [--patch-size M]
 
 Needs what mitsuba_box.py needs. Mitsuba gets the scene's own triangles
 (split by material into one mesh each, the scene's RGB reflectances as
@@ -123,7 +123,10 @@ def geometry_mask(mi, scene_dict, width, height):
 def main():
     import mitsuba as mi
 
-    args, work = parse_args(__doc__, "skyband-fig8-", 8192)
+    def extra(ap):
+        ap.add_argument("--patch-size", type=float, default=None, help="metres (default: skyband's)")
+
+    args, work = parse_args(__doc__, "skyband-fig8-", 8192, extra)
     path = os.path.join(FIG8, "b_overcast.toml")
     with open(path, "rb") as f:
         scene_toml = tomllib.load(f)
@@ -131,6 +134,8 @@ def main():
     text = text.replace("[ground]\n", f'[ground]\nmodel = "{args.ground}"\n', 1)
     if args.no_interreflection:
         text += "\n[settings]\ninterreflection = false\n"
+    elif args.patch_size:
+        text += f"\n[settings]\npatch_size = {args.patch_size}\n"
     text = re.sub(r'file = "building.obj"', f'file = "{os.path.join(FIG8, "building.obj")}"', text)
     variant_path = os.path.join(work, "variant.toml")
     with open(variant_path, "w", encoding="utf-8") as f:
@@ -174,7 +179,7 @@ def main():
         if m.sum():
             rms, mean = compare(ours_l, ref, m)
             print(f"{name:26s} {int(m.sum()):7d} {100 * rms:7.2f} {100 * mean:+7.2f}")
-    np.save(os.path.join(work, f"skyband_fig8_{args.ground}.npy"), ours_l)
+    np.save(os.path.join(work, f"skyband_fig8_{args.ground}_{args.patch_size}.npy"), ours_l)
 
 
 if __name__ == "__main__":

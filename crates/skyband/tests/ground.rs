@@ -317,3 +317,74 @@ fn ground_lux_at(scene: &Scene, daylight: &Daylight, p: DVec3, n: DVec3) -> f64 
         .illuminance(p, n)
         .ground_lux
 }
+
+/// The configuration factor from a horizontal point to a parallel
+/// rectangle a × b above it at height c, the point under one corner.
+fn corner_rectangle_factor(a: f64, b: f64, c: f64) -> f64 {
+    let (x, y) = (a / c, b / c);
+    let (sx, sy) = ((1.0 + x * x).sqrt(), (1.0 + y * y).sqrt());
+    (x / sx * (y / sx).atan() + y / sy * (x / sy).atan()) / (2.0 * PI)
+}
+
+/// A closed courtyard: black walls 6 m high around a 10 × 10 m square of
+/// ground, under a uniform sky. The ground at (x, y) sees the sky through
+/// the open square above (four corner rectangles), so its luminance is
+/// ρ_g L F(x, y); a point 2 m up looking down sees only that ground (and the
+/// black walls): a 2-D integral done here by Gauss–Legendre. Nothing of the
+/// bright ground outside may leak in.
+#[test]
+fn a_closed_courtyard_ground_sees_only_its_own_sky() {
+    const HALF: f64 = 5.0;
+    const HEIGHT: f64 = 6.0;
+    let mut b = Scene::builder();
+    let black = b.material(Material::opaque("black", 0.0));
+    for (lo, hi) in [
+        (
+            DVec3::new(-HALF, -HALF, 0.0),
+            DVec3::new(HALF, -HALF, HEIGHT),
+        ),
+        (DVec3::new(-HALF, HALF, 0.0), DVec3::new(HALF, HALF, HEIGHT)),
+        (
+            DVec3::new(-HALF, -HALF, 0.0),
+            DVec3::new(-HALF, HALF, HEIGHT),
+        ),
+        (DVec3::new(HALF, -HALF, 0.0), DVec3::new(HALF, HALF, HEIGHT)),
+    ] {
+        common::rect(&mut b, lo, hi, black);
+    }
+    b.ground_reflectance(GROUND_RHO);
+    let scene = b.build().unwrap();
+    let daylight = Daylight::new(uniform_sky(), None);
+    let sky_seen = |x: f64, y: f64| {
+        let (a0, a1, b0, b1) = (x + HALF, HALF - x, y + HALF, HALF - y);
+        [(a0, b0), (a0, b1), (a1, b0), (a1, b1)]
+            .iter()
+            .map(|&(a, b)| corner_rectangle_factor(a, b, HEIGHT))
+            .sum::<f64>()
+    };
+    let (nodes, weights) = gauss_legendre(48);
+    for (px, py, h) in [(0.5, 0.3, 2.0), (3.5, -4.0, 0.5), (4.8, 4.8, 1.0)] {
+        // Split at the point's foot, where 1/d⁴ peaks.
+        let mut reference = 0.0;
+        for (x0, x1) in [(-HALF, px), (px, HALF)] {
+            for (y0, y1) in [(-HALF, py), (py, HALF)] {
+                for (tx, wx) in nodes.iter().zip(&weights) {
+                    let x = 0.5 * (x0 + x1) + 0.5 * (x1 - x0) * tx;
+                    for (ty, wy) in nodes.iter().zip(&weights) {
+                        let y = 0.5 * (y0 + y1) + 0.5 * (y1 - y0) * ty;
+                        let d2 = (x - px).powi(2) + (y - py).powi(2) + h * h;
+                        let lum = GROUND_RHO * SKY_LUMINANCE * sky_seen(x, y);
+                        reference +=
+                            0.25 * (x1 - x0) * (y1 - y0) * wx * wy * lum * h * h / (d2 * d2);
+                    }
+                }
+            }
+        }
+        let got = ground_lux_at(&scene, &daylight, DVec3::new(px, py, h), -DVec3::Z);
+        eprintln!(
+            "({px}, {py}, {h}): lit {got:.3} reference {reference:.3} ({:+.3} %)",
+            100.0 * (got / reference - 1.0)
+        );
+        assert!((got / reference - 1.0).abs() < 0.01, "{got} vs {reference}");
+    }
+}

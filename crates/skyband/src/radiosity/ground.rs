@@ -18,7 +18,11 @@
 //!
 //! Nodes lying on a surface at the ground's level (a floor at z = 0, a
 //! ground mesh of the user's own) are not unknowns; the bilinear weights
-//! are spread over the other corners of a cell.
+//! are spread over the other corners of a cell. A cell that a wall standing
+//! on the ground cuts (a courtyard's, a building's) would mix the light of
+//! both sides: in such a cell a point takes only the corners it sees along
+//! the ground, by [`CUT_SUBCELLS`]² sub-cells whose centres were tested
+//! against each corner with a ray just above the ground.
 
 use glam::DVec3;
 
@@ -52,8 +56,9 @@ pub const NEAR_SPACING_OF_HEIGHT: f64 = 0.2;
 /// Outside the footprint a line is this fraction of its distance from the
 /// footprint beyond the previous one.
 pub const SPACING_GROWTH: f64 = 0.4;
-/// Grid lines stand this fraction of the near spacing outside the
-/// footprint's box, so that nodes never lie in the plane of a wall there.
+/// Grid lines stand this fraction of the near spacing outside and inside
+/// the footprint's box, so that nodes never lie in the plane of a wall
+/// there and a wall on the box's edge has nodes on both sides.
 const FOOTPRINT_MARGIN: f64 = 1e-3;
 /// Scenes reaching below z = −this fraction of their size cut the ground
 /// plane: the ground stays uniform for them.
@@ -63,6 +68,8 @@ const BELOW_GROUND_FRACTION: f64 = 1e-6;
 const COVER_FRACTION: f64 = 1e-6;
 /// Most grid lines along an axis (a guard against degenerate extents).
 const MAX_LINES: usize = 4096;
+/// Sub-cells per side of a cell cut by a surface standing on the ground.
+pub const CUT_SUBCELLS: usize = 8;
 
 /// The grid of ground nodes near a scene.
 #[derive(Clone, Debug, PartialEq)]
@@ -76,6 +83,10 @@ pub struct GroundField {
     /// Per unknown: its grid node.
     nodes: Vec<u32>,
     reach_m: f64,
+    /// Cells cut by a surface at ground level (by the index of their
+    /// lower-left node): per sub-cell, which corners its centre sees (bit k
+    /// for corner k of [`Self::cell_weights`]).
+    cut: std::collections::BTreeMap<u32, Vec<u8>>,
 }
 
 impl GroundField {
@@ -117,12 +128,14 @@ impl GroundField {
                 }
             }
         }
+        let cut = cut_cells(scene, &xs, &ys, cover);
         Some(GroundField {
             xs,
             ys,
             unknown,
             nodes,
             reach_m,
+            cut,
         })
     }
 
@@ -183,10 +196,19 @@ impl GroundField {
             (i + (j + 1) * nx, (1.0 - fx) * fy),
             (i + 1 + (j + 1) * nx, fx * fy),
         ];
+        let cell = (i + j * nx) as u32;
+        let seen = self.cut.get(&cell).map_or(0b1111, |subs| {
+            let n = CUT_SUBCELLS;
+            let sub = |f: f64| ((f * n as f64) as usize).min(n - 1);
+            match subs[sub(fx) + n * sub(fy)] {
+                0 => 0b1111,
+                mask => mask,
+            }
+        });
         let mut out = [(0u32, 0.0); 4];
         let mut total = 0.0;
-        for (slot, (g, w)) in out.iter_mut().zip(corners) {
-            if let Some(u) = self.unknown[g] {
+        for (k, (slot, (g, w))) in out.iter_mut().zip(corners).enumerate() {
+            if let (Some(u), true) = (self.unknown[g], seen & (1 << k) != 0) {
                 *slot = (u, w);
                 total += w;
             }
@@ -197,8 +219,70 @@ impl GroundField {
         for slot in &mut out {
             slot.1 /= total;
         }
-        Some(((i + j * nx) as u32, out))
+        Some((cell, out))
     }
+}
+
+/// The cells a surface crosses at ground level, with what each sub-cell's
+/// centre sees of the cell's corners (rays `cover` above the ground).
+fn cut_cells(
+    scene: &Scene,
+    xs: &[f64],
+    ys: &[f64],
+    cover: f64,
+) -> std::collections::BTreeMap<u32, Vec<u8>> {
+    let tris = scene.triangles();
+    let bvh = scene.bvh();
+    let nx = xs.len();
+    let mut out = std::collections::BTreeMap::new();
+    let z = cover;
+    for j in 0..ys.len() - 1 {
+        for i in 0..nx - 1 {
+            let lo = DVec3::new(xs[i], ys[j], 0.0);
+            let hi = DVec3::new(xs[i + 1], ys[j + 1], 2.0 * z);
+            let mut crossed = false;
+            bvh.for_each_overlapping(lo, hi, |leaf| {
+                crossed = leaf.iter().any(|&t| {
+                    let b = crate::geometry::bvh::Aabb::of_triangle(&tris[t as usize]);
+                    b.max.cmpge(lo).all() && b.min.cmple(hi).all() && b.max.z > z
+                });
+                crossed
+            });
+            if !crossed {
+                continue;
+            }
+            let corners = [
+                DVec3::new(xs[i], ys[j], z),
+                DVec3::new(xs[i + 1], ys[j], z),
+                DVec3::new(xs[i], ys[j + 1], z),
+                DVec3::new(xs[i + 1], ys[j + 1], z),
+            ];
+            let n = CUT_SUBCELLS;
+            let subs = (0..n * n)
+                .map(|s| {
+                    let fx = ((s % n) as f64 + 0.5) / n as f64;
+                    let fy = ((s / n) as f64 + 0.5) / n as f64;
+                    let p = DVec3::new(
+                        xs[i] + fx * (xs[i + 1] - xs[i]),
+                        ys[j] + fy * (ys[j + 1] - ys[j]),
+                        z,
+                    );
+                    corners.iter().enumerate().fold(0u8, |mask, (k, &c)| {
+                        let d = c - p;
+                        let len = d.length();
+                        let blocked = len > 0.0 && bvh.closest_hit(tris, p, d / len, len).is_some();
+                        if blocked {
+                            mask
+                        } else {
+                            mask | (1 << k)
+                        }
+                    })
+                })
+                .collect();
+            out.insert((i + j * nx) as u32, subs);
+        }
+    }
+    out
 }
 
 /// Grid lines over [lo, hi] at most `near` apart, then outwards on both
@@ -219,8 +303,16 @@ fn grid_lines(lo: f64, hi: f64, near: f64, reach: f64) -> Option<Vec<f64>> {
         return None;
     }
     let mut lines: Vec<f64> = outer.iter().rev().map(|d| a - d).collect();
-    lines.extend((1..inner).map(|k| a + (b - a) * k as f64 / inner as f64));
+    // Lines a hair inside the box's edges too: walls there (a courtyard's)
+    // get nodes on both sides.
+    if hi - lo > 4.0 * margin {
+        lines.push(lo + margin);
+        lines.extend((1..inner).map(|k| a + (b - a) * k as f64 / inner as f64));
+        lines.push(hi - margin);
+    }
     lines.extend(outer.iter().map(|d| b + d));
+    lines.sort_by(f64::total_cmp);
+    lines.dedup();
     Some(lines)
 }
 
