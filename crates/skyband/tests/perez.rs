@@ -3,6 +3,8 @@
 //! tables, parsed in the test), against computed test vectors, and against
 //! an independent hemisphere quadrature.
 
+mod common;
+
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use glam::DVec3;
@@ -190,29 +192,10 @@ fn hemisphere_integral(sun_zenith: f64, sun_az_rad: f64, f: impl Fn(DVec3) -> f6
     sum
 }
 
-/// Gauss–Legendre nodes and weights on [−1, 1] (Newton on P_n; own code).
+/// Gauss–Legendre nodes and weights on [−1, 1] (the tests' own rule).
 fn gauss(n: usize) -> Vec<(f64, f64)> {
-    (0..n)
-        .map(|i| {
-            let mut x = (PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
-            let mut dp = 0.0;
-            for _ in 0..100 {
-                let (mut p0, mut p1) = (1.0, x);
-                for k in 2..=n {
-                    let p2 = ((2 * k - 1) as f64 * x * p1 - (k - 1) as f64 * p0) / k as f64;
-                    p0 = p1;
-                    p1 = p2;
-                }
-                dp = n as f64 * (x * p1 - p0) / (x * x - 1.0);
-                let dx = p1 / dp;
-                x -= dx;
-                if dx.abs() < 1e-16 {
-                    break;
-                }
-            }
-            (x, 2.0 / ((1.0 - x * x) * dp * dp))
-        })
-        .collect()
+    let (x, w) = common::quadrature::gauss_legendre(n);
+    x.into_iter().zip(w).collect()
 }
 
 fn perez(dni: f64, dhi: f64, alt: f64, az: f64, doy: u16, dew: Option<f64>) -> Perez {
