@@ -92,8 +92,10 @@ const FLOOR: f64 = 1e-4;
 /// Allowed difference in the interreflected part of an hour with direct
 /// sun, as a fraction of it: the sun reflected by surfaces is carried by
 /// the element nodes' direct sun in both solutions, which differ near the
-/// sharp edge of a sun patch (measured 3.0 % at worst on this room). Hours
-/// without direct sun get no allowance: within 1 % (measured 0.4 %).
+/// sharp edge of a sun patch, and the sunlit ground a sensor sees is placed
+/// by sub-cells in the hourly product but exactly in the single-instant run
+/// (docs/annual.md, "The lit ground"). Hours without direct sun get no
+/// allowance: within 1 %.
 const INTERREFLECTION_ALLOWANCE: f64 = 0.03;
 
 fn compare(interreflection: bool) {
