@@ -56,6 +56,22 @@ fn the_defaults_are_interreflection_and_the_lit_ground() {
 }
 
 #[test]
+fn a_scene_below_the_ground_plane_is_warned_of() {
+    let text = format!(
+        "{SKY}[materials.wall]\nreflectance = 0.5\n\
+         [[box]]\nmin = [0, 0, -1]\nmax = [2, 2, 3]\nmaterial = \"wall\"\n"
+    );
+    let loaded = load_ok(&text, &[]);
+    assert_eq!(loaded.warnings.len(), 1, "{:?}", loaded.warnings);
+    assert_mentions(&loaded.warnings[0], &["room.toml", "below the ground plane", "z = -1"]);
+    // Standing on the ground, or with the uniform ground, nothing to say.
+    let on = text.replace("[0, 0, -1]", "[0, 0, 0]");
+    assert!(load_ok(&on, &[]).warnings.is_empty());
+    let uniform = format!("{text}[ground]\nmodel = \"uniform\"\n");
+    assert!(load_ok(&uniform, &[]).warnings.is_empty());
+}
+
+#[test]
 fn full_scene_with_obj_mtllib_and_usemtl() {
     let scene = r#"
 [sky]

@@ -144,6 +144,16 @@ impl Ctx<'_> {
             .and_then(|()| builder.build())
             .map_err(|e| self.engine_error(e, &origins, f))?;
         self.warn_degenerate(&scene, &origins);
+        if settings.interreflection && settings.ground == skyband::GroundModel::Lit {
+            if let Some(z) = skyband::radiosity::ground::reaches_below_ground(&scene) {
+                self.warnings.push(format!(
+                    "{}: the scene reaches below the ground plane z = 0 (to z = {z} m), \
+                     so its ground is the uniform plane, not lit as it is; \
+                     model the ground at z = 0 (docs/conventions.md)",
+                    self.file.display()
+                ));
+            }
+        }
         self.add_file_grids(&mut grids, file_grids, f)?;
 
         Ok(LoadedScene {

@@ -71,6 +71,28 @@ const MAX_LINES: usize = 4096;
 /// Sub-cells per side of a cell cut by a surface standing on the ground.
 pub const CUT_SUBCELLS: usize = 8;
 
+/// The lowest z of `scene` when it reaches below the ground plane (by more
+/// than a millionth of its size): such a scene cuts the plane, and its
+/// ground stays uniform.
+pub fn reaches_below_ground(scene: &Scene) -> Option<f64> {
+    let (lo, hi) = bounds(scene)?;
+    (lo.z < -BELOW_GROUND_FRACTION * (hi - lo).length()).then_some(lo.z)
+}
+
+/// The bounding box of a scene's triangles.
+fn bounds(scene: &Scene) -> Option<(DVec3, DVec3)> {
+    let tris = scene.triangles();
+    if tris.is_empty() {
+        return None;
+    }
+    let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
+    for v in tris.iter().flat_map(|t| t.vertices) {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    Some((lo, hi))
+}
+
 /// The grid of ground nodes near a scene.
 #[derive(Clone, Debug, PartialEq)]
 pub struct GroundField {
@@ -95,16 +117,12 @@ impl GroundField {
     /// above the ground, a black ground, or a scene that reaches below it.
     pub fn new(scene: &Scene, patch_size_m: f64) -> Option<GroundField> {
         let tris = scene.triangles();
-        if tris.is_empty() || scene.ground_reflectance() == 0.0 {
-            return None;
-        }
-        let (mut lo, mut hi) = (DVec3::splat(f64::INFINITY), DVec3::splat(f64::NEG_INFINITY));
-        for v in tris.iter().flat_map(|t| t.vertices) {
-            lo = lo.min(v);
-            hi = hi.max(v);
-        }
+        let (lo, hi) = bounds(scene)?;
         let size = (hi - lo).length();
-        if lo.z < -BELOW_GROUND_FRACTION * size || hi.z <= BELOW_GROUND_FRACTION * size {
+        if scene.ground_reflectance() == 0.0
+            || reaches_below_ground(scene).is_some()
+            || hi.z <= BELOW_GROUND_FRACTION * size
+        {
             return None;
         }
         let reach_m = Self::reach(hi.x - lo.x, hi.y - lo.y, hi.z);
