@@ -63,7 +63,10 @@ fn a_scene_below_the_ground_plane_is_warned_of() {
     );
     let loaded = load_ok(&text, &[]);
     assert_eq!(loaded.warnings.len(), 1, "{:?}", loaded.warnings);
-    assert_mentions(&loaded.warnings[0], &["room.toml", "below the ground plane", "z = -1"]);
+    assert_mentions(
+        &loaded.warnings[0],
+        &["room.toml", "below the ground plane", "z = -1"],
+    );
     // Standing on the ground, or with the uniform ground, nothing to say.
     let on = text.replace("[0, 0, -1]", "[0, 0, 0]");
     assert!(load_ok(&on, &[]).warnings.is_empty());

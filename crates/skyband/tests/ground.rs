@@ -388,3 +388,50 @@ fn a_closed_courtyard_ground_sees_only_its_own_sky() {
         assert!((got / reference - 1.0).abs() < 0.01, "{got} vs {reference}");
     }
 }
+
+/// The lit ground's solve and its shadow-edge splitting give the same bits
+/// at any thread count.
+#[test]
+fn the_lit_ground_is_the_same_bits_at_any_thread_count() {
+    let scene = wall();
+    let sun = Sun {
+        position: SunPosition::new(30.0, 250.0),
+        direct_normal_illuminance_lux: 50_000.0,
+    };
+    let daylight = Daylight::new(uniform_sky(), Some(sun));
+    let points: Vec<(DVec3, DVec3)> = (0..12)
+        .map(|k| {
+            (
+                DVec3::new(0.0, -30.0 + 5.0 * k as f64, 0.3 + 0.3 * k as f64),
+                DVec3::X,
+            )
+        })
+        .collect();
+    let run = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| {
+                let rad = Radiosity::solve(
+                    &scene,
+                    &daylight,
+                    Radiosity::default_patch_size(&scene),
+                    BandSettings::default(),
+                    GroundModel::Lit,
+                    &|_, _| {},
+                );
+                let e = Evaluator::new(&scene, &daylight).with_interreflection(Some(&rad));
+                let lux: Vec<u64> = e
+                    .illuminance_many(&points, &|_| {})
+                    .iter()
+                    .map(|i| i.total_lux.to_bits())
+                    .collect();
+                let m: Vec<u64> = rad.exitance().iter().map(|x| x.to_bits()).collect();
+                (m, lux)
+            })
+    };
+    let one = run(1);
+    assert!(one.0.iter().any(|&x| x != 0));
+    assert_eq!(one, run(3));
+}
