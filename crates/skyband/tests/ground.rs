@@ -239,8 +239,15 @@ fn inverse_square_squared(a2: f64, u0: f64, u1: f64) -> f64 {
 /// here in closed form across (the x integral of 1/d⁴) and by
 /// Gauss–Legendre along y, split where the shadow and the opening's
 /// outline cross.
-#[test]
-fn sunlit_ground_seen_through_a_window_matches_a_quadrature() {
+struct WindowStrip {
+    scene: Scene,
+    sun: Sun,
+    faint: Sky,
+    point: (DVec3, DVec3),
+    reference_lux: f64,
+}
+
+fn window_strip() -> WindowStrip {
     let mut b = Scene::builder();
     b.ground_reflectance(0.2);
     common::room_5_11(&mut b, [1.0, 3.0, 1.0, 2.0]);
@@ -256,17 +263,13 @@ fn sunlit_ground_seen_through_a_window_matches_a_quadrature() {
         None,
     )
     .unwrap();
-    let daylight = Daylight::new(faint, Some(sun));
-    let (p, n) = (DVec3::new(2.0, 0.75, 3.0), -DVec3::Z);
-    let got = ground_lux_at(&scene, &daylight, p, n);
-    // The reference. The ground point (x, y, 0) is seen through the
-    // opening (x 1–3, z 1–2 in the plane y = 0) for y ∈ [−1.5, −0.375] and
-    // |x − 2| ≤ t with t = (0.75 − y) / 0.75; the box's shadow is the hull
-    // of its footprint and its top cast along the sun, offset (sx, sy).
+    // The ground point (x, y, 0) is seen through the opening (x 1–3, z 1–2
+    // in the plane y = 0) for y ∈ [−1.5, −0.375] and |x − 2| ≤ t with
+    // t = (0.75 − y) / 0.75; the box's shadow is the hull of its footprint
+    // and its top cast along the sun, offset (sx, sy).
     let d = position.direction();
     let (sx, sy) = (-3.0 * d.x / d.z, -3.0 * d.y / d.z);
-    let e_h = sun.horizontal_illuminance_lux();
-    let lum = 0.2 * e_h / PI;
+    let lum = 0.2 * sun.horizontal_illuminance_lux() / PI;
     let row = |y: f64| {
         let t = (0.75 - y) / 0.75;
         let (x0, x1) = (2.0 - t, 2.0 + t);
@@ -285,13 +288,29 @@ fn sunlit_ground_seen_through_a_window_matches_a_quadrature() {
         lum * 9.0 * seen
     };
     let (nodes, weights) = gauss_legendre(64);
-    let mut reference = 0.0;
+    let mut reference_lux = 0.0;
     for (lo, hi) in [(-1.5, sy), (sy, -0.375)] {
         for (t, w) in nodes.iter().zip(&weights) {
-            reference += 0.5 * (hi - lo) * w * row(0.5 * (lo + hi) + 0.5 * (hi - lo) * t);
+            reference_lux += 0.5 * (hi - lo) * w * row(0.5 * (lo + hi) + 0.5 * (hi - lo) * t);
         }
     }
-    let plane = Evaluator::new(&scene, &daylight)
+    WindowStrip {
+        scene,
+        sun,
+        faint,
+        point: (DVec3::new(2.0, 0.75, 3.0), -DVec3::Z),
+        reference_lux,
+    }
+}
+
+#[test]
+fn sunlit_ground_seen_through_a_window_matches_a_quadrature() {
+    let case = window_strip();
+    let daylight = Daylight::new(case.faint.clone(), Some(case.sun));
+    let (p, n) = case.point;
+    let got = ground_lux_at(&case.scene, &daylight, p, n);
+    let reference = case.reference_lux;
+    let plane = Evaluator::new(&case.scene, &daylight)
         .illuminance(p, n)
         .ground_lux;
     eprintln!(
@@ -300,6 +319,30 @@ fn sunlit_ground_seen_through_a_window_matches_a_quadrature() {
     );
     assert!(reference < 0.3 * plane, "the box's shadow matters");
     // The target of docs/validation.md with sun: 2 %.
+    assert!((got / reference - 1.0).abs() < 0.02, "{got} vs {reference}");
+}
+
+/// The same hour from annual coefficients: the sunlit strip a sensor sees
+/// is placed by the hourly product's sub-cells (docs/annual.md, "The lit
+/// ground").
+#[test]
+fn the_hourly_product_sees_the_sunlit_strip_too() {
+    use skyband::annual::{Coefficients, HourLight};
+    let case = window_strip();
+    let light = HourLight {
+        sky: Some(case.faint.clone()),
+        sun: Some(case.sun),
+    };
+    let settings = skyband::Settings::default();
+    let c = Coefficients::compute(&case.scene, &[case.point], &settings, &|_, _| {});
+    let got = c
+        .hourly(&case.scene, std::slice::from_ref(&light), &|_| {})
+        .total_lux[0] as f64;
+    let reference = case.reference_lux;
+    eprintln!(
+        "annual {got:.3} reference {reference:.3} ({:+.3} %)",
+        100.0 * (got / reference - 1.0)
+    );
     assert!((got / reference - 1.0).abs() < 0.02, "{got} vs {reference}");
 }
 

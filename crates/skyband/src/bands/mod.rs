@@ -266,8 +266,16 @@ fn record_samples(
     }
 }
 
+/// Below this sin δ a plane's width is its neighbours' spacing, not its
+/// weight over sin δ.
+const WIDTH_FROM_WEIGHT_MIN_SIN: f64 = 0.05;
+/// A width from the weight is at most this many times the neighbours'
+/// spacing.
+const WIDTH_FROM_WEIGHT_CAP: f64 = 2.0;
+
 /// Per weighted plane (in the order of `s.planes`), the width in tilt it
-/// stands for: half the distance between its neighbours.
+/// stands for: its weight over sin δ, or half the distance between its
+/// neighbours.
 fn plane_widths(s: &Scratch) -> Vec<f64> {
     let deltas: Vec<f64> = s
         .planes
@@ -290,6 +298,17 @@ fn plane_widths(s: &Scratch) -> Vec<f64> {
             deltas[k]
         };
         widths[k] = 0.5 * (hi - lo);
+    }
+    // A plane's weight is the tilt it stands for times sin δ (the band
+    // weights integrate G(δ) sin δ): a band's middle plane stands for twice
+    // its ends' share. Where sin δ is small, or the weight is not positive,
+    // the spacing of the neighbours says it.
+    let weighted = s.planes.iter().filter(|q| q.evaluated && q.weight != 0.0);
+    for (width, q) in widths.iter_mut().zip(weighted) {
+        let sin_d = q.delta.sin();
+        if sin_d > WIDTH_FROM_WEIGHT_MIN_SIN && q.weight > 0.0 {
+            *width = (q.weight / sin_d).min(WIDTH_FROM_WEIGHT_CAP * *width);
+        }
     }
     widths
 }
