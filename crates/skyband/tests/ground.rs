@@ -88,16 +88,34 @@ fn sky_fraction(x: f64) -> f64 {
     0.5 * (1.0 + x / x.hypot(WALL_HEIGHT_M))
 }
 
-fn ground_lux_on_wall(scene: &Scene, daylight: &Daylight, ground: GroundModel, h: f64) -> f64 {
+/// The interreflection of `scene` under `daylight` with the default patches
+/// and bands, the ground as `model` says.
+fn solve(scene: &Scene, daylight: &Daylight, model: GroundModel) -> Radiosity {
     let patch = Radiosity::default_patch_size(scene);
-    let rad = Radiosity::solve(
+    Radiosity::solve(
         scene,
         daylight,
         patch,
         BandSettings::default(),
-        ground,
+        model,
         &|_, _| {},
+    )
+}
+
+/// Prints `got` against `reference` and holds it to `tolerance` (relative).
+fn assert_close(what: &str, got: f64, reference: f64, tolerance: f64) {
+    eprintln!(
+        "{what}: lit {got:.3} reference {reference:.3} ({:+.3} %)",
+        100.0 * (got / reference - 1.0)
     );
+    assert!(
+        (got / reference - 1.0).abs() < tolerance,
+        "{what}: {got} vs {reference}"
+    );
+}
+
+fn ground_lux_on_wall(scene: &Scene, daylight: &Daylight, ground: GroundModel, h: f64) -> f64 {
+    let rad = solve(scene, daylight, ground);
     Evaluator::new(scene, daylight)
         .with_interreflection(Some(&rad))
         .illuminance(DVec3::new(0.0, 0.0, h), DVec3::X)
@@ -116,14 +134,10 @@ fn the_ground_in_front_of_a_wall_is_shadowed_by_it() {
         });
         let uniform = ground_lux_on_wall(&scene, &daylight, GroundModel::Uniform, h);
         let plane = GROUND_RHO * sky_lux / PI * PI / 2.0;
-        eprintln!(
-            "h {h}: lit {lit:.3} reference {reference:.3} ({:+.3} %), uniform {uniform:.3}",
-            100.0 * (lit / reference - 1.0)
-        );
         assert!((uniform / plane - 1.0).abs() < 1e-6, "{uniform} vs {plane}");
         assert!(reference < 0.9 * plane, "the wall's shadow matters");
         // The target of docs/validation.md for overcast skies: 1 %.
-        assert!((lit / reference - 1.0).abs() < 0.01, "{lit} vs {reference}");
+        assert_close(&format!("h {h}"), lit, reference, 0.01);
     }
 }
 
@@ -147,13 +161,9 @@ fn the_ground_in_the_walls_sun_shadow_is_dark() {
             GROUND_RHO * (sky_lux * sky_fraction(x) + sun) / PI
         });
         let plane = GROUND_RHO * (sky_lux + sun_lux) / 2.0;
-        eprintln!(
-            "h {h}: lit {lit:.3} reference {reference:.3} ({:+.3} %), plane {plane:.3}",
-            100.0 * (lit / reference - 1.0)
-        );
         assert!(reference < 0.8 * plane, "the wall's shadow matters");
         // The target of docs/validation.md with sun: 2 %.
-        assert!((lit / reference - 1.0).abs() < 0.02, "{lit} vs {reference}");
+        assert_close(&format!("h {h}, sun"), lit, reference, 0.02);
     }
 }
 
@@ -172,14 +182,7 @@ fn a_white_furnace_is_lit_by_pi_l_everywhere() {
     b.ground_reflectance(1.0);
     let scene = b.build().unwrap();
     let daylight = Daylight::new(uniform_sky(), None);
-    let rad = Radiosity::solve(
-        &scene,
-        &daylight,
-        Radiosity::default_patch_size(&scene),
-        BandSettings::default(),
-        GroundModel::Lit,
-        &|_, _| {},
-    );
+    let rad = solve(&scene, &daylight, GroundModel::Lit);
     assert!(rad.ground().is_some_and(|g| g.len() > 100));
     let e = Evaluator::new(&scene, &daylight).with_interreflection(Some(&rad));
     let expected = PI * SKY_LUMINANCE;
@@ -214,10 +217,8 @@ fn a_black_ground_reflects_nothing_lit_or_uniform() {
     b.ground_reflectance(0.0);
     let scene = b.build().unwrap();
     let daylight = Daylight::new(uniform_sky(), None);
-    let patch = Radiosity::default_patch_size(&scene);
-    let bands = BandSettings::default();
     for model in [GroundModel::Lit, GroundModel::Uniform] {
-        let rad = Radiosity::solve(&scene, &daylight, patch, bands, model, &|_, _| {});
+        let rad = solve(&scene, &daylight, model);
         let e = Evaluator::new(&scene, &daylight).with_interreflection(Some(&rad));
         let got = e.illuminance(DVec3::new(4.0, 2.0, 1.0), DVec3::X);
         assert_eq!(got.ground_lux, 0.0, "{model:?}");
@@ -313,13 +314,9 @@ fn sunlit_ground_seen_through_a_window_matches_a_quadrature() {
     let plane = Evaluator::new(&case.scene, &daylight)
         .illuminance(p, n)
         .ground_lux;
-    eprintln!(
-        "lit {got:.3} reference {reference:.3} ({:+.3} %), uniform plane {plane:.3}",
-        100.0 * (got / reference - 1.0)
-    );
     assert!(reference < 0.3 * plane, "the box's shadow matters");
     // The target of docs/validation.md with sun: 2 %.
-    assert!((got / reference - 1.0).abs() < 0.02, "{got} vs {reference}");
+    assert_close("through the window", got, reference, 0.02);
 }
 
 /// The same hour from annual coefficients: the sunlit strip a sensor sees
@@ -339,22 +336,11 @@ fn the_hourly_product_sees_the_sunlit_strip_too() {
         .hourly(&case.scene, std::slice::from_ref(&light), &|_| {})
         .total_lux[0] as f64;
     let reference = case.reference_lux;
-    eprintln!(
-        "annual {got:.3} reference {reference:.3} ({:+.3} %)",
-        100.0 * (got / reference - 1.0)
-    );
-    assert!((got / reference - 1.0).abs() < 0.02, "{got} vs {reference}");
+    assert_close("hourly product", got, reference, 0.02);
 }
 
 fn ground_lux_at(scene: &Scene, daylight: &Daylight, p: DVec3, n: DVec3) -> f64 {
-    let rad = Radiosity::solve(
-        scene,
-        daylight,
-        Radiosity::default_patch_size(scene),
-        BandSettings::default(),
-        GroundModel::Lit,
-        &|_, _| {},
-    );
+    let rad = solve(scene, daylight, GroundModel::Lit);
     Evaluator::new(scene, daylight)
         .with_interreflection(Some(&rad))
         .illuminance(p, n)
@@ -424,11 +410,7 @@ fn a_closed_courtyard_ground_sees_only_its_own_sky() {
             }
         }
         let got = ground_lux_at(&scene, &daylight, DVec3::new(px, py, h), -DVec3::Z);
-        eprintln!(
-            "({px}, {py}, {h}): lit {got:.3} reference {reference:.3} ({:+.3} %)",
-            100.0 * (got / reference - 1.0)
-        );
-        assert!((got / reference - 1.0).abs() < 0.01, "{got} vs {reference}");
+        assert_close(&format!("({px}, {py}, {h})"), got, reference, 0.01);
     }
 }
 
@@ -456,14 +438,7 @@ fn the_lit_ground_is_the_same_bits_at_any_thread_count() {
             .build()
             .unwrap()
             .install(|| {
-                let rad = Radiosity::solve(
-                    &scene,
-                    &daylight,
-                    Radiosity::default_patch_size(&scene),
-                    BandSettings::default(),
-                    GroundModel::Lit,
-                    &|_, _| {},
-                );
+                let rad = solve(&scene, &daylight, GroundModel::Lit);
                 let e = Evaluator::new(&scene, &daylight).with_interreflection(Some(&rad));
                 let lux: Vec<u64> = e
                     .illuminance_many(&points, &|_| {})
