@@ -254,7 +254,7 @@ fn mean_daylight_factor_is_near_the_average_daylight_factor_formula() {
     );
 }
 
-/// The furnished office of the issue-4 benchmark, with or without explicit
+/// The furnished office of the kernel benchmarks, with or without explicit
 /// patch size and band settings.
 fn office(patch: Option<f64>, bands: Option<BandSettings>) -> common::Lit {
     let mut b = common::lit(overcast());
