@@ -433,21 +433,17 @@ fn the_lit_ground_is_the_same_bits_at_any_thread_count() {
         })
         .collect();
     let run = |threads: usize| {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap()
-            .install(|| {
-                let rad = solve(&scene, &daylight, GroundModel::Lit);
-                let e = Evaluator::new(&scene, &daylight).with_interreflection(Some(&rad));
-                let lux: Vec<u64> = e
-                    .illuminance_many(&points, &|_| {})
-                    .iter()
-                    .map(|i| i.total_lux.to_bits())
-                    .collect();
-                let m: Vec<u64> = rad.exitance().iter().map(|x| x.to_bits()).collect();
-                (m, lux)
-            })
+        common::on_threads(threads, || {
+            let rad = solve(&scene, &daylight, GroundModel::Lit);
+            let e = Evaluator::new(&scene, &daylight).with_interreflection(Some(&rad));
+            let lux: Vec<u64> = e
+                .illuminance_many(&points, &|_| {})
+                .iter()
+                .map(|i| i.total_lux.to_bits())
+                .collect();
+            let m: Vec<u64> = rad.exitance().iter().map(|x| x.to_bits()).collect();
+            (m, lux)
+        })
     };
     let one = run(1);
     assert!(one.0.iter().any(|&x| x != 0));

@@ -338,21 +338,17 @@ fn default_daylight_factors_are_within_one_percent_of_a_much_finer_solution() {
 #[test]
 fn the_solution_does_not_depend_on_the_thread_count() {
     let solve = |threads: usize| {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .unwrap()
-            .install(|| {
-                let scene = office(Some(1.2), None);
-                let rad = scene.radiosity().unwrap();
-                let df: Vec<u64> = scene
-                    .illuminance_many(&common::furnished_grid(), &|_| {})
-                    .iter()
-                    .map(|e| e.daylight_factor.to_bits())
-                    .collect();
-                let m: Vec<u64> = rad.exitance().iter().map(|x| x.to_bits()).collect();
-                (m, df)
-            })
+        common::on_threads(threads, || {
+            let scene = office(Some(1.2), None);
+            let rad = scene.radiosity().unwrap();
+            let df: Vec<u64> = scene
+                .illuminance_many(&common::furnished_grid(), &|_| {})
+                .iter()
+                .map(|e| e.daylight_factor.to_bits())
+                .collect();
+            let m: Vec<u64> = rad.exitance().iter().map(|x| x.to_bits()).collect();
+            (m, df)
+        })
     };
     let one = solve(1);
     assert!(one.0.iter().any(|&x| x != 0));

@@ -371,14 +371,8 @@ fn same_bits_at_any_thread_count() {
         }),
     );
     let cam = street_camera(48, 32);
-    let pool = |n| {
-        rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build()
-            .unwrap()
-    };
-    let one = pool(1).install(|| run(&scene, &cam, &RenderSettings::default()));
-    let three = pool(3).install(|| run(&scene, &cam, &RenderSettings::default()));
+    let one = common::on_threads(1, || run(&scene, &cam, &RenderSettings::default()));
+    let three = common::on_threads(3, || run(&scene, &cam, &RenderSettings::default()));
     let bits = |r: &Rendered| {
         r.image
             .pixels

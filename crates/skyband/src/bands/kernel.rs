@@ -579,30 +579,28 @@ impl<'a> Kernel<'a> {
         if self.frame.origin.z <= 0.0 {
             return 0.0;
         }
-        let at = |alpha: f64| ground_point(self.frame.origin, self.frame.direction(alpha, delta));
-        let mut breaks = vec![a0];
-        shadow_edges(
-            a0,
-            a1,
-            &|alpha| at(alpha).and_then(|q| lum.ground_sun_visible(self.scene, q)),
-            &mut breaks,
-        );
-        breaks.push(a1);
-        breaks
-            .windows(2)
-            .map(|w| {
-                self.line.pieces(w[0], w[1], |alpha| {
-                    let w = self.frame.direction(alpha, delta);
-                    let Some(l) = ground_point(self.frame.origin, w)
-                        .and_then(|q| lum.ground_luminance_cd_m2(self.scene, q))
-                    else {
-                        return 0.0;
-                    };
-                    let sa = alpha.sin();
-                    (l - self.ground_luminance) * glass(w) * sa * sa
-                })
+        let excess = |b0: f64, b1: f64| {
+            self.line.pieces(b0, b1, |alpha| {
+                let w = self.frame.direction(alpha, delta);
+                let Some(l) = ground_point(self.frame.origin, w)
+                    .and_then(|q| lum.ground_luminance_cd_m2(self.scene, q))
+                else {
+                    return 0.0;
+                };
+                let sa = alpha.sin();
+                (l - self.ground_luminance) * glass(w) * sa * sa
             })
-            .sum()
+        };
+        let sun = |alpha: f64| {
+            ground_point(self.frame.origin, self.frame.direction(alpha, delta))
+                .and_then(|q| lum.ground_sun_visible(self.scene, q))
+        };
+        let (mut start, mut total) = (a0, 0.0);
+        shadow_edges(a0, a1, &sun, &mut |edge| {
+            total += excess(start, edge);
+            start = edge;
+        });
+        total + excess(start, a1)
     }
 
     /// G(δ) split into sky, ground and surface parts (cd/m² · rad).
@@ -676,8 +674,9 @@ const SHADOW_EDGE_BISECTIONS: usize = 40;
 
 /// The tilts α in (a0, a1) where `sun(α)` (whether the sun reaches the
 /// ground seen there; `None` where it does not say) changes, found among
-/// [`GROUND_SUN_PROBES`] probes and placed by bisection; appended in order.
-fn shadow_edges(a0: f64, a1: f64, sun: &dyn Fn(f64) -> Option<bool>, out: &mut Vec<f64>) {
+/// [`GROUND_SUN_PROBES`] probes and placed by bisection; given to `edge` in
+/// order.
+fn shadow_edges(a0: f64, a1: f64, sun: &dyn Fn(f64) -> Option<bool>, edge: &mut dyn FnMut(f64)) {
     let step = (a1 - a0) / GROUND_SUN_PROBES as f64;
     let mut prev = (a0, sun(a0));
     for i in 1..=GROUND_SUN_PROBES {
@@ -698,7 +697,7 @@ fn shadow_edges(a0: f64, a1: f64, sun: &dyn Fn(f64) -> Option<bool>, out: &mut V
                         None => break,
                     }
                 }
-                out.push(0.5 * (lo + hi));
+                edge(0.5 * (lo + hi));
             }
         }
         prev = (a, here);

@@ -105,11 +105,17 @@ pub struct GroundField {
     /// Per unknown: its grid node.
     nodes: Vec<u32>,
     reach_m: f64,
-    /// Cells cut by a surface at ground level (by the index of their
-    /// lower-left node): per sub-cell, which corners its centre sees (bit k
-    /// for corner k of [`Self::cell_weights`]).
-    cut: std::collections::BTreeMap<u32, Vec<u8>>,
+    /// Cells cut by a surface at ground level: per cell (by the index of
+    /// its lower-left node), the index of its masks in `cut_masks`, or
+    /// [`NOT_CUT`].
+    cut: Vec<u32>,
+    /// Per cut cell and sub-cell, which corners the sub-cell's centre sees
+    /// (bit k for corner k of [`Self::cell_weights`]).
+    cut_masks: Vec<CutMasks>,
 }
+
+/// [`GroundField::cut`] of a cell no surface cuts.
+const NOT_CUT: u32 = u32::MAX;
 
 impl GroundField {
     /// The lit ground of `scene` with patches of `patch_size_m`, or `None`
@@ -146,7 +152,7 @@ impl GroundField {
                 }
             }
         }
-        let cut = cut_cells(scene, &xs, &ys, cover);
+        let (cut, cut_masks) = cut_cells(scene, &xs, &ys, cover);
         Some(GroundField {
             xs,
             ys,
@@ -154,6 +160,7 @@ impl GroundField {
             nodes,
             reach_m,
             cut,
+            cut_masks,
         })
     }
 
@@ -215,14 +222,17 @@ impl GroundField {
             (i + 1 + (j + 1) * nx, fx * fy),
         ];
         let cell = (i + j * nx) as u32;
-        let seen = self.cut.get(&cell).map_or(0b1111, |subs| {
-            let n = CUT_SUBCELLS;
-            let sub = |f: f64| ((f * n as f64) as usize).min(n - 1);
-            match subs[sub(fx) + n * sub(fy)] {
-                0 => 0b1111,
-                mask => mask,
+        let seen = match self.cut[cell as usize] {
+            NOT_CUT => 0b1111,
+            c => {
+                let n = CUT_SUBCELLS;
+                let sub = |f: f64| ((f * n as f64) as usize).min(n - 1);
+                match self.cut_masks[c as usize][sub(fx) + n * sub(fy)] {
+                    0 => 0b1111,
+                    mask => mask,
+                }
             }
-        });
+        };
         let mut out = [(0u32, 0.0); 4];
         let mut total = 0.0;
         for (k, (slot, (g, w))) in out.iter_mut().zip(corners).enumerate() {
@@ -241,18 +251,18 @@ impl GroundField {
     }
 }
 
-/// The cells a surface crosses at ground level, with what each sub-cell's
-/// centre sees of the cell's corners (rays `cover` above the ground).
-fn cut_cells(
-    scene: &Scene,
-    xs: &[f64],
-    ys: &[f64],
-    cover: f64,
-) -> std::collections::BTreeMap<u32, Vec<u8>> {
+/// Per sub-cell of a cut cell, the corners its centre sees.
+type CutMasks = [u8; CUT_SUBCELLS * CUT_SUBCELLS];
+
+/// The cells a surface crosses at ground level ([`GroundField::cut`]), with
+/// what each sub-cell's centre sees of the cell's corners (rays `cover`
+/// above the ground).
+fn cut_cells(scene: &Scene, xs: &[f64], ys: &[f64], cover: f64) -> (Vec<u32>, Vec<CutMasks>) {
     let tris = scene.triangles();
     let bvh = scene.bvh();
     let nx = xs.len();
-    let mut out = std::collections::BTreeMap::new();
+    let mut index = vec![NOT_CUT; xs.len() * ys.len()];
+    let mut masks = Vec::new();
     let z = cover;
     for j in 0..ys.len() - 1 {
         for i in 0..nx - 1 {
@@ -276,31 +286,30 @@ fn cut_cells(
                 DVec3::new(xs[i + 1], ys[j + 1], z),
             ];
             let n = CUT_SUBCELLS;
-            let subs = (0..n * n)
-                .map(|s| {
-                    let fx = ((s % n) as f64 + 0.5) / n as f64;
-                    let fy = ((s / n) as f64 + 0.5) / n as f64;
-                    let p = DVec3::new(
-                        xs[i] + fx * (xs[i + 1] - xs[i]),
-                        ys[j] + fy * (ys[j + 1] - ys[j]),
-                        z,
-                    );
-                    corners.iter().enumerate().fold(0u8, |mask, (k, &c)| {
-                        let d = c - p;
-                        let len = d.length();
-                        let blocked = len > 0.0 && bvh.closest_hit(tris, p, d / len, len).is_some();
-                        if blocked {
-                            mask
-                        } else {
-                            mask | (1 << k)
-                        }
-                    })
+            let subs: CutMasks = std::array::from_fn(|s| {
+                let fx = ((s % n) as f64 + 0.5) / n as f64;
+                let fy = ((s / n) as f64 + 0.5) / n as f64;
+                let p = DVec3::new(
+                    xs[i] + fx * (xs[i + 1] - xs[i]),
+                    ys[j] + fy * (ys[j + 1] - ys[j]),
+                    z,
+                );
+                corners.iter().enumerate().fold(0u8, |mask, (k, &c)| {
+                    let d = c - p;
+                    let len = d.length();
+                    let blocked = len > 0.0 && bvh.closest_hit(tris, p, d / len, len).is_some();
+                    if blocked {
+                        mask
+                    } else {
+                        mask | (1 << k)
+                    }
                 })
-                .collect();
-            out.insert((i + j * nx) as u32, subs);
+            });
+            index[i + j * nx] = masks.len() as u32;
+            masks.push(subs);
         }
     }
-    out
+    (index, masks)
 }
 
 /// Grid lines over [lo, hi] at most `near` apart, then outwards on both

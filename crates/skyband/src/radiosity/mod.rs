@@ -94,9 +94,9 @@ pub struct Radiosity {
     /// The lit ground near the scene: its unknowns follow the elements'
     /// (node side 2·(nodes + k) faces up, 2·(nodes + k) + 1 is never lit).
     ground: Option<GroundField>,
-    /// Per ground unknown: the exitance its direct sun gives, ρ_g E_sun,
-    /// and whether the sun reaches it.
-    ground_sun: Vec<(f64, bool)>,
+    /// Per ground unknown: the exitance its direct sun gives, ρ_g E_sun
+    /// (zero where the sun does not reach it).
+    ground_sun: Vec<f64>,
     /// The sun's direction and unshadowed horizontal illuminance (lux),
     /// for the ground's sun where a shadow's edge crosses a cell.
     sun: Option<(DVec3, f64)>,
@@ -321,10 +321,7 @@ impl Radiosity {
         let rho_g = scene.ground_reflectance();
         self.sun = Some((sun.position.direction(), sun.horizontal_illuminance_lux()));
         self.ground_sun = (0..ground.len())
-            .map(|k| {
-                let e = evaluator.direct_sun_lux(ground.point(k), DVec3::Z);
-                (rho_g * e, e > 0.0)
-            })
+            .map(|k| rho_g * evaluator.direct_sun_lux(ground.point(k), DVec3::Z))
             .collect();
     }
 
@@ -611,7 +608,7 @@ impl Radiosity {
         let mut corners = weights
             .iter()
             .filter(|e| e.1 > 0.0)
-            .map(|&(k, _)| self.ground_sun[k as usize].1);
+            .map(|&(k, _)| self.ground_sun[k as usize] > 0.0);
         let first = corners.next()?;
         Some(if corners.all(|lit| lit == first) {
             CellSun::Agreed(first)
@@ -653,7 +650,7 @@ impl SurfaceLuminance for Radiosity {
             Some(CellSun::Mixed) => {
                 let diffuse: f64 = weights
                     .iter()
-                    .map(|&(k, w)| w * (m_at(k) - self.ground_sun[k as usize].0))
+                    .map(|&(k, w)| w * (m_at(k) - self.ground_sun[k as usize]))
                     .sum();
                 diffuse + scene.ground_reflectance() * self.exact_ground_sun(scene, point)
             }
@@ -663,6 +660,9 @@ impl SurfaceLuminance for Radiosity {
     }
 
     fn ground_sun_visible(&self, scene: &Scene, point: DVec3) -> Option<bool> {
+        // Without sun nothing to split: decided before any lookup (the
+        // kernel asks at every probe of every ground run).
+        self.sun?;
         let weights = self.ground.as_ref()?.weights(point.x, point.y)?;
         match self.cell_sun(&weights)? {
             CellSun::Agreed(lit) => Some(lit),

@@ -331,3 +331,12 @@ pub fn block_city_camera(width: u32, height: u32) -> skyband::render::Camera {
 pub fn box_triangles(lo: DVec3, hi: DVec3) -> [[DVec3; 3]; 12] {
     skyband::geometry::Aabb { min: lo, max: hi }.triangles()
 }
+
+/// `f` run on a rayon pool of `threads` threads (for the same-bits tests).
+pub fn on_threads<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+        .install(f)
+}
