@@ -200,11 +200,17 @@ impl<'a> Evaluator<'a> {
         progress: &(dyn Fn(usize) + Sync),
     ) -> Vec<Illuminance> {
         use rayon::prelude::*;
-        /// Points per parallel work item (amortises scheduling and progress calls).
+        /// Most points per parallel work item (amortises scheduling and
+        /// progress calls) ...
         const CHUNK_POINTS: usize = 64;
+        /// ... and at least this many work items per thread, so that a
+        /// few expensive points (a street in a city) still share the cores.
+        const CHUNKS_PER_THREAD: usize = 4;
+        let chunk = (points.len() / (CHUNKS_PER_THREAD * rayon::current_num_threads()))
+            .clamp(1, CHUNK_POINTS);
         let mut out = vec![Illuminance::default(); points.len()];
-        out.par_chunks_mut(CHUNK_POINTS)
-            .zip(points.par_chunks(CHUNK_POINTS))
+        out.par_chunks_mut(chunk)
+            .zip(points.par_chunks(chunk))
             .for_each(|(o, p)| {
                 for (slot, (pos, n)) in o.iter_mut().zip(p) {
                     *slot = self.illuminance(*pos, *n);
