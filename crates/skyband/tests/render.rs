@@ -154,6 +154,50 @@ fn white_plane_under_uniform_sky_renders_as_rho_l() {
 }
 
 #[test]
+fn a_floor_on_the_ground_plane_is_seen_not_the_ground() {
+    // A floor at z = 0 (ρ 0.6 on ground of ρ 0.2): the ray meets both at
+    // the same distance, up to rounding, and must see the floor at every
+    // pixel. Before, about half the pixels showed the ground in streaks.
+    let l = 1000.0;
+    let mut b = common::lit(uniform(l));
+    b.ground_reflectance(0.2);
+    let m = b.material(Material::opaque("floor", 0.6));
+    let s = 50.0;
+    b.triangle(
+        [
+            DVec3::new(-s, -s, 0.0),
+            DVec3::new(s, -s, 0.0),
+            DVec3::new(s, s, 0.0),
+        ],
+        m,
+    );
+    b.triangle(
+        [
+            DVec3::new(-s, -s, 0.0),
+            DVec3::new(s, s, 0.0),
+            DVec3::new(-s, s, 0.0),
+        ],
+        m,
+    );
+    let scene = b.build().unwrap();
+    let cam = Camera::new(
+        DVec3::new(0.3, -3.1, 4.2),
+        DVec3::new(0.0, 0.0, 0.0),
+        DVec3::Z,
+        60.0,
+        48,
+        32,
+        Projection::Perspective,
+    )
+    .unwrap();
+    let out = run(&scene, &cam, &RenderSettings::default());
+    // E = πL on the open floor (it sees the sky only): luminance ρL.
+    for p in &out.image.pixels {
+        assert!((p[1] as f64 / (0.6 * l) - 1.0).abs() < 1e-5, "{p:?}");
+    }
+}
+
+#[test]
 fn tilted_face_matches_the_closed_form() {
     // A plane tilted β = 30° facing south (normal (0, −sin β, cos β)) under
     // the CIE overcast sky, with ground light: docs/formulas.md §1.2, §11

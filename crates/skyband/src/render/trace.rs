@@ -42,6 +42,10 @@ pub const SUN_RADIUS_DEG: f64 = 0.2665;
 const MAX_GLASS_LAYERS: usize = 8;
 /// Step past a glass hit before tracing on, relative to the ray length (m/m).
 const GLASS_STEP: f64 = 1e-7;
+/// A surface hit no farther than this fraction beyond the ground plane's
+/// hit lies on the ground (the two distances of a floor at z = 0 differ by
+/// rounding only), and is what the ray sees.
+const ON_GROUND_REL: f64 = 1e-9;
 /// Quantisation of plane normals and offsets for surface keys (unit normal
 /// components to 1e-6, offsets to 0.1 mm).
 const NORMAL_QUANTUM: f64 = 1e-6;
@@ -213,7 +217,10 @@ impl<'a> Tracer<'a> {
             let take_ground = match (hit, ground_t) {
                 (_, None) => false,
                 (None, Some(_)) => true,
-                (Some(h), Some(g)) => g < h.t,
+                // A surface on the ground plane (a floor at z = 0) lies on
+                // the ground and is what the ray sees, however the two
+                // distances round.
+                (Some(h), Some(g)) => g < h.t * (1.0 - ON_GROUND_REL),
             };
             if take_ground {
                 let g = ground_t.expect("checked");
