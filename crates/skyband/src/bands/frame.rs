@@ -51,8 +51,17 @@ impl Frame {
     /// World direction of the sample line ω(α, δ).
     #[inline]
     pub fn direction(&self, alpha: f64, delta: f64) -> DVec3 {
-        let (sa, ca) = alpha.sin_cos();
-        self.x * ca + self.v(delta) * sa
+        self.line(delta).at(alpha).0
+    }
+
+    /// The directions of the sample line of tilt δ, with its V computed
+    /// once for the many α a quadrature asks for.
+    #[inline]
+    pub fn line(&self, delta: f64) -> LineDirections {
+        LineDirections {
+            x: self.x,
+            v: self.v(delta),
+        }
     }
 
     /// Tilt δ_h ∈ [0, π] of the sample plane that contains the horizon:
@@ -95,5 +104,22 @@ mod tests {
                 assert!(f.v(dh + 1e-3).z < 0.0);
             }
         }
+    }
+}
+
+/// The directions ω(α) = X cos α + V sin α of one sample line.
+#[derive(Clone, Copy, Debug)]
+pub struct LineDirections {
+    x: DVec3,
+    v: DVec3,
+}
+
+impl LineDirections {
+    /// ω(α), with (sin α, cos α): one `sin_cos` for a quadrature node's
+    /// direction, its depth along a segment and its sin²α weight.
+    #[inline]
+    pub fn at(&self, alpha: f64) -> (DVec3, [f64; 2]) {
+        let (sa, ca) = alpha.sin_cos();
+        (self.x * ca + self.v * sa, [sa, ca])
     }
 }

@@ -14,7 +14,7 @@ use super::plane::{
     Run, Seen, Segment,
 };
 use super::settings::BandSettings;
-use super::{alpha_rule, ground_point, DiffuseParts, SurfaceLuminance};
+use super::{alpha_rule, ground_point, surface_rule, DiffuseParts, SurfaceLuminance};
 use crate::geometry::plane_query::{pseudo_angle, COPLANAR_EPS_M};
 use crate::{Daylight, Scene};
 
@@ -112,6 +112,8 @@ pub(super) struct Kernel<'a> {
     daylight: &'a Daylight,
     pub frame: Frame,
     line: LineIntegrator<'a>,
+    /// The same lines at the order of the surfaces' light.
+    surface_line: LineIntegrator<'a>,
     ground_luminance: f64,
     surfaces: Option<&'a dyn SurfaceLuminance>,
     /// Keep each plane's runs so [`super::surface_samples`] can list what is seen.
@@ -152,6 +154,7 @@ impl<'a> Kernel<'a> {
             daylight,
             frame,
             line: LineIntegrator::new(daylight.sky(), alpha_rule()),
+            surface_line: LineIntegrator::new(daylight.sky(), surface_rule(bands.surface_order)),
             ground_luminance: daylight.ground_luminance_cd_m2(scene.ground_reflectance()),
             surfaces,
             record,
@@ -579,15 +582,15 @@ impl<'a> Kernel<'a> {
         if self.frame.origin.z <= 0.0 {
             return 0.0;
         }
+        let line = self.frame.line(delta);
         let excess = |b0: f64, b1: f64| {
             self.line.pieces(b0, b1, |alpha| {
-                let w = self.frame.direction(alpha, delta);
+                let (w, [sa, _]) = line.at(alpha);
                 let Some(l) = ground_point(self.frame.origin, w)
                     .and_then(|q| lum.ground_luminance_cd_m2(self.scene, q))
                 else {
                     return 0.0;
                 };
-                let sa = alpha.sin();
                 (l - self.ground_luminance) * glass(w) * sa * sa
             })
         };
@@ -629,14 +632,14 @@ impl<'a> Kernel<'a> {
                     }
                 },
                 Seen::Open => {
+                    let line = self.frame.line(delta);
                     let value = r.transmittance
                         * self.line.pieces(a0, a1, |alpha| {
-                            let w = self.frame.direction(alpha, delta);
+                            let (w, [sa, _]) = line.at(alpha);
                             let l = match region {
                                 Region::Sky => self.daylight.sky().luminance_cd_m2(w),
                                 Region::Ground => self.ground_luminance,
                             };
-                            let sa = alpha.sin();
                             l * glass(w) * sa * sa
                         });
                     match region {
@@ -650,11 +653,11 @@ impl<'a> Kernel<'a> {
                 Seen::Surface(tri) => {
                     if let Some(lum) = self.surfaces {
                         let seg = &segments[r.segment as usize];
+                        let line = self.frame.line(delta);
                         surface += r.transmittance
-                            * self.line.pieces(a0, a1, |alpha| {
-                                let w = self.frame.direction(alpha, delta);
-                                let t = seg.depth(alpha);
-                                let sa = alpha.sin();
+                            * self.surface_line.pieces(a0, a1, |alpha| {
+                                let (w, [sa, ca]) = line.at(alpha);
+                                let t = seg.depth_along([ca, sa]);
                                 let g = if layers.is_empty() { 1.0 } else { glass(w) };
                                 lum.luminance_cd_m2(tri, self.frame.origin + w * t, w) * g * sa * sa
                             });

@@ -120,6 +120,18 @@ fn alpha_rule() -> &'static GaussRule {
     RULE.get_or_init(|| GaussRule::new(GL_ORDER_ALPHA))
 }
 
+/// Most Gauss–Legendre orders kept as rules for the surfaces' light.
+const MAX_SURFACE_ORDER: usize = 16;
+
+/// The rule of `order` (1..=[`MAX_SURFACE_ORDER`], clamped) for the light
+/// reflected by surfaces along a line.
+fn surface_rule(order: usize) -> &'static GaussRule {
+    static RULES: [OnceLock<GaussRule>; MAX_SURFACE_ORDER] =
+        [const { OnceLock::new() }; MAX_SURFACE_ORDER];
+    let order = order.clamp(1, MAX_SURFACE_ORDER);
+    RULES[order - 1].get_or_init(|| GaussRule::new(order))
+}
+
 thread_local! {
     /// The kernel's reusable buffers, one set per thread.
     static SCRATCH: RefCell<Scratch> = RefCell::new(Scratch::default());
@@ -250,13 +262,13 @@ fn record_samples(
             let Seen::Surface(tri) = r.seen else { continue };
             let seg = &segs[r.segment as usize];
             let (a0, a1) = (alpha_of_pseudo(r.p0), alpha_of_pseudo(r.p1));
+            let line = frame.line(plane.delta);
             record_line.for_nodes(a0, a1, |alpha, node_weight| {
-                let w = frame.direction(alpha, plane.delta);
+                let (w, [sa, ca]) = line.at(alpha);
                 let g = glass_factor(r, segs, triangles, w);
-                let sa = alpha.sin();
                 samples.push(SurfaceSample {
                     triangle: tri,
-                    point: frame.origin + w * seg.depth(alpha),
+                    point: frame.origin + w * seg.depth_along([ca, sa]),
                     direction: w,
                     weight: plane.weight * node_weight * r.transmittance * g * sa * sa,
                     spread: [DVec3::ZERO; 2],
@@ -333,8 +345,9 @@ impl GroundRun<'_> {
         let (frame, plane, r) = (self.frame, self.plane, self.run);
         let at = |alpha: f64, delta: f64| ground_point(frame.origin, frame.direction(alpha, delta));
         let (a0, a1) = (alpha_of_pseudo(r.p0), alpha_of_pseudo(r.p1));
+        let directions = frame.line(plane.delta);
         line.for_nodes(a0, a1, |alpha, node_weight| {
-            let w = frame.direction(alpha, plane.delta);
+            let (w, [sa, _]) = directions.at(alpha);
             let Some(point) = ground_point(frame.origin, w) else {
                 return;
             };
@@ -348,7 +361,6 @@ impl GroundRun<'_> {
                 side(at(alpha - da, plane.delta), at(alpha + da, plane.delta)),
             ];
             let g = glass_factor(r, segs, triangles, w);
-            let sa = alpha.sin();
             samples.push(SurfaceSample {
                 triangle: GROUND_SAMPLE,
                 point,
@@ -403,9 +415,9 @@ fn record_open(scene: &Scene, daylight: &Daylight, frame: &Frame, s: &Scratch, v
                     * (integrate::sin2_integral(a1) - integrate::sin2_integral(a0));
                 continue;
             }
+            let directions = frame.line(plane.delta);
             line.for_nodes(a0, a1, |alpha, node_weight| {
-                let w = frame.direction(alpha, plane.delta);
-                let sa = alpha.sin();
+                let (w, [sa, _]) = directions.at(alpha);
                 let weight = plane.weight * node_weight * r.transmittance * glass(w) * sa * sa;
                 if sky {
                     view.sky.push(SkySample {

@@ -26,6 +26,16 @@ pub const REFINE_TOLERANCE: f64 = 1e-5;
 /// 0.001 pp daylight factors and needs about 2.5× the sample planes.
 pub const IMAGE_REFINE_TOLERANCE: f64 = 1e-2;
 
+/// Gauss–Legendre order per α piece of the light reflected by surfaces in
+/// the image preset ([`BandSettings::for_images`]); exact results use
+/// [`super::integrate::GL_ORDER_ALPHA`]. Measured on the fig. 9 office
+/// with interreflection: at its 96 work-plane points the reflected light
+/// moves by at most 0.16 % of the total (mean +0.007 %), and the
+/// 480 × 320 image by 0.23 % RMS, well inside the image's 1 %
+/// interpolation tolerance, for 19 % less render time
+/// (docs/benchmarks.md, "Images").
+pub const IMAGE_SURFACE_GL_ORDER: usize = 4;
+
 /// The kernel runs that give form factors and direct light use this
 /// fraction of the base bands (12 of the default 32) ...
 pub const FORM_FACTOR_BAND_FRACTION: f64 = 0.375;
@@ -64,6 +74,9 @@ pub struct BandSettings {
     /// different boundaries are split at their vertices however small the
     /// error estimate, docs/method.md, "Exact splits").
     pub signature_edges: SignatureEdges,
+    /// Gauss–Legendre order per α piece of the light reflected by the
+    /// surfaces seen ([`super::integrate::GL_ORDER_ALPHA`] by default).
+    pub surface_order: usize,
 }
 
 impl Default for BandSettings {
@@ -75,6 +88,7 @@ impl Default for BandSettings {
             occlusion_culling: true,
             refine_tolerance: REFINE_TOLERANCE,
             signature_edges: SignatureEdges::AllBoundaries,
+            surface_order: super::integrate::GL_ORDER_ALPHA,
         }
     }
 }
@@ -83,11 +97,13 @@ impl BandSettings {
     /// The preset of image pixels: these settings with the looser
     /// [`IMAGE_REFINE_TOLERANCE`], telling planes apart by the boundaries
     /// of open sky and ground only ([`SignatureEdges::OpenBoundaries`]),
-    /// which keeps an image's kernel time where it was.
+    /// which keeps an image's kernel time where it was, and the reflected
+    /// light integrated at [`IMAGE_SURFACE_GL_ORDER`].
     pub fn for_images(self) -> Self {
         Self {
             refine_tolerance: IMAGE_REFINE_TOLERANCE,
             signature_edges: SignatureEdges::OpenBoundaries,
+            surface_order: IMAGE_SURFACE_GL_ORDER,
             ..self
         }
     }

@@ -87,6 +87,9 @@ pub struct Radiosity {
     /// Exitance per node side: index 2·node + side (0 towards the node's
     /// canonical normal, 1 away from it).
     exitance: Vec<f64>,
+    /// Exitance per grid point side (2·point + side), hanging points
+    /// included: what the final gather reads ([`Elements::point_values`]).
+    point_exitance: Vec<f64>,
     /// Direct illuminance E₀ per node side.
     direct: Vec<f64>,
     /// (b − a) × (c − a) per scene triangle: which side a direction sees.
@@ -249,6 +252,7 @@ impl Radiosity {
                 break;
             }
         }
+        rad.point_exitance = rad.elements.point_values(&m);
         rad.exitance = m;
         rad
     }
@@ -631,10 +635,11 @@ impl SurfaceLuminance for Radiosity {
     fn luminance_cd_m2(&self, triangle: u32, point: DVec3, towards_viewer: DVec3) -> f64 {
         let side = self.side_seen(triangle, towards_viewer);
         let mut m = 0.0;
-        self.elements
-            .for_each_unknown(triangle as usize, point, |n, w| {
-                m += w * self.exitance[(2 * n + side) as usize]
+        if let Some((leaf, w)) = self.elements.shape_at(triangle as usize, point) {
+            self.elements.for_each_point(leaf, &w, |q, wq| {
+                m += wq * self.point_exitance[(2 * q + side) as usize]
             });
+        }
         // Quadratics may undershoot a little next to a sharp change.
         m.max(0.0) / std::f64::consts::PI
     }

@@ -971,6 +971,21 @@ impl Elements {
         }
     }
 
+    /// The values at every grid point, per side (index 2·point + side), of
+    /// the field whose unknowns have `values` (index 2·unknown + side),
+    /// after [`Self::finish`]: a final gather then reads a point's value
+    /// without expanding its combination each time.
+    pub fn point_values(&self, values: &[f64]) -> Vec<f64> {
+        let mut out = vec![0.0; 2 * self.points.len()];
+        for (p, pair) in out.chunks_exact_mut(2).enumerate() {
+            self.for_each_unknown_of(p as u32, |n, w| {
+                pair[0] += w * values[2 * n as usize];
+                pair[1] += w * values[2 * n as usize + 1];
+            });
+        }
+        out
+    }
+
     /// Calls `f(unknown, weight)` for the unknowns whose values make up the
     /// field of scene triangle `tri` at `p` (after [`Self::finish`]).
     #[inline]
