@@ -17,7 +17,10 @@ const GAP_FEATURE_FRACTION: f64 = 1.0 / 16.0;
 const COVERAGE_PIECES: usize = 4;
 /// Scenes smaller than this are not occlusion-culled: every plane sees most
 /// of their triangles, and the bookkeeping would cost more than it saves.
-const OCCLUSION_MIN_TRIANGLES: usize = 64;
+/// Measured on images (docs/benchmarks.md, "Images"): the fig. 9 office
+/// (284 triangles) renders 20 % faster without culling, the fig. 8
+/// exterior (1,008) 26 % slower.
+const OCCLUSION_MIN_TRIANGLES: usize = 512;
 
 /// Fills `s.buckets[q]` with the segments of the unevaluated plane at query
 /// position `q`, for every position of `s.query`.
