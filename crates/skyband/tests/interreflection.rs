@@ -373,3 +373,80 @@ fn closed_shells_are_dark_inside() {
     let e = scene.illuminance(DVec3::new(5.8, 1.5, 0.6), DVec3::Z);
     assert_eq!(e.sky_lux, 0.0);
 }
+
+/// A block 12 × 8 × 9 m (ρ 0.6) with seven fins on its south face (0.4 m
+/// wide, 0.8 m deep, full height, ρ 0.7) on ground of ρ 0.2.
+fn finned_facade(patch: Option<f64>, bands: Option<BandSettings>) -> common::Lit {
+    let mut b = common::lit(overcast());
+    b.ground_reflectance(0.2);
+    b.settings(Settings {
+        interreflection: true,
+        patch_size_m: patch,
+        bands: bands.unwrap_or_default(),
+        ..Settings::default()
+    });
+    let wall = b.material(Material::opaque("wall", 0.6));
+    let fin = b.material(Material::opaque("fin", 0.7));
+    common::cuboid(
+        &mut b,
+        DVec3::new(0.0, 0.0, 0.0),
+        DVec3::new(12.0, 8.0, 9.0),
+        wall,
+    );
+    for k in 0..7 {
+        let x = 0.8 + 1.7 * k as f64;
+        common::cuboid(
+            &mut b,
+            DVec3::new(x, -0.8, 0.0),
+            DVec3::new(x + 0.4, 0.0, 9.0),
+            fin,
+        );
+    }
+    b.build().unwrap()
+}
+
+/// The light reflected onto a façade between fins (the fins' sides and the
+/// wall lighting each other) with default settings, against a solution
+/// with a quarter of the patch size and finer bands computed here: within
+/// 3 % of the illuminance (the reflected part is 15–30 % of it there).
+#[test]
+fn a_facade_between_fins_gets_its_reflected_light_with_the_defaults() {
+    let default = finned_facade(None, None);
+    let h = Radiosity::default_patch_size(&default.scene);
+    let fine_bands = BandSettings {
+        base_bands: 48,
+        max_depth: 9,
+        ..BandSettings::default()
+    };
+    let fine = finned_facade(Some(h / 4.0), Some(fine_bands));
+    let mut pts = Vec::new();
+    for k in 0..6 {
+        let x = 0.8 + 1.7 * k as f64 + 0.4 + 0.65;
+        for z in [0.3, 1.5, 4.5, 8.0] {
+            pts.push((DVec3::new(x + 0.1 * (k % 3) as f64, -0.01, z), -DVec3::Y));
+        }
+    }
+    let a = default.illuminance_many(&pts, &|_| {});
+    let b = fine.illuminance_many(&pts, &|_| {});
+    let mut worst: f64 = 0.0;
+    for (k, (x, y)) in a.iter().zip(&b).enumerate() {
+        let e = x.total_lux / y.total_lux - 1.0;
+        eprintln!(
+            "{:?}: {:.1} vs {:.1} lux, reflected {:.1} vs {:.1} ({:+.2} %)",
+            pts[k].0,
+            x.total_lux,
+            y.total_lux,
+            x.interreflected_lux,
+            y.interreflected_lux,
+            100.0 * e
+        );
+        worst = worst.max(e.abs());
+    }
+    eprintln!(
+        "default {} nodes, fine {} nodes; worst {:.2} %",
+        default.radiosity().unwrap().node_count(),
+        fine.radiosity().unwrap().node_count(),
+        100.0 * worst
+    );
+    assert!(worst < 0.03, "worst {worst}");
+}

@@ -74,8 +74,14 @@ const TOUCH_REFINEMENT: u32 = 1;
 /// front of it than this fraction of its size.
 pub const PROXIMITY_FRACTION: f64 = 0.3;
 /// Surfaces narrower than this fraction of a cell's size do not split it
-/// (a desk leg's shadow is smaller than any cell could follow).
-const PROXIMITY_MIN_WIDTH: f64 = 0.5;
+/// (what is narrower casts a shadow no cell could follow). At 0.5 the fins
+/// of a façade (0.4 m against 2.6 m cells) did not split the wall behind
+/// them, whose reflected light came out up to 30 % low (7 % of the
+/// illuminance) against a converged solution; at 0.1 within 1.6 %
+/// (`tests/interreflection.rs`), and the fig. 8 building's image against a
+/// path tracer improves from 9.5 % to 6.8 % RMS (docs/benchmarks.md,
+/// "Images against a path tracer").
+const PROXIMITY_MIN_WIDTH: f64 = 0.1;
 /// Pieces smaller than this fraction of the squared patch size are one
 /// constant element.
 const CONSTANT_AREA_FRACTION: f64 = 0.125;
