@@ -254,9 +254,13 @@ fn mean_daylight_factor_is_near_the_average_daylight_factor_formula() {
     );
 }
 
-/// The furnished office of the kernel benchmarks, with or without explicit
-/// patch size and band settings.
-fn office(patch: Option<f64>, bands: Option<BandSettings>) -> common::Lit {
+/// A scene under the overcast sky on ground of ρ 0.2 with interreflection,
+/// with or without explicit patch size and band settings.
+fn interreflecting(
+    patch: Option<f64>,
+    bands: Option<BandSettings>,
+    geometry: impl FnOnce(&mut skyband::SceneBuilder),
+) -> common::Lit {
     let mut b = common::lit(overcast());
     b.ground_reflectance(0.2);
     b.settings(Settings {
@@ -265,8 +269,22 @@ fn office(patch: Option<f64>, bands: Option<BandSettings>) -> common::Lit {
         bands: bands.unwrap_or_default(),
         ..Settings::default()
     });
-    common::furnished_room(&mut b);
+    geometry(&mut b);
     b.build().unwrap()
+}
+
+/// The bands of the much finer reference solutions.
+fn fine_bands() -> BandSettings {
+    BandSettings {
+        base_bands: 48,
+        max_depth: 9,
+        ..BandSettings::default()
+    }
+}
+
+/// The furnished office of the kernel benchmarks.
+fn office(patch: Option<f64>, bands: Option<BandSettings>) -> common::Lit {
+    interreflecting(patch, bands, common::furnished_room)
 }
 
 /// The work-plane points of the office that are out in the room: not inside
@@ -296,12 +314,7 @@ fn default_daylight_factors_are_within_one_percent_of_a_much_finer_solution() {
     let t0 = std::time::Instant::now();
     let default = office(None, None);
     let h = Radiosity::default_patch_size(&default.scene);
-    let fine_bands = BandSettings {
-        base_bands: 48,
-        max_depth: 9,
-        ..BandSettings::default()
-    };
-    let fine = office(Some(h / 2.0), Some(fine_bands));
+    let fine = office(Some(h / 2.0), Some(fine_bands()));
     eprintln!(
         "default: {} nodes; reference: {} nodes ({:.1} s)",
         default.radiosity().unwrap().node_count(),
@@ -377,32 +390,20 @@ fn closed_shells_are_dark_inside() {
 /// A block 12 × 8 × 9 m (ρ 0.6) with seven fins on its south face (0.4 m
 /// wide, 0.8 m deep, full height, ρ 0.7) on ground of ρ 0.2.
 fn finned_facade(patch: Option<f64>, bands: Option<BandSettings>) -> common::Lit {
-    let mut b = common::lit(overcast());
-    b.ground_reflectance(0.2);
-    b.settings(Settings {
-        interreflection: true,
-        patch_size_m: patch,
-        bands: bands.unwrap_or_default(),
-        ..Settings::default()
-    });
-    let wall = b.material(Material::opaque("wall", 0.6));
-    let fin = b.material(Material::opaque("fin", 0.7));
-    common::cuboid(
-        &mut b,
-        DVec3::new(0.0, 0.0, 0.0),
-        DVec3::new(12.0, 8.0, 9.0),
-        wall,
-    );
-    for k in 0..7 {
-        let x = 0.8 + 1.7 * k as f64;
-        common::cuboid(
-            &mut b,
-            DVec3::new(x, -0.8, 0.0),
-            DVec3::new(x + 0.4, 0.0, 9.0),
-            fin,
-        );
-    }
-    b.build().unwrap()
+    interreflecting(patch, bands, |b| {
+        let wall = b.material(Material::opaque("wall", 0.6));
+        let fin = b.material(Material::opaque("fin", 0.7));
+        common::cuboid(b, DVec3::ZERO, DVec3::new(12.0, 8.0, 9.0), wall);
+        for k in 0..7 {
+            let x = 0.8 + 1.7 * k as f64;
+            common::cuboid(
+                b,
+                DVec3::new(x, -0.8, 0.0),
+                DVec3::new(x + 0.4, 0.0, 9.0),
+                fin,
+            );
+        }
+    })
 }
 
 /// The light reflected onto a façade between fins (the fins' sides and the
@@ -413,12 +414,7 @@ fn finned_facade(patch: Option<f64>, bands: Option<BandSettings>) -> common::Lit
 fn a_facade_between_fins_gets_its_reflected_light_with_the_defaults() {
     let default = finned_facade(None, None);
     let h = Radiosity::default_patch_size(&default.scene);
-    let fine_bands = BandSettings {
-        base_bands: 48,
-        max_depth: 9,
-        ..BandSettings::default()
-    };
-    let fine = finned_facade(Some(h / 4.0), Some(fine_bands));
+    let fine = finned_facade(Some(h / 4.0), Some(fine_bands()));
     let mut pts = Vec::new();
     for k in 0..6 {
         let x = 0.8 + 1.7 * k as f64 + 0.4 + 0.65;

@@ -39,6 +39,13 @@ fn add_box(b: &mut SceneBuilder, lo: DVec3, hi: DVec3, m: u32) {
     }
 }
 
+/// The horizontal square [−half, half]² at height z, facing up.
+fn square(b: &mut SceneBuilder, half: f64, z: f64, m: u32) {
+    let corner = |x: f64, y: f64| DVec3::new(x * half, y * half, z);
+    b.triangle([corner(-1.0, -1.0), corner(1.0, -1.0), corner(1.0, 1.0)], m);
+    b.triangle([corner(-1.0, -1.0), corner(1.0, 1.0), corner(-1.0, 1.0)], m);
+}
+
 fn run(scene: &common::Lit, camera: &Camera, settings: &RenderSettings) -> Rendered {
     render(&scene.evaluator(), camera, settings, &no_progress()).unwrap()
 }
@@ -108,23 +115,7 @@ fn white_plane_under_uniform_sky_renders_as_rho_l() {
     let rho = 0.8;
     let mut b = common::lit(uniform(l));
     let m = b.material(Material::opaque("white", rho));
-    let s = 1.0e4;
-    b.triangle(
-        [
-            DVec3::new(-s, -s, 1.0),
-            DVec3::new(s, -s, 1.0),
-            DVec3::new(s, s, 1.0),
-        ],
-        m,
-    );
-    b.triangle(
-        [
-            DVec3::new(-s, -s, 1.0),
-            DVec3::new(s, s, 1.0),
-            DVec3::new(-s, s, 1.0),
-        ],
-        m,
-    );
+    square(&mut b, 1.0e4, 1.0, m);
     let scene = b.build().unwrap();
     let cam = Camera::new(
         DVec3::new(0.0, 0.0, 20.0),
@@ -162,23 +153,7 @@ fn a_floor_on_the_ground_plane_is_seen_not_the_ground() {
     let mut b = common::lit(uniform(l));
     b.ground_reflectance(0.2);
     let m = b.material(Material::opaque("floor", 0.6));
-    let s = 50.0;
-    b.triangle(
-        [
-            DVec3::new(-s, -s, 0.0),
-            DVec3::new(s, -s, 0.0),
-            DVec3::new(s, s, 0.0),
-        ],
-        m,
-    );
-    b.triangle(
-        [
-            DVec3::new(-s, -s, 0.0),
-            DVec3::new(s, s, 0.0),
-            DVec3::new(-s, s, 0.0),
-        ],
-        m,
-    );
+    square(&mut b, 50.0, 0.0, m);
     let scene = b.build().unwrap();
     let cam = Camera::new(
         DVec3::new(0.3, -3.1, 4.2),
