@@ -26,6 +26,10 @@ What it does, in the work folder (default: a new temporary folder):
    interreflection. Timed the same way (all points, one point);
 4. reruns rtrace with `-u+` (uncorrelated sampling) to measure its noise;
 5. prints Markdown tables.
+
+With --no-radiance it times skyband alone, per kind of point (street,
+facade, roof), for the cost against scene size (--blocks 3, 10, 30: about
+10 k, 120 k and 1 M triangles).
 """
 
 from __future__ import annotations
@@ -145,6 +149,8 @@ def main():
     ap.add_argument("--blocks", type=int, default=30)
     ap.add_argument("--ambient-divisions", type=int, default=16384)
     ap.add_argument("--radiance-bin")
+    ap.add_argument("--no-radiance", action="store_true",
+                    help="skyband only, with its cost per point for each kind of point")
     a = ap.parse_args()
     if not a.skyband:
         sys.exit("give the skyband binary (or set SKYBAND_CLI)")
@@ -161,6 +167,16 @@ def main():
     sb_one = timed([sky, "points", "city.toml", "--points", "one.csv", "-o", "sb1.csv"],
                    cwd=work)
     sb = skyband_lux(os.path.join(work, "sb.csv"))
+    if a.no_radiance:
+        print(f"city: {triangles} triangles, loading and one point {sb_one[1]:.2f} CPU s")
+        print("| points | CPU s per point |")
+        print("|---|---|")
+        for kind, sel in (("street", range(0, 8)), ("facade", range(8, 16)), ("roof", range(16, 20))):
+            write_points(os.path.join(work, f"{kind}.csv"), [pts[k] for k in sel])
+            run = timed([sky, "points", "city.toml", "--points", f"{kind}.csv", "-o", f"{kind}_out.csv"],
+                        cwd=work)
+            print(f"| {kind} ({len(sel)}) | {(run[1] - sb_one[1]) / len(sel):.3f} |")
+        return
 
     oconv = radiance_scene(work, rbin)
     rad, *rad_all = rtrace(work, rbin, pts, a.ambient_divisions)
