@@ -50,6 +50,8 @@ import make_city  # noqa: E402
 
 #: lm/W of Radiance's white light (its `-I` irradiance times this is lux).
 RADIANCE_EFFICACY = 179.0
+#: Radiance's RGB to luminance weights (its photopic convention).
+RADIANCE_RGB_LUMINANCE = (0.265, 0.670, 0.065)
 ZENITH_LUMINANCE = 1000.0
 GROUND_REFLECTANCE = 0.2
 #: CIE overcast: E_h = 7 pi / 9 Lz (docs/formulas.md).
@@ -102,19 +104,26 @@ def skyband_lux(path):
         return [float(line.split(",")[k]) for line in f if line.strip()]
 
 
+def write_overcast_sky(work, zenith_luminance, ground_luminance):
+    """skybr.cal and sky.rad in `work`: the CIE overcast sky (1 + 2 sin h)/3
+    Lz over the upper hemisphere and the uniform ground luminance below it,
+    both glowing hemispheres (no light sources), in Radiance's W/sr/m2."""
+    with open(os.path.join(work, "skybr.cal"), "w") as f:
+        f.write("skybr = if(Dz, A1 * (1 + 2 * Dz) / 3, A2);\n")
+    with open(os.path.join(work, "sky.rad"), "w") as f:
+        f.write("void brightfunc skyfunc\n2 skybr skybr.cal\n0\n"
+                f"2 {zenith_luminance / RADIANCE_EFFICACY} {ground_luminance / RADIANCE_EFFICACY}\n\n"
+                "skyfunc glow skyglow\n0\n0\n4 1 1 1 0\n\n"
+                "skyglow source sky\n0\n0\n4 0 0 1 180\n\n"
+                "skyglow source ground\n0\n0\n4 0 0 -1 180\n")
+
+
 def radiance_scene(work, rbin):
     ground = GROUND_REFLECTANCE * OVERCAST_HORIZONTAL_FACTOR * ZENITH_LUMINANCE / math.pi
     with open(os.path.join(work, "materials.rad"), "w") as f:
         for name, rho in (("wall", 0.4), ("fin", 0.5), ("balcony", 0.5)):
             f.write(f"void plastic {name}\n0\n0\n5 {rho} {rho} {rho} 0 0\n\n")
-    with open(os.path.join(work, "skybr.cal"), "w") as f:
-        f.write("skybr = if(Dz, A1 * (1 + 2 * Dz) / 3, A2);\n")
-    with open(os.path.join(work, "sky.rad"), "w") as f:
-        f.write("void brightfunc skyfunc\n2 skybr skybr.cal\n0\n"
-                f"2 {ZENITH_LUMINANCE / RADIANCE_EFFICACY} {ground / RADIANCE_EFFICACY}\n\n"
-                "skyfunc glow skyglow\n0\n0\n4 1 1 1 0\n\n"
-                "skyglow source sky\n0\n0\n4 0 0 1 180\n\n"
-                "skyglow source ground\n0\n0\n4 0 0 -1 180\n")
+    write_overcast_sky(work, ZENITH_LUMINANCE, ground)
     with open(os.path.join(work, "city.rad"), "w") as out:
         subprocess.run([os.path.join(rbin, "obj2rad"), "city.obj"], cwd=work, stdout=out,
                        check=True)
@@ -123,18 +132,24 @@ def radiance_scene(work, rbin):
                      stdout=out, cwd=work)
 
 
-def rtrace(work, rbin, pts, ambient_divisions, extra=()):
+def rtrace(work, rbin, octree, pts, options):
+    """`rtrace -h -I OPTIONS OCTREE` at the points (x, y, z, nx, ny, nz):
+    (illuminance in lux per point, wall s, CPU s). Lux is 179 lm/W times
+    Radiance's photopic weights of the irradiance's RGB."""
     rays = os.path.join(work, "rays.txt")
     with open(rays, "w") as f:
-        for x, y, z, nx, ny, nz in pts:
-            f.write(f"{x} {y} {z} {nx} {ny} {nz}\n")
+        for p in pts:
+            f.write(" ".join(f"{v}" for v in p) + "\n")
     out = os.path.join(work, "rtrace.out")
-    cmd = [os.path.join(rbin, "rtrace"), "-h", "-I", "-ab", "1", "-ad", str(ambient_divisions),
-           "-aa", "0", *extra, "city.oct"]
+    cmd = [os.path.join(rbin, "rtrace"), "-h", "-I", *options, octree]
     with open(rays) as fin, open(out, "w") as fout:
         wall, cpu = timed(cmd, stdin=fin, stdout=fout, cwd=work)
+    lux = []
     with open(out) as f:
-        lux = [RADIANCE_EFFICACY * float(line.split()[0]) for line in f if line.strip()]
+        for line in f:
+            if line.strip():
+                rgb = [float(v) for v in line.split()[:3]]
+                lux.append(RADIANCE_EFFICACY * sum(w * c for w, c in zip(RADIANCE_RGB_LUMINANCE, rgb)))
     return lux, wall, cpu
 
 
@@ -179,9 +194,10 @@ def main():
         return
 
     oconv = radiance_scene(work, rbin)
-    rad, *rad_all = rtrace(work, rbin, pts, a.ambient_divisions)
-    _, *rad_one = rtrace(work, rbin, [pts[CHEAP_POINT]], a.ambient_divisions)
-    rad2, *_ = rtrace(work, rbin, pts, a.ambient_divisions, extra=("-u+",))
+    sky_only = ["-ab", "1", "-ad", str(a.ambient_divisions), "-aa", "0"]
+    rad, *rad_all = rtrace(work, rbin, "city.oct", pts, sky_only)
+    _, *rad_one = rtrace(work, rbin, "city.oct", [pts[CHEAP_POINT]], sky_only)
+    rad2, *_ = rtrace(work, rbin, "city.oct", pts, sky_only + ["-u+"])
 
     n = len(pts) - 1
     print(f"city: {triangles} triangles, {len(pts)} points, work folder {work}\n")

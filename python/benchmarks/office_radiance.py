@@ -36,15 +36,18 @@ import tomllib
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
-from city_radiance import RADIANCE_EFFICACY, radiance_bin, rms, timed  # noqa: E402
+from city_radiance import (  # noqa: E402
+    OVERCAST_HORIZONTAL_FACTOR,
+    radiance_bin,
+    rms,
+    rtrace,
+    timed,
+    write_overcast_sky,
+)
 
 FIG9 = os.path.join(HERE, "..", "..", "examples", "fig9")
 ZENITH_LUMINANCE = 1000.0
 GROUND_REFLECTANCE = 0.25
-#: CIE overcast: E_h = 7 pi / 9 Lz (docs/formulas.md).
-OVERCAST_HORIZONTAL_FACTOR = 7.0 * math.pi / 9.0
-#: Radiance's RGB to luminance weights (its `rcalc` photopic convention).
-RADIANCE_RGB_LUMINANCE = (0.265, 0.670, 0.065)
 OPENING = "window"
 
 
@@ -80,37 +83,12 @@ def radiance_scene(work, rbin, scene):
     with open(os.path.join(work, "office.obj"), "w") as f:
         f.writelines(kept)
     ground = GROUND_REFLECTANCE * OVERCAST_HORIZONTAL_FACTOR * ZENITH_LUMINANCE / math.pi
-    with open(os.path.join(work, "skybr.cal"), "w") as f:
-        f.write("skybr = if(Dz, A1 * (1 + 2 * Dz) / 3, A2);\n")
-    with open(os.path.join(work, "sky.rad"), "w") as f:
-        f.write("void brightfunc skyfunc\n2 skybr skybr.cal\n0\n"
-                f"2 {ZENITH_LUMINANCE / RADIANCE_EFFICACY} {ground / RADIANCE_EFFICACY}\n\n"
-                "skyfunc glow skyglow\n0\n0\n4 1 1 1 0\n\n"
-                "skyglow source sky\n0\n0\n4 0 0 1 180\n\n"
-                "skyglow source ground\n0\n0\n4 0 0 -1 180\n")
+    write_overcast_sky(work, ZENITH_LUMINANCE, ground)
     with open(os.path.join(work, "office.rad"), "w") as out:
         subprocess.run([os.path.join(rbin, "obj2rad"), "office.obj"], cwd=work, stdout=out, check=True)
     with open(os.path.join(work, "office.oct"), "w") as out:
         subprocess.run([os.path.join(rbin, "oconv"), "materials.rad", "sky.rad", "office.rad"],
                        stdout=out, cwd=work, check=True)
-
-
-def rtrace(work, rbin, pts, options):
-    rays = os.path.join(work, "rays.txt")
-    with open(rays, "w") as f:
-        for p in pts:
-            f.write(" ".join(f"{v}" for v in p) + "\n")
-    out = os.path.join(work, "rtrace.out")
-    with open(rays) as fin, open(out, "w") as fout:
-        _, cpu = timed([os.path.join(rbin, "rtrace"), "-h", "-I", *options, "office.oct"],
-                       stdin=fin, stdout=fout, cwd=work)
-    lux = []
-    with open(out) as f:
-        for line in f:
-            if line.strip():
-                rgb = [float(v) for v in line.split()[:3]]
-                lux.append(RADIANCE_EFFICACY * sum(w * c for w, c in zip(RADIANCE_RGB_LUMINANCE, rgb)))
-    return lux, cpu
 
 
 def main():
@@ -134,9 +112,10 @@ def main():
 
     radiance_scene(work, rbin, scene)
     usual = ["-ab", "6", "-ad", "2048", "-aa", "0", "-lw", "1e-5"]
-    r1, r1_cpu = rtrace(work, rbin, pts, usual + ["-u+"])
-    r2, _ = rtrace(work, rbin, pts, usual + ["-u+"])
-    ref, ref_cpu = rtrace(work, rbin, pts, ["-ab", "12", "-ad", "16384", "-aa", "0", "-lr", "-14", "-lw", "1e-6"])
+    r1, _, r1_cpu = rtrace(work, rbin, "office.oct", pts, usual + ["-u+"])
+    r2, _, _ = rtrace(work, rbin, "office.oct", pts, usual + ["-u+"])
+    reference = ["-ab", "12", "-ad", "16384", "-aa", "0", "-lr", "-14", "-lw", "1e-6"]
+    ref, _, ref_cpu = rtrace(work, rbin, "office.oct", pts, reference)
 
     def stats(x, y):
         rel = [(a - b) / b for a, b in zip(x, y) if b > 0]

@@ -7,14 +7,14 @@
 use glam::DVec3;
 
 use super::frame::Frame;
-use super::integrate::{band_weights, sin2_integral, LineIntegrator};
+use super::integrate::{band_weights, sin2_integral, LineIntegrator, GL_ORDER_ALPHA};
 use super::occlusion::Coverage;
 use super::plane::{
     alpha_of_pseudo, glass_factor, is_surfaces_entry, resolve, signature_triangle, ResolveScratch,
     Run, Seen, Segment,
 };
 use super::settings::BandSettings;
-use super::{alpha_rule, ground_point, surface_rule, DiffuseParts, SurfaceLuminance};
+use super::{gauss_rule, ground_point, DiffuseParts, SurfaceLuminance};
 use crate::geometry::plane_query::{pseudo_angle, COPLANAR_EPS_M};
 use crate::{Daylight, Scene};
 
@@ -153,8 +153,8 @@ impl<'a> Kernel<'a> {
             scene,
             daylight,
             frame,
-            line: LineIntegrator::new(daylight.sky(), alpha_rule()),
-            surface_line: LineIntegrator::new(daylight.sky(), surface_rule(bands.surface_order)),
+            line: LineIntegrator::new(daylight.sky(), gauss_rule(GL_ORDER_ALPHA)),
+            surface_line: LineIntegrator::new(daylight.sky(), gauss_rule(bands.surface_order)),
             ground_luminance: daylight.ground_luminance_cd_m2(scene.ground_reflectance()),
             surfaces,
             record,
@@ -595,7 +595,7 @@ impl<'a> Kernel<'a> {
             })
         };
         let sun = |alpha: f64| {
-            ground_point(self.frame.origin, self.frame.direction(alpha, delta))
+            ground_point(self.frame.origin, line.at(alpha).0)
                 .and_then(|q| lum.ground_sun_visible(self.scene, q))
         };
         let (mut start, mut total) = (a0, 0.0);

@@ -110,25 +110,17 @@ pub fn ground_point(origin: DVec3, direction: DVec3) -> Option<DVec3> {
 /// Gauss–Legendre order along surface runs when recording form factors.
 const GL_ORDER_RECORD: usize = 4;
 
-fn record_rule() -> &'static GaussRule {
-    static RULE: OnceLock<GaussRule> = OnceLock::new();
-    RULE.get_or_init(|| GaussRule::new(GL_ORDER_RECORD))
-}
+/// Most Gauss–Legendre orders kept as rules.
+const MAX_RULE_ORDER: usize = 16;
 
-fn alpha_rule() -> &'static GaussRule {
-    static RULE: OnceLock<GaussRule> = OnceLock::new();
-    RULE.get_or_init(|| GaussRule::new(GL_ORDER_ALPHA))
-}
-
-/// Most Gauss–Legendre orders kept as rules for the surfaces' light.
-const MAX_SURFACE_ORDER: usize = 16;
-
-/// The rule of `order` (1..=[`MAX_SURFACE_ORDER`], clamped) for the light
-/// reflected by surfaces along a line.
-fn surface_rule(order: usize) -> &'static GaussRule {
-    static RULES: [OnceLock<GaussRule>; MAX_SURFACE_ORDER] =
-        [const { OnceLock::new() }; MAX_SURFACE_ORDER];
-    let order = order.clamp(1, MAX_SURFACE_ORDER);
+/// The Gauss–Legendre rule of `order` (1..=[`MAX_RULE_ORDER`], clamped),
+/// computed once: the kernel's lines ([`GL_ORDER_ALPHA`]), the recorded
+/// form-factor samples ([`GL_ORDER_RECORD`]) and the surfaces' light of a
+/// preset ([`BandSettings::surface_order`]).
+fn gauss_rule(order: usize) -> &'static GaussRule {
+    static RULES: [OnceLock<GaussRule>; MAX_RULE_ORDER] =
+        [const { OnceLock::new() }; MAX_RULE_ORDER];
+    let order = order.clamp(1, MAX_RULE_ORDER);
     RULES[order - 1].get_or_init(|| GaussRule::new(order))
 }
 
@@ -230,13 +222,13 @@ fn record_samples(
     ground: bool,
 ) {
     let triangles = scene.triangles();
-    let record_line = LineIntegrator::new(daylight.sky(), record_rule());
+    let record_line = LineIntegrator::new(daylight.sky(), gauss_rule(GL_ORDER_RECORD));
     let ground = ground && frame.origin.z > 0.0;
     // The ground's samples take the final gather's rule: a shadow's edge on
     // the ground is a step along the run, which the record rule's four
     // nodes would place less well than the gather's (docs/annual.md, "The
     // lit ground").
-    let ground_line = LineIntegrator::new(daylight.sky(), alpha_rule());
+    let ground_line = LineIntegrator::new(daylight.sky(), gauss_rule(GL_ORDER_ALPHA));
     let widths = if ground { plane_widths(s) } else { Vec::new() };
     for (k, plane) in s
         .planes
@@ -395,7 +387,7 @@ pub struct SkyView {
 /// The open (sky and ground) runs of an evaluated, recording kernel.
 fn record_open(scene: &Scene, daylight: &Daylight, frame: &Frame, s: &Scratch, view: &mut SkyView) {
     let triangles = scene.triangles();
-    let line = LineIntegrator::new(daylight.sky(), alpha_rule());
+    let line = LineIntegrator::new(daylight.sky(), gauss_rule(GL_ORDER_ALPHA));
     for plane in s.planes.iter().filter(|q| q.evaluated && q.weight != 0.0) {
         let runs =
             &s.rec_runs[plane.rec_runs.0 as usize..(plane.rec_runs.0 + plane.rec_runs.1) as usize];
