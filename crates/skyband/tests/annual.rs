@@ -210,3 +210,34 @@ fn sensors_computed_in_chunks_are_the_same_bits_as_all_at_once() {
     assert_eq!(bits(&whole.total_lux), bits(&total));
     assert_eq!(bits(&whole.direct_sun_lux), bits(&sun));
 }
+
+/// The hourly product takes its daylit hours in blocks; an hour's result
+/// is the same bits in any block as alone, with dark hours between and the
+/// hours in reverse order (other blocks), with interreflection.
+#[test]
+fn an_hour_is_the_same_bits_alone_as_in_any_block() {
+    let scene = scene();
+    let points = sensors();
+    let settings = Settings {
+        interreflection: true,
+        ..Settings::default()
+    };
+    let mut hours = hours();
+    hours.insert(3, HourLight::default());
+    hours.insert(11, HourLight::default());
+    let c = Coefficients::compute(&scene, &points, &settings, &|_, _| {});
+    let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    let check = |hours: &[HourLight]| {
+        let all = c.hourly(&scene, hours, &|_| {});
+        let nh = hours.len();
+        for (h, light) in hours.iter().enumerate() {
+            let (total, sun) = c.hour(&scene, light);
+            let column = |v: &[f32]| (0..points.len()).map(|p| v[p * nh + h]).collect::<Vec<_>>();
+            assert_eq!(bits(&total), bits(&column(&all.total_lux)), "hour {h}");
+            assert_eq!(bits(&sun), bits(&column(&all.direct_sun_lux)), "hour {h}");
+        }
+    };
+    check(&hours);
+    hours.reverse();
+    check(&hours);
+}

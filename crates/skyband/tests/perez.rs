@@ -538,3 +538,47 @@ fn bad_inputs_are_errors() {
     let e = Perez::new(SunPosition::new(f64::NAN, 0.0), 100, w(1.0, 1.0), None).unwrap_err();
     assert!(matches!(e, SkyError::InvalidSun { .. }));
 }
+
+/// A ring of directions at one altitude (the annual sky grid's fast path)
+/// gets the same luminance, bit for bit, as each direction on its own, for
+/// Perez skies from overcast to clear and for every other model, at rings
+/// from the horizon limit to the zenith and suns on and off the grid's
+/// azimuths.
+#[test]
+fn a_ring_of_directions_has_the_luminance_of_each_alone() {
+    use skyband::sky::{Normalisation, Sky};
+    let sun = SunPosition::new(33.0, 147.3);
+    let mut models: Vec<SkyModel> = [(0.0, 120.0), (300.0, 200.0), (850.0, 90.0), (0.0, 0.5)]
+        .iter()
+        .map(|&(dni, dhi)| SkyModel::Perez(perez(dni, dhi, 33.0, 147.3, 190, Some(9.0))))
+        .collect();
+    models.extend([
+        SkyModel::uniform(),
+        SkyModel::cie_overcast(),
+        SkyModel::cie_clear(sun),
+    ]);
+    models.extend((1..=16).map(|t| SkyModel::cie_general(t, sun).unwrap()));
+    for model in models {
+        let sky = Sky::new(model, Normalisation::ZenithLuminance(4000.0), Some(sun)).unwrap();
+        for alt_deg in [1e-7, 0.5, 5.5, 33.0, 61.0, 89.0, 90.0] {
+            let (s, c) = f64::to_radians(alt_deg).sin_cos();
+            let ring: Vec<DVec3> = (0..180)
+                .map(|j| {
+                    let az = f64::to_radians(2.0 * j as f64 + 0.3 * (alt_deg > 30.0) as u8 as f64);
+                    DVec3::new(c * az.sin(), c * az.cos(), s)
+                })
+                .collect();
+            let mut values = vec![f64::NAN; ring.len()];
+            sky.ring_luminance_cd_m2(&ring, &mut values);
+            for (d, v) in ring.iter().zip(&values) {
+                let alone = sky.luminance_cd_m2(*d);
+                assert_eq!(
+                    v.to_bits(),
+                    alone.to_bits(),
+                    "{} at {d}",
+                    sky.model().name()
+                );
+            }
+        }
+    }
+}

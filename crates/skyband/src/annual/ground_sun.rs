@@ -20,9 +20,9 @@ use std::collections::BTreeMap;
 
 use glam::DVec3;
 
+use super::sun_ray::SunRay;
 use crate::bands::{SurfaceSample, GROUND_SAMPLE, SURFACE_OFFSET_M};
 use crate::radiosity::transport::Transport;
-use crate::sun::Sun;
 use crate::Scene;
 
 /// Sub-cells per side of a ground cell.
@@ -126,7 +126,7 @@ impl GroundSun {
     /// The direct sun (lux) per sub-cell of cell `c`, by its sunlit
     /// fraction; `None` where the corners agree about the sun (the bilinear
     /// sun holds).
-    fn sub_sun(&self, scene: &Scene, sun: &Sun, side_sun: &[f64], c: u32) -> Option<Vec<f64>> {
+    fn sub_sun(&self, scene: &Scene, sun: &SunRay, side_sun: &[f64], c: u32) -> Option<Vec<f64>> {
         let cell = &self.cells[c as usize];
         let corners = cell.corners.iter().filter(|&&k| k != u32::MAX);
         let lit = corners.clone().any(|&k| side_sun[k as usize] > 0.0);
@@ -186,7 +186,7 @@ impl GroundSun {
     pub fn correction_lux(
         &self,
         scene: &Scene,
-        sun: &Sun,
+        sun: &SunRay,
         side_sun: &[f64],
         rho_g: f64,
         p: usize,
@@ -224,11 +224,11 @@ fn spread_offsets() -> impl Iterator<Item = (f64, f64)> {
 }
 
 /// Direct sun on the ground at (x, y), with a shadow ray.
-fn ground_sun_lux(scene: &Scene, sun: &Sun, x: f64, y: f64) -> f64 {
-    let e = sun.horizontal_illuminance_lux();
+fn ground_sun_lux(scene: &Scene, sun: &SunRay, x: f64, y: f64) -> f64 {
+    let e = sun.unshadowed_lux(DVec3::Z);
     if e <= 0.0 {
         return 0.0;
     }
     let origin = DVec3::new(x, y, SURFACE_OFFSET_M);
-    e * scene.transmittance_to_infinity(origin, sun.position.direction())
+    e * scene.transmittance_to_infinity(origin, sun.direction())
 }

@@ -2,13 +2,29 @@
 //! luminance under the hour's sky, the ground's luminance, the direct sun on
 //! each sensor by a shadow ray at the hour's exact sun position, and the sun
 //! reflected by surfaces through each lit node side's direct sun.
+//!
+//! The daylit hours are taken [`HOUR_BLOCK`] at a time: their grid
+//! luminances and their node sides' direct sun are laid side by side, node
+//! by node, so that each of a sensor's coefficients multiplies all of the
+//! block's hours at once (a loop the compiler vectorises). Each hour's sum
+//! is still taken over the nodes in their order, so an hour's result is the
+//! same bits in any block, alone or at any thread count.
 
 use rayon::prelude::*;
 
 use super::coefficients::Coefficients;
+use super::sun_ray::SunRay;
 use crate::sky::Sky;
 use crate::sun::Sun;
-use crate::{bands, Scene};
+use crate::Scene;
+
+/// Daylit hours per block of the hourly product: enough to fill the
+/// vector registers, few enough that a block's luminances (8 × 8 bytes per
+/// grid node and per node side) stay in the core's cache.
+pub const HOUR_BLOCK: usize = 8;
+
+/// One value per hour of a block.
+type PerHour = [f64; HOUR_BLOCK];
 
 /// The light of one hour: a sky (None at night, or when the weather gives
 /// none) and the direct sun (None when there is none).
@@ -30,26 +46,30 @@ pub struct HourlyResults {
 
 impl Coefficients {
     /// The illuminance of every sensor at every hour of `hours`, in parallel
-    /// over hours (each hour on its own: the same bits at any thread
-    /// count). `progress(k)` is called with the number of hours finished.
+    /// over blocks of daylit hours (each hour's arithmetic its own: the same
+    /// bits at any thread count). `progress(k)` is called with the number
+    /// of hours finished.
     pub fn hourly(
         &self,
         scene: &Scene,
         hours: &[HourLight],
         progress: &(dyn Fn(usize) + Sync),
     ) -> HourlyResults {
-        let per_hour: Vec<(Vec<f32>, Vec<f32>)> = hours
-            .par_iter()
-            .map(|light| {
-                let out = self.hour(scene, light);
-                progress(1);
+        let daylit: Vec<usize> = (0..hours.len()).filter(|&h| is_daylit(&hours[h])).collect();
+        progress(hours.len() - daylit.len());
+        let per_block: Vec<Vec<(Vec<f32>, Vec<f32>)>> = daylit
+            .par_chunks(HOUR_BLOCK)
+            .map(|block| {
+                let lights: Vec<&HourLight> = block.iter().map(|&h| &hours[h]).collect();
+                let out = self.hour_block(scene, &lights);
+                progress(block.len());
                 out
             })
             .collect();
         let (np, nh) = (self.points().len(), hours.len());
         let mut total_lux = vec![0.0f32; np * nh];
         let mut direct_sun_lux = vec![0.0f32; np * nh];
-        for (h, (total, sun)) in per_hour.iter().enumerate() {
+        for (&h, (total, sun)) in daylit.iter().zip(per_block.iter().flatten()) {
             for p in 0..np {
                 total_lux[p * nh + h] = total[p];
                 direct_sun_lux[p * nh + h] = sun[p];
@@ -65,82 +85,141 @@ impl Coefficients {
     /// One hour: (total, direct sun) per sensor.
     pub fn hour(&self, scene: &Scene, light: &HourLight) -> (Vec<f32>, Vec<f32>) {
         let np = self.points().len();
-        let (mut total, mut direct) = (vec![0.0f32; np], vec![0.0f32; np]);
-        let sun = light
-            .sun
-            .filter(|s| s.position.altitude_deg > 0.0 && s.direct_normal_illuminance_lux > 0.0);
-        if light.sky.is_none() && sun.is_none() {
-            return (total, direct);
+        if !is_daylit(light) {
+            return (vec![0.0; np], vec![0.0; np]);
         }
-        let mut grid_lum = Vec::new();
-        let mut e_global = 0.0;
-        if let Some(sky) = &light.sky {
-            self.grid().luminance_cd_m2(sky, &mut grid_lum);
-            e_global += sky.horizontal_illuminance_lux();
-        }
-        if let Some(s) = sun {
-            e_global += s.horizontal_illuminance_lux();
-        }
-        let ground_lum = scene.ground_reflectance() * e_global / std::f64::consts::PI;
-        let node_sun = self.reflected_sun_on_sides(scene, sun);
-        // The hour's sun averaged over the ground cells a shadow's edge
-        // crosses, computed when a sensor first needs it.
-        let mut ground_cells = vec![None; self.ground_sun().cells()];
-        for p in 0..np {
-            let mut e = ground_lum * self.ground(p);
-            if !grid_lum.is_empty() {
-                let (nodes, weights) = self.sky(p);
-                e += nodes
-                    .iter()
-                    .zip(weights)
-                    .map(|(&j, &c)| c as f64 * grid_lum[j as usize])
-                    .sum::<f64>();
-            }
-            if !node_sun.is_empty() {
-                e += self
-                    .reflected_sun_weights(p)
-                    .iter()
-                    .zip(&node_sun)
-                    .map(|(&z, &s)| z as f64 * s)
-                    .sum::<f64>();
-            }
-            if let (Some(s), false) = (&sun, node_sun.is_empty()) {
-                e += self.ground_sun().correction_lux(
-                    scene,
-                    s,
-                    &node_sun,
-                    scene.ground_reflectance(),
-                    p,
-                    &mut ground_cells,
-                );
-            }
-            let d = sun.map_or(0.0, |s| direct_sun_lux(scene, &s, self.points()[p]));
-            total[p] = (e + d) as f32;
-            direct[p] = d as f32;
-        }
-        (total, direct)
+        let mut out = self.hour_block(scene, &[light]);
+        out.pop().expect("one hour in, one out")
     }
 
-    /// The direct sun on every lit node side (empty without reflected sun).
-    fn reflected_sun_on_sides(&self, scene: &Scene, sun: Option<Sun>) -> Vec<f64> {
-        let Some(sun) = sun else {
-            return Vec::new();
-        };
-        self.reflected_sun()
-            .sides
+    /// Up to [`HOUR_BLOCK`] daylit hours: (total, direct sun) per sensor
+    /// for each.
+    fn hour_block(&self, scene: &Scene, block: &[&HourLight]) -> Vec<(Vec<f32>, Vec<f32>)> {
+        assert!(
+            block.len() <= HOUR_BLOCK,
+            "a block holds at most {HOUR_BLOCK} hours"
+        );
+        let np = self.points().len();
+        let suns: Vec<Option<SunRay>> = block
             .iter()
-            .map(|&side| direct_sun_lux(scene, &sun, side))
+            .map(|l| l.sun.as_ref().and_then(SunRay::of))
+            .collect();
+        let sky_lum = self.block_sky_luminance(block);
+        let side_sun = self.block_side_sun(scene, &suns);
+        let sky_sums: Vec<PerHour> = (0..np)
+            .map(|p| {
+                let (nodes, weights) = self.sky(p);
+                block_dot(nodes.iter().map(|&j| j as usize).zip(weights), &sky_lum)
+            })
+            .collect();
+        let sun_sums: Vec<PerHour> = (0..np)
+            .map(|p| block_dot(self.reflected_sun_weights(p).iter().enumerate(), &side_sun))
+            .collect();
+        let rho_g = scene.ground_reflectance();
+        block
+            .iter()
+            .zip(&suns)
+            .enumerate()
+            .map(|(k, (light, sun))| {
+                let mut e_global = light
+                    .sky
+                    .as_ref()
+                    .map_or(0.0, Sky::horizontal_illuminance_lux);
+                if let Some(s) = sun {
+                    e_global += s.unshadowed_lux(glam::DVec3::Z);
+                }
+                let ground_lum = rho_g * e_global / std::f64::consts::PI;
+                let node_sun: Vec<f64> = match sun {
+                    Some(_) => side_sun.iter().map(|s| s[k]).collect(),
+                    None => Vec::new(),
+                };
+                // The hour's sun averaged over the ground cells a shadow's
+                // edge crosses, computed when a sensor first needs it.
+                let mut ground_cells = vec![None; self.ground_sun().cells()];
+                let (mut total, mut direct) = (vec![0.0f32; np], vec![0.0f32; np]);
+                for p in 0..np {
+                    let mut e = ground_lum * self.ground(p);
+                    e += sky_sums[p][k];
+                    e += sun_sums[p][k];
+                    if let (Some(s), false) = (sun, node_sun.is_empty()) {
+                        e += self.ground_sun().correction_lux(
+                            scene,
+                            s,
+                            &node_sun,
+                            rho_g,
+                            p,
+                            &mut ground_cells,
+                        );
+                    }
+                    let d = sun.map_or(0.0, |s| s.lux_at(scene, self.points()[p]));
+                    total[p] = (e + d) as f32;
+                    direct[p] = d as f32;
+                }
+                (total, direct)
+            })
+            .collect()
+    }
+
+    /// The grid's luminance (cd/m²) under each hour's sky, node-major (zero
+    /// for an hour without sky); empty when no hour has one.
+    fn block_sky_luminance(&self, block: &[&HourLight]) -> Vec<PerHour> {
+        if block.iter().all(|l| l.sky.is_none()) {
+            return Vec::new();
+        }
+        let mut out = vec![[0.0; HOUR_BLOCK]; self.grid().len()];
+        let mut lum = Vec::new();
+        for (k, light) in block.iter().enumerate() {
+            if let Some(sky) = &light.sky {
+                self.grid().luminance_cd_m2(sky, &mut lum);
+                for (o, &l) in out.iter_mut().zip(&lum) {
+                    o[k] = l;
+                }
+            }
+        }
+        out
+    }
+
+    /// The direct sun (lux) on every lit node side in each hour, side-major
+    /// (zero for an hour without sun); empty when no hour has sun or the
+    /// scene has no reflected sun.
+    fn block_side_sun(&self, scene: &Scene, suns: &[Option<SunRay>]) -> Vec<PerHour> {
+        let sides = &self.reflected_sun().sides;
+        if sides.is_empty() || suns.iter().all(Option::is_none) {
+            return Vec::new();
+        }
+        sides
+            .iter()
+            .map(|&side| {
+                let mut v = [0.0; HOUR_BLOCK];
+                for (o, sun) in v.iter_mut().zip(suns) {
+                    if let Some(s) = sun {
+                        *o = s.lux_at(scene, side);
+                    }
+                }
+                v
+            })
             .collect()
     }
 }
 
-/// Direct sun at a point with its normal, with a shadow ray (as
-/// [`crate::Evaluator::direct_sun_lux`]).
-fn direct_sun_lux(scene: &Scene, sun: &Sun, (p, n): (glam::DVec3, glam::DVec3)) -> f64 {
-    let e = sun.unshadowed_illuminance_lux(n);
-    if e <= 0.0 {
-        return 0.0;
+/// True when an hour has a sky or a sun above the horizon with direct light.
+fn is_daylit(light: &HourLight) -> bool {
+    light.sky.is_some() || light.sun.as_ref().and_then(SunRay::of).is_some()
+}
+
+/// Σ c_j · v_j for every hour of a block, each hour's sum in the order of
+/// `terms` ((index into `values`, coefficient)); zeros when `values` is
+/// empty.
+fn block_dot<'a>(terms: impl Iterator<Item = (usize, &'a f32)>, values: &[PerHour]) -> PerHour {
+    let mut acc = [0.0; HOUR_BLOCK];
+    if values.is_empty() {
+        return acc;
     }
-    let origin = p + n * bands::SURFACE_OFFSET_M;
-    e * scene.transmittance_to_infinity(origin, sun.position.direction())
+    for (j, &c) in terms {
+        let (c, v) = (c as f64, &values[j]);
+        for k in 0..HOUR_BLOCK {
+            acc[k] += c * v[k];
+        }
+    }
+    acc
 }

@@ -17,6 +17,7 @@ pub mod coefficients;
 pub mod ground_sun;
 pub mod hourly;
 pub mod sky_grid;
+pub mod sun_ray;
 
 pub use coefficients::{Coefficients, SurfaceViews};
 pub use hourly::{HourLight, HourlyResults};

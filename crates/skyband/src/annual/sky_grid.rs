@@ -113,16 +113,22 @@ impl SkyGrid {
     }
 
     /// The luminance of `sky` at every node, cd/m² (on the horizon ring,
-    /// its limit from above, [`HORIZON_LIMIT_ALTITUDE_RAD`]).
+    /// its limit from above, [`HORIZON_LIMIT_ALTITUDE_RAD`]), ring by ring.
     pub fn luminance_cd_m2(&self, sky: &Sky, out: &mut Vec<f64>) {
         out.clear();
+        out.resize(self.directions.len(), 0.0);
         let (s, c) = HORIZON_LIMIT_ALTITUDE_RAD.sin_cos();
-        out.extend(self.directions.iter().map(|&d| {
-            if d.z > 0.0 {
-                sky.luminance_cd_m2(d)
+        let rings = self.directions.chunks(self.per_ring);
+        for (ring, values) in rings.zip(out.chunks_mut(self.per_ring)) {
+            if ring[0].z > 0.0 {
+                sky.ring_luminance_cd_m2(ring, values);
             } else {
-                sky.luminance_cd_m2(DVec3::new(d.x * c, d.y * c, s))
+                let lifted: Vec<DVec3> = ring
+                    .iter()
+                    .map(|d| DVec3::new(d.x * c, d.y * c, s))
+                    .collect();
+                sky.ring_luminance_cd_m2(&lifted, values);
             }
-        }));
+        }
     }
 }

@@ -151,29 +151,29 @@ impl Transport {
             }
         }
         let mut u = source.clone();
-        let mut active: Vec<usize> = (0..m).collect();
+        // Every sensor's sum is taken, contiguous over the block (a loop the
+        // compiler vectorises); only the sensors still converging are
+        // updated.
+        let mut active = vec![true; m];
+        let mut remaining = m;
         let (mut change, mut largest) = (vec![0.0f64; m], vec![0.0f64; m]);
         let mut gathered = vec![0.0f64; m];
         for _ in 0..SOLVER_MAX_SWEEPS {
-            if active.is_empty() {
+            if remaining == 0 {
                 break;
             }
-            for &s in &active {
-                change[s] = 0.0;
-                largest[s] = 0.0;
-            }
+            change.fill(0.0);
+            largest.fill(0.0);
             for j in 0..n {
-                for &s in &active {
-                    gathered[s] = 0.0;
-                }
+                gathered.fill(0.0);
                 for &(i, f) in &self.columns[j] {
                     let rf = self.rho[i as usize] * f;
                     let ui = &u[i as usize * m..(i as usize + 1) * m];
-                    for &s in &active {
-                        gathered[s] += rf * ui[s];
+                    for (g, &x) in gathered.iter_mut().zip(ui) {
+                        *g += rf * x;
                     }
                 }
-                for &s in &active {
+                for s in (0..m).filter(|&s| active[s]) {
                     let k = j * m + s;
                     let new = source[k] + gathered[s] * inv_pi;
                     change[s] = change[s].max((new - u[k]).abs());
@@ -181,7 +181,13 @@ impl Transport {
                     u[k] = new;
                 }
             }
-            active.retain(|&s| change[s] > RESPONSE_TOLERANCE * largest[s]);
+            for s in 0..m {
+                let converging = change[s] > RESPONSE_TOLERANCE * largest[s];
+                if active[s] && !converging {
+                    active[s] = false;
+                    remaining -= 1;
+                }
+            }
         }
         (0..m)
             .map(|s| (0..n).map(|j| u[j * m + s] * self.rho[j]).collect())

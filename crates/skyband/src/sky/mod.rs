@@ -134,6 +134,21 @@ impl SkyModel {
         }
     }
 
+    /// L/Lz at directions of one altitude (unit, all with the same `z`),
+    /// into `out` (as long as `dirs`); the same values as
+    /// [`Self::relative_luminance`] of each, with what depends on the
+    /// altitude alone computed once where the model allows.
+    pub fn ring_relative_luminance(&self, dirs: &[DVec3], out: &mut [f64]) {
+        match self {
+            SkyModel::Perez(p) => p.ring_relative_luminance(dirs, out),
+            _ => {
+                for (o, &d) in out.iter_mut().zip(dirs) {
+                    *o = self.relative_luminance(d);
+                }
+            }
+        }
+    }
+
     /// The sun the model was built for, if any. (ISO types 1, 3 and 5 carry
     /// their sun although their distribution does not vary with it; see
     /// [`Self::depends_on_sun`].)
@@ -440,6 +455,20 @@ impl Sky {
             0.0
         } else {
             self.zenith_luminance_cd_m2 * self.model.relative_luminance(dir)
+        }
+    }
+
+    /// Luminance in cd/m² at directions of one altitude (unit, all with the
+    /// same `z`), into `out` (as long as `dirs`): the same values as
+    /// [`Self::luminance_cd_m2`] of each, faster for many.
+    pub fn ring_luminance_cd_m2(&self, dirs: &[DVec3], out: &mut [f64]) {
+        if dirs.first().is_none_or(|d| d.z <= 0.0) {
+            out.fill(0.0);
+            return;
+        }
+        self.model.ring_relative_luminance(dirs, out);
+        for o in out.iter_mut() {
+            *o *= self.zenith_luminance_cd_m2;
         }
     }
 }

@@ -266,9 +266,35 @@ impl Perez {
         if self.uniform_fallback {
             return 1.0;
         }
+        let gradation = self.parameters.gradation(dir.z);
+        self.relative_luminance_after_gradation(gradation, dir)
+    }
+
+    /// L/Lz at directions of one altitude (unit, all with the same `z`),
+    /// into `out` (as long as `dirs`): the gradation computed once for all
+    /// of them, each value the same bits as [`Self::relative_luminance`].
+    pub fn ring_relative_luminance(&self, dirs: &[DVec3], out: &mut [f64]) {
+        let Some(first) = dirs.first() else {
+            return;
+        };
+        if self.uniform_fallback {
+            out.fill(1.0);
+            return;
+        }
+        let gradation = self.parameters.gradation(first.z);
+        for (o, &d) in out.iter_mut().zip(dirs) {
+            debug_assert_eq!(d.z, first.z, "a ring shares one altitude");
+            *o = self.relative_luminance_after_gradation(gradation, d);
+        }
+    }
+
+    /// L/Lz in `dir` given the gradation of its altitude.
+    #[inline]
+    fn relative_luminance_after_gradation(&self, gradation: f64, dir: DVec3) -> f64 {
         let cos_gamma = dir.dot(self.sun_dir);
-        let gamma = dir.cross(self.sun_dir).length().atan2(cos_gamma);
-        self.parameters.lv(dir.z, gamma, cos_gamma) / self.reference_value
+        let gamma = cos_gamma.clamp(-1.0, 1.0).acos();
+        let lv = (gradation * self.parameters.indicatrix(gamma, cos_gamma)).max(0.0);
+        lv / self.reference_value
     }
 
     /// True when the fitted model is dark everywhere and the distribution is
