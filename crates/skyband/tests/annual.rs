@@ -90,13 +90,16 @@ fn hours() -> Vec<HourLight> {
 /// counts against the illuminance scale, not against the value.
 const FLOOR: f64 = 1e-4;
 /// Allowed difference in the interreflected part of an hour with direct
-/// sun, as a fraction of it: the sun reflected by surfaces is carried by
-/// the element nodes' direct sun in both solutions, which differ near the
-/// sharp edge of a sun patch, and the sunlit ground a sensor sees is placed
-/// by sub-cells in the hourly product but exactly in the single-instant run
-/// (docs/annual.md, "The lit ground"). Hours without direct sun get no
-/// allowance: within 1 %.
-const INTERREFLECTION_ALLOWANCE: f64 = 0.03;
+/// sun, as a fraction of it. Where a shadow's edge crosses an element cell
+/// the single-instant run takes the exact sun at every surface point it
+/// gathers; the hourly product takes it at the cell's sub-cell centres
+/// (docs/annual.md, "Sun patches on surfaces"), and the sunlit ground a
+/// sensor sees by sub-cells too. On this room's default cells (1.3 m) the
+/// two differ by up to 11 % of the interreflected light (measured; within
+/// 2 % with 0.25 m cells); before either took the exact sun they agreed to
+/// 3 %, both 20 % off. Hours without direct sun get no allowance: within
+/// 1 %.
+const INTERREFLECTION_ALLOWANCE: f64 = 0.15;
 
 fn compare(interreflection: bool) {
     let scene = scene();

@@ -188,7 +188,13 @@ fn work_plane() -> Vec<DVec3> {
     v
 }
 
-/// Daylight factors converge as patches shrink (differences fall).
+/// Below this (percentage points) a change between patch sizes is at the
+/// accuracy of the form factors' quadrature (the rows' preset is coarser
+/// than a point's), where the changes no longer need to fall.
+const PATCH_CHANGE_FLOOR_PP: f64 = 0.005;
+
+/// Daylight factors converge as patches shrink (differences fall, down to
+/// [`PATCH_CHANGE_FLOOR_PP`]).
 #[test]
 fn daylight_factors_converge_as_patches_shrink() {
     let sizes = [1.0, 0.5, 0.3];
@@ -210,7 +216,8 @@ fn daylight_factors_converge_as_patches_shrink() {
     };
     let (d1, d2) = (diff(&dfs[0], &dfs[1]), diff(&dfs[1], &dfs[2]));
     eprintln!("max change 1→0.5 m: {d1:.4} pp, 0.5→0.3 m: {d2:.4} pp");
-    assert!(d2 < d1, "{d1} then {d2}");
+    assert!(d2 < d1 || d2 < PATCH_CHANGE_FLOOR_PP, "{d1} then {d2}");
+    assert!(d1 < 0.1, "{d1} pp between 1 m and 0.5 m patches");
     // Interreflection adds light: more than the sky component alone.
     let bare = room(0.0, Some(0.5));
     for (k, p) in work_plane().iter().enumerate() {
@@ -445,4 +452,76 @@ fn a_facade_between_fins_gets_its_reflected_light_with_the_defaults() {
         100.0 * worst
     );
     assert!(worst < 0.03, "worst {worst}");
+}
+
+/// A sun patch on a room's floor reflects the same light whatever the size
+/// of the elements: where a shadow's edge crosses a cell, the final gather
+/// and every node's gather take the exact sun there, not its interpolation
+/// between the nodes. The CIE 171 room (grey, ρ 0.5) with a wall outside,
+/// sun at 56° from 230°: the default patches (1.3 m here, a tenth of the
+/// scene's diagonal) and 0.25 m patches give every point's total within 3 %
+/// (measured 1.5 %). With the nodes' interpolated sun alone the two differed
+/// by up to 22 %, and the default was 20 % high on the ceiling.
+#[test]
+fn a_sun_patch_reflects_the_same_light_whatever_the_patch_size() {
+    use skyband::sun::{Sun, SunPosition};
+    use skyband::{Daylight, Evaluator};
+    let mut b = skyband::Scene::builder();
+    b.ground_reflectance(0.2);
+    common::room_5_11_grey(&mut b, [1.0, 3.0, 1.0, 2.0], 0.5);
+    let wall = b.material(Material::opaque("mask", 0.3));
+    common::rect(
+        &mut b,
+        DVec3::new(-4.0, -6.0, 0.0),
+        DVec3::new(8.0, -6.0, 3.0),
+        wall,
+    );
+    let scene = b.build().unwrap();
+    let position = SunPosition::new(56.0, 230.0);
+    let sky = Sky::new(
+        SkyModel::cie_clear(position),
+        Normalisation::ZenithLuminance(4000.0),
+        Some(position),
+    )
+    .unwrap();
+    let sun = Sun {
+        position,
+        direct_normal_illuminance_lux: 70_000.0,
+    };
+    let daylight = Daylight::new(sky, Some(sun));
+    let totals = |patch_size_m: Option<f64>| {
+        let settings = Settings {
+            patch_size_m,
+            ..Settings::default()
+        };
+        let radiosity = settings.solve_interreflection(&scene, &daylight, &|_, _| {});
+        let evaluator = Evaluator::new(&scene, &daylight).with_interreflection(radiosity.as_ref());
+        common::points_5_11()
+            .into_iter()
+            .map(|(name, p, n)| (name, evaluator.illuminance(p, n)))
+            .collect::<Vec<_>>()
+    };
+    let (coarse, fine) = (totals(None), totals(Some(0.25)));
+    let reflected = fine
+        .iter()
+        .filter(|(_, f)| f.interreflected_lux > 0.5 * f.total_lux);
+    assert!(
+        reflected.count() > fine.len() / 2,
+        "most points are lit mainly by reflection"
+    );
+    let mut worst: f64 = 0.0;
+    for ((name, c), (_, f)) in coarse.iter().zip(&fine) {
+        let d = (c.total_lux - f.total_lux).abs() / f.total_lux;
+        worst = worst.max(d);
+        assert!(
+            d < 0.03,
+            "{name}: {} lx with the default patches, {} lx with 0.25 m",
+            c.total_lux,
+            f.total_lux
+        );
+    }
+    eprintln!(
+        "worst difference between patch sizes: {:.2} %",
+        100.0 * worst
+    );
 }

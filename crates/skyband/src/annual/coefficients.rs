@@ -14,8 +14,11 @@
 use glam::DVec3;
 use rayon::prelude::*;
 
+use std::sync::Arc;
+
 use super::ground_sun::GroundSun;
 use super::sky_grid::SkyGrid;
+use super::surface_sun::SurfaceSun;
 use crate::bands::{SkyView, SurfaceSample};
 use crate::radiosity::transport::Transport;
 use crate::radiosity::Row;
@@ -72,6 +75,17 @@ pub struct Coefficients {
     /// The exact sun on the lit ground each sensor sees, where a shadow's
     /// edge crosses a ground cell.
     ground_sun: GroundSun,
+    /// The exact sun on the surfaces' cells that a shadow's edge crosses,
+    /// and the transport it needs (with interreflection).
+    surface_sun: Option<(Arc<Interreflection>, SurfaceSun)>,
+}
+
+/// The interreflection of [`SurfaceViews`]: the transport and the lit node
+/// sides' views.
+#[derive(Debug)]
+pub(crate) struct Interreflection {
+    pub(crate) transport: Transport,
+    pub(crate) nodes: NodeViews,
 }
 
 impl Coefficients {
@@ -104,7 +118,7 @@ impl Coefficients {
         let lit_ground = surfaces
             .interreflection
             .as_ref()
-            .is_some_and(|(t, _)| t.lights_ground());
+            .is_some_and(|ir| ir.transport.lights_ground());
         let evaluator = Evaluator::new(scene, &reference)
             .with_bands(settings.bands.for_coefficients())
             .with_ground_samples(lit_ground);
@@ -126,10 +140,10 @@ impl Coefficients {
         // lit ground's unknowns), so its uniform ground factor keeps only
         // the far ground.
         let rows: Vec<Row> = match &surfaces.interreflection {
-            Some((t, _)) => seen
+            Some(ir) => seen
                 .par_iter_mut()
                 .map(|(s, view)| {
-                    let (row, near_ground) = t.gather(s);
+                    let (row, near_ground) = ir.transport.gather(s);
                     view.ground_factor -= near_ground;
                     row
                 })
@@ -137,9 +151,9 @@ impl Coefficients {
             None => Vec::new(),
         };
         let responses: Vec<Option<Vec<f64>>> = match &surfaces.interreflection {
-            Some((t, _)) => rows
+            Some(ir) => rows
                 .par_chunks(RESPONSE_BLOCK)
-                .map(|block| t.response_many(block))
+                .map(|block| ir.transport.response_many(block))
                 .collect::<Vec<_>>()
                 .into_iter()
                 .flatten()
@@ -169,18 +183,30 @@ impl Coefficients {
             weights.extend(z);
         }
         let ground_sun = match &surfaces.interreflection {
-            Some((t, nv)) if lit_ground => {
-                GroundSun::new(t, &nv.lit, seen.iter().map(|(s, _)| s.as_slice()))
-            }
+            Some(ir) if lit_ground => GroundSun::new(
+                &ir.transport,
+                &ir.nodes.lit,
+                seen.iter().map(|(s, _)| s.as_slice()),
+            ),
             _ => GroundSun::none(points.len()),
         };
         let reflected_sun = match &surfaces.interreflection {
-            Some((t, nv)) => ReflectedSun {
-                sides: nv.lit.iter().map(|&i| t.node_side(i)).collect(),
+            Some(ir) => ReflectedSun {
+                sides: ir
+                    .nodes
+                    .lit
+                    .iter()
+                    .map(|&i| ir.transport.node_side(i))
+                    .collect(),
                 weights,
             },
             None => ReflectedSun::default(),
         };
+        let surface_sun = surfaces.interreflection.as_ref().map(|ir| {
+            let samples = seen.iter().map(|(s, _)| s.as_slice());
+            let table = SurfaceSun::new(&ir.transport, scene, &ir.nodes.lit, samples);
+            (Arc::clone(ir), table)
+        });
         Coefficients {
             grid,
             points: points.to_vec(),
@@ -190,12 +216,22 @@ impl Coefficients {
             ground,
             reflected_sun,
             ground_sun,
+            surface_sun,
         }
     }
 
     /// The exact sun on the lit ground, per sensor.
     pub fn ground_sun(&self) -> &GroundSun {
         &self.ground_sun
+    }
+
+    /// The exact sun on the surfaces' cells a shadow's edge crosses, with
+    /// the transport and the lit node sides (`None` without
+    /// interreflection).
+    pub(crate) fn surface_sun(&self) -> Option<(&Transport, &[usize], &SurfaceSun)> {
+        self.surface_sun
+            .as_ref()
+            .map(|(ir, table)| (&ir.transport, ir.nodes.lit.as_slice(), table))
     }
 
     pub fn grid(&self) -> &SkyGrid {
@@ -232,7 +268,7 @@ impl Coefficients {
 #[derive(Debug)]
 pub struct SurfaceViews {
     grid: SkyGrid,
-    interreflection: Option<(Transport, NodeViews)>,
+    interreflection: Option<Arc<Interreflection>>,
 }
 
 impl SurfaceViews {
@@ -255,7 +291,10 @@ impl SurfaceViews {
                 progress,
             );
             let nodes = NodeViews::new(&t, &grid);
-            (t, nodes)
+            Arc::new(Interreflection {
+                transport: t,
+                nodes,
+            })
         });
         SurfaceViews {
             grid,
@@ -266,9 +305,9 @@ impl SurfaceViews {
 
 /// The node sides' views projected onto the grid, for the lit sides.
 #[derive(Debug)]
-struct NodeViews {
+pub(crate) struct NodeViews {
     /// Node sides that can receive daylight (not inside a closed shell).
-    lit: Vec<usize>,
+    pub(crate) lit: Vec<usize>,
     /// Per lit side: its grid coefficients (sparse, sorted by node) and its
     /// ground factor.
     views: Vec<(Vec<(u32, f64)>, f64)>,
@@ -317,7 +356,8 @@ fn sensor(surfaces: &SurfaceViews, view: &SkyView, z: Option<&[f64]>) -> (Vec<f3
     }
     let mut ground = view.ground_factor;
     let mut weights = Vec::new();
-    if let (Some((_, nv)), Some(z)) = (&surfaces.interreflection, z) {
+    if let (Some(ir), Some(z)) = (&surfaces.interreflection, z) {
+        let nv = &ir.nodes;
         weights.reserve(nv.lit.len());
         for (&i, (coef, g)) in nv.lit.iter().zip(&nv.views) {
             let zi = z[i];

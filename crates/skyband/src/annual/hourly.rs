@@ -105,7 +105,16 @@ impl Coefficients {
             .map(|l| l.sun.as_ref().and_then(SunRay::of))
             .collect();
         let sky_lum = self.block_sky_luminance(block);
-        let side_sun = self.block_side_sun(scene, &suns);
+        let mut side_sun = self.block_side_sun(scene, &suns);
+        // Each sunny hour's node-side sun (for the lit ground's cells) before
+        // the surfaces' sun patches add their excess to it.
+        let node_suns: Vec<Vec<f64>> = (0..block.len())
+            .map(|k| match suns[k] {
+                Some(_) => side_sun.iter().map(|s| s[k]).collect(),
+                None => Vec::new(),
+            })
+            .collect();
+        let sensor_excess = self.add_surface_sun_excess(scene, &suns, &node_suns, &mut side_sun);
         let sky_sums: Vec<PerHour> = (0..np)
             .map(|p| {
                 let (nodes, weights) = self.sky(p);
@@ -129,10 +138,7 @@ impl Coefficients {
                     e_global += s.unshadowed_lux(glam::DVec3::Z);
                 }
                 let ground_lum = rho_g * e_global / std::f64::consts::PI;
-                let node_sun: Vec<f64> = match sun {
-                    Some(_) => side_sun.iter().map(|s| s[k]).collect(),
-                    None => Vec::new(),
-                };
+                let node_sun = &node_suns[k];
                 // The hour's sun averaged over the ground cells a shadow's
                 // edge crosses, computed when a sensor first needs it.
                 let mut ground_cells = vec![None; self.ground_sun().cells()];
@@ -141,11 +147,12 @@ impl Coefficients {
                     let mut e = ground_lum * self.ground(p);
                     e += sky_sums[p][k];
                     e += sun_sums[p][k];
+                    e += sensor_excess[k].get(p).copied().unwrap_or(0.0);
                     if let (Some(s), false) = (sun, node_sun.is_empty()) {
                         e += self.ground_sun().correction_lux(
                             scene,
                             s,
-                            &node_sun,
+                            node_sun,
                             rho_g,
                             p,
                             &mut ground_cells,
@@ -156,6 +163,52 @@ impl Coefficients {
                     direct[p] = d as f32;
                 }
                 (total, direct)
+            })
+            .collect()
+    }
+
+    /// The surfaces' sun patches in each sunny hour of the block
+    /// ([`super::surface_sun`]): their excess over the interpolated sun is
+    /// added to the lit node sides' direct sun in `side_sun` (so that the
+    /// sensors' responses carry it) and returned per hour for each sensor
+    /// that sees them (empty for an hour without sun, or without
+    /// interreflection).
+    fn add_surface_sun_excess(
+        &self,
+        scene: &Scene,
+        suns: &[Option<SunRay>],
+        node_suns: &[Vec<f64>],
+        side_sun: &mut [PerHour],
+    ) -> Vec<Vec<f64>> {
+        let np = self.points().len();
+        let Some((t, lit, table)) = self.surface_sun() else {
+            return vec![Vec::new(); suns.len()];
+        };
+        suns.iter()
+            .zip(node_suns)
+            .enumerate()
+            .map(|(k, (sun, node_sun))| {
+                let Some(sun) = sun else {
+                    return Vec::new();
+                };
+                if node_sun.is_empty() {
+                    return Vec::new();
+                }
+                let mut node_excess = vec![0.0; lit.len()];
+                let mut sensor_excess = vec![0.0; np];
+                table.add_excess(
+                    t,
+                    scene,
+                    sun,
+                    lit,
+                    node_sun,
+                    &mut node_excess,
+                    &mut sensor_excess,
+                );
+                for (s, x) in side_sun.iter_mut().zip(&node_excess) {
+                    s[k] += x;
+                }
+                sensor_excess
             })
             .collect()
     }

@@ -18,6 +18,7 @@ pub mod ground_sun;
 pub mod hourly;
 pub mod sky_grid;
 pub mod sun_ray;
+pub mod surface_sun;
 
 pub use coefficients::{Coefficients, SurfaceViews};
 pub use hourly::{HourLight, HourlyResults};

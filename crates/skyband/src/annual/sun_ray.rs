@@ -31,6 +31,11 @@ impl SunRay {
         self.direction
     }
 
+    /// Illuminance on a plane normal to the sun's rays, lux.
+    pub fn direct_normal_lux(&self) -> f64 {
+        self.direct_normal_lux
+    }
+
     /// Direct illuminance on an unshadowed surface of unit `normal`, lux
     /// (as [`Sun::unshadowed_illuminance_lux`]).
     pub fn unshadowed_lux(&self, normal: DVec3) -> f64 {

@@ -659,7 +659,8 @@ impl<'a> Kernel<'a> {
                                 let (w, [sa, ca]) = line.at(alpha);
                                 let t = seg.depth_along([ca, sa]);
                                 let g = if layers.is_empty() { 1.0 } else { glass(w) };
-                                lum.luminance_cd_m2(tri, self.frame.origin + w * t, w) * g * sa * sa
+                                let q = self.frame.origin + w * t;
+                                lum.luminance_cd_m2(self.scene, tri, q, w) * g * sa * sa
                             });
                     }
                 }

@@ -69,9 +69,15 @@ pub struct DiffuseParts {
 
 /// Luminance of the scene's surfaces as seen from outside (for interreflection).
 pub trait SurfaceLuminance: Sync + Send {
-    /// Luminance (cd/m²) of triangle `triangle` at world point `point`, on the
-    /// side facing direction `-towards_viewer`.
-    fn luminance_cd_m2(&self, triangle: u32, point: DVec3, towards_viewer: DVec3) -> f64;
+    /// Luminance (cd/m²) of triangle `triangle` of `scene` at world point
+    /// `point`, on the side facing direction `-towards_viewer`.
+    fn luminance_cd_m2(
+        &self,
+        scene: &Scene,
+        triangle: u32,
+        point: DVec3,
+        towards_viewer: DVec3,
+    ) -> f64;
 
     /// Luminance (cd/m²) of the ground plane z = 0 of `scene` at `point`
     /// where it is lit as it is near the scene (docs/method.md, "The ground

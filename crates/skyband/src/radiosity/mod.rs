@@ -56,6 +56,12 @@ use patches::{Elements, Node, Sizing, CONSTANT_BIT};
 /// Gauss–Seidel stops when no exitance changes by more than this fraction
 /// of the largest exitance.
 pub const SOLVER_TOLERANCE: f64 = 1e-9;
+/// Sub-cells per side of an element cell whose points disagree about the
+/// sun, in an annual hour (a shadow ray at each centre, 225 a cell): on the
+/// CIE 171 room's 1.3 m cells 4 left the hourly sun patches 20 % from the
+/// single-instant runs, 12 and 15 about 11 % (at most 255, a sub-cell's
+/// index is a byte).
+pub const CELL_SUN_SUBSAMPLES: usize = 15;
 /// Safety limit on solver sweeps (reached only with reflectances near 1).
 pub const SOLVER_MAX_SWEEPS: usize = 10_000;
 /// Default patch size (the node spacing of the base cells) as a fraction of
@@ -109,6 +115,15 @@ pub struct Radiosity {
     /// The sun's direction and unshadowed horizontal illuminance (lux),
     /// for the ground's sun where a shadow's edge crosses a cell.
     sun: Option<(DVec3, f64)>,
+    /// ρ × the direct sun (lux) per grid point side (2·point + side), where
+    /// the solve has a sun: where a cell's points disagree about the sun (a
+    /// shadow's edge crosses it), the final gather takes the exact sun
+    /// instead of its interpolation.
+    point_sun: Vec<f64>,
+    /// The sun's direction and direct normal illuminance (lux).
+    sun_normal: Option<(DVec3, f64)>,
+    /// Luminous reflectance per scene triangle.
+    triangle_rho: Vec<f64>,
     /// Gauss–Seidel sweeps the solve took.
     pub sweeps: usize,
     /// Kernel runs made (node sides not inside a closed shell).
@@ -132,6 +147,9 @@ struct Lighting<'a> {
     /// dark and need not be computed.
     closed_shells_dark: bool,
     ground: GroundModel,
+    /// The final gather takes the exact sun where a shadow's edge crosses
+    /// a cell (the daylight's own direct light only).
+    exact_sun: bool,
 }
 
 /// Per-thread buffers of the form-factor rows.
@@ -193,6 +211,7 @@ impl Radiosity {
             direct: &|_, _, parts_lux| parts_lux,
             closed_shells_dark: true,
             ground,
+            exact_sun: true,
         };
         Self::solve_lit(scene, patch_size_m, bands, &lit, progress)
     }
@@ -214,6 +233,7 @@ impl Radiosity {
             direct,
             closed_shells_dark: false,
             ground: GroundModel::Uniform,
+            exact_sun: false,
         };
         Self::solve_lit(scene, patch_size_m, bands, &lit, &|_, _| {})
     }
@@ -227,6 +247,9 @@ impl Radiosity {
     ) -> Radiosity {
         let mut rad = Self::elements_of(scene, patch_size_m, lit.closed_shells_dark, lit.ground);
         let evaluator = Evaluator::new(scene, lit.daylight).with_bands(bands.for_form_factors());
+        if lit.exact_sun {
+            rad.light_surface_sun(scene, &evaluator);
+        }
         let rows: Vec<(f64, Row)> = rad.map_rows(progress, |rad, r, w| {
             rad.row(&evaluator, r, lit.direct, w, None)
         });
@@ -333,6 +356,212 @@ impl Radiosity {
         self.ground_sun = (0..ground.len())
             .map(|k| rho_g * evaluator.direct_sun_lux(ground.point(k), DVec3::Z))
             .collect();
+    }
+
+    /// ρ × the direct sun at every grid point side of the elements, for the
+    /// final gather's exact sun where a shadow's edge crosses a cell.
+    fn light_surface_sun(&mut self, scene: &Scene, evaluator: &Evaluator<'_>) {
+        let Some(sun) = evaluator.daylight().sun() else {
+            return;
+        };
+        let rho = self.reflectances(scene);
+        let node_sun: Vec<f64> = (0..2 * self.elements.nodes.len())
+            .map(|r| {
+                if self.is_inside(r) {
+                    return 0.0;
+                }
+                let (c, n) = self.node_side(r);
+                rho[r] * evaluator.direct_sun_lux(c, n)
+            })
+            .collect();
+        self.point_sun = self.elements.point_values(&node_sun);
+        self.sun_normal = Some((sun.position.direction(), sun.direct_normal_illuminance_lux));
+        let materials = scene.materials();
+        self.triangle_rho = scene
+            .triangles()
+            .iter()
+            .map(|t| materials[t.material as usize].reflectance_luminous())
+            .collect();
+    }
+
+    /// The direct sun (lux) on triangle `tri` at `point`, on the side
+    /// facing `-towards_viewer`, by a shadow ray.
+    fn exact_surface_sun(
+        &self,
+        scene: &Scene,
+        tri: u32,
+        point: DVec3,
+        towards_viewer: DVec3,
+    ) -> f64 {
+        let Some((dir, dni)) = self.sun_normal else {
+            return 0.0;
+        };
+        let cross = self.crosses[tri as usize];
+        // The side seen faces the viewer: against the viewing direction.
+        let n = if towards_viewer.dot(cross) > 0.0 {
+            -cross
+        } else {
+            cross
+        }
+        .normalize();
+        let e = dni * n.dot(dir).max(0.0);
+        if e <= 0.0 {
+            return 0.0;
+        }
+        e * scene.transmittance_to_infinity(point + n * crate::bands::SURFACE_OFFSET_M, dir)
+    }
+
+    /// The interpolated exitance (lm/m²) of triangle `tri` at `point` on
+    /// side `side`, and whether the cell's points disagree about the sun
+    /// (then also the interpolated ρ × sun).
+    fn interpolated(&self, tri: u32, point: DVec3, side: u32) -> (f64, Option<f64>) {
+        let Some((leaf, w)) = self.elements.shape_at(tri as usize, point) else {
+            return (0.0, None);
+        };
+        let (mut m, mut s) = (0.0, 0.0);
+        let (mut lit, mut dark) = (false, false);
+        let with_sun = !self.point_sun.is_empty();
+        // Before the solve (the rows' sun excess) there is no exitance yet.
+        let with_exitance = !self.point_exitance.is_empty();
+        self.elements.for_each_point(leaf, &w, |q, wq| {
+            let k = (2 * q + side) as usize;
+            if with_exitance {
+                m += wq * self.point_exitance[k];
+            }
+            if with_sun {
+                let ps = self.point_sun[k];
+                s += wq * ps;
+                if ps > 0.0 {
+                    lit = true;
+                } else {
+                    dark = true;
+                }
+            }
+        });
+        (m, (lit && dark).then_some(s))
+    }
+
+    /// The element cell side (2·leaf + side) a surface sample falls in;
+    /// `None` on the ground and on constant elements.
+    pub(crate) fn sample_cell_side(&self, s: &SurfaceSample) -> Option<u32> {
+        if s.triangle == GROUND_SAMPLE {
+            return None;
+        }
+        let (leaf, _) = self.elements.shape_at(s.triangle as usize, s.point)?;
+        (leaf & CONSTANT_BIT == 0).then(|| 2 * leaf + self.side_seen(s.triangle, s.direction))
+    }
+
+    /// Whether the points of cell side `cell_side` disagree about the sun
+    /// in `point_sun` (ρ × sun per grid point side): a shadow's edge
+    /// crosses the cell.
+    pub(crate) fn cell_sun_mixed(&self, point_sun: &[f64], cell_side: u32) -> bool {
+        let (leaf, side) = (cell_side / 2, cell_side % 2);
+        let pts = self.elements.leaf_points(leaf);
+        let value = |q: &u32| point_sun[(2 * q + side) as usize];
+        pts.iter().any(|q| value(q) > 0.0) && pts.iter().any(|q| value(q) <= 0.0)
+    }
+
+    /// The [`CELL_SUN_SUBSAMPLES`]² points that stand for equal parts of a
+    /// cell (the centres of a regular split of it), in a fixed order.
+    pub(crate) fn cell_sub_points(&self, cell_side: u32) -> Vec<DVec3> {
+        let pts = self.elements.leaf_points(cell_side / 2);
+        let at = |k: usize| self.elements.points[pts[k] as usize].point;
+        let n = CELL_SUN_SUBSAMPLES;
+        let mut out = Vec::with_capacity(n * n);
+        if pts.len() == 9 {
+            let (o, u, v) = (at(0), at(1) - at(0), at(3) - at(0));
+            for i in 0..n * n {
+                let (a, b) = ((i % n) as f64 + 0.5, (i / n) as f64 + 0.5);
+                out.push(o + u * (a / n as f64) + v * (b / n as f64));
+            }
+        } else {
+            let (o, u, v) = (at(0), at(1) - at(0), at(2) - at(0));
+            for a in 0..n {
+                for b in 0..n - a {
+                    let up = (a as f64 + 1.0 / 3.0, b as f64 + 1.0 / 3.0);
+                    out.push(o + u * (up.0 / n as f64) + v * (up.1 / n as f64));
+                    if a + b + 1 < n {
+                        let down = (a as f64 + 2.0 / 3.0, b as f64 + 2.0 / 3.0);
+                        out.push(o + u * (down.0 / n as f64) + v * (down.1 / n as f64));
+                    }
+                }
+            }
+        }
+        out
+    }
+
+    /// ρ × the exact sun (lux, by a shadow ray) at each of the cell side's
+    /// [`Self::cell_sub_points`], for the sun along `direction` with direct
+    /// normal illuminance `dni_lux`.
+    pub(crate) fn cell_sub_suns(
+        &self,
+        scene: &Scene,
+        (direction, dni_lux): (DVec3, f64),
+        cell_side: u32,
+        rho: f64,
+    ) -> Vec<f64> {
+        let (leaf, side) = (cell_side / 2, cell_side % 2);
+        let pts = self.elements.leaf_points(leaf);
+        let normal =
+            self.elements.points[pts[0] as usize].normal * if side == 0 { 1.0 } else { -1.0 };
+        let e = rho * dni_lux * normal.dot(direction).max(0.0);
+        self.cell_sub_points(cell_side)
+            .into_iter()
+            .map(|q| {
+                if e <= 0.0 {
+                    return 0.0;
+                }
+                let origin = q + normal * crate::bands::SURFACE_OFFSET_M;
+                e * scene.transmittance_to_infinity(origin, direction)
+            })
+            .collect()
+    }
+
+    /// The shape weights of a surface sample in its leaf cell (as
+    /// [`Elements::shape_at`]), for the field of any grid values there.
+    pub(crate) fn sample_shape(&self, s: &SurfaceSample) -> Option<[f64; 9]> {
+        if s.triangle == GROUND_SAMPLE {
+            return None;
+        }
+        self.elements
+            .shape_at(s.triangle as usize, s.point)
+            .map(|(_, w)| w)
+    }
+
+    /// The scene triangle of cell side `cell_side`'s domain.
+    pub(crate) fn cell_triangle(&self, cell_side: u32) -> u32 {
+        self.elements.cell_triangle(cell_side / 2)
+    }
+
+    /// [`Self::cell_sub_points`] of every cell (indexed by leaf).
+    pub(crate) fn all_cell_sub_points(&self) -> Vec<Vec<DVec3>> {
+        (0..self.elements.cell_count() as u32)
+            .map(|leaf| {
+                if self.elements.cells[leaf as usize].children == patches::NO_CHILD {
+                    self.cell_sub_points(2 * leaf)
+                } else {
+                    Vec::new()
+                }
+            })
+            .collect()
+    }
+
+    /// The value at shape weights `w` in cell side `cell_side` of the field
+    /// `point_sun` (per grid point side).
+    pub(crate) fn cell_value(&self, point_sun: &[f64], cell_side: u32, w: &[f32; 9]) -> f64 {
+        let (leaf, side) = (cell_side / 2, cell_side % 2);
+        self.elements
+            .leaf_points(leaf)
+            .iter()
+            .zip(w)
+            .map(|(&q, &wq)| wq as f64 * point_sun[(2 * q + side) as usize])
+            .sum()
+    }
+
+    /// Per grid point side, the field of the node-side `values` (index
+    /// 2·node + side; the ground's ignored).
+    pub(crate) fn point_values_of(&self, values: &[f64]) -> Vec<f64> {
+        self.elements.point_values(values)
     }
 
     /// Number of ground unknowns (node pairs after the elements').
@@ -460,10 +689,31 @@ impl Radiosity {
         }
         let kernel = parts.sky_lux + parts.ground_lux
             - evaluator.ground_luminance_cd_m2() * near_ground
-            + evaluator.direct_sun_lux(c, n);
+            + evaluator.direct_sun_lux(c, n)
+            + self.sun_excess_lux(evaluator.scene(), &samples);
         let e0 = direct(c, n, kernel);
         w.samples = samples;
         (e0, row)
+    }
+
+    /// What the sun reflected by the surfaces the `samples` see gives beyond
+    /// its interpolation, where a shadow's edge crosses their cells (lux;
+    /// zero before [`Self::light_surface_sun`]): the first reflection of a
+    /// sun patch is then exact at the node, however coarse its elements.
+    fn sun_excess_lux(&self, scene: &Scene, samples: &[SurfaceSample]) -> f64 {
+        if self.point_sun.is_empty() {
+            return 0.0;
+        }
+        let mut excess = 0.0;
+        for s in samples.iter().filter(|s| s.triangle != GROUND_SAMPLE) {
+            let side = self.side_seen(s.triangle, s.direction);
+            if let (_, Some(sun)) = self.interpolated(s.triangle, s.point, side) {
+                let exact = self.triangle_rho[s.triangle as usize]
+                    * self.exact_surface_sun(scene, s.triangle, s.point, s.direction);
+                excess += s.weight * (exact - sun);
+            }
+        }
+        excess / std::f64::consts::PI
     }
 
     /// The node point and the normal of side `r` (index 2·node + side).
@@ -638,14 +888,24 @@ impl Radiosity {
 }
 
 impl SurfaceLuminance for Radiosity {
-    fn luminance_cd_m2(&self, triangle: u32, point: DVec3, towards_viewer: DVec3) -> f64 {
+    fn luminance_cd_m2(
+        &self,
+        scene: &Scene,
+        triangle: u32,
+        point: DVec3,
+        towards_viewer: DVec3,
+    ) -> f64 {
         let side = self.side_seen(triangle, towards_viewer);
-        let mut m = 0.0;
-        if let Some((leaf, w)) = self.elements.shape_at(triangle as usize, point) {
-            self.elements.for_each_point(leaf, &w, |q, wq| {
-                m += wq * self.point_exitance[(2 * q + side) as usize]
-            });
-        }
+        let m = match self.interpolated(triangle, point, side) {
+            (m, None) => m,
+            // A shadow's edge crosses the cell: the diffuse part
+            // interpolated, the sun exact.
+            (m, Some(sun)) => {
+                (m - sun).max(0.0)
+                    + self.triangle_rho[triangle as usize]
+                        * self.exact_surface_sun(scene, triangle, point, towards_viewer)
+            }
+        };
         // Quadratics may undershoot a little next to a sharp change.
         m.max(0.0) / std::f64::consts::PI
     }

@@ -943,6 +943,25 @@ impl Elements {
         }
     }
 
+    /// The scene triangle that made the domain of cell `leaf`.
+    pub fn cell_triangle(&self, leaf: u32) -> u32 {
+        self.domains[self.cells[leaf as usize].domain as usize].triangle
+    }
+
+    /// Number of cells (leaves and their parents).
+    pub fn cell_count(&self) -> usize {
+        self.cells.len()
+    }
+
+    /// The grid points of leaf cell `leaf` (not a constant element): a
+    /// triangle's three corners then its edges' midpoints (6), or a
+    /// parallelogram's corners (0,0) (1,0) (1,1) (0,1), its edges'
+    /// midpoints and its centre (9).
+    pub fn leaf_points(&self, leaf: u32) -> &[u32] {
+        let c = &self.cells[leaf as usize];
+        &c.points[..if c.quad() { 9 } else { 6 }]
+    }
+
     /// Calls `f(point, weight)` for every point of `leaf` (from
     /// [`Self::shape_at`]) with weight `w[k]`.
     #[inline]

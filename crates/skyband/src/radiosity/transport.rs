@@ -33,7 +33,93 @@ pub struct Transport {
     /// The rows transposed: for node side j, the (i, F_ij) with j in row i.
     columns: Vec<Row>,
     views: Vec<SkyView>,
+    /// Per node side, the element cells it sees ([`Self::cell_view`]).
+    cell_views: Vec<CellWeights>,
+    /// Every cell's sub-cell centres, by leaf.
+    sub_points: Vec<Vec<DVec3>>,
     rho: Vec<f64>,
+}
+
+/// One element cell side a viewer (a node side or a sensor) sees.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CellView {
+    /// 2·leaf + side.
+    pub cell: u32,
+    /// Σ weight · shape weights of the viewer's samples in the cell: the
+    /// viewer's gather of any field interpolated there is
+    /// `Σ_j shape[j] · value(point j)`, exactly.
+    pub shape: [f32; 9],
+    /// Its samples' weights by sub-cell (the cell's regular split into
+    /// equal parts):
+    /// `subs[first..first + count]` of the [`CellWeights`].
+    pub first: u32,
+    pub count: u32,
+}
+
+/// The element cell sides a viewer sees, sorted, and their sub-cells'
+/// weights (sub-cell, weight).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct CellWeights {
+    pub cells: Vec<CellView>,
+    pub subs: Vec<(u8, f32)>,
+}
+
+/// A viewer's surface samples gathered per element cell side: their shape
+/// moments and their weights per sub-cell (`sub_points`: every cell's
+/// sub-cell centres, by leaf).
+fn cell_weights(
+    rad: &Radiosity,
+    sub_points: &[Vec<DVec3>],
+    samples: &[SurfaceSample],
+) -> CellWeights {
+    let mut entries: Vec<(u32, u8, f64, [f64; 9])> = samples
+        .iter()
+        .filter_map(|s| {
+            let cell = rad.sample_cell_side(s)?;
+            let shape = rad.sample_shape(s)?;
+            let sub = nearest(&sub_points[(cell / 2) as usize], s.point);
+            Some((cell, sub, s.weight, shape))
+        })
+        .collect();
+    entries.sort_by_key(|e| (e.0, e.1));
+    let mut out = CellWeights::default();
+    let (mut shape, mut sub_weight) = ([0.0f64; 9], 0.0);
+    let mut first = 0u32;
+    for (k, &(cell, sub, w, phi)) in entries.iter().enumerate() {
+        for (a, p) in shape.iter_mut().zip(phi) {
+            *a += w * p;
+        }
+        sub_weight += w;
+        let next = entries.get(k + 1);
+        if next.is_none_or(|n| (n.0, n.1) != (cell, sub)) {
+            out.subs.push((sub, sub_weight as f32));
+            sub_weight = 0.0;
+        }
+        if next.is_none_or(|n| n.0 != cell) {
+            let end = out.subs.len() as u32;
+            out.cells.push(CellView {
+                cell,
+                shape: shape.map(|x| x as f32),
+                first,
+                count: end - first,
+            });
+            first = end;
+            shape = [0.0; 9];
+        }
+    }
+    out
+}
+
+/// The index of the point of `points` nearest to `q`.
+pub fn nearest(points: &[DVec3], q: DVec3) -> u8 {
+    let mut best = (f64::INFINITY, 0u8);
+    for (i, p) in points.iter().enumerate() {
+        let d = p.distance_squared(q);
+        if d < best.0 {
+            best = (d, i as u8);
+        }
+    }
+    best.1
 }
 
 impl Transport {
@@ -53,12 +139,23 @@ impl Transport {
         let base = Radiosity::elements_of(scene, patch_size_m, true, ground);
         let evaluator = Evaluator::new(scene, reference).with_bands(bands.for_form_factors());
         let no_direct = |_: DVec3, _: DVec3, _: f64| 0.0;
-        let rows: Vec<(Row, SkyView)> = base.map_rows(progress, |rad, r, w| {
+        let subs = base.all_cell_sub_points();
+        let rows: Vec<(Row, SkyView, CellWeights)> = base.map_rows(progress, |rad, r, w| {
             let mut view = SkyView::default();
             let (_, row) = rad.row(&evaluator, r, &no_direct, w, Some(&mut view));
-            (row, view)
+            let cells = cell_weights(rad, &subs, &w.samples);
+            (row, view, cells)
         });
-        let (rows, views): (Vec<Row>, Vec<SkyView>) = rows.into_iter().unzip();
+        let mut views = Vec::with_capacity(rows.len());
+        let mut cell_views = Vec::with_capacity(rows.len());
+        let rows: Vec<Row> = rows
+            .into_iter()
+            .map(|(row, view, cells)| {
+                views.push(view);
+                cell_views.push(cells);
+                row
+            })
+            .collect();
         let mut columns = vec![Row::new(); rows.len()];
         for (i, row) in rows.iter().enumerate() {
             for &(j, w) in row {
@@ -71,8 +168,39 @@ impl Transport {
             rows,
             columns,
             views,
+            cell_views,
+            sub_points: subs,
             rho,
         }
+    }
+
+    /// A sensor's surface samples gathered per element cell side, as a
+    /// node side's [`Self::cell_view`].
+    pub fn sensor_cells(&self, samples: &[SurfaceSample]) -> CellWeights {
+        cell_weights(&self.base, &self.sub_points, samples)
+    }
+
+    /// The element cells node side `i` sees (surface cells, not the
+    /// ground), each with its reflectance and the sum of its sample
+    /// weights there (lux per lm/m² of the cell's mean exitance, × π).
+    pub fn cell_view(&self, i: usize) -> &CellWeights {
+        &self.cell_views[i]
+    }
+
+    /// Luminous reflectance of node side `i`.
+    pub fn reflectance(&self, i: usize) -> f64 {
+        self.rho[i]
+    }
+
+    /// The field of node-side `values` (2·node + side) at every grid point
+    /// side.
+    pub fn point_values(&self, values: &[f64]) -> Vec<f64> {
+        self.base.point_values_of(values)
+    }
+
+    /// The elements of the transport (cell queries of the hourly product).
+    pub fn radiosity(&self) -> &Radiosity {
+        &self.base
     }
 
     /// Number of node sides (the unknowns).
