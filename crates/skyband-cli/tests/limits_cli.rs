@@ -235,7 +235,9 @@ fn triangles_and_patches_are_counted_before_they_are_built() {
     let scene = write(
         dir.path(),
         "m.toml",
-        &format!("{SKY}[materials.m]\nreflectance = 0.5\n[[mesh]]\nfile = \"disc.obj\"\nmaterial = \"m\"\n"),
+        // Without interreflection: the count is what is tested, not the
+        // solve of 998 slivers meeting at one vertex (minutes).
+        &format!("{SKY}[materials.m]\nreflectance = 0.5\n[[mesh]]\nfile = \"disc.obj\"\nmaterial = \"m\"\n[settings]\ninterreflection = false\n"),
     );
     let r = skyband_env(
         &["points", &scene, "--points", &pts, "-o", out],

@@ -17,25 +17,13 @@ use glam::DVec3;
 use skyband::annual::{Coefficients, HourLight};
 use skyband::bands::settings::SignatureEdges;
 use skyband::bands::BandSettings;
-use skyband::geometry::Material;
 use skyband::sky::{Normalisation, Perez, PerezInput, Sky, SkyModel};
 use skyband::sun::{Sun, SunPosition};
 use skyband::{Daylight, Evaluator, Scene, Settings};
 
-/// The CIE 171 room with its 2 × 1 m façade window, grey (ρ 0.5), and a
-/// 3 m wall 6 m in front of it.
+/// The CIE 171 room with its window and a wall outside.
 fn scene() -> Scene {
-    let mut b = Scene::builder();
-    b.ground_reflectance(0.2);
-    common::room_5_11_grey(&mut b, [1.0, 3.0, 1.0, 2.0], 0.5);
-    let wall = b.material(Material::opaque("mask", 0.3));
-    common::rect(
-        &mut b,
-        DVec3::new(-4.0, -6.0, 0.0),
-        DVec3::new(8.0, -6.0, 3.0),
-        wall,
-    );
-    b.build().unwrap()
+    common::room_5_11_obstructed()
 }
 
 fn sensors() -> Vec<(DVec3, DVec3)> {

@@ -460,23 +460,13 @@ fn a_facade_between_fins_gets_its_reflected_light_with_the_defaults() {
 /// between the nodes. The CIE 171 room (grey, ρ 0.5) with a wall outside,
 /// sun at 56° from 230°: the default patches (1.3 m here, a tenth of the
 /// scene's diagonal) and 0.25 m patches give every point's total within 3 %
-/// (measured 1.5 %). With the nodes' interpolated sun alone the two differed
+/// (measured 1.6 %). With the nodes' interpolated sun alone the two differed
 /// by up to 22 %, and the default was 20 % high on the ceiling.
 #[test]
 fn a_sun_patch_reflects_the_same_light_whatever_the_patch_size() {
     use skyband::sun::{Sun, SunPosition};
     use skyband::{Daylight, Evaluator};
-    let mut b = skyband::Scene::builder();
-    b.ground_reflectance(0.2);
-    common::room_5_11_grey(&mut b, [1.0, 3.0, 1.0, 2.0], 0.5);
-    let wall = b.material(Material::opaque("mask", 0.3));
-    common::rect(
-        &mut b,
-        DVec3::new(-4.0, -6.0, 0.0),
-        DVec3::new(8.0, -6.0, 3.0),
-        wall,
-    );
-    let scene = b.build().unwrap();
+    let scene = common::room_5_11_obstructed();
     let position = SunPosition::new(56.0, 230.0);
     let sky = Sky::new(
         SkyModel::cie_clear(position),

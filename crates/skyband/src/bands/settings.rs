@@ -37,10 +37,10 @@ pub const IMAGE_REFINE_TOLERANCE: f64 = 1e-2;
 pub const IMAGE_SURFACE_GL_ORDER: usize = 4;
 
 /// The kernel runs that give form factors and direct light use this
-/// fraction of the base bands (24 of the default 32): with the sun in a
-/// room, 12 left the light its sun patch reflects 3–4 % from converged
-/// rows, 24 about 0.5 % (the rows' quadrature does not refine on a sun
-/// patch's edge) ...
+/// fraction of the base bands (24 of the default 32): with the sun in the
+/// CIE 171 room, against rows of 72 bands, 12 left points up to 7 % off,
+/// 24 up to 3.6 % at a point near the window and most within 1 % (the rows'
+/// quadrature does not refine on a sun patch's edge) ...
 pub const FORM_FACTOR_BAND_FRACTION: f64 = 0.75;
 /// ... and this many fewer bisections (2 of the default 8). They carry the
 /// interreflected part only; finer settings change the work-plane daylight

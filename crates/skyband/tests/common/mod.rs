@@ -158,6 +158,22 @@ pub fn room_5_11_grey(b: &mut SceneBuilder, hole: [f64; 4], rho: f64) {
     rect_with_hole(b, (0, 2, 1), 0.0, [0.0, 4.0, 0.0, 3.0], hole, m);
 }
 
+/// The CIE 171 room with its 2 × 1 m façade window, grey (ρ 0.5), and a
+/// 3 m wall (ρ 0.3) 6 m in front of it, on a ground of ρ 0.2.
+pub fn room_5_11_obstructed() -> skyband::Scene {
+    let mut b = skyband::Scene::builder();
+    b.ground_reflectance(0.2);
+    room_5_11_grey(&mut b, [1.0, 3.0, 1.0, 2.0], 0.5);
+    let wall = b.material(Material::opaque("mask", 0.3));
+    rect(
+        &mut b,
+        DVec3::new(-4.0, -6.0, 0.0),
+        DVec3::new(8.0, -6.0, 3.0),
+        wall,
+    );
+    b.build().unwrap()
+}
+
 /// An axis-aligned box as 12 triangles.
 pub fn cuboid(b: &mut SceneBuilder, lo: DVec3, hi: DVec3, m: MaterialId) {
     rect(b, DVec3::new(lo.x, lo.y, hi.z), hi, m);
