@@ -28,8 +28,7 @@ type Views = Vec<(u32, CellView)>;
 /// The cells some node side or sensor sees, and who sees them.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct SurfaceSun {
-    /// (2·leaf + side, reflectance, a triangle of its domain) per cell side,
-    /// in order.
+    /// (2·leaf + side, reflectance) per cell side, in order.
     cells: Vec<(u32, f64)>,
     /// Cell k's lit node sides (by position among the lit sides) are
     /// `nodes[node_start[k]..node_start[k + 1]]`, its sensors likewise;
@@ -126,7 +125,7 @@ impl SurfaceSun {
             if !rad.cell_sun_mixed(&point_sun, cell) {
                 continue;
             }
-            let exact = rad.cell_sub_suns(scene, ray, cell, rho);
+            let exact = rad.cell_sub_suns(scene, ray, cell, t.cell_sub_points(cell), rho);
             let excess = |view: &CellView| {
                 let subs = &self.subs[view.first as usize..(view.first + view.count) as usize];
                 let sun: f64 = subs

@@ -418,37 +418,34 @@ impl Radiosity {
         let Some((leaf, w)) = self.elements.shape_at(tri as usize, point) else {
             return (0.0, None);
         };
-        let (mut m, mut s) = (0.0, 0.0);
-        let (mut lit, mut dark) = (false, false);
-        let with_sun = !self.point_sun.is_empty();
+        let field = |values: &[f64]| {
+            let mut v = 0.0;
+            self.elements.for_each_point(leaf, &w, |q, wq| {
+                v += wq * values[(2 * q + side) as usize];
+            });
+            v
+        };
         // Before the solve (the rows' sun excess) there is no exitance yet.
-        let with_exitance = !self.point_exitance.is_empty();
-        self.elements.for_each_point(leaf, &w, |q, wq| {
-            let k = (2 * q + side) as usize;
-            if with_exitance {
-                m += wq * self.point_exitance[k];
-            }
-            if with_sun {
-                let ps = self.point_sun[k];
-                s += wq * ps;
-                if ps > 0.0 {
-                    lit = true;
-                } else {
-                    dark = true;
-                }
-            }
-        });
-        (m, (lit && dark).then_some(s))
+        let m = if self.point_exitance.is_empty() {
+            0.0
+        } else {
+            field(&self.point_exitance)
+        };
+        let mixed = !self.point_sun.is_empty()
+            && leaf & CONSTANT_BIT == 0
+            && self.cell_sun_mixed(&self.point_sun, 2 * leaf + side);
+        (m, mixed.then(|| field(&self.point_sun)))
     }
 
-    /// The element cell side (2·leaf + side) a surface sample falls in;
-    /// `None` on the ground and on constant elements.
-    pub(crate) fn sample_cell_side(&self, s: &SurfaceSample) -> Option<u32> {
+    /// The element cell side (2·leaf + side) a surface sample falls in,
+    /// and its shape weights there (as [`Elements::shape_at`]); `None` on
+    /// the ground and on constant elements.
+    pub(crate) fn sample_cell(&self, s: &SurfaceSample) -> Option<(u32, [f64; 9])> {
         if s.triangle == GROUND_SAMPLE {
             return None;
         }
-        let (leaf, _) = self.elements.shape_at(s.triangle as usize, s.point)?;
-        (leaf & CONSTANT_BIT == 0).then(|| 2 * leaf + self.side_seen(s.triangle, s.direction))
+        let (leaf, w) = self.elements.shape_at(s.triangle as usize, s.point)?;
+        (leaf & CONSTANT_BIT == 0).then(|| (2 * leaf + self.side_seen(s.triangle, s.direction), w))
     }
 
     /// Whether the points of cell side `cell_side` disagree about the sun
@@ -490,14 +487,15 @@ impl Radiosity {
         out
     }
 
-    /// ρ × the exact sun (lux, by a shadow ray) at each of the cell side's
-    /// [`Self::cell_sub_points`], for the sun along `direction` with direct
-    /// normal illuminance `dni_lux`.
+    /// ρ × the exact sun (lux, by a shadow ray) at each of `points` (the
+    /// cell side's [`Self::cell_sub_points`]), for the sun along
+    /// `direction` with direct normal illuminance `dni_lux`.
     pub(crate) fn cell_sub_suns(
         &self,
         scene: &Scene,
         (direction, dni_lux): (DVec3, f64),
         cell_side: u32,
+        points: &[DVec3],
         rho: f64,
     ) -> Vec<f64> {
         let (leaf, side) = (cell_side / 2, cell_side % 2);
@@ -505,9 +503,9 @@ impl Radiosity {
         let normal =
             self.elements.points[pts[0] as usize].normal * if side == 0 { 1.0 } else { -1.0 };
         let e = rho * dni_lux * normal.dot(direction).max(0.0);
-        self.cell_sub_points(cell_side)
-            .into_iter()
-            .map(|q| {
+        points
+            .iter()
+            .map(|&q| {
                 if e <= 0.0 {
                     return 0.0;
                 }
@@ -515,17 +513,6 @@ impl Radiosity {
                 e * scene.transmittance_to_infinity(origin, direction)
             })
             .collect()
-    }
-
-    /// The shape weights of a surface sample in its leaf cell (as
-    /// [`Elements::shape_at`]), for the field of any grid values there.
-    pub(crate) fn sample_shape(&self, s: &SurfaceSample) -> Option<[f64; 9]> {
-        if s.triangle == GROUND_SAMPLE {
-            return None;
-        }
-        self.elements
-            .shape_at(s.triangle as usize, s.point)
-            .map(|(_, w)| w)
     }
 
     /// The scene triangle of cell side `cell_side`'s domain.

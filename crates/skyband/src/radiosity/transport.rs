@@ -75,8 +75,7 @@ fn cell_weights(
     let mut entries: Vec<(u32, u8, f64, [f64; 9])> = samples
         .iter()
         .filter_map(|s| {
-            let cell = rad.sample_cell_side(s)?;
-            let shape = rad.sample_shape(s)?;
+            let (cell, shape) = rad.sample_cell(s)?;
             let sub = nearest(&sub_points[(cell / 2) as usize], s.point);
             Some((cell, sub, s.weight, shape))
         })
@@ -111,7 +110,7 @@ fn cell_weights(
 }
 
 /// The index of the point of `points` nearest to `q`.
-pub fn nearest(points: &[DVec3], q: DVec3) -> u8 {
+fn nearest(points: &[DVec3], q: DVec3) -> u8 {
     let mut best = (f64::INFINITY, 0u8);
     for (i, p) in points.iter().enumerate() {
         let d = p.distance_squared(q);
@@ -181,8 +180,7 @@ impl Transport {
     }
 
     /// The element cells node side `i` sees (surface cells, not the
-    /// ground), each with its reflectance and the sum of its sample
-    /// weights there (lux per lm/m² of the cell's mean exitance, × π).
+    /// ground): its samples' shape moments and sub-cell weights in each.
     pub fn cell_view(&self, i: usize) -> &CellWeights {
         &self.cell_views[i]
     }
@@ -196,6 +194,12 @@ impl Transport {
     /// side.
     pub fn point_values(&self, values: &[f64]) -> Vec<f64> {
         self.base.point_values_of(values)
+    }
+
+    /// The sub-cell centres of cell side `cell_side` (computed once, at
+    /// [`Self::build`]).
+    pub fn cell_sub_points(&self, cell_side: u32) -> &[DVec3] {
+        &self.sub_points[(cell_side / 2) as usize]
     }
 
     /// The elements of the transport (cell queries of the hourly product).
