@@ -34,6 +34,16 @@ const KINK_OFFSET_RAD: f64 = 1e-9;
 /// A vertex tilt this close to a plane lies on it (radians): well below
 /// [`KINK_OFFSET_RAD`], so an offset plane is never taken for the vertex.
 const KINK_AT_PLANE_RAD: f64 = 0.25 * KINK_OFFSET_RAD;
+/// Two edges' great circles closer to parallel than this sine of their
+/// angle meet nowhere that a split could use.
+const CROSSING_MIN_SINE: f64 = 1e-12;
+/// The first and last planes lie this far (radians) inside the surface's
+/// own plane; the slivers left out weigh (1 − cos) ≈ 5e-19 of the
+/// hemisphere.
+const SURFACE_PLANE_OFFSET_RAD: f64 = KINK_OFFSET_RAD;
+/// A region's base-band count is rounded up only past this fraction of a
+/// band.
+const BAND_COUNT_SLACK: f64 = 1e-9;
 /// Regions narrower than this (radians of tilt) are dropped.
 const MIN_REGION_RAD: f64 = 1e-12;
 /// The sun's plane splits a region only this far (radians) inside it.
@@ -197,11 +207,15 @@ impl<'a> Kernel<'a> {
     }
 
     /// Region boundaries (0, the sun's plane, the horizon, π) and the base
-    /// bands of each region.
+    /// bands of each region. The planes at 0 and π are the surface's own
+    /// plane, where everything is seen edge on and what a plane cuts hangs
+    /// on rounding (a vertex exactly in it or 1e-16 m off); they are taken
+    /// [`SURFACE_PLANE_OFFSET_RAD`] inside, the limit of G from within.
     fn base_bands(&self, s: &mut Scratch) {
         let pi = std::f64::consts::PI;
-        let dh = self.frame.horizon_delta();
-        let cuts = [(0.0, dh, Region::Sky), (dh, pi, Region::Ground)];
+        let (lo, hi) = (SURFACE_PLANE_OFFSET_RAD, pi - SURFACE_PLANE_OFFSET_RAD);
+        let dh = self.frame.horizon_delta().clamp(lo, hi);
+        let cuts = [(lo, dh, Region::Sky), (dh, hi, Region::Ground)];
         let mut regions: Vec<(f64, f64, Region)> = Vec::with_capacity(4);
         for &(a, b, region) in &cuts {
             if b - a <= MIN_REGION_RAD {
@@ -219,9 +233,11 @@ impl<'a> Kernel<'a> {
             regions.push((a, b, region));
         }
         for &(a, b, region) in &regions {
-            let n = ((self.bands.base_bands.max(1) as f64) * (b - a) / pi)
-                .ceil()
-                .max(1.0) as usize;
+            // A region of exactly a whole number of bands (the half of a
+            // vertical wall's) keeps that number when rounding moves its
+            // ends: the layout must not hang on the scene's orientation.
+            let bands = (self.bands.base_bands.max(1) as f64) * (b - a) / pi;
+            let n = (bands - BAND_COUNT_SLACK).ceil().max(1.0) as usize;
             let step = (b - a) / n as f64;
             let mut prev = self.push_plane(s, a, region);
             for k in 0..n {
@@ -374,6 +390,32 @@ impl<'a> Kernel<'a> {
         }
         changed.sort_unstable();
         changed.dedup();
+        // Where two boundaries that are neighbours on a plane meet, what is
+        // seen between them appears or vanishes: G has a kink at the tilt
+        // where the two edges cross as seen from the point, which need not
+        // be any vertex's tilt (a gap opening between a window's jamb and an
+        // overhang's edge).
+        for sig in [sa, sm, sb] {
+            for pair in sig.windows(2) {
+                let changed = |e: u64| {
+                    ka.binary_search(&e).is_err()
+                        || km.binary_search(&e).is_err()
+                        || kb.binary_search(&e).is_err()
+                };
+                if !(changed(pair[0]) || changed(pair[1])) {
+                    continue;
+                }
+                let (Some(e0), Some(e1)) = (self.entry_edge(pair[0]), self.entry_edge(pair[1]))
+                else {
+                    continue;
+                };
+                if let Some(d) = self.crossing_tilt(e0, e1) {
+                    if d > da + KINK_MERGE_RAD && d < db - KINK_MERGE_RAD {
+                        kinks.push(d);
+                    }
+                }
+            }
+        }
         // Vertices inside the band (by the cheap, monotone pseudo tilt),
         // each once however many triangles share it.
         let mut inside = std::mem::take(&mut s.inside);
@@ -411,6 +453,40 @@ impl<'a> Kernel<'a> {
         s.changed = changed;
         s.sorted_signatures = sorted;
         (start_kink, end_kink)
+    }
+
+    /// The edge (its two vertices) that a boundary entry of a signature
+    /// names, when the entry is a cut through a triangle's edge.
+    fn entry_edge(&self, entry: u64) -> Option<[DVec3; 2]> {
+        let t = signature_triangle(entry)?;
+        let code = ((entry >> 1) & 0x7f) as usize;
+        if code > 2 {
+            return None; // through a vertex, or clipped at the surface plane
+        }
+        let v = self.scene.triangles()[t as usize].vertices;
+        Some([v[code], v[(code + 1) % 3]])
+    }
+
+    /// The tilt of the sample plane in which the edges `e0` and `e1` cross
+    /// as seen from the point (their great-circle arcs meet in front of the
+    /// surface), if they do.
+    fn crossing_tilt(&self, e0: [DVec3; 2], e1: [DVec3; 2]) -> Option<f64> {
+        let [a0, b0] = e0.map(|v| self.frame.local(v));
+        let [a1, b1] = e1.map(|v| self.frame.local(v));
+        let (n0, n1) = (a0.cross(b0), a1.cross(b1));
+        let w = n0.cross(n1);
+        let scale = n0.length() * n1.length();
+        // One great circle, a degenerate edge, or a non-finite coordinate.
+        if w.length().is_nan() || w.length() <= CROSSING_MIN_SINE * scale {
+            return None;
+        }
+        let on_arc = |w: DVec3, a: DVec3, b: DVec3, n: DVec3| {
+            a.cross(w).dot(n) >= 0.0 && w.cross(b).dot(n) >= 0.0
+        };
+        let w = [w, -w]
+            .into_iter()
+            .find(|&w| on_arc(w, a0, b0, n0) && on_arc(w, a1, b1, n1))?;
+        (w.z > 0.0).then(|| w.z.atan2(w.y))
     }
 
     /// Splits a band exactly at the vertex tilts in `s.kinks`, evaluating

@@ -95,15 +95,26 @@ pub fn segment_distance(p1: DVec3, q1: DVec3, p2: DVec3, q2: DVec3) -> f64 {
     ((p1 + d1 * s) - (p2 + d2 * t)).length()
 }
 
-/// Whether segment pq crosses the interior of triangle t.
+/// Whether segment pq crosses triangle t (its boundary included). Points
+/// within [`IN_FRONT_M`] of the triangle's plane are on it, and a crossing
+/// within that distance outside an edge is on the edge, so that the answer
+/// does not hang on rounding where a cell's edge lies in another surface's
+/// plane or ends on its edge (a wall on a floor, an overhang on a wall): a
+/// segment lying in the plane does not cross it.
 fn segment_crosses(p: DVec3, q: DVec3, t: [DVec3; 3]) -> bool {
-    let n = (t[1] - t[0]).cross(t[2] - t[0]);
-    let (dp, dq) = (n.dot(p - t[0]), n.dot(q - t[0]));
+    let Some(n) = (t[1] - t[0]).cross(t[2] - t[0]).try_normalize() else {
+        return false;
+    };
+    let snap = |d: f64| if d.abs() <= IN_FRONT_M { 0.0 } else { d };
+    let (dp, dq) = (snap(n.dot(p - t[0])), snap(n.dot(q - t[0])));
     if (dp > 0.0 && dq > 0.0) || (dp < 0.0 && dq < 0.0) || dp == dq {
         return false;
     }
     let x = p + (q - p) * (dp / (dp - dq));
-    let inside = |a: DVec3, b: DVec3| n.dot((b - a).cross(x - a)) >= 0.0;
+    let inside = |a: DVec3, b: DVec3| {
+        let along = b - a;
+        n.dot(along.cross(x - a)) >= -IN_FRONT_M * along.length()
+    };
     inside(t[0], t[1]) && inside(t[1], t[2]) && inside(t[2], t[0])
 }
 
