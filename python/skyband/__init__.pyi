@@ -192,7 +192,7 @@ class Scene:
     def triangle_count(self) -> int: ...
     @property
     def triangles(self) -> npt.NDArray[np.float64]:
-        """Shape (T, 3, 3): triangle, vertex, x/y/z (metres)."""
+        """Shape (T, 3, 3): triangle, vertex, x/y/z (metres, the file's frame)."""
     @property
     def material_names(self) -> list[str]: ...
     @property

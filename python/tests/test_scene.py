@@ -257,3 +257,37 @@ def test_with_sky_equals_a_scene_loaded_with_that_sky():
     assert base.with_sky(CIEOvercast(zenith_luminance=1.0)).triangle_count == base.triangle_count
     with pytest.raises(skyband.InputError):
         base.with_sky(CIEOvercast(zenith_luminance=1.0), direct_normal_illuminance=1000.0)
+
+
+def test_a_scene_written_in_another_frame_gives_the_same_light():
+    """[orientation]: the CIE 171 room turned about an oblique axis, with
+    its up and north turned too, gives the upright room's results (to
+    1e-4 relative or 1e-4 pp), and its triangles and grid points come
+    back in the file's own coordinates."""
+    rng = np.random.default_rng(3)
+    q, r = np.linalg.qr(rng.normal(size=(3, 3)))
+    turn = q * np.sign(np.diag(r))
+    if np.linalg.det(turn) < 0:
+        turn[:, 0] = -turn[:, 0]
+    upright = room_5_11([1, 3, 1, 2], sky={"model": "cie-overcast", "zenith_luminance": 8000.0},
+                        material="wall", reflectance=0.5)
+    upright["grid"] = [{"name": "plane", "origin": [0, 0], "size": [4, 4], "height": 0.85}]
+    turned = dict(upright)
+    turned["polygon"] = [
+        {"vertices": [list(turn @ np.asarray(v, float)) for v in p["vertices"]], "material": p["material"]}
+        for p in upright["polygon"]
+    ]
+    turned["orientation"] = {"up": list(turn[:, 2]), "north": list(turn[:, 1])}
+    a, b = skyband.Scene.from_dict(upright), skyband.Scene.from_dict(turned)
+    np.testing.assert_allclose(b.triangles, a.triangles @ turn.T, atol=1e-12)
+    _, points, normals = zip(*points_5_11())
+    points, normals = np.array(points), np.array(normals)
+    ea = a.illuminance(points, normals)
+    eb = b.illuminance(points @ turn.T, normals @ turn.T)
+    dfa, dfb = ea["daylight_factor"], eb["daylight_factor"]
+    assert (ea["interreflected_lux"] > 0).all()
+    assert (np.abs(dfb - dfa) <= np.maximum(1e-4 * np.abs(dfa), 1e-4)).all(), (dfa, dfb)
+    ga, gb = a.grid("plane"), b.grid("plane")
+    np.testing.assert_allclose(gb["points"], ga["points"] @ turn.T, atol=1e-12)
+    np.testing.assert_allclose(gb["normals"], ga["normals"] @ turn.T, atol=1e-12)
+    np.testing.assert_allclose(gb["daylight_factor"], ga["daylight_factor"], rtol=1e-4, atol=1e-4)

@@ -29,7 +29,6 @@ use skyband::analysis::annual::{
 };
 use skyband::annual::Coefficients;
 use skyband::sun::position::{Site, SpaOptions};
-use skyband_scene::local_frame::to_local;
 use skyband_scene::{Limits, LoadedScene};
 use skyband_weather::Weather;
 
@@ -152,11 +151,7 @@ pub fn run(args: &AnnualArgs, limits: &Limits, quiet: bool) -> Result<()> {
         .map_or_else(SpaOptions::default, |s| s.options);
     let year = skyband_scene::annual::annual_daylight(&weather, &site, &options)?;
 
-    let local: Vec<_> = sensors
-        .points
-        .iter()
-        .map(|&(p, n)| (to_local(p, loaded.origin_m), n))
-        .collect();
+    let local = loaded.frame.points(&sensors.points);
     let bar = progress::bar(
         local.len() as u64,
         "annual coefficients: kernel runs",

@@ -178,8 +178,7 @@ pub fn run(a: &GlareArgs, limits: &Limits, quiet: bool) -> Result<()> {
     w.write_record(COLUMNS)?;
     for (k, (name, view)) in views.iter().enumerate() {
         let bar = spinner(&format!("glare {name}: kernel evaluations"), quiet);
-        let mut local = *view;
-        local.position -= loaded.origin_m;
+        let local = loaded.frame.view(view);
         let (rendered, camera, glare) = glare_of_view(
             &evaluator,
             &local,
@@ -194,8 +193,7 @@ pub fn run(a: &GlareArgs, limits: &Limits, quiet: bool) -> Result<()> {
         .map_err(|e| anyhow!("view {name:?}: {e}"))?;
         bar.finish_and_clear();
         if let Some(path) = images.get(k) {
-            let mut file_camera = camera;
-            file_camera.position += loaded.origin_m;
+            let file_camera = loaded.frame.camera_to_file(&camera);
             let prov = Provenance::new(
                 command_line(),
                 loaded.sky_description.clone(),
@@ -212,14 +210,15 @@ pub fn run(a: &GlareArgs, limits: &Limits, quiet: bool) -> Result<()> {
         rec.push(format!("{}", glare.sources.len()));
         w.write_record(&rec)?;
         for s in &glare.sources {
+            let direction = loaded.frame.direction_to_file(s.direction);
             let mut rec = vec![name.clone()];
             rec.extend(
                 [
                     s.luminance_cd_m2,
                     s.solid_angle_sr,
-                    s.direction.x,
-                    s.direction.y,
-                    s.direction.z,
+                    direction.x,
+                    direction.y,
+                    direction.z,
                     s.position_index,
                     s.dgp_term(),
                 ]

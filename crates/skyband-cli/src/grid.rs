@@ -22,7 +22,6 @@ use anyhow::{anyhow, bail, Result};
 use serde_json::json;
 use skyband::analysis::map::{grid_map, DF_TITLE};
 use skyband::analysis::{GridSummary, Palette};
-use skyband_scene::local_frame::to_local;
 
 use crate::output::{check_file, safe_name, sibling, write_png_rgb8, Destination};
 use crate::points::{result_values, OUTPUT_COLUMNS};
@@ -88,10 +87,7 @@ pub fn run(a: GridArgs) -> Result<()> {
     let mut maps = Vec::new();
     for g in &grids {
         let points = g.points();
-        let local: Vec<_> = points
-            .iter()
-            .map(|&(p, n)| (to_local(p, loaded.origin_m), n))
-            .collect();
+        let local = loaded.frame.points(&points);
         let results = evaluator.illuminance_many(&local, &|n| bar.inc(n as u64));
         for (k, ((p, n), e)) in points.iter().zip(&results).enumerate() {
             let mut rec = vec![g.name.clone()];

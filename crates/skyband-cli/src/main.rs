@@ -114,8 +114,8 @@ enum Command {
 }
 
 /// Loads a scene within `limits`, about a local origin when it lies far
-/// from the file's origin (`skyband_scene::local_frame`): callers subtract
-/// `origin_m` from query points and the camera.
+/// from the file's origin (`skyband_scene::local_frame`): callers map query
+/// points, normals and cameras through `loaded.frame`.
 pub fn load(path: &std::path::Path, limits: &Limits) -> anyhow::Result<skyband_scene::LoadedScene> {
     let options = skyband_scene::LoadOptions {
         limits: *limits,

@@ -13,7 +13,6 @@
 use std::path::Path;
 
 use anyhow::{anyhow, bail, Result};
-use skyband_scene::local_frame::to_local;
 use skyband_scene::points_file::{read_points_file, PointsFile};
 use skyband_scene::Limits;
 
@@ -91,11 +90,7 @@ pub fn run(
     let radiosity = progress::solve_interreflection(&loaded, quiet);
     let evaluator = loaded.evaluator(radiosity.as_ref());
     let bar = progress::bar(file.points.len() as u64, "points", quiet);
-    let local: Vec<_> = file
-        .points
-        .iter()
-        .map(|&(p, n)| (to_local(p, loaded.origin_m), n))
-        .collect();
+    let local = loaded.frame.points(&file.points);
     let results = evaluator.illuminance_many(&local, &|n| bar.inc(n as u64));
     bar.finish_and_clear();
     let bytes = format_results(points_path, &file, &results)?;

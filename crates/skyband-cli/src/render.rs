@@ -153,9 +153,8 @@ pub fn run(args: &RenderArgs, limits: &Limits, quiet: bool) -> Result<()> {
     let radiosity = progress::solve_interreflection(&loaded, quiet);
     let evaluator = loaded.evaluator(radiosity.as_ref());
     let spinner = spinner("rendering: kernel evaluations", quiet);
-    // The scene may be built about a local origin; the camera follows it.
-    let mut local_camera = camera;
-    local_camera.position -= loaded.origin_m;
+    // The scene may be turned and moved into the sky's frame; the camera follows it.
+    let local_camera = loaded.frame.camera(&camera);
     let rendered = render::render(&evaluator, &local_camera, &view.settings, &|stage, n| {
         if stage == Stage::Illuminance {
             spinner.inc(n as u64);

@@ -76,7 +76,7 @@ pub fn run(args: &SkyArgs, limits: &Limits, quiet: bool) -> Result<()> {
         command_line(),
         loaded.sky_description.clone(),
         skyband_scene::sun_description(&loaded),
-        Some(&view.camera),
+        Some(&loaded.frame.camera_to_file(&view.camera)),
     );
     let (w, h) = (view.image.width, view.image.height);
     let radius = (args.size as f64 * MARK_RADIUS_FRACTION).max(MIN_MARK_RADIUS_PX);

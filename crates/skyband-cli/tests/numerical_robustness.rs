@@ -371,3 +371,84 @@ fn overflowing_inputs_are_errors_and_huge_normals_are_directions() {
     assert_eq!(rows[0][6..], rows[1][6..], "{text}");
     assert!(rows[0][6].parse::<f64>().unwrap().is_finite());
 }
+
+/// glTF's frame, Y up and north along −Z: (x, y, z) → (x, z, −y) of
+/// skyband's, which turns no coordinate's bits.
+fn y_up(p: [f64; 3]) -> [f64; 3] {
+    [p[0], p[2], -p[1]]
+}
+
+#[test]
+fn a_y_up_copy_of_the_room_far_out_gives_the_same_results() {
+    let dir = tempfile::tempdir().unwrap();
+    let near = room_at_origin(dir.path());
+    let obj = fs::read_to_string(repo().join("examples/room/room.obj")).unwrap();
+    let turned: String = obj
+        .lines()
+        .map(|l| match l.strip_prefix("v ") {
+            Some(v) => {
+                let c: Vec<f64> = v.split_whitespace().map(|x| x.parse().unwrap()).collect();
+                let q = y_up([c[0], c[1], c[2]]);
+                format!("v {} {} {}\n", q[0], q[1], q[2])
+            }
+            None => format!("{l}\n"),
+        })
+        .collect();
+    let obj_path = dir.path().join("room_y_up.obj");
+    fs::write(&obj_path, turned).unwrap();
+    // 500 km east and 5 000 km north, in the file's frame.
+    let shift = [5e5, 0.0, -5e6];
+    let text = fs::read_to_string(room_scene(dir.path(), "tmp.toml", "", ""))
+        .unwrap()
+        .replace(
+            &format!(
+                "{:?}",
+                repo().join("examples/room/room.obj").display().to_string()
+            ),
+            &format!("{:?}", obj_path.display().to_string()),
+        );
+    let text = format!(
+        "{text}translate = [{}, {}, {}]\n[orientation]\nup = [0, 1, 0]\nnorth = [0, 0, -1]\n",
+        shift[0], shift[1], shift[2]
+    );
+    let scene = dir.path().join("y_up.toml");
+    fs::write(&scene, text).unwrap();
+    // The points file's normals are turned as well as its points.
+    let mut csv = String::from("x,y,z,nx,ny,nz\n");
+    for (p, n) in POINTS {
+        let (q, m) = (y_up(p), y_up(n));
+        csv.push_str(&format!(
+            "{},{},{},{},{},{}\n",
+            q[0] + shift[0],
+            q[1] + shift[1],
+            q[2] + shift[2],
+            m[0],
+            m[1],
+            m[2]
+        ));
+    }
+    let pts = dir.path().join("y_up.csv");
+    fs::write(&pts, csv).unwrap();
+    let out = dir.path().join("y_up-out.csv");
+    let o = Command::new(env!("CARGO_BIN_EXE_skyband"))
+        .args([
+            "points",
+            scene.to_str().unwrap(),
+            "--points",
+            pts.to_str().unwrap(),
+        ])
+        .args(["-o", out.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let rows: Vec<Vec<f64>> = fs::read_to_string(&out)
+        .unwrap()
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    // The points are written back as given, in the file's frame.
+    assert_eq!(rows[0][..3], [2.0 + shift[0], 0.0, -0.25 + shift[2]]);
+    let values: Vec<Vec<f64>> = rows.iter().map(|r| r[6..].to_vec()).collect();
+    assert_same(&near, &values, "y up, far out", RELATIVE);
+}

@@ -86,7 +86,7 @@ pub fn glare<'py>(py: Python<'py>, scene: &PyScene, a: GlareArgs) -> PyResult<Bo
                 let evaluator = loaded.evaluator(radiosity.as_deref());
                 glare_of_view(
                     &evaluator,
-                    &view,
+                    &loaded.frame.view(&view),
                     size,
                     &GlareSettings::default(),
                     &|_, _| {},
@@ -99,7 +99,12 @@ pub fn glare<'py>(py: Python<'py>, scene: &PyScene, a: GlareArgs) -> PyResult<Bo
         })
         .map_err(|e| input_error(py, e.to_string()))?;
     if let Some(path) = &a.output {
-        let prov = provenance(loaded, made_by("Scene.glare", Some(loaded)), Some(&camera));
+        let file_camera = loaded.frame.camera_to_file(&camera);
+        let prov = provenance(
+            loaded,
+            made_by("Scene.glare", Some(loaded)),
+            Some(&file_camera),
+        );
         py.detach(|| write_rendered(path, &rendered, Exposure::Auto, None, &prov))
             .map_err(|e| image_error(py, &e))?;
     }
@@ -112,7 +117,10 @@ pub fn glare<'py>(py: Python<'py>, scene: &PyScene, a: GlareArgs) -> PyResult<Bo
         let e = PyDict::new(py);
         e.set_item("luminance", s.luminance_cd_m2)?;
         e.set_item("solid_angle", s.solid_angle_sr)?;
-        e.set_item("direction", s.direction.to_array())?;
+        e.set_item(
+            "direction",
+            loaded.frame.direction_to_file(s.direction).to_array(),
+        )?;
         e.set_item("position_index", s.position_index)?;
         sources.append(e)?;
     }

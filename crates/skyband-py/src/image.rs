@@ -188,7 +188,8 @@ pub fn render<'py>(
             let run = || {
                 let radiosity = scene.radiosity();
                 let evaluator = loaded.evaluator(radiosity.as_deref());
-                render::render(&evaluator, &view.camera, &view.settings, &|_, _| {})
+                let camera = loaded.frame.camera(&view.camera);
+                render::render(&evaluator, &camera, &view.settings, &|_, _| {})
             };
             match &pool {
                 Some(pool) => pool.install(run),

@@ -78,10 +78,11 @@ impl PyScene {
         first_index: usize,
     ) -> Result<Vec<Illuminance>, String> {
         let radiosity = self.radiosity();
+        let engine_points = self.loaded.frame.points(points);
         let results = self
             .loaded
             .evaluator(radiosity.as_deref())
-            .illuminance_many(points, &|_| {});
+            .illuminance_many(&engine_points, &|_| {});
         for (k, e) in results.iter().enumerate() {
             if let Some((column, _)) = e.non_finite_column() {
                 return Err(format!(
@@ -331,7 +332,7 @@ impl PyScene {
                     let c = skyband::annual::Coefficients::for_sensors(
                         surfaces,
                         &loaded.scene,
-                        &pairs,
+                        &loaded.frame.points(&pairs),
                         &loaded.settings,
                         &|_, _| {},
                     );
@@ -619,13 +620,19 @@ impl PyScene {
     }
 
     /// The scene's triangles (openings and degenerate ones removed) as a
-    /// float64 array of shape (T, 3, 3): triangle, vertex, x/y/z in metres.
+    /// float64 array of shape (T, 3, 3): triangle, vertex, x/y/z in metres,
+    /// in the file's coordinates.
     #[getter]
     fn triangles<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArrayDyn<f64>>> {
         let t = self.loaded.scene.triangles();
+        let frame = &self.loaded.frame;
         let xyz: Vec<f64> = t
             .iter()
-            .flat_map(|t| t.vertices.iter().flat_map(|v| v.to_array()))
+            .flat_map(|t| {
+                t.vertices
+                    .iter()
+                    .flat_map(|&v| frame.point_to_file(v).to_array())
+            })
             .collect();
         to_array(py, &[t.len(), 3, 3], xyz)
     }

@@ -86,6 +86,7 @@ mod import;
 pub mod limits;
 pub mod local_frame;
 mod locate;
+pub mod model_frame;
 mod perez;
 pub mod points_file;
 mod schema;
@@ -133,11 +134,12 @@ pub struct LoadedScene {
     /// [`load_scene`]), then its OBJ and points files, as resolved paths.
     /// Outputs must not be written over any of them.
     pub inputs: Vec<PathBuf>,
-    /// Where the engine scene's origin lies in the file's coordinates: zero
-    /// unless [`LoadOptions::local_frame`] moved a scene far from the origin
-    /// (see [`local_frame`]). Subtract it from query points and the camera;
-    /// `grids` and `camera` stay in the file's coordinates.
-    pub origin_m: glam::DVec3,
+    /// How the file's coordinates map to the engine scene's: turned by the
+    /// file's `[orientation]` and moved to a local origin when
+    /// [`LoadOptions::local_frame`] asks (see [`model_frame`]). Query points,
+    /// normals, cameras and views go through it; `grids`, `camera` and
+    /// `views` stay in the file's coordinates.
+    pub frame: model_frame::ModelFrame,
     /// The scene file, as given (used in messages).
     pub source: PathBuf,
     /// The folder that relative paths in the file are taken from.
@@ -264,7 +266,7 @@ pub struct LoadOptions {
     /// Sizes refused above these.
     pub limits: Limits,
     /// Build the engine scene about a local origin near its centre
-    /// ([`local_frame`]; [`LoadedScene::origin_m`] says where).
+    /// ([`local_frame`]; [`LoadedScene::frame`] says where).
     pub local_frame: bool,
 }
 

@@ -10,9 +10,9 @@
 //! the interreflected part of a room 10⁶ m out differs by ~1e-6 relative
 //! (`crates/skyband-cli/tests/numerical_robustness.rs`; `docs/reliability.md`).
 //!
-//! Opt-in ([`crate::LoadOptions::local_frame`]): the caller subtracts
-//! [`crate::LoadedScene::origin_m`] from every query point and from the
-//! camera, as `skyband points`, `grid` and `render` do.
+//! Opt-in ([`crate::LoadOptions::local_frame`]): the caller maps every
+//! query point and the camera through [`crate::LoadedScene::frame`]
+//! ([`crate::model_frame`]), as `skyband points`, `grid` and `render` do.
 
 use glam::DVec3;
 
@@ -38,11 +38,6 @@ pub fn local_origin<'a>(triangles: impl Iterator<Item = &'a [DVec3; 3]>) -> DVec
     DVec3::new(origin.x, origin.y, 0.0)
 }
 
-/// `p` in the engine scene's frame.
-pub fn to_local(p: DVec3, origin_m: DVec3) -> DVec3 {
-    p - origin_m
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -57,7 +52,7 @@ mod tests {
         let o = local_origin([t].iter());
         assert_eq!(o, DVec3::new(5e5, 5e6, 0.0));
         for v in t {
-            let local = to_local(v, o);
+            let local = v - o;
             assert_eq!(local + o, v, "the subtraction lost bits");
         }
         let high = [

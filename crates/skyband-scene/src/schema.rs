@@ -35,6 +35,15 @@ pub(crate) struct SceneFile {
     pub annual: Option<Spanned<AnnualTable>>,
     #[serde(default)]
     pub view: Vec<Spanned<ViewTable>>,
+    pub orientation: Option<Spanned<OrientationTable>>,
+}
+
+/// `[orientation]`: the file's up and north (see `model_frame.rs`).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct OrientationTable {
+    pub up: Option<Spanned<Vec3>>,
+    pub north: Option<Spanned<Vec3>>,
 }
 
 /// `[[view]]`: an eye position and line of sight for `skyband glare`.

@@ -16,13 +16,18 @@ const DEFAULT_PERSPECTIVE_FOV_DEG: f64 = 50.0;
 const DEFAULT_FISHEYE_FOV_DEG: f64 = 180.0;
 
 impl Ctx<'_> {
-    pub(super) fn camera(&self, table: &Spanned<CameraTable>) -> Result<CameraSpec> {
+    /// The `[camera]`; its `up` defaults to the file's (`default_up`).
+    pub(super) fn camera(
+        &self,
+        table: &Spanned<CameraTable>,
+        default_up: DVec3,
+    ) -> Result<CameraSpec> {
         let t = table.get_ref();
         let position = self.point(&t.position, "camera.position")?;
         let look_at = self.point(&t.look_at, "camera.look_at")?;
         let up = match &t.up {
             Some(up) => self.point(up, "camera.up")?,
-            None => DVec3::Z,
+            None => default_up,
         };
         let direction = look_at - position;
         if direction.length_squared() == 0.0 {
@@ -37,7 +42,7 @@ impl Ctx<'_> {
         {
             let (span, what) = match &t.up {
                 Some(up) => (up.span(), "up"),
-                None => (table.span(), "the default up [0, 0, 1]"),
+                None => (table.span(), "the default up (the file's up)"),
             };
             return Err(self.invalid(
                 &span,

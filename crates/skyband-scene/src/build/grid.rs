@@ -1,10 +1,11 @@
 //! `[[grid]]`: named sensor grids, a rectangle at a height or a points file.
 
-use glam::DVec3;
+use glam::{DMat3, DVec3};
 use skyband::analysis::{Grid, GridLayout};
 use toml::Spanned;
 
 use super::{Ctx, Result};
+use crate::model_frame::Orientation;
 use crate::schema::GridTable;
 
 /// Default spacing of a rectangle grid, metres.
@@ -14,7 +15,13 @@ const DEFAULT_GRID_SPACING_M: f64 = 0.5;
 const DEFAULT_GRID_MARGIN_M: f64 = 0.5;
 
 impl Ctx<'_> {
-    pub(super) fn grids(&self, tables: &[Spanned<GridTable>]) -> Result<Vec<Grid>> {
+    /// The `[[grid]]` tables; a rectangle lies in the horizontal plane of
+    /// `orientation` (its x east, its y north, its height up).
+    pub(super) fn grids(
+        &self,
+        tables: &[Spanned<GridTable>],
+        orientation: &Orientation,
+    ) -> Result<Vec<Grid>> {
         let mut grids: Vec<Grid> = Vec::new();
         for (i, table) in tables.iter().enumerate() {
             let key = format!("grid[{i}]");
@@ -36,7 +43,7 @@ impl Ctx<'_> {
             }
             let layout = match &t.points {
                 Some(file) => self.points_layout(table, file, &key)?,
-                None => self.rectangle_layout(table, &key)?,
+                None => self.rectangle_layout(table, &key, orientation)?,
             };
             let grid = Grid { name, layout };
             self.check_grid_size(table, &key, &grid)?;
@@ -84,7 +91,12 @@ impl Ctx<'_> {
     }
 
     /// `origin`, `size`, `height`, `spacing`, `margin`.
-    fn rectangle_layout(&self, table: &Spanned<GridTable>, key: &str) -> Result<GridLayout> {
+    fn rectangle_layout(
+        &self,
+        table: &Spanned<GridTable>,
+        key: &str,
+        orientation: &Orientation,
+    ) -> Result<GridLayout> {
         let t = table.get_ref();
         let need = |v: &Option<Spanned<[f64; 2]>>, k: &str| {
             v.as_ref().map(|x| (*x.get_ref(), x.span())).ok_or_else(|| {
@@ -141,6 +153,7 @@ impl Ctx<'_> {
             height_m: height,
             spacing_m: spacing,
             margin_m: margin,
+            axes: DMat3::from_cols(orientation.east, orientation.north, orientation.up),
         })
     }
 

@@ -14,6 +14,7 @@ mod grid;
 mod ground;
 mod materials;
 mod mesh;
+mod orientation;
 mod polygon;
 mod render;
 mod scene;

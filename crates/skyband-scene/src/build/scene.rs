@@ -15,6 +15,7 @@ use super::mesh::MeshFile;
 use super::{Ctx, Result};
 use crate::error::SceneFileError;
 use crate::locate::key_segment;
+use crate::model_frame::ModelFrame;
 use crate::perez::{day_of_year, scene_sky_and_sun, At, PEREZ};
 use crate::schema::SceneFile;
 use crate::LoadedScene;
@@ -113,16 +114,21 @@ impl Ctx<'_> {
             None => Settings::default(),
         };
         settings.ground = self.ground_model(f.ground.as_ref())?;
-        let camera = f.camera.as_ref().map(|c| self.camera(c)).transpose()?;
+        let orientation = self.orientation(f.orientation.as_ref())?;
+        let camera = f
+            .camera
+            .as_ref()
+            .map(|c| self.camera(c, orientation.up))
+            .transpose()?;
         let render = f
             .render
             .as_ref()
             .map(|r| self.render_table(r))
             .transpose()?
             .unwrap_or_default();
-        let mut grids = self.grids(&f.grid)?;
+        let mut grids = self.grids(&f.grid, &orientation)?;
         let annual = self.annual_table(f.annual.as_ref())?;
-        let views = self.views(&f.view)?;
+        let views = self.views(&f.view, orientation.up)?;
 
         let daylight = Daylight::new(sky, sun.and_then(|(_, sun)| sun));
         let mut builder = Scene::builder();
@@ -130,12 +136,22 @@ impl Ctx<'_> {
         self.check_primitive_sizes(f)?;
         let (geometry, file_grids) = self.geometry(f, &mut builder, settings.patch_size_m)?;
         self.check_patches(geometry.patch_cells, f)?;
+        // Turned into the sky's frame first, so that the local origin moves
+        // the engine's x and y only (heights stay: the ground is z = 0).
+        let turn = ModelFrame::new(orientation, DVec3::ZERO);
+        let mut turned = geometry.pending;
+        if !orientation.is_default() {
+            for (t, _) in &mut turned {
+                *t = t.map(|v| turn.point(v));
+            }
+        }
         let origin_m = if self.options.local_frame {
-            crate::local_frame::local_origin(geometry.pending.iter().map(|(t, _)| t))
+            crate::local_frame::local_origin(turned.iter().map(|(t, _)| t))
         } else {
             DVec3::ZERO
         };
-        for (t, m) in geometry.pending {
+        let frame = ModelFrame::new(orientation, origin_m);
+        for (t, m) in turned {
             builder.triangle(t.map(|v| v - origin_m), m);
         }
         let origins = geometry.origins;
@@ -168,7 +184,7 @@ impl Ctx<'_> {
             views,
             warnings: std::mem::take(&mut self.warnings),
             inputs: self.guard.take_inputs(),
-            origin_m,
+            frame,
             source: self.file.to_path_buf(),
             base_dir: self.base_dir.to_path_buf(),
             sky_description,

@@ -5,7 +5,7 @@
 //! name = "desk"
 //! position = [2.0, 1.5, 1.2]     # the eye, metres
 //! direction = [0.0, -1.0, 0.0]   # the line of sight
-//! up = [0.0, 0.0, 1.0]           # optional (default +Z)
+//! up = [0.0, 0.0, 1.0]           # optional (default: the file's up, +Z)
 //! ```
 
 use glam::DVec3;
@@ -17,7 +17,12 @@ use crate::ViewSpec;
 use skyband::analysis::glare::{GlareView, GlareViewError};
 
 impl Ctx<'_> {
-    pub(super) fn views(&self, tables: &[Spanned<ViewTable>]) -> Result<Vec<ViewSpec>> {
+    /// The `[[view]]` tables; `up` defaults to the file's (`default_up`).
+    pub(super) fn views(
+        &self,
+        tables: &[Spanned<ViewTable>],
+        default_up: DVec3,
+    ) -> Result<Vec<ViewSpec>> {
         let mut out: Vec<ViewSpec> = Vec::with_capacity(tables.len());
         for (i, table) in tables.iter().enumerate() {
             let t = table.get_ref();
@@ -34,7 +39,7 @@ impl Ctx<'_> {
             let direction = self.point(&t.direction, &key("direction"))?;
             let up = match &t.up {
                 Some(u) => self.point(u, &key("up"))?,
-                None => DVec3::Z,
+                None => default_up,
             };
             let view = GlareView::new(position, direction, up).map_err(|e| {
                 let (span, k) = match e {

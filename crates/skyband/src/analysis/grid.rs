@@ -1,6 +1,6 @@
 //! Sensor grids: a rectangle of points at a height, or explicit points.
 
-use glam::DVec3;
+use glam::{DMat3, DVec3};
 
 /// Where a grid's points are.
 #[derive(Clone, Debug, PartialEq)]
@@ -15,6 +15,11 @@ pub enum GridLayout {
         spacing_m: f64,
         /// Points keep at least this distance from the rectangle's edges.
         margin_m: f64,
+        /// The directions of the rectangle's x, y and height in the points'
+        /// frame, as columns: the identity when the rectangle's frame is the
+        /// points' (east, north, up), another rotation when the points are
+        /// in a model's own frame.
+        axes: DMat3,
     },
     /// Explicit points with normals.
     Points(Vec<(DVec3, DVec3)>),
@@ -38,13 +43,22 @@ impl Grid {
                 height_m,
                 spacing_m,
                 margin_m,
+                axes,
             } => {
                 let xs = cells(origin[0], size[0], *spacing_m, *margin_m);
                 let ys = cells(origin[1], size[1], *spacing_m, *margin_m);
+                // The identity is skipped so that its points are the exact numbers.
+                let turn = |v: DVec3| {
+                    if *axes == DMat3::IDENTITY {
+                        v
+                    } else {
+                        *axes * v
+                    }
+                };
                 let mut out = Vec::with_capacity(xs.len() * ys.len());
                 for &y in &ys {
                     for &x in &xs {
-                        out.push((DVec3::new(x, y, *height_m), DVec3::Z));
+                        out.push((turn(DVec3::new(x, y, *height_m)), turn(DVec3::Z)));
                     }
                 }
                 out
@@ -100,6 +114,7 @@ mod tests {
                 height_m: 0.85,
                 spacing_m: 0.5,
                 margin_m: 0.5,
+                axes: DMat3::IDENTITY,
             },
         };
         let pts = g.points();
@@ -116,6 +131,7 @@ mod tests {
                 height_m: 0.0,
                 spacing_m: 0.5,
                 margin_m: 0.5,
+                axes: DMat3::IDENTITY,
             },
         };
         assert!(tiny.points().is_empty());
