@@ -9,7 +9,12 @@
 //! * the surface points an image of the `examples/fig8` exterior (1,008
 //!   triangles) evaluates, at the default and the image band tolerance.
 //!
-//! All runs use the rayon pool (all cores), as `skyband points` does.
+//! * shadow rays (`Scene::transmittance_to_infinity`) from the city's
+//!   points towards suns all over the sky: the ray–triangle test and the
+//!   BVH walk that the direct sun, the sun patches and the annual hours use.
+//!
+//! All runs but the rays' use the rayon pool (all cores), as `skyband
+//! points` does; the rays run on one thread.
 
 #[path = "../tests/common/mod.rs"]
 mod common;
@@ -186,11 +191,46 @@ fn bench_exterior(c: &mut Criterion) {
     g.finish();
 }
 
+/// Shadow rays in the block city of 10,092 triangles: from each city
+/// point, towards 256 suns spread over the upper hemisphere (a golden-angle
+/// spiral), one thread.
+fn bench_rays(c: &mut Criterion) {
+    let mut g = c.benchmark_group("shadow_rays");
+    g.measurement_time(Duration::from_secs(5));
+    let mut b = common::lit(overcast());
+    common::block_city(&mut b, 29);
+    let scene = b.build().unwrap();
+    const SUNS: usize = 256;
+    let golden = std::f64::consts::PI * (3.0 - 5f64.sqrt());
+    let suns: Vec<DVec3> = (0..SUNS)
+        .map(|k| {
+            let z = (k as f64 + 0.5) / SUNS as f64;
+            let r = (1.0 - z * z).sqrt();
+            let phi = golden * k as f64;
+            DVec3::new(r * phi.cos(), r * phi.sin(), z)
+        })
+        .collect();
+    let rays: Vec<(DVec3, DVec3)> = city_points()
+        .iter()
+        .flat_map(|&(p, n)| suns.iter().map(move |&d| (p + n * 1e-6, d)))
+        .collect();
+    g.throughput(Throughput::Elements(rays.len() as u64));
+    g.bench_function("block_city_10092_triangles", |bench| {
+        bench.iter(|| {
+            rays.iter()
+                .map(|&(o, d)| scene.scene.transmittance_to_infinity(o, d))
+                .sum::<f64>()
+        })
+    });
+    g.finish();
+}
+
 criterion_group!(
     benches,
     bench_room,
     bench_city,
     bench_interior,
-    bench_exterior
+    bench_exterior,
+    bench_rays
 );
 criterion_main!(benches);

@@ -153,34 +153,49 @@ pub struct RayHit {
     pub v: f64,
 }
 
-/// A ray whose determinant with a triangle is below this is parallel to it
-/// (Möller & Trumbore 1997: no hit).
-const PARALLEL_DET: f64 = 1e-300;
-
-/// Möller–Trumbore ray–triangle intersection; returns (t, u, v).
+/// The ray–triangle intersection of Woop, Benthin and Wald, "Watertight
+/// ray/triangle intersection", JCGT 2(1), 2013 (as pbrt-v4 uses it):
+/// returns (t, u, v), the distance along `dir` and the barycentric weights
+/// of vertices 1 and 2.
+///
+/// The ray is made the +z axis of a sheared frame, and the three edge
+/// functions are 2-D cross products of the vertices there. An edge shared
+/// by two triangles gives the same products in both, so a ray through it
+/// meets at least one of them: a shadow ray cannot leak between the two
+/// triangles of a wall, as it could with Möller–Trumbore's independent
+/// tests. A point exactly on an edge is on the triangle.
 #[inline]
 pub fn intersect_triangle(t: &Triangle, origin: DVec3, dir: DVec3) -> Option<(f64, f64, f64)> {
-    let [a, b, c] = t.vertices;
-    let e1 = b - a;
-    let e2 = c - a;
-    let p = dir.cross(e2);
-    let det = e1.dot(p);
-    if det.abs() < PARALLEL_DET {
+    let abs = dir.abs();
+    let kz = if abs.x >= abs.y && abs.x >= abs.z {
+        0
+    } else if abs.y >= abs.z {
+        1
+    } else {
+        2
+    };
+    let (mut kx, mut ky) = ((kz + 1) % 3, (kz + 2) % 3);
+    if dir[kz] < 0.0 {
+        std::mem::swap(&mut kx, &mut ky);
+    }
+    let sz = 1.0 / dir[kz];
+    let (sx, sy) = (dir[kx] * sz, dir[ky] * sz);
+    let [a, b, c] = t.vertices.map(|v| v - origin);
+    let shear = |p: DVec3| (p[kx] - sx * p[kz], p[ky] - sy * p[kz]);
+    let ((ax, ay), (bx, by), (cx, cy)) = (shear(a), shear(b), shear(c));
+    let u = cx * by - cy * bx;
+    let v = ax * cy - ay * cx;
+    let w = bx * ay - by * ax;
+    if (u < 0.0 || v < 0.0 || w < 0.0) && (u > 0.0 || v > 0.0 || w > 0.0) {
         return None;
     }
-    let inv = 1.0 / det;
-    let s = origin - a;
-    let u = s.dot(p) * inv;
-    if !(0.0..=1.0).contains(&u) {
-        return None;
+    let det = u + v + w;
+    if det == 0.0 || !det.is_finite() {
+        return None; // the ray lies in the triangle's plane
     }
-    let q = s.cross(e1);
-    let v = dir.dot(q) * inv;
-    if v < 0.0 || u + v > 1.0 {
-        return None;
-    }
-    let dist = e2.dot(q) * inv;
-    (dist > 0.0).then_some((dist, u, v))
+    let dist = (u * a[kz] + v * b[kz] + w * c[kz]) * sz;
+    let t_scaled = dist / det;
+    (t_scaled > 0.0).then_some((t_scaled, v / det, w / det))
 }
 
 struct BuildItem {
@@ -530,6 +545,40 @@ pub trait FrontToBack {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Rays aimed at points of the diagonal two triangles share, from many
+    /// origins: each meets at least one of them (Möller–Trumbore let about
+    /// one in ten of these through).
+    #[test]
+    fn no_ray_slips_between_two_triangles_through_their_shared_edge() {
+        let (a, b, c, d) = (
+            DVec3::new(0.0, 0.0, 0.3),
+            DVec3::new(7.3, 0.0, 0.3),
+            DVec3::new(7.3, 0.0, 3.1),
+            DVec3::new(0.0, 0.0, 3.1),
+        );
+        let pair = [Triangle::new(a, b, c, 0), Triangle::new(a, c, d, 0)];
+        let mut seed = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..20_000 {
+            let on_edge = a + (c - a) * next();
+            let origin = DVec3::new(
+                next() * 20.0 - 10.0,
+                -0.5 - next() * 10.0,
+                next() * 8.0 - 4.0,
+            );
+            let dir = on_edge - origin;
+            let hit = pair
+                .iter()
+                .any(|t| intersect_triangle(t, origin, dir).is_some());
+            assert!(hit, "a ray from {origin} through {on_edge} slipped through");
+        }
+    }
 
     #[test]
     fn box_faces_point_outwards() {
