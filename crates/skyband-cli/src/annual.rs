@@ -220,12 +220,12 @@ pub fn run(args: &AnnualArgs, limits: &Limits, quiet: bool) -> Result<()> {
             .map(|m| m[column])
             .collect();
         let palette = Palette::new(kind.bands.to_vec()).map_err(|e| anyhow!("{e}"))?;
-        let img = grid_map(
-            &sensors.points[range.clone()],
-            &values,
-            &palette,
-            kind.title,
-        );
+        // Drawn in plan (east, north), whatever the file's frame.
+        let plan: Vec<_> = sensors.points[range.clone()]
+            .iter()
+            .map(|&(p, n)| (loaded.frame.turned(p), loaded.frame.direction(n)))
+            .collect();
+        let img = grid_map(&plan, &values, &palette, kind.title);
         write_png_rgb8(path, img.width, img.height, &img.pixels)?;
     }
     if !quiet {

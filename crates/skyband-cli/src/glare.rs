@@ -94,7 +94,8 @@ fn views(a: &GlareArgs, loaded: &skyband_scene::LoadedScene) -> Result<Vec<(Stri
             if !a.views.is_empty() {
                 bail!("--view and --position are alternatives: give one");
             }
-            let up = a.up.as_ref().map_or(DVec3::Z, v3);
+            // The file's up by default (+Z unless `[orientation]` says otherwise).
+            let up = a.up.as_ref().map_or(loaded.frame.orientation().up, v3);
             let view = GlareView::new(v3(p), v3(d), up).map_err(|e| {
                 let option = match e {
                     GlareViewError::Position => "--position",

@@ -118,7 +118,12 @@ pub fn run(a: GridArgs) -> Result<()> {
             },
         }));
         if let Some(path) = files.maps.get(maps.len()) {
-            maps.push((path.clone(), grid_map(&points, &df, &palette, DF_TITLE)));
+            // Drawn in plan (east, north), whatever the file's frame.
+            let plan: Vec<_> = points
+                .iter()
+                .map(|&(p, n)| (loaded.frame.turned(p), loaded.frame.direction(n)))
+                .collect();
+            maps.push((path.clone(), grid_map(&plan, &df, &palette, DF_TITLE)));
         }
     }
     bar.finish_and_clear();

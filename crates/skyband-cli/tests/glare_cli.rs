@@ -185,3 +185,44 @@ fn bad_glare_requests_are_refused_and_write_nothing() {
         "{err}"
     );
 }
+
+/// A view given on the command line in a Y-up file (north along −Z) takes
+/// the file's up as its default `--up`, and sees what the same view sees in
+/// the upright file.
+#[test]
+fn a_command_line_view_in_a_y_up_file_takes_the_files_up() {
+    let dir = tempfile::tempdir().unwrap();
+    let sky = "[sky]\nmodel = \"cie-clear\"\n[sun]\naltitude = 30.0\nazimuth = 200.0\n\
+               direct_normal_illuminance = 70000.0\n";
+    let run = |name: &str, extra: &str, position: &str, direction: &str| {
+        let p = dir.path().join(name);
+        fs::write(&p, format!("{sky}{extra}")).unwrap();
+        let out = dir.path().join(format!("{name}.csv"));
+        let mut args = vec!["--quiet", "glare", p.to_str().unwrap(), "--size", "64"];
+        args.extend(["--position", position, "--direction", direction]);
+        args.extend(["-o", out.to_str().unwrap()]);
+        let o = skyband(&args);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let csv = fs::read_to_string(&out).unwrap();
+        let row: Vec<String> = csv
+            .lines()
+            .nth(1)
+            .unwrap()
+            .split(',')
+            .map(String::from)
+            .collect();
+        (
+            row[7].parse::<f64>().unwrap(),
+            row[9].parse::<f64>().unwrap(),
+        )
+    };
+    let upright = run("upright.toml", "", "0,0,1.2", "0,1,0");
+    let y_up = run(
+        "y_up.toml",
+        "[orientation]\nup = [0, 1, 0]\nnorth = [0, 0, -1]\n",
+        "0,1.2,0",
+        "0,0,-1",
+    );
+    assert!(upright.1 > 0.0);
+    assert_eq!(upright, y_up, "(dgp, ev_lux) upright and Y up");
+}

@@ -123,3 +123,43 @@ fn grid_errors_name_file_line_and_key() {
     ]);
     assert!(!o.status.success() && String::from_utf8_lossy(&o.stderr).contains("yard"));
 }
+
+/// The same yard written Y up (north along −Z): the same daylight factors,
+/// and the same map, drawn in plan.
+#[test]
+fn a_y_up_file_gives_the_same_grid_and_map() {
+    let dir = tempfile::tempdir().unwrap();
+    let y_up = SCENE
+        .replace(
+            "vertices = [[-5, 3, 0], [5, 3, 0], [5, 3, 4], [-5, 3, 4]]",
+            "vertices = [[-5, 0, -3], [5, 0, -3], [5, 4, -3], [-5, 4, -3]]",
+        )
+        .replace(
+            "[materials.wall]",
+            "[orientation]\nup = [0, 1, 0]\nnorth = [0, 0, -1]\n\n[materials.wall]",
+        );
+    let mut results = Vec::new();
+    for (name, text) in [("upright", SCENE.to_string()), ("y_up", y_up)] {
+        let scene = dir.path().join(format!("{name}.toml"));
+        fs::write(&scene, text).unwrap();
+        let out = dir.path().join(format!("{name}.csv"));
+        let o = skyband(&["grid", scene.to_str().unwrap(), "-o", out.to_str().unwrap()]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let csv = fs::read_to_string(&out).unwrap();
+        let df_col = csv
+            .lines()
+            .next()
+            .unwrap()
+            .split(',')
+            .position(|h| h == "daylight_factor");
+        let dfs: Vec<f64> = csv
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').nth(df_col.unwrap()).unwrap().parse().unwrap())
+            .collect();
+        let map = image::open(dir.path().join(format!("{name}.yard.png"))).unwrap();
+        results.push((dfs, map.to_rgb8().into_raw()));
+    }
+    assert_eq!(results[0].0, results[1].0, "daylight factors");
+    assert!(results[0].1 == results[1].1, "the maps differ");
+}

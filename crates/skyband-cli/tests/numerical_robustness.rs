@@ -372,7 +372,7 @@ fn overflowing_inputs_are_errors_and_huge_normals_are_directions() {
     assert!(rows[0][6].parse::<f64>().unwrap().is_finite());
 }
 
-/// glTF's frame, Y up and north along −Z: (x, y, z) → (x, z, −y) of
+/// A Y-up frame (Blender's OBJ export) with north along −Z: (x, y, z) → (x, z, −y) of
 /// skyband's, which turns no coordinate's bits.
 fn y_up(p: [f64; 3]) -> [f64; 3] {
     [p[0], p[2], -p[1]]

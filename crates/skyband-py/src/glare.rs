@@ -54,7 +54,7 @@ fn view_of(py: Python<'_>, scene: &PyScene, a: &GlareArgs) -> PyResult<GlareView
         (None, Some(p), Some(d)) => GlareView::new(
             DVec3::from_array(p),
             DVec3::from_array(d),
-            DVec3::from_array(a.up.unwrap_or([0.0, 0.0, 1.0])),
+            a.up.map_or(scene.loaded().frame.orientation().up, DVec3::from_array),
         )
         .map_err(|e| input_error(py, e.to_string())),
         _ => Err(input_error(

@@ -2,8 +2,8 @@
 //!
 //! The engine works in the sky's frame: X east, Y north, Z up, the ground
 //! the plane z = 0 (docs/conventions.md). A file may state its own
-//! orientation (`[orientation] up` and `north`: a Y-up model from a game
-//! engine or glTF tool, a plan drawn with north at an angle); its geometry
+//! orientation (`[orientation] up` and `north`: a Y-up OBJ from Blender or
+//! Maya, a plan drawn with north at an angle); its geometry
 //! is then turned into the sky's frame once, on load, and every query point,
 //! normal, camera and view is turned the same way when it is asked. The
 //! sky, the sun and the ground turn with the model: the scene the engine
@@ -12,9 +12,9 @@
 //! Far from the origin (opt-in, [`crate::LoadOptions::local_frame`]) the
 //! engine scene is also moved to a local origin ([`crate::local_frame`]).
 //!
-//! A file coordinate p is the engine's R·p − o, with R the rotation whose
-//! rows are east, north and up written in the file's coordinates, and o the
-//! local origin (engine frame). Without `[orientation]` R is the identity
+//! The engine's coordinates of a file point p are R·p − o, with R the
+//! rotation whose rows are east, north and up written in the file's
+//! coordinates, and o the local origin (engine frame). Without `[orientation]` R is the identity
 //! and is skipped, so the engine sees the file's numbers bit for bit.
 
 use glam::{DMat3, DVec3};
@@ -132,6 +132,12 @@ impl ModelFrame {
         }
     }
 
+    /// A point of the file in the sky's axes (east, north, up) but not
+    /// moved to the local origin: where a plan of the file is drawn.
+    pub fn turned(&self, file: DVec3) -> DVec3 {
+        self.direction(file)
+    }
+
     /// A point of the file in the engine's frame.
     pub fn point(&self, file: DVec3) -> DVec3 {
         self.direction(file) - self.origin_m
@@ -190,7 +196,7 @@ mod tests {
 
     #[test]
     fn a_y_up_frame_turns_its_up_and_north_onto_z_and_y() {
-        // glTF's frame: Y up, and (say) north along −Z.
+        // A Y-up frame (Blender's, glTF's) with north along −Z.
         let o = Orientation::new(DVec3::Y, -DVec3::Z).unwrap();
         assert_eq!(o.east, DVec3::X, "east = north × up");
         let f = ModelFrame::new(o, DVec3::new(1000.0, 0.0, 0.0));

@@ -226,7 +226,8 @@ fn the_same_holds_with_the_interreflection_and_the_lit_ground() {
     println!("with interreflection: worst difference {worst:.3} of the allowance");
 }
 
-/// glTF's frame: Y up; north along −Z, so east is +X.
+/// A Y-up frame (Blender's OBJ export, glTF's) with north along −Z, so
+/// east is +X.
 const Y_UP: &str = "[orientation]\nup = [0, 1, 0]\nnorth = [0, 0, -1]\n";
 
 #[test]

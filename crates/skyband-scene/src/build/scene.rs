@@ -162,10 +162,18 @@ impl Ctx<'_> {
         self.warn_degenerate(&scene, &origins);
         if settings.interreflection && settings.ground == skyband::GroundModel::Lit {
             if let Some(z) = skyband::radiosity::ground::reaches_below_ground(&scene) {
+                let (plane, depth) = if orientation.is_default() {
+                    ("the ground plane z = 0", format!("to z = {z} m"))
+                } else {
+                    (
+                        "the ground plane (height 0 along [orientation] up)",
+                        format!("to a height of {z} m"),
+                    )
+                };
                 self.warnings.push(format!(
-                    "{}: the scene reaches below the ground plane z = 0 (to z = {z} m), \
+                    "{}: the scene reaches below {plane} ({depth}), \
                      so its ground is the uniform plane, not lit as it is; \
-                     model the ground at z = 0 (docs/conventions.md)",
+                     model the ground at height 0 (docs/conventions.md)",
                     self.file.display()
                 ));
             }

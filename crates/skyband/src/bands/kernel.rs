@@ -395,17 +395,25 @@ impl<'a> Kernel<'a> {
         // where the two edges cross as seen from the point, which need not
         // be any vertex's tilt (a gap opening between a window's jamb and an
         // overhang's edge).
+        let is_changed = |e: u64| {
+            ka.binary_search(&e).is_err()
+                || km.binary_search(&e).is_err()
+                || kb.binary_search(&e).is_err()
+        };
         for sig in [sa, sm, sb] {
-            for pair in sig.windows(2) {
-                let changed = |e: u64| {
-                    ka.binary_search(&e).is_err()
-                        || km.binary_search(&e).is_err()
-                        || kb.binary_search(&e).is_err()
-                };
-                if !(changed(pair[0]) || changed(pair[1])) {
+            // Neighbours among the boundaries (a glass entry between two of
+            // them does not part them).
+            let mut boundaries = sig.iter().filter(|&&e| signature_triangle(e).is_some());
+            let Some(mut prev) = boundaries.next().copied() else {
+                continue;
+            };
+            for &entry in boundaries {
+                let pair = (prev, entry);
+                prev = entry;
+                if !(is_changed(pair.0) || is_changed(pair.1)) {
                     continue;
                 }
-                let (Some(e0), Some(e1)) = (self.entry_edge(pair[0]), self.entry_edge(pair[1]))
+                let (Some(e0), Some(e1)) = (self.entry_edge(pair.0), self.entry_edge(pair.1))
                 else {
                     continue;
                 };

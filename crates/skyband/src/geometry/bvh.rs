@@ -115,7 +115,10 @@ impl Aabb {
             let t0 = (self.min[k] - o) * inv;
             let t1 = (self.max[k] - o) * inv;
             enter = enter.max(t0.min(t1));
-            exit = exit.min(t0.max(t1));
+            // Widened by the rounding bound of its computation, so that a
+            // ray through the edge two flat boxes share (a floor's leaves)
+            // enters at least one of them (pbrt-v4, "Bounds3::IntersectP").
+            exit = exit.min(t0.max(t1) * (1.0 + 2.0 * GAMMA_3));
         }
         (enter <= exit).then_some(enter)
     }
@@ -152,6 +155,24 @@ pub struct RayHit {
     pub u: f64,
     pub v: f64,
 }
+
+/// Two glass hits this close along the ray (relative) on triangles of one
+/// plane and material are one pane crossed at a shared edge or vertex.
+const PANE_TIE_RELATIVE: f64 = 1e-9;
+/// Triangles whose unit normals agree to this in 1 − |cos| lie in one plane.
+const PANE_COPLANAR_COS: f64 = 1e-9;
+
+/// Whether the glass hits (`a` at distance `ta`, `b` at `tb`) are one pane
+/// crossed where its triangles meet.
+fn same_pane(a: &Triangle, ta: f64, b: &Triangle, tb: f64) -> bool {
+    a.material == b.material
+        && (tb - ta).abs() <= PANE_TIE_RELATIVE * ta.abs().max(tb.abs())
+        && a.normal().dot(b.normal()).abs() >= 1.0 - PANE_COPLANAR_COS
+}
+
+/// Higham's bound γ(3) = 3u / (1 − 3u) on the relative rounding error of
+/// three floating-point operations (u the unit roundoff).
+const GAMMA_3: f64 = 3.0 * (f64::EPSILON / 2.0) / (1.0 - 3.0 * (f64::EPSILON / 2.0));
 
 /// The ray–triangle intersection of Woop, Benthin and Wald, "Watertight
 /// ray/triangle intersection", JCGT 2(1), 2013 (as pbrt-v4 uses it):
@@ -454,7 +475,9 @@ impl Bvh {
         t_max: f64,
     ) -> f64 {
         let mut limit = t_max;
-        let mut tau = 1.0;
+        let mut blocked = false;
+        // Glass met: (distance, triangle).
+        let mut panes: Vec<(f64, u32)> = Vec::new();
         self.walk_ray(origin, dir, &mut limit, |i, limit| {
             let tri = &triangles[i as usize];
             let kind = materials[tri.material as usize].kind;
@@ -463,23 +486,44 @@ impl Bvh {
             }
             match intersect_triangle(tri, origin, dir) {
                 Some((t, _, _)) if t < *limit => match kind {
-                    MaterialKind::Glass {
-                        normal_transmittance,
-                    } => {
-                        let g = super::glazing::Glazing::with_normal_transmittance(
-                            normal_transmittance,
-                        );
-                        tau *= g.transmittance(dir.dot(tri.normal()));
+                    MaterialKind::Glass { .. } => {
+                        panes.push((t, i));
                         false
                     }
                     _ => {
-                        tau = 0.0;
+                        blocked = true;
                         true
                     }
                 },
                 _ => false,
             }
         });
+        if blocked {
+            return 0.0;
+        }
+        // In order along the ray (the same product whatever the traversal
+        // order); a ray through an edge or a vertex that triangles of one
+        // pane share meets each of them (the test is watertight) and counts
+        // the pane once.
+        panes.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        let mut tau = 1.0;
+        let mut counted: Option<(f64, u32)> = None;
+        for &(t, i) in &panes {
+            let tri = &triangles[i as usize];
+            if let Some((t0, j)) = counted {
+                if same_pane(&triangles[j as usize], t0, tri, t) {
+                    continue;
+                }
+            }
+            if let MaterialKind::Glass {
+                normal_transmittance,
+            } = materials[tri.material as usize].kind
+            {
+                let g = super::glazing::Glazing::with_normal_transmittance(normal_transmittance);
+                tau *= g.transmittance(dir.dot(tri.normal()));
+            }
+            counted = Some((t, i));
+        }
         tau
     }
 
@@ -545,6 +589,80 @@ pub trait FrontToBack {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Rays aimed at the edges and corners a 40 × 40 floor of quads shares
+    /// (its leaves' flat boxes meet there) all hit it through the BVH, and a
+    /// glass pane crossed at its diagonal or a corner counts once.
+    #[test]
+    fn rays_at_shared_edges_hit_through_the_bvh_and_cross_a_pane_once() {
+        let n = 40;
+        let mut tris = Vec::new();
+        for i in 0..n {
+            for j in 0..n {
+                // Corners computed alike from both sides: the quads share them.
+                let (x0, y0) = (i as f64 * 0.37, j as f64 * 0.29);
+                let (x1, y1) = ((i + 1) as f64 * 0.37, (j + 1) as f64 * 0.29);
+                let c = [
+                    DVec3::new(x0, y0, 0.3),
+                    DVec3::new(x1, y0, 0.3),
+                    DVec3::new(x1, y1, 0.3),
+                    DVec3::new(x0, y1, 0.3),
+                ];
+                tris.push(Triangle::new(c[0], c[1], c[2], 0));
+                tris.push(Triangle::new(c[0], c[2], c[3], 0));
+            }
+        }
+        let bvh = Bvh::build(&tris);
+        let opaque = [Material::opaque("floor", 0.5)];
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for k in 0..20_000 {
+            let (i, j) = (1 + (next() * 38.0) as usize, 1 + (next() * 38.0) as usize);
+            let (x, y) = (i as f64 * 0.37, j as f64 * 0.29);
+            let (x1, y1) = ((i + 1) as f64 * 0.37, (j + 1) as f64 * 0.29);
+            let target = match k % 3 {
+                0 => DVec3::new(x, y + next() * (y1 - y), 0.3),
+                1 => DVec3::new(x + next() * (x1 - x), y, 0.3),
+                _ => DVec3::new(x, y, 0.3),
+            };
+            let origin = DVec3::new(next() * 20.0 - 3.0, next() * 16.0 - 2.0, 1.0 + next() * 9.0);
+            let dir = target - origin;
+            assert!(
+                bvh.closest_hit(&tris, origin, dir, f64::INFINITY).is_some(),
+                "a ray from {origin} to {target} missed the floor"
+            );
+            let tau = bvh.transmittance(&tris, &opaque, origin, dir, f64::INFINITY);
+            assert_eq!(tau, 0.0, "a ray from {origin} to {target} passed the floor");
+        }
+        let glass = [Material::glass("pane", 0.8)];
+        let pane = [
+            Triangle::new(DVec3::ZERO, DVec3::X, DVec3::new(1.0, 1.0, 0.0), 0),
+            Triangle::new(DVec3::ZERO, DVec3::new(1.0, 1.0, 0.0), DVec3::Y, 0),
+        ];
+        let bvh = Bvh::build(&pane);
+        let through = |target: DVec3| {
+            let origin = target + DVec3::new(0.1, -0.2, 1.0);
+            bvh.transmittance(&pane, &glass, origin, target - origin, f64::INFINITY)
+        };
+        let inside = through(DVec3::new(0.7, 0.2, 0.0));
+        assert!(inside > 0.7 && inside < 0.81, "{inside}");
+        for target in [
+            DVec3::new(0.5, 0.5, 0.0),
+            DVec3::ZERO,
+            DVec3::new(1.0, 1.0, 0.0),
+        ] {
+            assert!(
+                (through(target) - inside).abs() < 1e-12,
+                "through {target}: {} against {inside} inside the pane",
+                through(target)
+            );
+        }
+    }
 
     /// Rays aimed at points of the diagonal two triangles share, from many
     /// origins: each meets at least one of them (Möller–Trumbore let about
