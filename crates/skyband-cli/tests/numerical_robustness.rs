@@ -64,12 +64,26 @@ fn room_at_origin(dir: &Path) -> Vec<Vec<f64>> {
 
 /// Runs `skyband points` on `scene` at the points mapped by `place`.
 fn run(dir: &Path, scene: &str, tag: &str, place: impl Fn([f64; 3]) -> [f64; 3]) -> Vec<Vec<f64>> {
+    run_rows(dir, scene, tag, |p, n| (place(p), n))
+        .into_iter()
+        .map(|r| r[6..].to_vec())
+        .collect()
+}
+
+/// Runs `skyband points` on `scene` at the points and normals mapped by
+/// `place`; the output rows whole (the points as given, then the results).
+fn run_rows(
+    dir: &Path,
+    scene: &str,
+    tag: &str,
+    place: impl Fn([f64; 3], [f64; 3]) -> ([f64; 3], [f64; 3]),
+) -> Vec<Vec<f64>> {
     let mut csv = String::from("x,y,z,nx,ny,nz\n");
     for (p, n) in POINTS {
-        let q = place(p);
+        let (q, m) = place(p, n);
         csv.push_str(&format!(
             "{},{},{},{},{},{}\n",
-            q[0], q[1], q[2], n[0], n[1], n[2]
+            q[0], q[1], q[2], m[0], m[1], m[2]
         ));
     }
     let pts = dir.join(format!("{tag}.csv"));
@@ -91,7 +105,7 @@ fn run(dir: &Path, scene: &str, tag: &str, place: impl Fn([f64; 3]) -> [f64; 3])
         .unwrap()
         .lines()
         .skip(1)
-        .map(|l| l.split(',').skip(6).map(|v| v.parse().unwrap()).collect())
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
         .collect()
 }
 
@@ -414,39 +428,10 @@ fn a_y_up_copy_of_the_room_far_out_gives_the_same_results() {
     let scene = dir.path().join("y_up.toml");
     fs::write(&scene, text).unwrap();
     // The points file's normals are turned as well as its points.
-    let mut csv = String::from("x,y,z,nx,ny,nz\n");
-    for (p, n) in POINTS {
-        let (q, m) = (y_up(p), y_up(n));
-        csv.push_str(&format!(
-            "{},{},{},{},{},{}\n",
-            q[0] + shift[0],
-            q[1] + shift[1],
-            q[2] + shift[2],
-            m[0],
-            m[1],
-            m[2]
-        ));
-    }
-    let pts = dir.path().join("y_up.csv");
-    fs::write(&pts, csv).unwrap();
-    let out = dir.path().join("y_up-out.csv");
-    let o = Command::new(env!("CARGO_BIN_EXE_skyband"))
-        .args([
-            "points",
-            scene.to_str().unwrap(),
-            "--points",
-            pts.to_str().unwrap(),
-        ])
-        .args(["-o", out.to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let rows: Vec<Vec<f64>> = fs::read_to_string(&out)
-        .unwrap()
-        .lines()
-        .skip(1)
-        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
-        .collect();
+    let rows = run_rows(dir.path(), scene.to_str().unwrap(), "y_up", |p, n| {
+        let q = y_up(p);
+        ([q[0] + shift[0], q[1] + shift[1], q[2] + shift[2]], y_up(n))
+    });
     // The points are written back as given, in the file's frame.
     assert_eq!(rows[0][..3], [2.0 + shift[0], 0.0, -0.25 + shift[2]]);
     let values: Vec<Vec<f64>> = rows.iter().map(|r| r[6..].to_vec()).collect();

@@ -590,6 +590,16 @@ pub trait FrontToBack {
 mod tests {
     use super::*;
 
+    /// Numbers uniform in [0, 1) from `seed` (xorshift64).
+    fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
+        move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
     /// Rays aimed at the edges and corners a 40 × 40 floor of quads shares
     /// (its leaves' flat boxes meet there) all hit it through the BVH, and a
     /// glass pane crossed at its diagonal or a corner counts once.
@@ -614,13 +624,7 @@ mod tests {
         }
         let bvh = Bvh::build(&tris);
         let opaque = [Material::opaque("floor", 0.5)];
-        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
-        let mut next = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = uniform(0x9e37_79b9_7f4a_7c15u64);
         for k in 0..20_000 {
             let (i, j) = (1 + (next() * 38.0) as usize, 1 + (next() * 38.0) as usize);
             let (x, y) = (i as f64 * 0.37, j as f64 * 0.29);
@@ -676,13 +680,7 @@ mod tests {
             DVec3::new(0.0, 0.0, 3.1),
         );
         let pair = [Triangle::new(a, b, c, 0), Triangle::new(a, c, d, 0)];
-        let mut seed = 0x2545_f491_4f6c_dd1du64;
-        let mut next = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = uniform(0x2545_f491_4f6c_dd1du64);
         for _ in 0..20_000 {
             let on_edge = a + (c - a) * next();
             let origin = DVec3::new(
