@@ -217,13 +217,14 @@ fn a_room_turned_about_any_axis_with_its_sky_and_sun_gives_the_same_light() {
     println!("sky, ground and sun: worst difference {worst:.3} of the allowance");
 }
 
-/// With the interreflection and the lit ground, under skies without direct
-/// sun. (With direct sun the first reflection of a sun patch is not yet
-/// invariant to 1e-4: docs/validation.md, "Any axis".)
+/// With the interreflection, the lit ground and the sun patches they
+/// reflect.
 #[test]
 fn the_same_holds_with_the_interreflection_and_the_lit_ground() {
-    let worst = worst_over_turns(4, 99, 0.0, true);
-    println!("with interreflection: worst difference {worst:.3} of the allowance");
+    let worst = worst_over_turns(4, 99, 60_000.0, true);
+    println!("with interreflection and sun: worst difference {worst:.3} of the allowance");
+    let worst = worst_over_turns(2, 7, 0.0, true);
+    println!("with interreflection, no direct sun: worst difference {worst:.3} of the allowance");
 }
 
 /// A Y-up frame (Blender's OBJ export, glTF's) with north along −Z, so

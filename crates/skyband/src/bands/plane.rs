@@ -19,8 +19,13 @@ pub const EDGE_CLIPPED: EdgeCode = 6;
 
 /// Shortest extent of a segment that counts (pseudo angle, ≈ radians).
 const MIN_SEGMENT_SPAN: f64 = 1e-13;
-/// Shortest elementary interval that is resolved (pseudo angle).
-const MIN_INTERVAL: f64 = 1e-13;
+/// Shortest elementary interval that is resolved (pseudo angle, ≈ radians).
+/// Two surfaces that meet (an overhang on a wall) meet only to rounding: a
+/// crack of 1e-15 m seen from a node 10 µm away is 1e-10 wide, and resolving
+/// it lets rounding decide what a plane sees and how its band is refined
+/// (a scene turned by 1e-16 changed a node's reflected sun by 2 %). A real
+/// feature this narrow is 1 nm wide at 10 m.
+const MIN_INTERVAL: f64 = 1e-10;
 
 /// A segment whose line passes within this (relative) of the point is
 /// radial: seen end-on.
