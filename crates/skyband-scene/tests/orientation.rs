@@ -7,7 +7,7 @@
 mod common;
 
 use common::*;
-use glam::{DMat3, DQuat, DVec3};
+use glam::{DMat3, DVec3};
 use skyband::Illuminance;
 use skyband_scene::LoadedScene;
 
@@ -16,34 +16,6 @@ use skyband_scene::LoadedScene;
 /// illuminance), whichever is looser.
 const RELATIVE: f64 = 1e-4;
 const ABSOLUTE_PP: f64 = 1e-4;
-
-/// SplitMix64, for reproducible random scenes.
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-    /// A rotation uniform over all orientations (Shoemake's quaternion).
-    fn rotation(&mut self) -> DMat3 {
-        let (u1, u2, u3) = (self.next(), self.next(), self.next());
-        let tau = std::f64::consts::TAU;
-        let q = DQuat::from_xyzw(
-            (1.0 - u1).sqrt() * (tau * u2).sin(),
-            (1.0 - u1).sqrt() * (tau * u2).cos(),
-            u1.sqrt() * (tau * u3).sin(),
-            u1.sqrt() * (tau * u3).cos(),
-        );
-        DMat3::from_quat(q.normalize())
-    }
-}
 
 /// A room on the ground (w × d × h) with a window in its south wall, an
 /// overhang above the window and a fin beside it, as polygons.

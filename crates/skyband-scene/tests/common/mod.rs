@@ -3,6 +3,8 @@
 
 use std::path::{Path, PathBuf};
 
+use glam::{DMat3, DQuat};
+
 use skyband_scene::{load_scene, LoadedScene, SceneFileError};
 use tempfile::TempDir;
 
@@ -107,4 +109,32 @@ pub fn has_vertex(scene: &skyband::Scene, p: [f64; 3]) -> bool {
 
 pub fn scene_dir(files: &Files) -> &Path {
     files.dir.path()
+}
+
+/// SplitMix64, for reproducible random scenes.
+pub struct Rng(pub u64);
+
+impl Rng {
+    pub fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next()
+    }
+    /// A rotation uniform over all orientations (Shoemake's quaternion).
+    pub fn rotation(&mut self) -> DMat3 {
+        let (u1, u2, u3) = (self.next(), self.next(), self.next());
+        let tau = std::f64::consts::TAU;
+        let q = DQuat::from_xyzw(
+            (1.0 - u1).sqrt() * (tau * u2).sin(),
+            (1.0 - u1).sqrt() * (tau * u2).cos(),
+            u1.sqrt() * (tau * u3).sin(),
+            u1.sqrt() * (tau * u3).cos(),
+        );
+        DMat3::from_quat(q.normalize())
+    }
 }

@@ -42,6 +42,7 @@ pub mod closed;
 pub mod ground;
 pub mod patches;
 pub mod proximity;
+pub mod regions;
 pub mod transport;
 
 use glam::DVec3;
@@ -602,7 +603,6 @@ impl Radiosity {
     /// close in front of them (see the module docs). Each cell's test is
     /// independent, and the splits are made in cell order.
     fn refine(scene: &Scene, elements: &mut Elements) {
-        let boundary = proximity::boundary_edges(scene.triangles());
         let mut candidates = elements.leaves();
         while !candidates.is_empty() {
             let split: Vec<bool> = candidates
@@ -622,7 +622,8 @@ impl Radiosity {
                     for &part in &parts {
                         let (t, n) = proximity::neighbours_within(
                             scene,
-                            &boundary,
+                            &elements.outline,
+                            &elements.widths_m,
                             own,
                             part,
                             normal,

@@ -24,6 +24,7 @@ use std::collections::HashMap;
 
 use glam::DVec3;
 
+use super::regions::{outline_runs, regions, Region, RegionGrid, RegionShape};
 use crate::geometry::Triangle;
 
 /// Integer grid coordinates (i, j) at a domain's finest resolution:
@@ -99,8 +100,7 @@ pub enum Shape {
 pub struct Domain {
     pub shape: Shape,
     /// Corners: a triangle's vertices a, b, c (s along b − a, t along
-    /// c − a), or a parallelogram's a, b, d, c (d = b + c − a), exactly as
-    /// the scene gives them.
+    /// c − a), or a parallelogram's a, b, d, c (d = b + c − a).
     corners: [DVec3; 4],
     origin: DVec3,
     e1: DVec3,
@@ -113,16 +113,112 @@ pub struct Domain {
     rj: u32,
     pub max_level: u32,
     first_cell: u32,
+    /// Base cells, numbered from `first_cell`.
+    base_cells: u32,
+    /// A parallelogram's base lines ([`Elements::grids`]), or [`NO_GRID`].
+    grid: u32,
     material: u32,
     /// Canonical unit normal; side 0 faces it.
     pub normal: DVec3,
     /// The side (canonical numbering) inside a closed shell, if any.
     inside: Option<u8>,
     triangle: u32,
-    /// The scene triangles of the domain (the second `u32::MAX` for a
-    /// triangle domain).
-    pub triangles: [u32; 2],
+    /// Its scene triangles: `Elements::members[start..end]`.
+    members: (u32, u32),
     pub area_m2: f64,
+}
+
+/// A domain without base lines (a triangle).
+const NO_GRID: u32 = u32::MAX;
+
+/// A parallelogram domain's base lines and which of its base cells exist:
+/// uniform and all of them for a plain parallelogram, the lines through a
+/// region's corners subdivided, and only the cells inside it, for a grid
+/// region ([`super::regions`]).
+#[derive(Clone, Debug, Default)]
+pub struct BaseGrid {
+    /// The ns + 1 lines s = const, from 0 to 1.
+    s: Vec<f64>,
+    /// The nt + 1 lines t = const, from 0 to 1.
+    t: Vec<f64>,
+    /// Per base cell (row-major: t, then s), its cell, or [`NO_CHILD`].
+    base: Vec<u32>,
+    /// Uniform lines and every cell present.
+    plain: bool,
+}
+
+impl BaseGrid {
+    /// Line `i` of the finest grid (`scale` finest steps a base cell).
+    fn at(lines: &[f64], i: u32, scale: u32) -> f64 {
+        let (c, r) = ((i / scale) as usize, i % scale);
+        if r == 0 {
+            lines[c]
+        } else {
+            lines[c] + (lines[c + 1] - lines[c]) * (r as f64 / scale as f64)
+        }
+    }
+
+    /// The base cells beside finest line `i` (`None` past the edge): the
+    /// one it crosses, or the two on either side of a base line.
+    fn beside(i: u32, scale: u32, n: usize) -> ([Option<usize>; 2], usize) {
+        let c = (i / scale) as usize;
+        if !i.is_multiple_of(scale) {
+            ([Some(c), None], 1)
+        } else {
+            ([c.checked_sub(1), (c < n).then_some(c)], 2)
+        }
+    }
+
+    /// Whether the finest grid point (i, j) lies on the outline: a base cell
+    /// around it is missing or past the edge.
+    fn on_outline(&self, (i, j): Coord, scale: u32) -> bool {
+        let (ns, nt) = (self.s.len() - 1, self.t.len() - 1);
+        let ((cols, nc), (rows, nr)) = (Self::beside(i, scale, ns), Self::beside(j, scale, nt));
+        cols[..nc].iter().any(|c| {
+            rows[..nr].iter().any(|r| match (c, r) {
+                (Some(c), Some(r)) => self.base[r * ns + c] == NO_CHILD,
+                _ => true,
+            })
+        })
+    }
+
+    /// The base cell holding (s, t) and the point's position in it, both in
+    /// [0, 1]; a point in a missing cell (by rounding, at the outline) goes
+    /// to the nearest cell present.
+    fn locate(&self, s: f64, t: f64, e1_m: f64, e2_m: f64) -> (u32, f64, f64) {
+        let (ns, nt) = (self.s.len() - 1, self.t.len() - 1);
+        let slab = |lines: &[f64], x: f64, n: usize| {
+            lines
+                .partition_point(|&l| l <= x)
+                .saturating_sub(1)
+                .min(n - 1)
+        };
+        let (c, r) = (slab(&self.s, s, ns), slab(&self.t, t, nt));
+        let mut best = (f64::INFINITY, c, r);
+        if self.base[r * ns + c] != NO_CHILD {
+            best = (0.0, c, r);
+        } else {
+            for (rr, cc) in (0..nt).flat_map(|rr| (0..ns).map(move |cc| (rr, cc))) {
+                if self.base[rr * ns + cc] == NO_CHILD {
+                    continue;
+                }
+                let gap = |x: f64, lo: f64, hi: f64| (lo - x).max(x - hi).max(0.0);
+                let ds = gap(s, self.s[cc], self.s[cc + 1]) * e1_m;
+                let dt = gap(t, self.t[rr], self.t[rr + 1]) * e2_m;
+                let d = ds * ds + dt * dt;
+                if d < best.0 {
+                    best = (d, cc, rr);
+                }
+            }
+        }
+        let (_, c, r) = best;
+        let frac = |x: f64, lo: f64, hi: f64| ((x - lo) / (hi - lo)).clamp(0.0, 1.0);
+        (
+            self.base[r * ns + c],
+            frac(s, self.s[c], self.s[c + 1]),
+            frac(t, self.t[r], self.t[r + 1]),
+        )
+    }
 }
 
 impl Domain {
@@ -132,12 +228,14 @@ impl Domain {
         (d.dot(self.to_s), d.dot(self.to_t))
     }
 
-    fn is_parallelogram(&self) -> bool {
-        matches!(self.shape, Shape::Parallelogram { .. })
+    /// The finest grid steps per base cell.
+    fn scale(&self) -> u32 {
+        1u32 << (self.max_level + 1)
     }
 
-    /// World position of grid point `c`, and whether it lies on the boundary.
-    fn position(&self, (i, j): Coord) -> (DVec3, bool) {
+    /// World position of grid point `c` of a triangle or a plain
+    /// parallelogram, and whether it lies on the boundary.
+    fn plain_position(&self, (i, j): Coord) -> (DVec3, bool) {
         let [a, b, x, y] = self.corners;
         let (ri, rj) = (self.ri, self.rj);
         match self.shape {
@@ -171,14 +269,6 @@ impl Domain {
         }
         let (s, t) = (i as f64 / ri as f64, j as f64 / rj as f64);
         (self.origin + self.e1 * s + self.e2 * t, false)
-    }
-
-    fn centroid(&self) -> DVec3 {
-        if self.is_parallelogram() {
-            self.origin + (self.e1 + self.e2) * 0.5
-        } else {
-            self.origin + (self.e1 + self.e2) / 3.0
-        }
     }
 }
 
@@ -261,6 +351,17 @@ pub struct Elements {
     /// its plane (then its front is side 1 of its nodes).
     pub flipped: Vec<bool>,
     pub domains: Vec<Domain>,
+    /// The base lines of parallelogram domains.
+    grids: Vec<BaseGrid>,
+    /// The scene triangles of the domains, domain by domain.
+    members: Vec<u32>,
+    /// Per scene triangle, the width of the surface it is part of (m): its
+    /// region's area over its diagonal (`surface_width` in this module).
+    pub widths_m: Vec<f64>,
+    /// Per scene triangle and edge k (vertex k to k + 1): the straight run
+    /// of its surface's outline the edge lies on, if it is on the outline
+    /// ([`super::regions::outline_runs`]).
+    pub outline: Vec<[Option<[DVec3; 2]>; 3]>,
     pub cells: Vec<Cell>,
     /// Every grid point made so far (refinement may leave some hanging).
     pub points: Vec<Node>,
@@ -278,8 +379,9 @@ pub struct Elements {
     owners: Vec<(u32, bool)>,
 }
 
-/// Fraction of the way to the domain's centroid by which a node on an edge
-/// is moved for its kernel run.
+/// Fraction of the way to the domain's centroid (or its cell's centre,
+/// see [`Elements::inset_target`]) by which a node on an edge is moved for
+/// its kernel run.
 const EDGE_INSET: f64 = 1e-4;
 /// Coplanar triangles share nodes when their unit normals agree this closely.
 const WELD_NORMAL_DOT: f64 = 1.0 - 1e-9;
@@ -442,146 +544,340 @@ fn parallelograms(triangles: &[Triangle], usable: &[bool]) -> Vec<Option<(u32, [
     partner
 }
 
+/// How wide the surface of triangle `k` of `region` is: its area over its
+/// diagonal — for a rectangle a × b, ab / √(a² + b²), the height of each
+/// of its two triangles over their common diagonal; for a triangle, its
+/// height over its longest edge. Triangles of a loose region are measured
+/// on their own.
+fn surface_width(triangles: &[Triangle], region: &Region, k: usize) -> f64 {
+    let area: f64 = region
+        .triangles
+        .iter()
+        .map(|&t| triangles[t as usize].area_m2())
+        .sum();
+    match &region.shape {
+        RegionShape::Triangle([a, b, c]) => {
+            2.0 * area
+                / (*b - *a)
+                    .length()
+                    .max((*c - *b).length())
+                    .max((*a - *c).length())
+        }
+        RegionShape::Grid(g) => area / (g.e1 + g.e2).length().max((g.e1 - g.e2).length()),
+        RegionShape::Loose => 2.0 * triangles[k].area_m2() / longest_edge(&triangles[k]),
+    }
+}
+
+/// Base cells along a side of `length_m`: about two patch sizes each.
+fn cells_along(length_m: f64, sizing: &Sizing) -> u32 {
+    ((length_m / (2.0 * sizing.patch_size_m)).ceil() as u32).clamp(1, sizing.max_cells)
+}
+
+fn uniform_lines(n: u32) -> Vec<f64> {
+    (0..=n).map(|k| k as f64 / n as f64).collect()
+}
+
+fn uniform_grid(ns: u32, nt: u32) -> BaseGrid {
+    BaseGrid {
+        s: uniform_lines(ns),
+        t: uniform_lines(nt),
+        base: vec![0; (ns * nt) as usize],
+        plain: true,
+    }
+}
+
+/// A grid region's corners (a, b, d, c) and base grid: each slab between
+/// two corner lines is cut into [`cells_along`] its width.
+fn base_grid(g: &RegionGrid, sizing: &Sizing) -> ([DVec3; 4], BaseGrid) {
+    let subdivide = |lines: &[f64], length_m: f64| {
+        let mut out = vec![0.0];
+        for w in lines.windows(2) {
+            let n = cells_along((w[1] - w[0]) * length_m, sizing);
+            out.extend((1..=n).map(|k| {
+                if k == n {
+                    w[1]
+                } else {
+                    w[0] + (w[1] - w[0]) * (k as f64 / n as f64)
+                }
+            }));
+        }
+        out
+    };
+    let (s, t) = (
+        subdivide(&g.s_lines, g.e1.length()),
+        subdivide(&g.t_lines, g.e2.length()),
+    );
+    let (ns_slabs, _) = g.slabs();
+    let slab_of = |lines: &[f64], x: f64| lines.partition_point(|&l| l <= x).saturating_sub(1);
+    let mut base = Vec::with_capacity((s.len() - 1) * (t.len() - 1));
+    for j in 0..t.len() - 1 {
+        let row = slab_of(&g.t_lines, 0.5 * (t[j] + t[j + 1]));
+        for i in 0..s.len() - 1 {
+            let col = slab_of(&g.s_lines, 0.5 * (s[i] + s[i + 1]));
+            base.push(if g.inside[row * ns_slabs + col] {
+                0
+            } else {
+                NO_CHILD
+            });
+        }
+    }
+    let plain = g.inside.len() == 1;
+    let o = g.origin;
+    (
+        [o, o + g.e1, o + g.e1 + g.e2, o + g.e2],
+        BaseGrid { s, t, base, plain },
+    )
+}
+
 impl Elements {
     /// Lays out the base elements. `opaque[t]` marks the triangles that
     /// reflect; `inside[t]` is `Some(front_is_inside)` for triangles of
-    /// closed shells.
+    /// closed shells. Coplanar pieces of one surface are laid out as the
+    /// surface they make ([`super::regions`]).
     pub fn new(
         triangles: &[Triangle],
         opaque: &[bool],
         inside: &[Option<bool>],
         sizing: Sizing,
     ) -> Elements {
-        let mut out = Elements::default();
-        let h = sizing.patch_size_m;
-        let pairs = parallelograms(triangles, opaque);
-        out.elements = vec![Element::None; triangles.len()];
+        let mut out = Elements {
+            elements: vec![Element::None; triangles.len()],
+            ..Default::default()
+        };
         for t in triangles {
             let n = t.normal();
             out.flipped.push(n.dot(canonical_normal(n)) < 0.0);
         }
-        for (ti, t) in triangles.iter().enumerate() {
-            if !opaque[ti] || out.elements[ti] != Element::None {
+        let inside_of: Vec<Option<u8>> = (0..triangles.len())
+            .map(|k| inside[k].map(|front| (front == out.flipped[k]) as u8))
+            .collect();
+        let class: Vec<Option<(u32, Option<u8>)>> = (0..triangles.len())
+            .map(|k| opaque[k].then_some((triangles[k].material, inside_of[k])))
+            .collect();
+        let mut loose = vec![false; triangles.len()];
+        out.widths_m = vec![0.0; triangles.len()];
+        out.outline = vec![[None; 3]; triangles.len()];
+        for region in regions(triangles, &class) {
+            let members: Vec<usize> = region.triangles.iter().map(|&t| t as usize).collect();
+            for (&k, runs) in members.iter().zip(outline_runs(triangles, &region)) {
+                out.widths_m[k] = surface_width(triangles, &region, k);
+                out.outline[k] = runs;
+            }
+            let side = inside_of[members[0]];
+            match region.shape {
+                RegionShape::Triangle([a, b, c]) => {
+                    let longest = (b - a).length().max((c - b).length()).max((a - c).length());
+                    let k0 = cells_along(longest, &sizing);
+                    let shape = Shape::Triangle { k0 };
+                    out.add_domain(
+                        triangles,
+                        &members,
+                        [a, b, c, c],
+                        shape,
+                        None,
+                        side,
+                        &sizing,
+                    );
+                }
+                RegionShape::Grid(g) => {
+                    let (corners, grid) = base_grid(&g, &sizing);
+                    let shape = Shape::Parallelogram {
+                        ns: (grid.s.len() - 1) as u32,
+                        nt: (grid.t.len() - 1) as u32,
+                    };
+                    out.add_domain(
+                        triangles,
+                        &members,
+                        corners,
+                        shape,
+                        Some(grid),
+                        side,
+                        &sizing,
+                    );
+                }
+                RegionShape::Loose => members.iter().for_each(|&k| loose[k] = true),
+            }
+        }
+        let pairs = parallelograms(triangles, &loose);
+        for ti in 0..triangles.len() {
+            if !loose[ti] || out.elements[ti] != Element::None {
                 continue;
             }
-            let canon = canonical_normal(t.normal());
-            let inside_of = |k: usize| inside[k].map(|front| (front == out.flipped[k]) as u8);
-            let (corners, shape, members, inside_side) = match pairs[ti] {
+            match pairs[ti] {
                 Some((u, [a, b, c, d])) => {
-                    let (e1, e2) = (b - a, c - a);
-                    let ns = ((e1.length() / (2.0 * h)).ceil() as u32).clamp(1, sizing.max_cells);
-                    let nt = ((e2.length() / (2.0 * h)).ceil() as u32).clamp(1, sizing.max_cells);
-                    let (si, su) = (inside_of(ti), inside_of(u as usize));
-                    (
+                    let (ns, nt) = (
+                        cells_along((b - a).length(), &sizing),
+                        cells_along((c - a).length(), &sizing),
+                    );
+                    let side = if inside_of[ti] == inside_of[u as usize] {
+                        inside_of[ti]
+                    } else {
+                        None
+                    };
+                    let grid = uniform_grid(ns, nt);
+                    let shape = Shape::Parallelogram { ns, nt };
+                    out.add_domain(
+                        triangles,
+                        &[ti, u as usize],
                         [a, b, d, c],
-                        Shape::Parallelogram { ns, nt },
-                        vec![ti, u as usize],
-                        if si == su { si } else { None },
-                    )
+                        shape,
+                        Some(grid),
+                        side,
+                        &sizing,
+                    );
                 }
                 None => {
-                    let [a, b, c] = t.vertices;
-                    let k0 =
-                        ((longest_edge(t) / (2.0 * h)).ceil() as u32).clamp(1, sizing.max_cells);
-                    (
+                    let [a, b, c] = triangles[ti].vertices;
+                    let shape = Shape::Triangle {
+                        k0: cells_along(longest_edge(&triangles[ti]), &sizing),
+                    };
+                    out.add_domain(
+                        triangles,
+                        &[ti],
                         [a, b, c, c],
-                        Shape::Triangle { k0 },
-                        vec![ti],
-                        inside_of(ti),
-                    )
-                }
-            };
-            let origin = corners[0];
-            let (e1, e2) = match shape {
-                Shape::Triangle { .. } => (corners[1] - origin, corners[2] - origin),
-                Shape::Parallelogram { .. } => (corners[1] - origin, corners[3] - origin),
-            };
-            let area = match shape {
-                Shape::Triangle { .. } => 0.5 * e1.cross(e2).length(),
-                Shape::Parallelogram { .. } => e1.cross(e2).length(),
-            };
-            if area < sizing.constant_area_fraction * h * h {
-                let point = out.points.len() as u32;
-                let centre = members
-                    .iter()
-                    .fold(DVec3::ZERO, |acc, &k| acc + triangles[k].centroid())
-                    / members.len() as f64;
-                out.points.push(Node {
-                    point: centre,
-                    normal: canon,
-                    area_m2: 0.0,
-                    triangle: ti as u32,
-                    inside: inside_side,
-                });
-                out.owners.push((u32::MAX, false));
-                for &k in &members {
-                    out.elements[k] = Element::Constant { point };
-                }
-                out.constants.push((point, area));
-                continue;
-            }
-            let (d11, d12, d22) = (e1.dot(e1), e1.dot(e2), e2.dot(e2));
-            let inv = 1.0 / (d11 * d22 - d12 * d12);
-            let scale = 1u32 << (sizing.max_level + 1);
-            let (ri, rj) = match shape {
-                Shape::Triangle { k0 } => (k0 * scale, k0 * scale),
-                Shape::Parallelogram { ns, nt } => (ns * scale, nt * scale),
-            };
-            let domain = Domain {
-                shape,
-                corners,
-                origin,
-                e1,
-                e2,
-                to_s: (e1 * d22 - e2 * d12) * inv,
-                to_t: (e2 * d11 - e1 * d12) * inv,
-                ri,
-                rj,
-                max_level: sizing.max_level,
-                first_cell: out.cells.len() as u32,
-                material: t.material,
-                normal: canon,
-                inside: inside_side,
-                triangle: ti as u32,
-                triangles: [
-                    members[0] as u32,
-                    members.get(1).map_or(u32::MAX, |&m| m as u32),
-                ],
-                area_m2: area,
-            };
-            let di = out.domains.len() as u32;
-            out.domains.push(domain);
-            for &k in &members {
-                out.elements[k] = Element::Cells { domain: di };
-            }
-            match shape {
-                Shape::Triangle { k0 } => {
-                    for c in (Subdivision { k: k0 }).cells() {
-                        let c = c.map(|(i, j)| (i * scale, j * scale));
-                        out.push_cell(di, [c[0], c[1], c[2], c[2]], false, 0);
-                    }
-                }
-                Shape::Parallelogram { ns, nt } => {
-                    for j in 0..nt {
-                        for i in 0..ns {
-                            let (i0, j0, i1, j1) =
-                                (i * scale, j * scale, (i + 1) * scale, (j + 1) * scale);
-                            out.push_cell(di, [(i0, j0), (i1, j0), (i1, j1), (i0, j1)], true, 0);
-                        }
-                    }
+                        shape,
+                        None,
+                        inside_of[ti],
+                        &sizing,
+                    );
                 }
             }
         }
         out
     }
 
+    /// Adds the domain of the scene triangles `members` (their union is the
+    /// shape with `corners`), or one constant value if it is small.
+    #[allow(clippy::too_many_arguments)]
+    fn add_domain(
+        &mut self,
+        triangles: &[Triangle],
+        members: &[usize],
+        corners: [DVec3; 4],
+        shape: Shape,
+        grid: Option<BaseGrid>,
+        inside_side: Option<u8>,
+        sizing: &Sizing,
+    ) {
+        let h = sizing.patch_size_m;
+        let first = &triangles[members[0]];
+        let canon = canonical_normal(first.normal());
+        let area: f64 = members.iter().map(|&k| triangles[k].area_m2()).sum();
+        if area < sizing.constant_area_fraction * h * h {
+            let point = self.points.len() as u32;
+            let centre = members.iter().fold(DVec3::ZERO, |acc, &k| {
+                acc + triangles[k].centroid() * triangles[k].area_m2()
+            }) / area;
+            self.points.push(Node {
+                point: centre,
+                normal: canon,
+                area_m2: 0.0,
+                triangle: members[0] as u32,
+                inside: inside_side,
+            });
+            self.owners.push((u32::MAX, false));
+            for &k in members {
+                self.elements[k] = Element::Constant { point };
+            }
+            self.constants.push((point, area));
+            return;
+        }
+        let origin = corners[0];
+        let (e1, e2) = match shape {
+            Shape::Triangle { .. } => (corners[1] - origin, corners[2] - origin),
+            Shape::Parallelogram { .. } => (corners[1] - origin, corners[3] - origin),
+        };
+        let (d11, d12, d22) = (e1.dot(e1), e1.dot(e2), e2.dot(e2));
+        let inv = 1.0 / (d11 * d22 - d12 * d12);
+        let scale = 1u32 << (sizing.max_level + 1);
+        let (ri, rj) = match shape {
+            Shape::Triangle { k0 } => (k0 * scale, k0 * scale),
+            Shape::Parallelogram { ns, nt } => (ns * scale, nt * scale),
+        };
+        let di = self.domains.len() as u32;
+        let member_start = self.members.len() as u32;
+        self.members.extend(members.iter().map(|&k| k as u32));
+        let mut domain = Domain {
+            shape,
+            corners,
+            origin,
+            e1,
+            e2,
+            to_s: (e1 * d22 - e2 * d12) * inv,
+            to_t: (e2 * d11 - e1 * d12) * inv,
+            ri,
+            rj,
+            max_level: sizing.max_level,
+            first_cell: self.cells.len() as u32,
+            base_cells: 0,
+            grid: NO_GRID,
+            material: first.material,
+            normal: canon,
+            inside: inside_side,
+            triangle: members[0] as u32,
+            members: (member_start, self.members.len() as u32),
+            area_m2: area,
+        };
+        if let Some(mut g) = grid {
+            // Base cells are made in row order; note each one's index.
+            let present = g.base.iter_mut().filter(|b| **b != NO_CHILD);
+            for (next, b) in (domain.first_cell..).zip(present) {
+                *b = next;
+            }
+            domain.grid = self.grids.len() as u32;
+            self.grids.push(g);
+        }
+        self.domains.push(domain);
+        for &k in members {
+            self.elements[k] = Element::Cells { domain: di };
+        }
+        match shape {
+            Shape::Triangle { k0 } => {
+                for c in (Subdivision { k: k0 }).cells() {
+                    let c = c.map(|(i, j)| (i * scale, j * scale));
+                    self.push_cell(di, [c[0], c[1], c[2], c[2]], false, 0);
+                }
+            }
+            Shape::Parallelogram { ns, nt } => {
+                for j in 0..nt {
+                    for i in 0..ns {
+                        let g = &self.grids[domain.grid as usize];
+                        if g.base[(j * ns + i) as usize] == NO_CHILD {
+                            continue;
+                        }
+                        let (i0, j0, i1, j1) =
+                            (i * scale, j * scale, (i + 1) * scale, (j + 1) * scale);
+                        self.push_cell(di, [(i0, j0), (i1, j0), (i1, j1), (i0, j1)], true, 0);
+                    }
+                }
+            }
+        }
+        self.domains[di as usize].base_cells = self.cells.len() as u32 - domain.first_cell;
+    }
+
+    /// World position of grid point `c` of domain `di`, and whether it lies
+    /// on the domain's boundary.
+    fn position(&self, di: u32, c: Coord) -> (DVec3, bool) {
+        let d = &self.domains[di as usize];
+        if d.grid == NO_GRID || self.grids[d.grid as usize].plain {
+            return d.plain_position(c);
+        }
+        let g = &self.grids[d.grid as usize];
+        let scale = d.scale();
+        let (s, t) = (
+            BaseGrid::at(&g.s, c.0, scale),
+            BaseGrid::at(&g.t, c.1, scale),
+        );
+        (d.origin + d.e1 * s + d.e2 * t, g.on_outline(c, scale))
+    }
+
     /// The point at grid coordinate `c` of domain `di`, made if new. Points
     /// of other domains weld only on both boundaries, between coplanar
     /// domains of one material with the same inside (never where coplanar
     /// faces overlap, as a desk leg's top on the desk's underside).
-    fn point_at(&mut self, di: u32, c: Coord) -> u32 {
+    fn point_at(&mut self, di: u32, c: Coord, centre: DVec3) -> u32 {
+        let (p, edge) = self.position(di, c);
         let d = &self.domains[di as usize];
-        let (p, edge) = d.position(c);
         let (canon, inside, triangle) = (d.normal, d.inside, d.triangle);
         let list = self
             .registry
@@ -601,7 +897,7 @@ impl Elements {
         let id = self.points.len() as u32;
         list.push(id);
         let point = if edge {
-            p + (d.centroid() - p) * EDGE_INSET
+            p + (self.inset_target(di, centre) - p) * EDGE_INSET
         } else {
             p
         };
@@ -614,6 +910,21 @@ impl Elements {
         });
         self.owners.push((di, edge));
         id
+    }
+
+    /// Where a node on the edge of domain `di` is moved towards for its
+    /// kernel run: the domain's centre, or for a region with holes or
+    /// notches (whose centre may lie outside it, beyond a wall standing on
+    /// its edge) the centre of the cell that made the node.
+    fn inset_target(&self, di: u32, cell_centre: DVec3) -> DVec3 {
+        let d = &self.domains[di as usize];
+        match d.shape {
+            Shape::Triangle { .. } => d.origin + (d.e1 + d.e2) / 3.0,
+            Shape::Parallelogram { .. } if self.grids[d.grid as usize].plain => {
+                d.origin + (d.e1 + d.e2) * 0.5
+            }
+            Shape::Parallelogram { .. } => cell_centre,
+        }
     }
 
     fn push_cell(&mut self, domain: u32, corners: [Coord; 4], quad: bool, level: u32) -> u32 {
@@ -631,14 +942,19 @@ impl Elements {
                 mid(c3, c0),
                 mid(c0, c2),
             ];
+            let centre = self.position(domain, mid(c0, c2)).0;
             for (k, c) in coords.into_iter().enumerate() {
-                points[k] = self.point_at(domain, c);
+                points[k] = self.point_at(domain, c, centre);
             }
         } else {
             let [c0, c1, c2, _] = corners;
             let coords = [c0, c1, c2, mid(c0, c1), mid(c1, c2), mid(c2, c0)];
+            let centre = [c0, c1, c2]
+                .iter()
+                .fold(DVec3::ZERO, |acc, &c| acc + self.position(domain, c).0)
+                / 3.0;
             for (k, c) in coords.into_iter().enumerate() {
-                points[k] = self.point_at(domain, c);
+                points[k] = self.point_at(domain, c, centre);
             }
         }
         self.cells.push(Cell {
@@ -683,8 +999,9 @@ impl Elements {
     }
 
     /// The scene triangles of domain `d`.
-    pub fn domain_triangles(&self, d: u32) -> [u32; 2] {
-        self.domains[d as usize].triangles
+    pub fn domain_triangles(&self, d: u32) -> &[u32] {
+        let (start, end) = self.domains[d as usize].members;
+        &self.members[start as usize..end as usize]
     }
 
     /// All leaf cells, domain by domain.
@@ -696,12 +1013,8 @@ impl Elements {
 
     fn leaves_of(&self, di: usize) -> Vec<u32> {
         let d = &self.domains[di];
-        let base = match d.shape {
-            Shape::Triangle { k0 } => k0 * k0,
-            Shape::Parallelogram { ns, nt } => ns * nt,
-        };
         let mut out = Vec::new();
-        let mut stack: Vec<u32> = (d.first_cell..d.first_cell + base).rev().collect();
+        let mut stack: Vec<u32> = (d.first_cell..d.first_cell + d.base_cells).rev().collect();
         while let Some(c) = stack.pop() {
             let ch = self.cells[c as usize].children;
             if ch == NO_CHILD {
@@ -719,7 +1032,7 @@ impl Elements {
     pub fn cell_geometry(&self, cell: u32) -> (Vec<[DVec3; 3]>, DVec3, [bool; 2]) {
         let c = &self.cells[cell as usize];
         let d = &self.domains[c.domain as usize];
-        let p = |k: usize| d.position(c.corners[k]).0;
+        let p = |k: usize| self.position(c.domain, c.corners[k]).0;
         let tris = if c.quad() {
             vec![[p(0), p(1), p(2)], [p(0), p(2), p(3)]]
         } else {
@@ -747,7 +1060,7 @@ impl Elements {
                     let n = len / step;
                     for q in (1..n).step_by(2) {
                         let c = ((a.0 * (n - q) + b.0 * q) / n, (a.1 * (n - q) + b.1 * q) / n);
-                        let (p, _) = d.position(c);
+                        let (p, _) = self.position(cell.domain, c);
                         let Some(list) = self.registry.get(&(position_key(p), d.material)) else {
                             continue;
                         };
@@ -820,11 +1133,21 @@ impl Elements {
         for leaf in self.leaves() {
             let cell = self.cells[leaf as usize];
             let d = &self.domains[cell.domain as usize];
-            let base = match d.shape {
-                Shape::Triangle { k0 } => d.area_m2 / (k0 * k0) as f64,
-                Shape::Parallelogram { ns, nt } => d.area_m2 / (ns * nt) as f64,
+            let split = (1u64 << (2 * cell.level)) as f64;
+            let a = match d.shape {
+                Shape::Triangle { k0 } => d.area_m2 / (k0 * k0) as f64 / split,
+                Shape::Parallelogram { ns, nt } => {
+                    let g = &self.grids[d.grid as usize];
+                    if g.plain {
+                        d.area_m2 / (ns * nt) as f64 / split
+                    } else {
+                        let (scale, [c0, _, c2, _]) = (d.scale(), cell.corners);
+                        let ds = BaseGrid::at(&g.s, c2.0, scale) - BaseGrid::at(&g.s, c0.0, scale);
+                        let dt = BaseGrid::at(&g.t, c2.1, scale) - BaseGrid::at(&g.t, c0.1, scale);
+                        d.e1.cross(d.e2).length() * ds * dt
+                    }
+                }
             };
-            let a = base / (1u64 << (2 * cell.level)) as f64;
             if cell.quad() {
                 for k in 0..9 {
                     let w = match k {
@@ -907,13 +1230,17 @@ impl Elements {
                 (cell, w)
             }
             Shape::Parallelogram { ns, nt } => {
-                let (x, y) = (
-                    (s * ns as f64).clamp(0.0, ns as f64),
-                    (t * nt as f64).clamp(0.0, nt as f64),
-                );
-                let (i, j) = ((x as u32).min(ns - 1), (y as u32).min(nt - 1));
-                let (mut x, mut y) = (x - i as f64, y - j as f64);
-                let mut cell = d.first_cell + j * ns + i;
+                let g = &self.grids[d.grid as usize];
+                let (mut cell, mut x, mut y) = if g.plain {
+                    let (x, y) = (
+                        (s * ns as f64).clamp(0.0, ns as f64),
+                        (t * nt as f64).clamp(0.0, nt as f64),
+                    );
+                    let (i, j) = ((x as u32).min(ns - 1), (y as u32).min(nt - 1));
+                    (d.first_cell + j * ns + i, x - i as f64, y - j as f64)
+                } else {
+                    g.locate(s, t, d.e1.length(), d.e2.length())
+                };
                 loop {
                     let ch = self.cells[cell as usize].children;
                     if ch == NO_CHILD {

@@ -51,8 +51,6 @@ pub fn point_triangle_distance(p: DVec3, [a, b, c]: [DVec3; 3]) -> f64 {
 const DEGENERATE_SEGMENT_M2: f64 = 1e-30;
 /// Off a cell's plane by more than this counts as in front of it (metres).
 const IN_FRONT_M: f64 = 1e-7;
-/// Triangles whose normals differ by less than this in 1 − |cos| are coplanar.
-const COPLANAR_COS_TOLERANCE: f64 = 1e-9;
 
 /// Closest distance between segments p1q1 and p2q2 (Ericson §5.1.9).
 pub fn segment_distance(p1: DVec3, q1: DVec3, p2: DVec3, q2: DVec3) -> f64 {
@@ -149,19 +147,22 @@ pub fn triangle_distance(a: [DVec3; 3], b: [DVec3; 3]) -> f64 {
     d
 }
 
-/// Opaque triangles other than `own`, off the cell's plane and at least
-/// `min_width` wide, whose outline comes within `radius` of the cell `cell`
-/// (normal `normal`) on one of its `lit` sides (0: towards `normal`, 1: away
-/// from it): (one touches the cell, one is near without touching).
+/// Opaque triangles other than `own`, off the cell's plane and part of a
+/// surface at least `min_width` wide (`widths_m`, per triangle), that cross
+/// the cell `cell` (normal `normal`) or whose outline comes within `radius`
+/// of it on one of its `lit` sides (0: towards `normal`, 1: away from it):
+/// (one touches the cell, one's outline is near without touching).
 ///
-/// The outline is a triangle's `boundary` edges (bit k: edge k → k + 1 is
-/// not shared with a coplanar triangle of the same surface) and the line
-/// where it crosses the cell: the light changes across those, not across
-/// the middle of a cabinet standing in front of a wall.
+/// The outline is the straight runs of its surface's outline that a
+/// triangle's edges lie on (`outline`, per triangle and edge; a rectangle's
+/// diagonal is none, a tiled wall's edge is one run however it was cut) and
+/// the line where it crosses the cell: the light changes across those, not
+/// across the middle of a cabinet standing in front of a wall.
 pub fn neighbours_within(
     scene: &Scene,
-    boundary: &[u8],
-    own: [u32; 2],
+    outline: &[[Option<[DVec3; 2]>; 3]],
+    widths_m: &[f64],
+    own: &[u32],
     cell: [DVec3; 3],
     normal: DVec3,
     lit: [bool; 2],
@@ -184,36 +185,29 @@ pub fn neighbours_within(
             {
                 continue;
             }
-            let v = t.vertices;
-            let longest = (v[1] - v[0])
-                .length()
-                .max((v[2] - v[1]).length())
-                .max((v[0] - v[2]).length());
-            if 2.0 * t.area_m2() / longest < min_width {
+            if widths_m[ti as usize] < min_width {
                 continue;
             }
+            let v = t.vertices;
             let heights = v.map(|p| normal.dot(p - origin));
             let front = (lit[0] && heights.iter().any(|&h| h > eps))
                 || (lit[1] && heights.iter().any(|&h| h < -eps));
             if !front {
                 continue;
             }
-            let mut d = f64::INFINITY;
+            // Crossing the cell touches it; each outline run is near or
+            // touches on its own (a window's head under the overhang it
+            // holds up is near, however the wall was cut).
             for k in 0..3 {
-                if segment_crosses(cell[k], cell[(k + 1) % 3], v) {
-                    d = 0.0;
-                    break;
-                }
-                if boundary[ti as usize] & (1 << k) != 0 {
-                    d = d.min(segment_triangle_distance(v[k], v[(k + 1) % 3], cell));
-                }
-            }
-            if d < radius {
-                if d <= TOUCH_M {
-                    touching = true;
-                } else {
-                    near = true;
-                    return true;
+                touching = touching || segment_crosses(cell[k], cell[(k + 1) % 3], v);
+                if let Some([a, b]) = outline[ti as usize][k] {
+                    let d = segment_triangle_distance(a, b, cell);
+                    let touch = TOUCH_FRACTION * radius;
+                    if d < radius && d > touch {
+                        near = true;
+                        return true;
+                    }
+                    touching |= d <= touch;
                 }
             }
         }
@@ -222,46 +216,10 @@ pub fn neighbours_within(
     (touching, near)
 }
 
-/// Per triangle, bit k set when edge k → k + 1 is not shared with a
-/// coplanar triangle of the same material (a rectangle's diagonal is not an
-/// outline).
-pub fn boundary_edges(triangles: &[Triangle]) -> Vec<u8> {
-    use std::collections::HashMap;
-    let key = |p: DVec3| {
-        [
-            (p.x + 0.0).to_bits(),
-            (p.y + 0.0).to_bits(),
-            (p.z + 0.0).to_bits(),
-        ]
-    };
-    type Key = [u64; 3];
-    let mut edges: HashMap<(Key, Key), Vec<(u32, u8)>> = HashMap::new();
-    for (ti, t) in triangles.iter().enumerate() {
-        for k in 0..3 {
-            let (a, b) = (key(t.vertices[k]), key(t.vertices[(k + 1) % 3]));
-            let e = if a < b { (a, b) } else { (b, a) };
-            edges.entry(e).or_default().push((ti as u32, k as u8));
-        }
-    }
-    let mut out = vec![0b111u8; triangles.len()];
-    for list in edges.values() {
-        for &(t, k) in list {
-            let (ta, na) = (&triangles[t as usize], triangles[t as usize].normal());
-            let shared = list.iter().any(|&(u, _)| {
-                u != t
-                    && triangles[u as usize].material == ta.material
-                    && triangles[u as usize].normal().dot(na).abs() > 1.0 - COPLANAR_COS_TOLERANCE
-            });
-            if shared {
-                out[t as usize] &= !(1 << k);
-            }
-        }
-    }
-    out
-}
-
-/// Triangles closer than this touch (metres).
-const TOUCH_M: f64 = 1e-6;
+/// An outline closer to a cell than this fraction of the near radius
+/// touches it (3e-7 m at a 1 m cell: rounding, not a gap), in proportion
+/// so that a scaled copy of a scene splits the same cells.
+const TOUCH_FRACTION: f64 = 1e-6;
 
 #[cfg(test)]
 mod tests {
