@@ -3,8 +3,8 @@
 //! rectangles, give the same interreflected light (docs/method.md,
 //! "Meshing independence"). The elements are laid on the surfaces, not on
 //! the triangles, so they are the same whatever the cut (the node counts
-//! are compared exactly); what is left is the quadrature of what each node
-//! sees, whose runs end at the triangles' edges.
+//! are compared exactly); what is left is the band quadrature of what each
+//! node sees, whose sample planes follow the triangles' vertices.
 
 mod common;
 
@@ -12,11 +12,11 @@ use common::*;
 use glam::DVec3;
 
 /// The allowance: the accuracy target of the whole method (CIE 171's 1 %,
-/// docs/validation.md "Accuracy targets"). Identical elements leave only the
-/// rows' quadrature, whose runs end at the triangles' edges: measured up to
-/// 0.45 % on the fixed room at 100 pieces with sun and 0.77 % on random
-/// rooms at 4 pieces under the sky (the aim is 0.5 %, docs/method.md
-/// "Meshing independence").
+/// docs/validation.md "Accuracy targets"). Identical elements and runs
+/// split at cell and shadow edges leave the band quadrature of what each
+/// node sees, which follows the triangles' vertices: measured up to 0.20 %
+/// on the fixed room, 0.78 % on random rooms under the sky and 0.73 % with
+/// sun (the aim is 0.5 %, docs/method.md "Meshing independence").
 const RELATIVE: f64 = 1e-2;
 
 fn v(x: f64, y: f64, z: f64) -> DVec3 {
@@ -184,6 +184,12 @@ fn solve(scene: &str, points: &[(DVec3, DVec3)]) -> (Vec<f64>, usize) {
 
 #[track_caller]
 fn assert_close(what: &str, got: &[f64], want: &[f64]) {
+    let worst = got
+        .iter()
+        .zip(want)
+        .map(|(g, w)| (g - w).abs() / w.abs())
+        .fold(0.0, f64::max);
+    eprintln!("{what}: largest difference {:.3} %", 100.0 * worst);
     for (k, (g, w)) in got.iter().zip(want).enumerate() {
         let rel = (g - w).abs() / w.abs();
         assert!(
@@ -213,12 +219,10 @@ fn random_rooms_cut_into_four_give_the_uncut_results() {
     random_rooms_cut_into_four(false);
 }
 
-/// The same with direct sun. The sun patches' reflected light is
-/// integrated along the rows' runs, which end at the triangles' edges and
-/// not at the shadows' edges: up to 5.5 % apart today (docs/method.md, "Sun
-/// patches").
+/// The same with direct sun: the sun patches' reflected light is integrated
+/// along runs split at the shadows' edges (docs/method.md, "Sun patches"),
+/// not at wherever the triangles end.
 #[test]
-#[ignore = "known gap: sun patches up to 5.5 % (docs/method.md, Meshing independence)"]
 fn random_rooms_cut_into_four_give_the_uncut_results_in_sun() {
     random_rooms_cut_into_four(true);
 }

@@ -133,6 +133,29 @@ impl<'a> Evaluator<'a> {
             normal,
             samples,
             self.ground_samples,
+            None,
+        )
+    }
+
+    /// As [`Self::surface_samples`], with the runs cut where the light of
+    /// `surfaces` is not smooth (its cell edges and shadows' edges,
+    /// [`SurfaceLuminance::cell_edges`]).
+    pub fn surface_samples_split(
+        &self,
+        p: DVec3,
+        normal: DVec3,
+        samples: &mut Vec<SurfaceSample>,
+        surfaces: &dyn SurfaceLuminance,
+    ) -> DiffuseParts {
+        bands::surface_samples(
+            self.scene,
+            self.daylight,
+            self.bands,
+            p,
+            normal,
+            samples,
+            self.ground_samples,
+            Some(surfaces),
         )
     }
 

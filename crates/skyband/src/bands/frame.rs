@@ -122,4 +122,11 @@ impl LineDirections {
         let (sa, ca) = alpha.sin_cos();
         (self.x * ca + self.v * sa, [sa, ca])
     }
+
+    /// The tilt α of direction `d` in this plane (the inverse of
+    /// [`Self::at`] for a direction in it).
+    #[inline]
+    pub fn alpha_of(&self, d: DVec3) -> f64 {
+        d.dot(self.v).atan2(d.dot(self.x))
+    }
 }

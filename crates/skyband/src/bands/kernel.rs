@@ -738,14 +738,34 @@ impl<'a> Kernel<'a> {
                     if let Some(lum) = self.surfaces {
                         let seg = &segments[r.segment as usize];
                         let line = self.frame.line(delta);
-                        surface += r.transmittance
-                            * self.surface_line.pieces(a0, a1, |alpha| {
-                                let (w, [sa, ca]) = line.at(alpha);
-                                let t = seg.depth_along([ca, sa]);
+                        let seen = |alpha: f64| {
+                            let (w, [sa, ca]) = line.at(alpha);
+                            (w, sa, self.frame.origin + w * seg.depth_along([ca, sa]))
+                        };
+                        let piece = |b0: f64, b1: f64| {
+                            self.surface_line.pieces(b0, b1, |alpha| {
+                                let (w, sa, q) = seen(alpha);
                                 let g = if layers.is_empty() { 1.0 } else { glass(w) };
-                                let q = self.frame.origin + w * t;
                                 lum.luminance_cd_m2(self.scene, tri, q, w) * g * sa * sa
-                            });
+                            })
+                        };
+                        let mut total = 0.0;
+                        let seen_at = |alpha: f64| {
+                            let (w, _, q) = seen(alpha);
+                            (w, q)
+                        };
+                        super::run_splits::RunSplits::of(
+                            lum,
+                            self.scene,
+                            tri,
+                            self.frame.origin,
+                            &line,
+                            &seen_at,
+                            a0,
+                            a1,
+                        )
+                        .pieces(a0, a1, |b0, b1| total += piece(b0, b1));
+                        surface += r.transmittance * total;
                     }
                 }
             }
@@ -760,11 +780,17 @@ const GROUND_SUN_PROBES: usize = 16;
 /// spacing).
 const SHADOW_EDGE_BISECTIONS: usize = 40;
 
-/// The tilts α in (a0, a1) where `sun(α)` (whether the sun reaches the
-/// ground seen there; `None` where it does not say) changes, found among
+/// The tilts α in (a0, a1) where `sun(α)` (whether, or through how much
+/// glass, the sun reaches the ground or surface seen there; `None` where
+/// it does not say) changes, found among
 /// [`GROUND_SUN_PROBES`] probes and placed by bisection; given to `edge` in
 /// order.
-fn shadow_edges(a0: f64, a1: f64, sun: &dyn Fn(f64) -> Option<bool>, edge: &mut dyn FnMut(f64)) {
+pub(crate) fn shadow_edges<T: PartialEq + Copy>(
+    a0: f64,
+    a1: f64,
+    sun: &dyn Fn(f64) -> Option<T>,
+    edge: &mut dyn FnMut(f64),
+) {
     let step = (a1 - a0) / GROUND_SUN_PROBES as f64;
     let mut prev = (a0, sun(a0));
     for i in 1..=GROUND_SUN_PROBES {

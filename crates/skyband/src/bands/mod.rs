@@ -39,6 +39,7 @@ pub mod integrate;
 mod kernel;
 pub mod occlusion;
 pub mod plane;
+mod run_splits;
 pub mod settings;
 mod traverse;
 
@@ -52,6 +53,7 @@ use frame::Frame;
 use integrate::{GaussRule, LineIntegrator, GL_ORDER_ALPHA};
 use kernel::{Kernel, PlaneEval, Scratch};
 use plane::{alpha_of_pseudo, glass_factor, Run, Seen, Segment};
+use run_splits::RunSplits;
 pub use settings::{BandSettings, DEFAULT_BASE_BANDS, DEFAULT_MAX_DEPTH, REFINE_TOLERANCE};
 
 /// Offset along the normal for rays leaving a surface point (metres).
@@ -97,6 +99,32 @@ pub trait SurfaceLuminance: Sync + Send {
     fn lights_ground(&self) -> bool {
         false
     }
+
+    /// How much of the sun reaches triangle `triangle` at `point` (on the
+    /// side facing `-towards_viewer`: 0 in shade, 1 in full sun, a glass
+    /// transmittance through a pane) where a shadow's edge may cross the
+    /// surface there; `None` elsewhere. The kernel splits its runs over
+    /// surfaces where this changes, at a shadow's edge.
+    fn surface_sun_transmittance(
+        &self,
+        _scene: &Scene,
+        _triangle: u32,
+        _point: DVec3,
+        _towards_viewer: DVec3,
+    ) -> Option<f64> {
+        None
+    }
+
+    /// Whether [`Self::surface_sun_transmittance`] is ever `Some`.
+    fn has_surface_sun(&self) -> bool {
+        false
+    }
+
+    /// Where the segment from `from` to `to` on triangle `triangle` passes
+    /// from one element of the surface's light into the next (`edge(λ)`,
+    /// λ ∈ (0, 1) increasing): the light is smooth between them and only
+    /// continuous across them, so the kernel splits its runs there.
+    fn cell_edges(&self, _triangle: u32, _from: DVec3, _to: DVec3, _edge: &mut dyn FnMut(f64)) {}
 }
 
 /// [`SurfaceSample::triangle`] of a sample on the ground plane z = 0 (no
@@ -177,6 +205,12 @@ pub struct SurfaceSample {
 /// The diffuse illuminance from sky and ground at `p`, and the surface points
 /// it sees with their quadrature weights (appended to `samples`): the form
 /// factors of interreflection, from the same band kernel.
+///
+/// With `split`, runs are cut where the light of the surface seen is not
+/// smooth ([`SurfaceLuminance::cell_edges`], a shadow's edge), so that the
+/// samples of each piece integrate smooth light however the surface was
+/// meshed.
+#[allow(clippy::too_many_arguments)]
 pub fn surface_samples(
     scene: &Scene,
     daylight: &Daylight,
@@ -185,8 +219,16 @@ pub fn surface_samples(
     normal: DVec3,
     samples: &mut Vec<SurfaceSample>,
     ground: bool,
+    split: Option<&dyn SurfaceLuminance>,
 ) -> DiffuseParts {
-    record(scene, daylight, bands, p, normal, samples, None, ground)
+    SCRATCH.with(|s| {
+        let s = &mut s.borrow_mut();
+        let frame = Frame::at(p, normal);
+        let kernel = Kernel::new(scene, daylight, frame, None, true, bands);
+        let parts = kernel.run(s);
+        record_samples(scene, daylight, &frame, s, samples, ground, split);
+        parts
+    })
 }
 
 /// As [`surface_samples`], and with `open` also what the point sees of the
@@ -209,7 +251,7 @@ pub fn record(
         let frame = Frame::at(p, normal);
         let kernel = Kernel::new(scene, daylight, frame, None, true, bands);
         let parts = kernel.run(s);
-        record_samples(scene, daylight, &frame, s, samples, ground);
+        record_samples(scene, daylight, &frame, s, samples, ground, None);
         if let Some(view) = open {
             record_open(scene, daylight, &frame, s, view);
         }
@@ -226,6 +268,7 @@ fn record_samples(
     s: &Scratch,
     samples: &mut Vec<SurfaceSample>,
     ground: bool,
+    split: Option<&dyn SurfaceLuminance>,
 ) {
     let triangles = scene.triangles();
     let record_line = LineIntegrator::new(daylight.sky(), gauss_rule(GL_ORDER_RECORD));
@@ -261,17 +304,35 @@ fn record_samples(
             let seg = &segs[r.segment as usize];
             let (a0, a1) = (alpha_of_pseudo(r.p0), alpha_of_pseudo(r.p1));
             let line = frame.line(plane.delta);
-            record_line.for_nodes(a0, a1, |alpha, node_weight| {
-                let (w, [sa, ca]) = line.at(alpha);
-                let g = glass_factor(r, segs, triangles, w);
-                samples.push(SurfaceSample {
-                    triangle: tri,
-                    point: frame.origin + w * seg.depth_along([ca, sa]),
-                    direction: w,
-                    weight: plane.weight * node_weight * r.transmittance * g * sa * sa,
-                    spread: [DVec3::ZERO; 2],
+            let push = |from: f64, to: f64, samples: &mut Vec<SurfaceSample>| {
+                record_line.for_nodes(from, to, |alpha, node_weight| {
+                    let (w, [sa, ca]) = line.at(alpha);
+                    let g = glass_factor(r, segs, triangles, w);
+                    samples.push(SurfaceSample {
+                        triangle: tri,
+                        point: frame.origin + w * seg.depth_along([ca, sa]),
+                        direction: w,
+                        weight: plane.weight * node_weight * r.transmittance * g * sa * sa,
+                        spread: [DVec3::ZERO; 2],
+                    });
                 });
-            });
+            };
+            // Split where the light seen is not smooth (as the final
+            // gather does): at cell edges and shadows' edges.
+            match split {
+                Some(lum) => {
+                    let seen = |alpha: f64| {
+                        let (w, [sa, ca]) = line.at(alpha);
+                        (w, frame.origin + w * seg.depth_along([ca, sa]))
+                    };
+                    RunSplits::of(lum, scene, tri, frame.origin, &line, &seen, a0, a1).pieces(
+                        a0,
+                        a1,
+                        |b0, b1| push(b0, b1, samples),
+                    );
+                }
+                None => push(a0, a1, samples),
+            }
         }
     }
 }

@@ -667,7 +667,7 @@ impl Radiosity {
         let mut open = open;
         let parts = match open.as_deref_mut() {
             Some(view) => evaluator.record(c, n, &mut samples, view),
-            None => evaluator.surface_samples(c, n, &mut samples),
+            None => evaluator.surface_samples_split(c, n, &mut samples, self),
         };
         let (row, near_ground) = self.gather(&samples, w);
         // The ground near the scene is unknowns of the row: only the far
@@ -896,6 +896,43 @@ impl SurfaceLuminance for Radiosity {
         };
         // Quadratics may undershoot a little next to a sharp change.
         m.max(0.0) / std::f64::consts::PI
+    }
+
+    /// In a cell a shadow's edge crosses, the sun's transmittance to the
+    /// point by a shadow ray.
+    fn surface_sun_transmittance(
+        &self,
+        scene: &Scene,
+        triangle: u32,
+        point: DVec3,
+        towards_viewer: DVec3,
+    ) -> Option<f64> {
+        let side = self.side_seen(triangle, towards_viewer);
+        let (leaf, _) = self.elements.shape_at(triangle as usize, point)?;
+        if leaf & CONSTANT_BIT != 0 || !self.cell_sun_mixed(&self.point_sun, 2 * leaf + side) {
+            return None;
+        }
+        let (dir, _) = self.sun_normal?;
+        let cross = self.crosses[triangle as usize];
+        let n = if towards_viewer.dot(cross) > 0.0 {
+            -cross
+        } else {
+            cross
+        }
+        .normalize();
+        if n.dot(dir) <= 0.0 {
+            return Some(0.0);
+        }
+        Some(scene.transmittance_to_infinity(point + n * crate::bands::SURFACE_OFFSET_M, dir))
+    }
+
+    fn has_surface_sun(&self) -> bool {
+        !self.point_sun.is_empty() && self.sun_normal.is_some()
+    }
+
+    fn cell_edges(&self, triangle: u32, from: DVec3, to: DVec3, edge: &mut dyn FnMut(f64)) {
+        self.elements
+            .cell_crossings(triangle as usize, from, to, edge);
     }
 
     /// Bilinear in the ground's nodes, but where the sun reaches some

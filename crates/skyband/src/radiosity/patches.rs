@@ -1332,6 +1332,83 @@ impl Elements {
         out
     }
 
+    /// Where the segment from `from` to `to` on scene triangle `tri` passes
+    /// from one leaf cell into the next: `f(λ)` at each crossing, λ ∈ (0, 1)
+    /// increasing (nothing on constant and unlit elements). The exitance is
+    /// smooth between crossings and only continuous across them, so a
+    /// quadrature along the segment is split there.
+    pub fn cell_crossings(&self, tri: usize, from: DVec3, to: DVec3, f: &mut dyn FnMut(f64)) {
+        let Element::Cells { domain } = self.elements[tri] else {
+            return;
+        };
+        let d = &self.domains[domain as usize];
+        let (a, b) = (d.st(from), d.st(to));
+        let at = |l: f64| (a.0 + (b.0 - a.0) * l, a.1 + (b.1 - a.1) * l);
+        let mut lambda = 0.0;
+        for _ in 0..MAX_CELL_CROSSINGS {
+            let probe = lambda + CROSSING_STEP;
+            if probe >= 1.0 {
+                return;
+            }
+            let (s, t) = at(probe);
+            let (leaf, _) = self.shape_in(d, s, t);
+            let exit = self.leaf_exit(d, leaf, a, b, probe);
+            if exit >= 1.0 {
+                return;
+            }
+            f(exit);
+            lambda = exit;
+        }
+    }
+
+    /// Where the segment a + λ(b − a) in (s, t), inside leaf `leaf` at λ =
+    /// `from`, leaves it (a value ≥ 1 when it does not).
+    fn leaf_exit(&self, d: &Domain, leaf: u32, a: (f64, f64), b: (f64, f64), from: f64) -> f64 {
+        let c = &self.cells[leaf as usize];
+        let n = c.corner_count();
+        let mut corners = [(0.0, 0.0); 4];
+        for (slot, &k) in corners.iter_mut().zip(&c.corners[..n]) {
+            *slot = self.coord_st(d, k);
+        }
+        let corners = &corners[..n];
+        let centre = corners.iter().fold((0.0, 0.0), |acc, p| {
+            (acc.0 + p.0 / n as f64, acc.1 + p.1 / n as f64)
+        });
+        let cross =
+            |o: (f64, f64), e: (f64, f64), p: (f64, f64)| e.0 * (p.1 - o.1) - e.1 * (p.0 - o.0);
+        let dir = (b.0 - a.0, b.1 - a.1);
+        let mut exit = f64::INFINITY;
+        for k in 0..n {
+            let (p, q) = (corners[k], corners[(k + 1) % n]);
+            let e = (q.0 - p.0, q.1 - p.1);
+            let inside = cross(p, e, centre);
+            // f(λ) = cross(e, a + λ dir − p): leaving where it turns from
+            // the inside's sign to the other; a segment along the edge (to
+            // rounding) does not cross it.
+            let slope = e.0 * dir.1 - e.1 * dir.0;
+            let along = PARALLEL_SINE * (e.0.hypot(e.1) * dir.0.hypot(dir.1));
+            if slope.abs() <= along || slope.signum() == inside.signum() {
+                continue;
+            }
+            let l = -cross(p, e, a) / slope;
+            if l > from {
+                exit = exit.min(l);
+            }
+        }
+        exit
+    }
+
+    /// (s, t) of grid point `c` of domain `d`.
+    fn coord_st(&self, d: &Domain, (i, j): Coord) -> (f64, f64) {
+        match d.shape {
+            Shape::Parallelogram { .. } if !self.grids[d.grid as usize].plain => {
+                let (g, scale) = (&self.grids[d.grid as usize], d.scale());
+                (BaseGrid::at(&g.s, i, scale), BaseGrid::at(&g.t, j, scale))
+            }
+            _ => (i as f64 / d.ri as f64, j as f64 / d.rj as f64),
+        }
+    }
+
     /// Calls `f(unknown, weight)` for the unknowns whose values make up the
     /// field of scene triangle `tri` at `p` (after [`Self::finish`]).
     #[inline]
@@ -1343,6 +1420,15 @@ impl Elements {
         }
     }
 }
+
+/// A segment within this sine of a cell edge's direction runs along it
+/// and does not cross it (rounding would otherwise cut it anywhere).
+const PARALLEL_SINE: f64 = 1e-9;
+/// Most cell crossings reported along one segment.
+const MAX_CELL_CROSSINGS: usize = 64;
+/// A crossing is looked for from this far (in the segment's fraction)
+/// past the last one, inside the next cell.
+const CROSSING_STEP: f64 = 1e-9;
 
 /// Marks a constant element's point in place of a leaf index.
 pub const CONSTANT_BIT: u32 = 1 << 31;
