@@ -143,6 +143,11 @@ pub fn ground_point(origin: DVec3, direction: DVec3) -> Option<DVec3> {
 
 /// Gauss–Legendre order along surface runs when recording form factors.
 const GL_ORDER_RECORD: usize = 4;
+/// The order on each piece of a run cut at cell or shadow edges, where the
+/// light is smooth: two nodes a piece keep the rows' cost near that of the
+/// uncut runs (four nodes on each piece made the furnished office's solve
+/// 1.7 times slower).
+const GL_ORDER_RECORD_PIECE: usize = 2;
 
 /// Most Gauss–Legendre orders kept as rules.
 const MAX_RULE_ORDER: usize = 16;
@@ -272,6 +277,7 @@ fn record_samples(
 ) {
     let triangles = scene.triangles();
     let record_line = LineIntegrator::new(daylight.sky(), gauss_rule(GL_ORDER_RECORD));
+    let piece_line = LineIntegrator::new(daylight.sky(), gauss_rule(GL_ORDER_RECORD_PIECE));
     let ground = ground && frame.origin.z > 0.0;
     // The ground's samples take the final gather's rule: a shadow's edge on
     // the ground is a step along the run, which the record rule's four
@@ -304,8 +310,11 @@ fn record_samples(
             let seg = &segs[r.segment as usize];
             let (a0, a1) = (alpha_of_pseudo(r.p0), alpha_of_pseudo(r.p1));
             let line = frame.line(plane.delta);
-            let push = |from: f64, to: f64, samples: &mut Vec<SurfaceSample>| {
-                record_line.for_nodes(from, to, |alpha, node_weight| {
+            let push = |rule: &LineIntegrator<'_>,
+                        from: f64,
+                        to: f64,
+                        samples: &mut Vec<SurfaceSample>| {
+                rule.for_nodes(from, to, |alpha, node_weight| {
                     let (w, [sa, ca]) = line.at(alpha);
                     let g = glass_factor(r, segs, triangles, w);
                     samples.push(SurfaceSample {
@@ -325,13 +334,16 @@ fn record_samples(
                         let (w, [sa, ca]) = line.at(alpha);
                         (w, frame.origin + w * seg.depth_along([ca, sa]))
                     };
-                    RunSplits::of(lum, scene, tri, frame.origin, &line, &seen, a0, a1).pieces(
-                        a0,
-                        a1,
-                        |b0, b1| push(b0, b1, samples),
-                    );
+                    let splits = RunSplits::of(lum, scene, tri, frame.origin, &line, &seen, a0, a1);
+                    // A cell piece's light is smooth: fewer nodes each.
+                    let rule = if splits.cuts(a0, a1) {
+                        &piece_line
+                    } else {
+                        &record_line
+                    };
+                    splits.pieces(a0, a1, |b0, b1| push(rule, b0, b1, samples));
                 }
-                None => push(a0, a1, samples),
+                None => push(&record_line, a0, a1, samples),
             }
         }
     }

@@ -82,6 +82,11 @@ impl RunSplits {
         }
     }
 
+    /// Whether any split falls inside (a0, a1).
+    pub(crate) fn cuts(&self, a0: f64, a1: f64) -> bool {
+        self.at[..self.len].iter().any(|&e| e > a0 && e < a1)
+    }
+
     /// Calls `f(b0, b1)` for each piece of [a0, a1] between the splits.
     pub(crate) fn pieces(&self, a0: f64, a1: f64, mut f: impl FnMut(f64, f64)) {
         let mut start = a0;
