@@ -125,16 +125,7 @@ impl<'a> Evaluator<'a> {
         normal: DVec3,
         samples: &mut Vec<SurfaceSample>,
     ) -> DiffuseParts {
-        bands::surface_samples(
-            self.scene,
-            self.daylight,
-            self.bands,
-            p,
-            normal,
-            samples,
-            self.ground_samples,
-            None,
-        )
+        self.samples_cut_at(p, normal, samples, None)
     }
 
     /// As [`Self::surface_samples`], with the runs cut where the light of
@@ -147,6 +138,16 @@ impl<'a> Evaluator<'a> {
         samples: &mut Vec<SurfaceSample>,
         surfaces: &dyn SurfaceLuminance,
     ) -> DiffuseParts {
+        self.samples_cut_at(p, normal, samples, Some(surfaces))
+    }
+
+    fn samples_cut_at(
+        &self,
+        p: DVec3,
+        normal: DVec3,
+        samples: &mut Vec<SurfaceSample>,
+        split: Option<&dyn SurfaceLuminance>,
+    ) -> DiffuseParts {
         bands::surface_samples(
             self.scene,
             self.daylight,
@@ -155,7 +156,7 @@ impl<'a> Evaluator<'a> {
             normal,
             samples,
             self.ground_samples,
-            Some(surfaces),
+            split,
         )
     }
 

@@ -226,14 +226,16 @@ pub fn surface_samples(
     ground: bool,
     split: Option<&dyn SurfaceLuminance>,
 ) -> DiffuseParts {
-    SCRATCH.with(|s| {
-        let s = &mut s.borrow_mut();
-        let frame = Frame::at(p, normal);
-        let kernel = Kernel::new(scene, daylight, frame, None, true, bands);
-        let parts = kernel.run(s);
-        record_samples(scene, daylight, &frame, s, samples, ground, split);
-        parts
-    })
+    record_with(
+        scene,
+        daylight,
+        bands,
+        (p, normal),
+        samples,
+        None,
+        ground,
+        split,
+    )
 }
 
 /// As [`surface_samples`], and with `open` also what the point sees of the
@@ -251,12 +253,36 @@ pub fn record(
     open: Option<&mut SkyView>,
     ground: bool,
 ) -> DiffuseParts {
+    record_with(
+        scene,
+        daylight,
+        bands,
+        (p, normal),
+        samples,
+        open,
+        ground,
+        None,
+    )
+}
+
+/// [`record`] with runs cut at `split`'s edges ([`surface_samples`]).
+#[allow(clippy::too_many_arguments)]
+fn record_with(
+    scene: &Scene,
+    daylight: &Daylight,
+    bands: BandSettings,
+    (p, normal): (DVec3, DVec3),
+    samples: &mut Vec<SurfaceSample>,
+    open: Option<&mut SkyView>,
+    ground: bool,
+    split: Option<&dyn SurfaceLuminance>,
+) -> DiffuseParts {
     SCRATCH.with(|s| {
         let s = &mut s.borrow_mut();
         let frame = Frame::at(p, normal);
         let kernel = Kernel::new(scene, daylight, frame, None, true, bands);
         let parts = kernel.run(s);
-        record_samples(scene, daylight, &frame, s, samples, ground, None);
+        record_samples(scene, daylight, &frame, s, samples, ground, split);
         if let Some(view) = open {
             record_open(scene, daylight, &frame, s, view);
         }

@@ -397,19 +397,24 @@ impl Radiosity {
         let Some((dir, dni)) = self.sun_normal else {
             return 0.0;
         };
-        let cross = self.crosses[tri as usize];
-        // The side seen faces the viewer: against the viewing direction.
-        let n = if towards_viewer.dot(cross) > 0.0 {
-            -cross
-        } else {
-            cross
-        }
-        .normalize();
+        let n = self.side_normal(tri, towards_viewer);
         let e = dni * n.dot(dir).max(0.0);
         if e <= 0.0 {
             return 0.0;
         }
         e * scene.transmittance_to_infinity(point + n * crate::bands::SURFACE_OFFSET_M, dir)
+    }
+
+    /// The unit normal of the side of triangle `tri` that faces the viewer
+    /// (against the viewing direction `towards_viewer`).
+    fn side_normal(&self, tri: u32, towards_viewer: DVec3) -> DVec3 {
+        let cross = self.crosses[tri as usize];
+        if towards_viewer.dot(cross) > 0.0 {
+            -cross
+        } else {
+            cross
+        }
+        .normalize()
     }
 
     /// The interpolated exitance (lm/m²) of triangle `tri` at `point` on
@@ -913,13 +918,7 @@ impl SurfaceLuminance for Radiosity {
             return None;
         }
         let (dir, _) = self.sun_normal?;
-        let cross = self.crosses[triangle as usize];
-        let n = if towards_viewer.dot(cross) > 0.0 {
-            -cross
-        } else {
-            cross
-        }
-        .normalize();
+        let n = self.side_normal(triangle, towards_viewer);
         if n.dot(dir) <= 0.0 {
             return Some(0.0);
         }

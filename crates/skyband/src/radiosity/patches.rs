@@ -24,7 +24,9 @@ use std::collections::HashMap;
 
 use glam::DVec3;
 
-use super::regions::{outline_runs, regions, Region, RegionGrid, RegionShape};
+use super::regions::{
+    edge_key, key as position_key, outline_runs, regions, Region, RegionGrid, RegionShape,
+};
 use crate::geometry::Triangle;
 
 /// Integer grid coordinates (i, j) at a domain's finest resolution:
@@ -406,15 +408,6 @@ pub fn canonical_normal(n: DVec3) -> DVec3 {
     }
 }
 
-fn position_key(p: DVec3) -> [u64; 3] {
-    // +0.0 turns −0.0 into 0.0, so the two spellings of zero weld.
-    [
-        (p.x + 0.0).to_bits(),
-        (p.y + 0.0).to_bits(),
-        (p.z + 0.0).to_bits(),
-    ]
-}
-
 fn lex_less(a: DVec3, b: DVec3) -> bool {
     a.x.total_cmp(&b.x)
         .then(a.y.total_cmp(&b.y))
@@ -479,14 +472,6 @@ fn longest_edge(t: &Triangle) -> f64 {
 fn parallelograms(triangles: &[Triangle], usable: &[bool]) -> Vec<Option<(u32, [DVec3; 4])>> {
     let mut partner: Vec<Option<(u32, [DVec3; 4])>> = vec![None; triangles.len()];
     let mut by_edge: HashMap<([u64; 3], [u64; 3]), Vec<u32>> = HashMap::new();
-    let edge_key = |p: DVec3, q: DVec3| {
-        let (kp, kq) = (position_key(p), position_key(q));
-        if kp < kq {
-            (kp, kq)
-        } else {
-            (kq, kp)
-        }
-    };
     for (ti, t) in triangles.iter().enumerate() {
         if !usable[ti] {
             continue;

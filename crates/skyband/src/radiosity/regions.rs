@@ -82,9 +82,10 @@ impl RegionGrid {
     }
 }
 
-type Key = [u64; 3];
+/// A position as its bits: where two triangles meet exactly.
+pub(super) type Key = [u64; 3];
 
-fn key(p: DVec3) -> Key {
+pub(super) fn key(p: DVec3) -> Key {
     // +0.0 turns −0.0 into 0.0, so the two spellings of zero meet.
     [
         (p.x + 0.0).to_bits(),
@@ -93,7 +94,8 @@ fn key(p: DVec3) -> Key {
     ]
 }
 
-fn edge_key(p: DVec3, q: DVec3) -> (Key, Key) {
+/// An edge by its ends' bits, in either direction.
+pub(super) fn edge_key(p: DVec3, q: DVec3) -> (Key, Key) {
     let (a, b) = (key(p), key(q));
     if a < b {
         (a, b)
