@@ -24,6 +24,23 @@ fn key(p: glam::DVec3) -> Key {
 /// For each triangle, `Some(front_is_inside)` when it belongs to a closed
 /// shell of triangles with `opaque[i]` set, `None` otherwise.
 pub fn inside_sides(triangles: &[Triangle], opaque: &[bool]) -> Vec<Option<bool>> {
+    shells(triangles, opaque)
+        .into_iter()
+        .map(|s| s.map(|s| s.front_is_inside))
+        .collect()
+}
+
+/// A triangle's closed shell.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Shell {
+    /// The shell's number: the index of its first triangle.
+    pub id: u32,
+    /// Whether the triangle's front (its winding's normal) faces inside.
+    pub front_is_inside: bool,
+}
+
+/// For each triangle, its closed shell ([`inside_sides`]), if any.
+pub fn shells(triangles: &[Triangle], opaque: &[bool]) -> Vec<Option<Shell>> {
     let n = triangles.len();
     let mut out = vec![None; n];
     // Edge → (triangle, winding runs from the smaller key to the larger).
@@ -43,9 +60,14 @@ pub fn inside_sides(triangles: &[Triangle], opaque: &[bool]) -> Vec<Option<bool>
             edges.entry(edge).or_default().push((ti as u32, forward));
         }
     }
-    // Neighbours across manifold edges; triangles on any other edge are open.
-    let mut open = vec![false; n];
+    // Neighbours across manifold edges. Where more than two triangles meet
+    // at an edge (two boxes stacked edge to edge), each shell must have two
+    // of them there, checked once the shells are known.
     let mut neighbours: Vec<Vec<(u32, bool)>> = vec![Vec::new(); n];
+    let mut shared: Vec<Vec<usize>> = vec![Vec::new(); n];
+    let mut edge_lists: Vec<&Vec<(u32, bool)>> = Vec::new();
+    // (The order of the edges does not matter: a closed shell's orientation
+    // is fixed by its first triangle.)
     for list in edges.values() {
         if list.len() == 2 {
             let ((t0, f0), (t1, f1)) = (list[0], list[1]);
@@ -56,37 +78,44 @@ pub fn inside_sides(triangles: &[Triangle], opaque: &[bool]) -> Vec<Option<bool>
             neighbours[t1 as usize].push((t0, same));
         } else {
             for &(t, _) in list {
-                open[t as usize] = true;
+                shared[t as usize].push(edge_lists.len());
             }
+            edge_lists.push(list);
         }
     }
     // Walk each component, orienting its triangles (flip[t]).
-    let mut seen = vec![false; n];
+    let mut shell = vec![u32::MAX; n];
     let mut flip = vec![false; n];
     let mut stack = Vec::new();
     let mut component = Vec::new();
     for start in 0..n {
-        if seen[start] || !opaque[start] {
+        if shell[start] != u32::MAX || !opaque[start] {
             continue;
         }
-        seen[start] = true;
+        let id = start as u32;
+        shell[start] = id;
         stack.push(start as u32);
         component.clear();
         let mut closed = true;
         while let Some(t) = stack.pop() {
             component.push(t);
-            closed &= !open[t as usize] && neighbours[t as usize].len() == 3;
+            closed &= neighbours[t as usize].len() + shared[t as usize].len() == 3;
             for &(u, same) in &neighbours[t as usize] {
                 let want = flip[t as usize] ^ same;
-                if seen[u as usize] {
+                if shell[u as usize] != u32::MAX {
                     closed &= flip[u as usize] == want;
                 } else {
-                    seen[u as usize] = true;
+                    shell[u as usize] = id;
                     flip[u as usize] = want;
                     stack.push(u);
                 }
             }
         }
+        closed &= component.iter().all(|&t| {
+            shared[t as usize]
+                .iter()
+                .all(|&e| pairs_within(edge_lists[e], id, &shell, &flip))
+        });
         if !closed {
             continue;
         }
@@ -105,10 +134,27 @@ pub fn inside_sides(triangles: &[Triangle], opaque: &[bool]) -> Vec<Option<bool>
         }
         for &t in &component {
             // The oriented normals point out when the volume is positive.
-            out[t as usize] = Some(flip[t as usize] == (volume > 0.0));
+            out[t as usize] = Some(Shell {
+                id,
+                front_is_inside: flip[t as usize] == (volume > 0.0),
+            });
         }
     }
     out
+}
+
+/// Whether shell `id` has exactly two triangles at an edge shared by more
+/// (`list`: triangle, winding from the smaller key), run in opposite
+/// directions once oriented.
+fn pairs_within(list: &[(u32, bool)], id: u32, shell: &[u32], flip: &[bool]) -> bool {
+    let mut own = list
+        .iter()
+        .filter(|(t, _)| shell[*t as usize] == id)
+        .map(|&(t, forward)| forward ^ flip[t as usize]);
+    match (own.next(), own.next(), own.next()) {
+        (Some(a), Some(b), None) => a != b,
+        _ => false,
+    }
 }
 
 #[cfg(test)]
@@ -185,5 +231,35 @@ mod tests {
         let mut opaque = vec![true; t.len()];
         opaque[2] = false;
         assert!(inside_sides(&t, &opaque).iter().all(|s| s.is_none()));
+    }
+
+    /// Two unit cubes stacked edge to edge (as a parapet stands on a
+    /// block): four triangles meet along each shared edge, two of each
+    /// cube, and both are closed.
+    #[test]
+    fn boxes_that_share_an_edge_are_both_closed() {
+        let mut t = cube(false);
+        let shift = DVec3::new(0.0, 1.0, 1.0);
+        let n = t.len();
+        for k in 0..n {
+            let [a, b, c] = t[k].vertices.map(|v| v + shift);
+            t.push(Triangle::new(a, b, c, 0));
+        }
+        let sides = inside_sides(&t, &vec![true; t.len()]);
+        for (k, (tri, s)) in t.iter().zip(&sides).enumerate() {
+            let centre = DVec3::splat(0.5) + if k < n { DVec3::ZERO } else { shift };
+            let front_faces_centre = tri.normal().dot(centre - tri.centroid()) > 0.0;
+            assert_eq!(*s, Some(front_faces_centre), "triangle {k}");
+        }
+        // With one face of the upper cube gone, it is open; the lower is not.
+        let open: Vec<Triangle> = t
+            .iter()
+            .take(n + 2)
+            .chain(t.iter().skip(n + 4))
+            .copied()
+            .collect();
+        let sides = inside_sides(&open, &vec![true; open.len()]);
+        assert!(sides[..n].iter().all(|s| s.is_some()));
+        assert!(sides[n..].iter().all(|s| s.is_none()));
     }
 }
