@@ -515,3 +515,67 @@ fn a_sun_patch_reflects_the_same_light_whatever_the_patch_size() {
         100.0 * worst
     );
 }
+
+/// A block with two fins standing against its face and running through a
+/// balcony slab (separate boxes that touch and overlap, as models have
+/// them), on a uniform ground under the overcast sky.
+fn overlapping_solids(patch: Option<f64>) -> common::Lit {
+    let mut b = common::lit(overcast());
+    b.ground_reflectance(0.2);
+    b.settings(Settings {
+        interreflection: true,
+        patch_size_m: patch,
+        ground: skyband::GroundModel::Uniform,
+        ..Settings::default()
+    });
+    let wall = b.material(Material::opaque("wall", 0.6));
+    let fin = b.material(Material::opaque("fin", 0.7));
+    let slab = b.material(Material::opaque("slab", 0.6));
+    common::cuboid(&mut b, DVec3::ZERO, DVec3::new(6.0, 4.0, 6.0), wall);
+    for x in [1.5, 4.2] {
+        common::cuboid(
+            &mut b,
+            DVec3::new(x, -0.8, 0.0),
+            DVec3::new(x + 0.3, 0.0, 6.0),
+            fin,
+        );
+    }
+    common::cuboid(
+        &mut b,
+        DVec3::new(0.0, -1.2, 3.0),
+        DVec3::new(6.0, 0.0, 3.2),
+        slab,
+    );
+    b.build().unwrap()
+}
+
+/// Out of doors on a uniform ground every point that can be lit sees some
+/// sky or ground, so no node of the interreflection may get no direct light
+/// at all. Nodes inside another solid, or under a face pressed against it,
+/// did: the fins' sides where the slab runs through them, the wall behind
+/// the fins (docs/method.md, "Solids that touch or overlap"). Their
+/// elements now leave those parts out, at the default patch size and at a
+/// finer one.
+#[test]
+fn no_node_lies_inside_another_solid() {
+    for patch in [None, Some(0.4)] {
+        let scene = overlapping_solids(patch);
+        let rad = scene.radiosity().unwrap();
+        let direct = rad.direct();
+        let mut dark = Vec::new();
+        for (k, node) in rad.nodes().iter().enumerate() {
+            for side in 0..2u8 {
+                if node.inside != Some(side) && direct[2 * k + side as usize] <= 0.0 {
+                    dark.push((node.point, side));
+                }
+            }
+        }
+        assert!(
+            dark.is_empty(),
+            "patch {patch:?}: {} of {} node sides get no light, e.g. {:?}",
+            dark.len(),
+            2 * rad.nodes().len(),
+            &dark[..dark.len().min(4)]
+        );
+    }
+}

@@ -22,7 +22,9 @@
 //! ceiling (once), and where a cabinet standing a few centimetres from a
 //! wall or a shelf's edge cuts the light off ([`proximity`]). The insides of
 //! closed shells (a cabinet, a desk leg) get no daylight and are not
-//! computed ([`closed`]).
+//! computed ([`closed`]), nor are the parts of faces inside or against
+//! other solids (a fin's back against its wall, a fin's side where a slab
+//! runs through it: [`buried`]).
 //!
 //! The solve is an explicit step for one daylight ([`Radiosity::solve`],
 //! or [`crate::Settings::solve_interreflection`]), with progress; the
@@ -38,6 +40,7 @@
 //! patch_size = 0.5        # metres, optional (default: scene diagonal / 10)
 //! ```
 
+pub mod buried;
 pub mod closed;
 pub mod ground;
 pub mod patches;
@@ -302,8 +305,12 @@ impl Radiosity {
             .iter()
             .map(|t| matches!(materials[t.material as usize].kind, MaterialKind::Opaque))
             .collect();
-        let inside = if closed_shells_dark {
-            closed::inside_sides(tris, &opaque)
+        let shells = closed::shells(tris, &opaque);
+        let inside: Vec<Option<bool>> = if closed_shells_dark {
+            shells
+                .iter()
+                .map(|s| s.map(|s| s.front_is_inside))
+                .collect()
         } else {
             vec![None; tris.len()]
         };
@@ -313,7 +320,9 @@ impl Radiosity {
             constant_area_fraction: CONSTANT_AREA_FRACTION,
             max_cells: MAX_DIVISIONS,
         };
-        let mut elements = Elements::new(tris, &opaque, &inside, sizing);
+        let solids = buried::Solids::new(scene, &shells);
+        let mut elements = Elements::new(tris, &opaque, &inside, sizing, Some(&solids));
+        buried::unbury_constants(&mut elements, &solids);
         Self::refine(scene, &mut elements);
         elements.finish();
         let ground = match ground {

@@ -4,7 +4,8 @@
 //! triangle (s, t ≥ 0, s + t ≤ 1) or a parallelogram (s, t ∈ [0, 1]) made of
 //! two coplanar triangles of one material that share a diagonal — the usual
 //! way a rectangle (a wall, a window strip, a desk top) comes. A domain small
-//! against the patch size is one *constant* value. Any other is cut into a
+//! against the patch size is one *constant* value, unless other solids cut
+//! it ([`super::buried`]). Any other is cut into a
 //! regular grid of base cells (about twice the patch size across; a long
 //! thin strip gets few cells across it), each of which may be split in four
 //! again where the light changes fast (see [`super::proximity`]).
@@ -24,6 +25,7 @@ use std::collections::HashMap;
 
 use glam::DVec3;
 
+use super::buried::Solids;
 use super::regions::{
     edge_key, key as position_key, outline_runs, regions, Region, RegionGrid, RegionShape,
 };
@@ -549,7 +551,9 @@ fn surface_width(triangles: &[Triangle], region: &Region, k: usize) -> f64 {
                     .max((*a - *c).length())
         }
         RegionShape::Grid(g) => area / (g.e1 + g.e2).length().max((g.e1 - g.e2).length()),
-        RegionShape::Loose => 2.0 * triangles[k].area_m2() / longest_edge(&triangles[k]),
+        RegionShape::Loose | RegionShape::Buried => {
+            2.0 * triangles[k].area_m2() / longest_edge(&triangles[k])
+        }
     }
 }
 
@@ -618,12 +622,14 @@ impl Elements {
     /// Lays out the base elements. `opaque[t]` marks the triangles that
     /// reflect; `inside[t]` is `Some(front_is_inside)` for triangles of
     /// closed shells. Coplanar pieces of one surface are laid out as the
-    /// surface they make ([`super::regions`]).
+    /// surface they make ([`super::regions`]), without the parts inside or
+    /// against other `solids` ([`super::buried`]) when those are given.
     pub fn new(
         triangles: &[Triangle],
         opaque: &[bool],
         inside: &[Option<bool>],
         sizing: Sizing,
+        solids: Option<&Solids<'_>>,
     ) -> Elements {
         let mut out = Elements {
             elements: vec![Element::None; triangles.len()],
@@ -642,7 +648,19 @@ impl Elements {
         let mut loose = vec![false; triangles.len()];
         out.widths_m = vec![0.0; triangles.len()];
         out.outline = vec![[None; 3]; triangles.len()];
-        for region in regions(triangles, &class) {
+        let mut regions = regions(triangles, &class);
+        if let Some(solids) = solids {
+            let lit_normal: Vec<Option<DVec3>> = regions
+                .iter()
+                .map(|r| {
+                    let first = r.triangles[0] as usize;
+                    let canon = canonical_normal(triangles[first].normal());
+                    inside_of[first].map(|side| if side == 0 { -canon } else { canon })
+                })
+                .collect();
+            solids.cut_regions(&mut regions, &lit_normal);
+        }
+        for region in regions {
             let members: Vec<usize> = region.triangles.iter().map(|&t| t as usize).collect();
             for (&k, runs) in members.iter().zip(outline_runs(triangles, &region)) {
                 out.widths_m[k] = surface_width(triangles, &region, k);
@@ -666,6 +684,16 @@ impl Elements {
                 }
                 RegionShape::Grid(g) => {
                     let (corners, grid) = base_grid(&g, &sizing);
+                    // A face other solids cross is never one value: its
+                    // light changes where they do.
+                    let sizing = if g.cut {
+                        Sizing {
+                            constant_area_fraction: 0.0,
+                            ..sizing
+                        }
+                    } else {
+                        sizing
+                    };
                     let shape = Shape::Parallelogram {
                         ns: (grid.s.len() - 1) as u32,
                         nt: (grid.t.len() - 1) as u32,
@@ -681,6 +709,8 @@ impl Elements {
                     );
                 }
                 RegionShape::Loose => members.iter().for_each(|&k| loose[k] = true),
+                // Never lit: its triangles keep no elements.
+                RegionShape::Buried => {}
             }
         }
         let pairs = parallelograms(triangles, &loose);
@@ -1467,7 +1497,7 @@ mod tests {
     #[test]
     fn a_rectangle_is_one_parallelogram_with_a_grid_of_nodes() {
         let tris = rectangle();
-        let mut e = Elements::new(&tris, &[true, true], &[None, None], sizing(0.25, 1));
+        let mut e = Elements::new(&tris, &[true, true], &[None, None], sizing(0.25, 1), None);
         e.finish();
         assert_eq!(e.domains.len(), 1);
         // 4 × 2 base cells of 0.5 m: a 9 × 5 grid of nodes.
@@ -1489,7 +1519,7 @@ mod tests {
             DVec3::new(2.0, 1.0, 0.0),
             0,
         ));
-        let mut e = Elements::new(&tris, &[true; 3], &[None; 3], sizing(0.25, 2));
+        let mut e = Elements::new(&tris, &[true; 3], &[None; 3], sizing(0.25, 2), None);
         assert_eq!(e.domains.len(), 2);
         // Split a cell of each domain, then one of each's children.
         for d in 0..2 {

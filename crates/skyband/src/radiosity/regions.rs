@@ -37,6 +37,9 @@ const AREA_RELATIVE: f64 = 1e-6;
 /// pierced by hundreds of columns is cheaper as its own triangles.
 const GRID_SLABS_PER_TRIANGLE: usize = 4;
 const GRID_SLAB_ALLOWANCE: usize = 16;
+/// Another solid's section gives a region a grid line where it runs along
+/// at least this fraction of the region's extent ([`cut_lines`]).
+const CUT_SPAN_FRACTION: f64 = 0.5;
 /// Nor when its grid, inside and outside, would have more slabs than this
 /// many per triangle (plus [`GRID_SLAB_ALLOWANCE`]).
 const GRID_SLABS_TOTAL_PER_TRIANGLE: usize = 16;
@@ -58,6 +61,9 @@ pub enum RegionShape {
     Grid(RegionGrid),
     /// Any other outline: the triangles are elements on their own.
     Loose,
+    /// Inside or against other solids all over ([`super::buried`]): never
+    /// lit, no elements.
+    Buried,
 }
 
 /// The parallelogram `origin + s·e1 + t·e2`, s, t ∈ [0, 1], cut by the
@@ -73,6 +79,8 @@ pub struct RegionGrid {
     pub t_lines: Vec<f64>,
     /// Per slab (row-major: t slab, then s slab), whether it is inside.
     pub inside: Vec<bool>,
+    /// Other solids cross or touch it ([`super::buried`]).
+    pub cut: bool,
 }
 
 impl RegionGrid {
@@ -321,8 +329,47 @@ fn shape_of(triangles: &[Triangle], members: &[u32]) -> RegionShape {
         return RegionShape::Loose;
     }
     let first = &triangles[members[0] as usize];
-    grid(&edges, &corners, first, size, total, members.len())
+    let cuts = Cuts {
+        segments: &[],
+        triangles: 0,
+        buried: &|_| false,
+    };
+    grid(&edges, &corners, first, size, total, members.len(), cuts)
         .map_or(RegionShape::Loose, RegionShape::Grid)
+}
+
+/// Where other solids meet a region ([`super::buried`]): the segments
+/// along which their faces cross or touch its plane, how many triangles
+/// those come from (they raise the grid's size limits), and which points
+/// of the region are buried in them.
+#[derive(Clone, Copy)]
+pub(super) struct Cuts<'a> {
+    pub segments: &'a [[DVec3; 2]],
+    pub triangles: usize,
+    pub buried: &'a dyn Fn(DVec3) -> bool,
+}
+
+/// The grid of a region cut by other solids: the lines of the `cuts`
+/// that run along its grid's directions added, and the slabs whose middle
+/// is buried left out (all of them when the region is buried all over).
+/// `None` when the region is no grid or the grid would be too large.
+pub(super) fn cut_grid(
+    triangles: &[Triangle],
+    members: &[u32],
+    cuts: Cuts<'_>,
+) -> Option<RegionGrid> {
+    if members.len() == 1 {
+        return None;
+    }
+    let edges = outline(triangles, members)?;
+    let size = extent(&edges);
+    let corners = corners(&edges, size);
+    if corners.len() <= 3 {
+        return None;
+    }
+    let total = area(triangles, members);
+    let first = &triangles[members[0] as usize];
+    grid(&edges, &corners, first, size, total, members.len(), cuts)
 }
 
 /// The two directions of an outline that runs along two only: the longest
@@ -396,6 +443,7 @@ fn grid(
     size: f64,
     total_area: f64,
     triangle_count: usize,
+    cuts: Cuts<'_>,
 ) -> Option<RegionGrid> {
     let (u, v) = directions(edges)?;
     let (u, v) = labelled(u, v, first);
@@ -406,9 +454,18 @@ fn grid(
     let (to_a, to_b) = ((u * d22 - v * d12) / det, (v * d11 - u * d12) / det);
     let ab = |p: DVec3| ((p - o).dot(to_a), (p - o).dot(to_b));
     let snap = SNAP_RELATIVE * size;
-    let a_lines = lines(corners.iter().map(|&p| ab(p).0).collect(), snap);
-    let b_lines = lines(corners.iter().map(|&p| ab(p).1).collect(), snap);
+    let (cut_a, cut_b) = cut_lines(cuts.segments, corners, (u, v), &ab, snap);
+    let mut cut = !(cut_a.is_empty() && cut_b.is_empty());
+    let a_lines = lines(
+        corners.iter().map(|&p| ab(p).0).chain(cut_a).collect(),
+        snap,
+    );
+    let b_lines = lines(
+        corners.iter().map(|&p| ab(p).1).chain(cut_b).collect(),
+        snap,
+    );
     let (ns, nt) = (a_lines.len().checked_sub(1)?, b_lines.len().checked_sub(1)?);
+    let triangle_count = triangle_count + cuts.triangles;
     if ns == 0
         || nt == 0
         || ns * nt > GRID_SLABS_TOTAL_PER_TRIANGLE * triangle_count + GRID_SLAB_ALLOWANCE
@@ -452,10 +509,15 @@ fn grid(
         .filter(|&(r, c)| inside[r * ns + c])
         .map(|(r, c)| (a_lines[c + 1] - a_lines[c]) * (b_lines[r + 1] - b_lines[r]) * cell)
         .sum();
+    if (covered - total_area).abs() > AREA_RELATIVE * total_area {
+        return None;
+    }
+    let at = |a: f64, b: f64| o + u * a + v * b;
+    cut |= bury_slabs(&mut inside, &a_lines, &b_lines, &|a, b| {
+        (cuts.buried)(at(a, b))
+    });
     let slabs = inside.iter().filter(|&&x| x).count();
-    if (covered - total_area).abs() > AREA_RELATIVE * total_area
-        || slabs > GRID_SLABS_PER_TRIANGLE * triangle_count + GRID_SLAB_ALLOWANCE
-    {
+    if slabs > GRID_SLABS_PER_TRIANGLE * triangle_count + GRID_SLAB_ALLOWANCE {
         return None;
     }
     let norm = |l: &[f64], lo: f64, hi: f64| -> Vec<f64> {
@@ -488,7 +550,100 @@ fn grid(
         s_lines: norm(&a_lines, a0, a1),
         t_lines: norm(&b_lines, b0, b1),
         inside,
+        cut,
     })
+}
+
+/// The lines of the segments that run along the grid's directions
+/// `(u, v)`, in its affine coordinates `ab`: segments along u give the
+/// line b = const they lie on, those along v the line a = const, where
+/// they run along at least [`CUT_SPAN_FRACTION`] of the region's extent
+/// (collinear pieces together). Where a solid crosses the region, the
+/// outline of its section is such segments, so its corners need no lines
+/// of their own; a small solid standing on a large face (a desk's leg on a
+/// floor) gives none, whose lines would cut the whole face into slivers.
+fn cut_lines(
+    segments: &[[DVec3; 2]],
+    corners: &[DVec3],
+    (u, v): (DVec3, DVec3),
+    ab: &dyn Fn(DVec3) -> (f64, f64),
+    snap: f64,
+) -> (Vec<f64>, Vec<f64>) {
+    let range = |k: usize| {
+        corners
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &p| {
+                let x = if k == 0 { ab(p).0 } else { ab(p).1 };
+                (lo.min(x), hi.max(x))
+            })
+    };
+    let ranges = [range(0), range(1)];
+    // Per direction of the lines (0: a = const, 1: b = const): the line's
+    // coordinate and how much of the region's extent across it it covers.
+    let mut pieces: [Vec<(f64, f64)>; 2] = [Vec::new(), Vec::new()];
+    for &[p, q] in segments {
+        let d = q - p;
+        if d.length() <= snap {
+            continue;
+        }
+        let ((ap, bp), (aq, bq)) = (ab(p), ab(q));
+        let (k, at, ends) = if parallel(d, u) {
+            (1, 0.5 * (bp + bq), (ap.min(aq), ap.max(aq)))
+        } else if parallel(d, v) {
+            (0, 0.5 * (ap + aq), (bp.min(bq), bp.max(bq)))
+        } else {
+            continue;
+        };
+        let (lo, hi) = ranges[k];
+        let (alo, ahi) = ranges[1 - k];
+        let covered = ends.1.min(ahi) - ends.0.max(alo);
+        if at > lo + snap && at < hi - snap && covered > 0.0 {
+            pieces[k].push((at, covered));
+        }
+    }
+    let [a, b] = [0, 1].map(|k| {
+        let (alo, ahi) = ranges[1 - k];
+        let list = &mut pieces[k];
+        list.sort_by(|x, y| x.0.total_cmp(&y.0));
+        let mut out: Vec<f64> = Vec::new();
+        let mut i = 0;
+        while i < list.len() {
+            let (at, mut sum) = list[i];
+            let mut j = i + 1;
+            while j < list.len() && list[j].0 - at <= snap {
+                sum += list[j].1;
+                j += 1;
+            }
+            if sum >= CUT_SPAN_FRACTION * (ahi - alo) {
+                out.push(at);
+            }
+            i = j;
+        }
+        out
+    });
+    (a, b)
+}
+
+/// Marks the inside slabs whose middle (a, b) is `buried` as outside;
+/// whether there were any.
+fn bury_slabs(
+    inside: &mut [bool],
+    a_lines: &[f64],
+    b_lines: &[f64],
+    buried: &dyn Fn(f64, f64) -> bool,
+) -> bool {
+    let ns = a_lines.len() - 1;
+    let mut any = false;
+    for (k, slab) in inside.iter_mut().enumerate() {
+        let (col, row) = (k % ns, k / ns);
+        let a = 0.5 * (a_lines[col] + a_lines[col + 1]);
+        let b = 0.5 * (b_lines[row] + b_lines[row + 1]);
+        if *slab && buried(a, b) {
+            *slab = false;
+            any = true;
+        }
+    }
+    any
 }
 
 #[cfg(test)]
@@ -634,5 +789,45 @@ mod tests {
             Triangle::new(v(0., 0.), v(2., 1.), DVec3::new(0.0, 0.5, 1.0), 0),
         ];
         assert_eq!(regions(&bent, &class_pair(0, 0)).len(), 2);
+    }
+
+    /// A 6 × 3 m wall (x, z) that a fin's section (0.3 m wide, full
+    /// height) and a short stub (0.2 m of the height) meet: the fin's sides
+    /// become grid lines and its slab is left out when buried; the stub,
+    /// along less than half the wall, gives no line.
+    #[test]
+    fn solids_that_cut_a_region_give_lines_and_buried_slabs() {
+        let wall = quad([v(0., 0.), v(6., 0.), v(6., 3.), v(0., 3.)], 0);
+        let members = [0, 1];
+        let segments = [
+            [v(2.0, 0.0), v(2.0, 3.0)],
+            [v(2.3, 0.0), v(2.3, 3.0)],
+            [v(4.0, 0.0), v(4.0, 0.2)],
+        ];
+        let buried = |p: DVec3| p.x > 2.0 && p.x < 2.3;
+        let cuts = Cuts {
+            segments: &segments,
+            triangles: 2,
+            buried: &buried,
+        };
+        let g = cut_grid(&wall, &members, cuts).expect("a grid");
+        assert!(g.cut);
+        let lines: Vec<f64> = g.s_lines.iter().map(|s| 6.0 * s).collect();
+        let (ns, nt) = g.slabs();
+        let (axis, n) = if (g.e1.length() - 6.0).abs() < 1e-9 {
+            (lines, ns)
+        } else {
+            (g.t_lines.iter().map(|t| 6.0 * t).collect(), nt)
+        };
+        assert_eq!(n, 3, "{axis:?}");
+        assert!((axis[1] - 2.0).abs() < 1e-9 && (axis[2] - 2.3).abs() < 1e-9);
+        assert_eq!(g.inside.iter().filter(|&&x| x).count(), 2);
+        // Nothing buried and no line: the region is not cut.
+        let cuts = Cuts {
+            segments: &segments[2..],
+            triangles: 1,
+            buried: &|_| false,
+        };
+        assert!(!cut_grid(&wall, &members, cuts).expect("a grid").cut);
     }
 }
