@@ -776,9 +776,13 @@ impl<'a> Kernel<'a> {
 
 /// Probes along an open ground run for a shadow's edge.
 const GROUND_SUN_PROBES: usize = 16;
-/// Bisections that place a shadow's edge along a run (to 2⁻⁴⁰ of the probe
-/// spacing).
-const SHADOW_EDGE_BISECTIONS: usize = 40;
+/// Bisections that place a shadow's edge along a run: to 2⁻²⁴ (6e-8) of
+/// the probe spacing, so that the sun's step moves the run's integral by
+/// less than 1e-7 of its value, a hundredth of the kernel's tolerance.
+/// (Forty, as before, cost 40 shadow rays an edge: with the runs over
+/// surfaces split at shadows' edges, the bisections were the larger part
+/// of an image's shadow rays.)
+const SHADOW_EDGE_BISECTIONS: usize = 24;
 
 /// The tilts α in (a0, a1) where `sun(α)` (whether, or through how much
 /// glass, the sun reaches the ground or surface seen there; `None` where
