@@ -60,7 +60,7 @@ impl<'a> Solids<'a> {
 
     /// Whether `p`, a point of scene triangle `own` in a plane with unit
     /// normal `normal`, is buried on the side `side` faces.
-    pub fn buried_side(&self, p: DVec3, own: u32, normal: DVec3, side: DVec3) -> bool {
+    fn buried_side(&self, p: DVec3, own: u32, normal: DVec3, side: DVec3) -> bool {
         let own_shell = self.shells[own as usize].map(|s| s.id);
         let (t1, t2) = tangents(normal);
         PROBE_TILTS.iter().any(|&(a, b)| {
@@ -196,6 +196,13 @@ fn plane_cut(t: &Triangle, o: DVec3, n: DVec3, eps: f64, out: &mut Vec<[DVec3; 2
     }
 }
 
+/// The unit normal of the one side that can be lit of a plane with
+/// canonical normal `canon` whose side `inside` (0 faces `canon`) is
+/// inside a closed shell, or `None` when both sides can be lit.
+pub fn lit_normal(canon: DVec3, inside: Option<u8>) -> Option<DVec3> {
+    inside.map(|side| if side == 0 { -canon } else { canon })
+}
+
 /// Two unit tangents of a plane with unit normal `n`.
 fn tangents(n: DVec3) -> (DVec3, DVec3) {
     let helper = if n.x.abs() < 0.9 { DVec3::X } else { DVec3::Y };
@@ -215,9 +222,7 @@ pub fn unbury_constants(elements: &mut Elements, solids: &Solids<'_>) {
     }
     for (point, triangles) in members {
         let node = elements.points[point as usize];
-        let lit = node
-            .inside
-            .map(|side| if side == 0 { -node.normal } else { node.normal });
+        let lit = lit_normal(node.normal, node.inside);
         let own = node.triangle;
         if !solids.buried(node.point, own, node.normal, lit) {
             continue;

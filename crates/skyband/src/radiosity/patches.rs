@@ -25,7 +25,7 @@ use std::collections::HashMap;
 
 use glam::DVec3;
 
-use super::buried::Solids;
+use super::buried::{lit_normal, Solids};
 use super::regions::{
     edge_key, key as position_key, outline_runs, regions, Region, RegionGrid, RegionShape,
 };
@@ -654,8 +654,10 @@ impl Elements {
                 .iter()
                 .map(|r| {
                     let first = r.triangles[0] as usize;
-                    let canon = canonical_normal(triangles[first].normal());
-                    inside_of[first].map(|side| if side == 0 { -canon } else { canon })
+                    lit_normal(
+                        canonical_normal(triangles[first].normal()),
+                        inside_of[first],
+                    )
                 })
                 .collect();
             solids.cut_regions(&mut regions, &lit_normal);

@@ -167,7 +167,7 @@ pub fn regions<C: PartialEq>(triangles: &[Triangle], class: &[Option<C>]) -> Vec
     members
         .into_iter()
         .map(|triangles_of| {
-            let shape = shape_of(triangles, &triangles_of);
+            let shape = shape_of(triangles, &triangles_of, Cuts::NONE);
             Region {
                 triangles: triangles_of,
                 shape,
@@ -311,7 +311,7 @@ fn area(triangles: &[Triangle], members: &[u32]) -> f64 {
         .sum()
 }
 
-fn shape_of(triangles: &[Triangle], members: &[u32]) -> RegionShape {
+fn shape_of(triangles: &[Triangle], members: &[u32], cuts: Cuts<'_>) -> RegionShape {
     if members.len() == 1 {
         return RegionShape::Triangle(triangles[members[0] as usize].vertices);
     }
@@ -329,11 +329,6 @@ fn shape_of(triangles: &[Triangle], members: &[u32]) -> RegionShape {
         return RegionShape::Loose;
     }
     let first = &triangles[members[0] as usize];
-    let cuts = Cuts {
-        segments: &[],
-        triangles: 0,
-        buried: &|_| false,
-    };
     grid(&edges, &corners, first, size, total, members.len(), cuts)
         .map_or(RegionShape::Loose, RegionShape::Grid)
 }
@@ -349,6 +344,15 @@ pub(super) struct Cuts<'a> {
     pub buried: &'a dyn Fn(DVec3) -> bool,
 }
 
+impl Cuts<'_> {
+    /// No other solid meets the region.
+    const NONE: Cuts<'static> = Cuts {
+        segments: &[],
+        triangles: 0,
+        buried: &|_| false,
+    };
+}
+
 /// The grid of a region cut by other solids: the lines of the `cuts`
 /// that run along its grid's directions added, and the slabs whose middle
 /// is buried left out (all of them when the region is buried all over).
@@ -358,18 +362,10 @@ pub(super) fn cut_grid(
     members: &[u32],
     cuts: Cuts<'_>,
 ) -> Option<RegionGrid> {
-    if members.len() == 1 {
-        return None;
+    match shape_of(triangles, members, cuts) {
+        RegionShape::Grid(g) => Some(g),
+        _ => None,
     }
-    let edges = outline(triangles, members)?;
-    let size = extent(&edges);
-    let corners = corners(&edges, size);
-    if corners.len() <= 3 {
-        return None;
-    }
-    let total = area(triangles, members);
-    let first = &triangles[members[0] as usize];
-    grid(&edges, &corners, first, size, total, members.len(), cuts)
 }
 
 /// The two directions of an outline that runs along two only: the longest
