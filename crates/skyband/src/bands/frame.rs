@@ -120,7 +120,13 @@ impl LineDirections {
     #[inline]
     pub fn at(&self, alpha: f64) -> (DVec3, [f64; 2]) {
         let (sa, ca) = alpha.sin_cos();
-        (self.x * ca + self.v * sa, [sa, ca])
+        (self.with([sa, ca]), [sa, ca])
+    }
+
+    /// ω at the α whose (sin α, cos α) are given.
+    #[inline]
+    pub fn with(&self, [sa, ca]: [f64; 2]) -> DVec3 {
+        self.x * ca + self.v * sa
     }
 
     /// The tilt α of direction `d` in this plane (the inverse of

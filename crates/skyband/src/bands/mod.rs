@@ -321,6 +321,7 @@ fn record_samples(
             &s.rec_runs[plane.rec_runs.0 as usize..(plane.rec_runs.0 + plane.rec_runs.1) as usize];
         let segs =
             &s.rec_segs[plane.rec_segs.0 as usize..(plane.rec_segs.0 + plane.rec_segs.1) as usize];
+        let line = frame.line(plane.delta);
         for r in runs {
             if ground && matches!(r.seen, Seen::Open) && !plane.is_sky() {
                 let ground_run = GroundRun {
@@ -335,7 +336,6 @@ fn record_samples(
             let Seen::Surface(tri) = r.seen else { continue };
             let seg = &segs[r.segment as usize];
             let (a0, a1) = (alpha_of_pseudo(r.p0), alpha_of_pseudo(r.p1));
-            let line = frame.line(plane.delta);
             let push = |rule: &LineIntegrator<'_>,
                         from: f64,
                         to: f64,
@@ -440,11 +440,14 @@ impl GroundRun<'_> {
         samples: &mut Vec<SurfaceSample>,
     ) {
         let (frame, plane, r) = (self.frame, self.plane, self.run);
-        let at = |alpha: f64, delta: f64| ground_point(frame.origin, frame.direction(alpha, delta));
+        let at = |d: DVec3| ground_point(frame.origin, d);
         let (a0, a1) = (alpha_of_pseudo(r.p0), alpha_of_pseudo(r.p1));
         let directions = frame.line(plane.delta);
+        // The neighbouring planes' lines, once per run.
+        let dd = 0.5 * self.width;
+        let (below, above) = (frame.line(plane.delta - dd), frame.line(plane.delta + dd));
         line.for_nodes(a0, a1, |alpha, node_weight| {
-            let (w, [sa, _]) = directions.at(alpha);
+            let (w, [sa, ca]) = directions.at(alpha);
             let Some(point) = ground_point(frame.origin, w) else {
                 return;
             };
@@ -452,10 +455,14 @@ impl GroundRun<'_> {
                 (Some(p), Some(q)) => q - p,
                 _ => DVec3::ZERO,
             };
-            let (dd, da) = (0.5 * self.width, 0.5 * node_weight);
+            // α ± da by the angle-sum formulas: one sin_cos, not two.
+            let (sd, cd) = (0.5 * node_weight).sin_cos();
             let spread = [
-                side(at(alpha, plane.delta - dd), at(alpha, plane.delta + dd)),
-                side(at(alpha - da, plane.delta), at(alpha + da, plane.delta)),
+                side(at(below.with([sa, ca])), at(above.with([sa, ca]))),
+                side(
+                    at(directions.with([sa * cd - ca * sd, ca * cd + sa * sd])),
+                    at(directions.with([sa * cd + ca * sd, ca * cd - sa * sd])),
+                ),
             ];
             let g = glass_factor(r, segs, triangles, w);
             samples.push(SurfaceSample {

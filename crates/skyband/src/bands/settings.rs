@@ -44,8 +44,17 @@ pub const IMAGE_SURFACE_GL_ORDER: usize = 4;
 pub const FORM_FACTOR_BAND_FRACTION: f64 = 0.75;
 /// ... and this many fewer bisections (2 of the default 8). They carry the
 /// interreflected part only; finer settings change the work-plane daylight
-/// factors of the furnished office by less than 0.2 %.
+/// factors of the furnished office by less than 0.2 % ...
 pub const FORM_FACTOR_DEPTH_REDUCTION: u32 = 6;
+/// ... and this refinement tolerance (100 times [`REFINE_TOLERANCE`]): a
+/// node's direct light and row feed its exitance, whose own discretisation
+/// error is some 1e-3 (docs/validation.md, "Solids that touch or
+/// overlap"), so bisecting a row's bands for 1e-5 buys nothing. Measured
+/// against 1e-5: the 48 fig. 8 façade points move by at most 0.06 % (their
+/// distance from a four-times-refined solution stays 0.16 %), the fig. 9
+/// office.s 96 points by less than 0.005 %, for about 20 % less solve time on
+/// fig. 8 (docs/benchmarks.md, "Interreflection solve").
+pub const FORM_FACTOR_REFINE_TOLERANCE: f64 = 1e-3;
 
 /// The sensor runs of annual coefficients use this many times the base
 /// bands ...
@@ -112,12 +121,14 @@ impl BandSettings {
     }
 
     /// The preset of the form-factor and direct-light runs of
-    /// interreflection: [`FORM_FACTOR_BAND_FRACTION`] of the base bands and
-    /// [`FORM_FACTOR_DEPTH_REDUCTION`] fewer bisections.
+    /// interreflection: [`FORM_FACTOR_BAND_FRACTION`] of the base bands,
+    /// [`FORM_FACTOR_DEPTH_REDUCTION`] fewer bisections and at least
+    /// [`FORM_FACTOR_REFINE_TOLERANCE`].
     pub fn for_form_factors(self) -> Self {
         Self {
             base_bands: ((self.base_bands as f64 * FORM_FACTOR_BAND_FRACTION).ceil() as u32).max(1),
             max_depth: self.max_depth.saturating_sub(FORM_FACTOR_DEPTH_REDUCTION),
+            refine_tolerance: self.refine_tolerance.max(FORM_FACTOR_REFINE_TOLERANCE),
             ..self
         }
     }
