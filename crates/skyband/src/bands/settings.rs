@@ -52,7 +52,7 @@ pub const FORM_FACTOR_DEPTH_REDUCTION: u32 = 6;
 /// overlap"), so bisecting a row's bands for 1e-5 buys nothing. Measured
 /// against 1e-5: the 48 fig. 8 façade points move by at most 0.06 % (their
 /// distance from a four-times-refined solution stays 0.16 %), the fig. 9
-/// office.s 96 points by less than 0.005 %, for about 20 % less solve time on
+/// office's 96 points by less than 0.005 %, for about 20 % less solve time on
 /// fig. 8 (docs/benchmarks.md, "Interreflection solve").
 pub const FORM_FACTOR_REFINE_TOLERANCE: f64 = 1e-3;
 
