@@ -558,6 +558,11 @@ fn grid(
 /// outline of its section is such segments, so its corners need no lines
 /// of their own; a small solid standing on a large face (a desk's leg on a
 /// floor) gives none, whose lines would cut the whole face into slivers.
+/// A shorter segment becomes a line too when both its ends lie on such
+/// lines or on the region's bounds: it closes a cell of that grid (the
+/// edge of a fin in front of the slab it runs through, between the lines
+/// of the fin's sides), so no slab is left half buried. A desk leg's
+/// footprint on a floor cuts nothing: its sides are no lines.
 fn cut_lines(
     segments: &[[DVec3; 2]],
     corners: &[DVec3],
@@ -577,6 +582,8 @@ fn cut_lines(
     // Per direction of the lines (0: a = const, 1: b = const): the line's
     // coordinate and how much of the region's extent across it it covers.
     let mut pieces: [Vec<(f64, f64)>; 2] = [Vec::new(), Vec::new()];
+    // Per direction, the segments' lines with their ends along them.
+    let mut spans: [Vec<(f64, (f64, f64))>; 2] = [Vec::new(), Vec::new()];
     for &[p, q] in segments {
         let d = q - p;
         if d.length() <= snap {
@@ -595,9 +602,10 @@ fn cut_lines(
         let covered = ends.1.min(ahi) - ends.0.max(alo);
         if at > lo + snap && at < hi - snap && covered > 0.0 {
             pieces[k].push((at, covered));
+            spans[k].push((at, ends));
         }
     }
-    let [a, b] = [0, 1].map(|k| {
+    let [mut a, mut b] = [0, 1].map(|k| {
         let (alo, ahi) = ranges[1 - k];
         let list = &mut pieces[k];
         list.sort_by(|x, y| x.0.total_cmp(&y.0));
@@ -617,7 +625,65 @@ fn cut_lines(
         }
         out
     });
+    let more_a = closing_lines(&spans[0], &a, &b, ranges[1], snap);
+    let more_b = closing_lines(&spans[1], &b, &a, ranges[0], snap);
+    for (lines, more) in [(&mut a, more_a), (&mut b, more_b)] {
+        lines.extend(more);
+        lines.sort_by(f64::total_cmp);
+        lines.dedup_by(|x, y| (*x - *y).abs() <= snap);
+    }
     (a, b)
+}
+
+/// The lines of `spans` (a line's coordinate and its ends along it) that
+/// are not among `own` and whose collinear pieces, joined, end on lines
+/// `across` or on the bounds `(lo, hi)` at both ends ([`cut_lines`]).
+fn closing_lines(
+    spans: &[(f64, (f64, f64))],
+    own: &[f64],
+    across: &[f64],
+    (lo, hi): (f64, f64),
+    snap: f64,
+) -> Vec<f64> {
+    let on_line = |x: f64| {
+        (x - lo).abs() <= snap
+            || (x - hi).abs() <= snap
+            || across.iter().any(|&l| (x - l).abs() <= snap)
+    };
+    // Collinear pieces joined (a section's edge comes in one piece per
+    // triangle it crosses), then each joined run's ends tested.
+    let mut list: Vec<(f64, (f64, f64))> = spans
+        .iter()
+        .copied()
+        .filter(|(at, _)| !own.iter().any(|&l| (at - l).abs() <= snap))
+        .collect();
+    list.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < list.len() {
+        let at = list[i].0;
+        let mut j = i;
+        while j < list.len() && list[j].0 - at <= snap {
+            j += 1;
+        }
+        let run = &mut list[i..j];
+        run.sort_by(|x, y| x.1 .0.total_cmp(&y.1 .0));
+        let (mut start, mut end) = run[0].1;
+        for &(_, (e0, e1)) in &run[1..] {
+            if e0 > end + snap {
+                if on_line(start) && on_line(end) {
+                    out.push(at);
+                }
+                start = e0;
+            }
+            end = end.max(e1);
+        }
+        if on_line(start) && on_line(end) {
+            out.push(at);
+        }
+        i = j;
+    }
+    out
 }
 
 /// Marks the inside slabs whose middle (a, b) is `buried` as outside;
@@ -825,5 +891,60 @@ mod tests {
             buried: &|_| false,
         };
         assert!(!cut_grid(&wall, &members, cuts).expect("a grid").cut);
+    }
+
+    /// A fin through the front half of a slab's face: its sides give lines,
+    /// and its front edge (short, in two pieces, its ends on those lines)
+    /// closes the cell under the fin, so only that cell is left out. A
+    /// small square standing on the face (a desk's leg) gives no line.
+    #[test]
+    fn a_short_edge_between_two_lines_closes_their_cell() {
+        let face = quad([v(0., 0.), v(6., 0.), v(6., 1.2), v(0., 1.2)], 0);
+        let members = [0, 1];
+        let segments = [
+            [v(2.0, 0.0), v(2.0, 0.6)],
+            [v(2.3, 0.0), v(2.3, 0.6)],
+            [v(2.0, 0.6), v(2.1, 0.6)],
+            [v(2.1, 0.6), v(2.3, 0.6)],
+            // The leg: a 0.1 m square.
+            [v(4.0, 0.9), v(4.1, 0.9)],
+            [v(4.1, 0.9), v(4.1, 1.0)],
+            [v(4.1, 1.0), v(4.0, 1.0)],
+            [v(4.0, 1.0), v(4.0, 0.9)],
+        ];
+        let buried = |p: DVec3| {
+            (p.x > 2.0 && p.x < 2.3 && p.z < 0.6)
+                || (p.x > 4.0 && p.x < 4.1 && p.z > 0.9 && p.z < 1.0)
+        };
+        let cuts = Cuts {
+            segments: &segments,
+            triangles: 2,
+            buried: &buried,
+        };
+        let g = cut_grid(&face, &members, cuts).expect("a grid");
+        assert!(g.cut);
+        // Lines in metres along x and along z, whichever axis is which.
+        let along = |lines: &[f64], e: DVec3| -> (bool, Vec<f64>) {
+            (
+                e.x.abs() > e.z.abs(),
+                lines.iter().map(|l| l * e.length()).collect(),
+            )
+        };
+        let (s_is_x, s) = along(&g.s_lines, g.e1);
+        let (_, t) = along(&g.t_lines, g.e2);
+        let (xs, zs) = if s_is_x { (s, t) } else { (t, s) };
+        let near = |list: &[f64], x: f64| list.iter().any(|&l| (l - x).abs() < 1e-9);
+        assert!(near(&xs, 2.0) && near(&xs, 2.3), "{xs:?}");
+        assert!(
+            near(&zs, 0.6),
+            "the fin's front edge closes its cell: {zs:?}"
+        );
+        assert!(
+            !near(&xs, 4.0) && !near(&zs, 0.9),
+            "the leg cuts nothing: {xs:?} {zs:?}"
+        );
+        let (ns, nt) = g.slabs();
+        assert_eq!(ns * nt, 6);
+        assert_eq!(g.inside.iter().filter(|&&x| x).count(), 5);
     }
 }
