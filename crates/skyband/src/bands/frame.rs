@@ -48,12 +48,6 @@ impl Frame {
         self.y * c + self.n * s
     }
 
-    /// World direction of the sample line ω(α, δ).
-    #[inline]
-    pub fn direction(&self, alpha: f64, delta: f64) -> DVec3 {
-        self.line(delta).at(alpha).0
-    }
-
     /// The directions of the sample line of tilt δ, with its V computed
     /// once for the many α a quadrature asks for.
     #[inline]
@@ -93,7 +87,7 @@ mod tests {
             assert!(f.x.dot(f.y).abs() < 1e-12 && f.x.dot(f.n).abs() < 1e-12);
             // cos(ω, N) = sin α sin δ.
             let (a, d) = (1.1, 0.7);
-            assert!((f.direction(a, d).dot(f.n) - a.sin() * d.sin()).abs() < 1e-12);
+            assert!((f.line(d).at(a).0.dot(f.n) - a.sin() * d.sin()).abs() < 1e-12);
             // The sample line at δ_h is horizontal.
             let dh = f.horizon_delta();
             assert!(f.v(dh).z.abs() < 1e-12, "{n:?}");

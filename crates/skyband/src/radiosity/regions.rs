@@ -579,11 +579,9 @@ fn cut_lines(
             })
     };
     let ranges = [range(0), range(1)];
-    // Per direction of the lines (0: a = const, 1: b = const): the line's
-    // coordinate and how much of the region's extent across it it covers.
-    let mut pieces: [Vec<(f64, f64)>; 2] = [Vec::new(), Vec::new()];
-    // Per direction, the segments' lines with their ends along them.
-    let mut spans: [Vec<(f64, (f64, f64))>; 2] = [Vec::new(), Vec::new()];
+    // Per direction of the lines (0: a = const, 1: b = const): each
+    // segment's line coordinate and its ends along that line.
+    let mut spans: [Vec<Span>; 2] = [Vec::new(), Vec::new()];
     for &[p, q] in segments {
         let d = q - p;
         if d.length() <= snap {
@@ -599,91 +597,83 @@ fn cut_lines(
         };
         let (lo, hi) = ranges[k];
         let (alo, ahi) = ranges[1 - k];
-        let covered = ends.1.min(ahi) - ends.0.max(alo);
-        if at > lo + snap && at < hi - snap && covered > 0.0 {
-            pieces[k].push((at, covered));
+        if at > lo + snap && at < hi - snap && ends.1.min(ahi) > ends.0.max(alo) {
             spans[k].push((at, ends));
         }
     }
-    let [mut a, mut b] = [0, 1].map(|k| {
+    // Collinear pieces (a section's edge comes in one piece per triangle
+    // it crosses), and those that run along enough of the region.
+    let groups = spans.each_mut().map(|list| collinear(list, snap));
+    let long = |k: usize, g: &std::ops::Range<usize>| {
         let (alo, ahi) = ranges[1 - k];
-        let list = &mut pieces[k];
-        list.sort_by(|x, y| x.0.total_cmp(&y.0));
-        let mut out: Vec<f64> = Vec::new();
-        let mut i = 0;
-        while i < list.len() {
-            let (at, mut sum) = list[i];
-            let mut j = i + 1;
-            while j < list.len() && list[j].0 - at <= snap {
-                sum += list[j].1;
-                j += 1;
-            }
-            if sum >= CUT_SPAN_FRACTION * (ahi - alo) {
-                out.push(at);
-            }
-            i = j;
-        }
-        out
+        let covered: f64 = spans[k][g.clone()]
+            .iter()
+            .map(|(_, (e0, e1))| e1.min(ahi) - e0.max(alo))
+            .sum();
+        covered >= CUT_SPAN_FRACTION * (ahi - alo)
+    };
+    let [a, b] = [0, 1].map(|k| {
+        let lines = groups[k].iter().filter(|g| long(k, g));
+        lines.map(|g| spans[k][g.start].0).collect::<Vec<f64>>()
     });
-    let more_a = closing_lines(&spans[0], &a, &b, ranges[1], snap);
-    let more_b = closing_lines(&spans[1], &b, &a, ranges[0], snap);
-    for (lines, more) in [(&mut a, more_a), (&mut b, more_b)] {
-        lines.extend(more);
+    // Shorter ones that close a cell of those lines.
+    let with_closing = |k: usize, own: &[f64], across: &[f64]| {
+        let short = groups[k].iter().filter(|g| !long(k, g));
+        let closing =
+            short.filter(|g| closes(&spans[k][(*g).clone()], across, ranges[1 - k], snap));
+        let mut lines: Vec<f64> = own
+            .iter()
+            .copied()
+            .chain(closing.map(|g| spans[k][g.start].0))
+            .collect();
         lines.sort_by(f64::total_cmp);
-        lines.dedup_by(|x, y| (*x - *y).abs() <= snap);
-    }
-    (a, b)
+        lines
+    };
+    (with_closing(0, &a, &b), with_closing(1, &b, &a))
 }
 
-/// The lines of `spans` (a line's coordinate and its ends along it) that
-/// are not among `own` and whose collinear pieces, joined, end on lines
-/// `across` or on the bounds `(lo, hi)` at both ends ([`cut_lines`]).
-fn closing_lines(
-    spans: &[(f64, (f64, f64))],
-    own: &[f64],
-    across: &[f64],
-    (lo, hi): (f64, f64),
-    snap: f64,
-) -> Vec<f64> {
+/// A segment's line coordinate and its ends along the line.
+type Span = (f64, (f64, f64));
+
+/// Sorts `list` by line and returns its runs of lines within `snap` of
+/// the run's first.
+fn collinear(list: &mut [Span], snap: f64) -> Vec<std::ops::Range<usize>> {
+    list.sort_by(|x, y| x.0.total_cmp(&y.0));
+    let mut out = Vec::new();
+    let mut i = 0;
+    while i < list.len() {
+        let mut j = i + 1;
+        while j < list.len() && list[j].0 - list[i].0 <= snap {
+            j += 1;
+        }
+        out.push(i..j);
+        i = j;
+    }
+    out
+}
+
+/// Whether collinear pieces `run`, joined where they touch, give a stretch
+/// whose two ends lie on lines `across` or on the bounds `(lo, hi)`
+/// ([`cut_lines`]).
+fn closes(run: &[Span], across: &[f64], (lo, hi): (f64, f64), snap: f64) -> bool {
     let on_line = |x: f64| {
         (x - lo).abs() <= snap
             || (x - hi).abs() <= snap
             || across.iter().any(|&l| (x - l).abs() <= snap)
     };
-    // Collinear pieces joined (a section's edge comes in one piece per
-    // triangle it crosses), then each joined run's ends tested.
-    let mut list: Vec<(f64, (f64, f64))> = spans
-        .iter()
-        .copied()
-        .filter(|(at, _)| !own.iter().any(|&l| (at - l).abs() <= snap))
-        .collect();
-    list.sort_by(|x, y| x.0.total_cmp(&y.0));
-    let mut out = Vec::new();
-    let mut i = 0;
-    while i < list.len() {
-        let at = list[i].0;
-        let mut j = i;
-        while j < list.len() && list[j].0 - at <= snap {
-            j += 1;
-        }
-        let run = &mut list[i..j];
-        run.sort_by(|x, y| x.1 .0.total_cmp(&y.1 .0));
-        let (mut start, mut end) = run[0].1;
-        for &(_, (e0, e1)) in &run[1..] {
-            if e0 > end + snap {
-                if on_line(start) && on_line(end) {
-                    out.push(at);
-                }
-                start = e0;
+    let mut run = run.to_vec();
+    run.sort_by(|x, y| x.1 .0.total_cmp(&y.1 .0));
+    let (mut start, mut end) = run[0].1;
+    for &(_, (e0, e1)) in &run[1..] {
+        if e0 > end + snap {
+            if on_line(start) && on_line(end) {
+                return true;
             }
-            end = end.max(e1);
+            start = e0;
         }
-        if on_line(start) && on_line(end) {
-            out.push(at);
-        }
-        i = j;
+        end = end.max(e1);
     }
-    out
+    on_line(start) && on_line(end)
 }
 
 /// Marks the inside slabs whose middle (a, b) is `buried` as outside;
