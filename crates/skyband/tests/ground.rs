@@ -167,6 +167,100 @@ fn the_ground_in_the_walls_sun_shadow_is_dark() {
     }
 }
 
+/// Fins standing on the ground in front of a wall: the finned façade of
+/// `tests/interreflection.rs`, all black (fins 0.4 m wide and 0.8 m deep,
+/// 1.3 m apart, 9 m high).
+const FIN_DEPTH_M: f64 = 0.8;
+const FIN_WIDTH_M: f64 = 0.4;
+const FIN_PITCH_M: f64 = 1.7;
+const FIN_FIRST_X_M: f64 = 0.8;
+
+fn black_fins() -> Scene {
+    let mut b = Scene::builder();
+    let black = b.material(Material::opaque("black", 0.0));
+    common::cuboid(&mut b, DVec3::ZERO, DVec3::new(12.0, 8.0, 9.0), black);
+    for k in 0..7 {
+        let x = FIN_FIRST_X_M + FIN_PITCH_M * k as f64;
+        let (lo, hi) = (
+            DVec3::new(x, -FIN_DEPTH_M, 0.0),
+            DVec3::new(x + FIN_WIDTH_M, 0.0, 9.0),
+        );
+        common::cuboid(&mut b, lo, hi, black);
+    }
+    b.ground_reflectance(GROUND_RHO);
+    b.build().unwrap()
+}
+
+/// The ground light on the wall at `p` (facing −y, between the fins whose
+/// inner faces are at x = `left` and `right`) when the ground's luminance
+/// is ρ_g E_sky / π, E_sky the kernel's own sky illuminance at each ground
+/// point (the scene is black: nothing else lights the ground), integrated
+/// here in polar coordinates about the point's foot: ∫ cos φ ∫ L h r² /
+/// (r² + h²)² dr dφ, φ from −y. In plan a sight line is hidden beyond the
+/// first fin it meets (the fins are taller than the point), so the seen
+/// ground ends at a fin's face within the fins' depth and is open beyond
+/// it; the pieces split where that changes.
+fn ground_between_fins(e: &Evaluator<'_>, p: DVec3, (left, right): (f64, f64)) -> f64 {
+    let (h, depth) = (p.z, FIN_DEPTH_M + p.y);
+    let (a_left, a_right) = (
+        -((p.x - left) / depth).atan(),
+        ((right - p.x) / depth).atan(),
+    );
+    let luminance = |r: f64, phi: f64| {
+        let q = DVec3::new(p.x + r * phi.sin(), p.y - r * phi.cos(), 0.0);
+        GROUND_RHO * e.illuminance(q, DVec3::Z).sky_lux / PI
+    };
+    let (nodes, weights) = gauss_legendre(24);
+    let gl = |a: f64, b: f64, f: &dyn Fn(f64) -> f64| -> f64 {
+        let half = 0.5 * (b - a);
+        nodes
+            .iter()
+            .zip(&weights)
+            .map(|(t, w)| half * w * f(0.5 * (a + b) + half * t))
+            .sum()
+    };
+    // ∫ L h r² / (r² + h²)² dr over [r₀, r₁], on r = h tan θ.
+    let radial = |phi: f64, r0: f64, r1: f64| {
+        gl((r0 / h).atan(), (r1 / h).atan(), &|theta| {
+            let r = h * theta.tan();
+            luminance(r, phi) * theta.sin().powi(2)
+        })
+    };
+    let side = |phi: f64| {
+        let to_fin = if phi > 0.0 { right - p.x } else { p.x - left };
+        phi.cos() * radial(phi, 0.0, to_fin / phi.sin().abs())
+    };
+    let front = |phi: f64| {
+        let out = depth / phi.cos();
+        phi.cos() * (radial(phi, 0.0, out) + radial(phi, out, f64::INFINITY))
+    };
+    gl(-PI / 2.0, a_left, &side) + gl(a_left, a_right, &front) + gl(a_right, PI / 2.0, &side)
+}
+
+/// The ground between and in front of a façade's fins, in their shadows:
+/// its light on the wall's lowest metre against the quadrature above. The
+/// ground's cells are split near the fins (measured within 0.25 %); with
+/// the unsplit grid, cells 0.87 m across, the points were 1.4–10.9 % high.
+/// The reference converges to 0.001 % from 16 to 48 nodes a piece.
+#[test]
+fn the_ground_between_fins_lights_the_wall_as_its_sky_says() {
+    let scene = black_fins();
+    let daylight = Daylight::new(uniform_sky(), None);
+    let rad = solve(&scene, &daylight, GroundModel::Lit);
+    let plain = Evaluator::new(&scene, &daylight);
+    let lit = Evaluator::new(&scene, &daylight).with_interreflection(Some(&rad));
+    let left = FIN_FIRST_X_M + 2.0 * FIN_PITCH_M + FIN_WIDTH_M;
+    let right = left + FIN_PITCH_M - FIN_WIDTH_M;
+    for (x, h) in [(0.5, 0.3), (0.5, 1.0), (0.2, 0.3), (0.8, 0.6)] {
+        let p = DVec3::new(left + x * (right - left), -0.01, h);
+        let got = lit.illuminance(p, -DVec3::Y).ground_lux;
+        let reference = ground_between_fins(&plain, p, (left, right));
+        // The target of docs/validation.md for overcast skies: 1 %.
+        // The target of docs/validation.md for overcast skies: 1 %.
+        assert_close(&format!("{p}"), got, reference, 0.01);
+    }
+}
+
 /// A white box on white ground under a uniform sky: everything has the
 /// sky's luminance, so every point receives πL from every direction.
 #[test]

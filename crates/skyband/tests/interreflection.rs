@@ -416,7 +416,9 @@ fn finned_facade(patch: Option<f64>, bands: Option<BandSettings>) -> common::Lit
 /// The light reflected onto a façade between fins (the fins' sides and the
 /// wall lighting each other) with default settings, against a solution
 /// with a quarter of the patch size and finer bands computed here: within
-/// 3 % of the illuminance (the reflected part is 15–30 % of it there).
+/// 1 % of the illuminance, the validation target for overcast skies (the
+/// reflected part is 15–30 % of it there). Measured 0.18 %; 1.18 % at the
+/// points 0.3 m up before the lit ground's cells were split near the fins.
 #[test]
 fn a_facade_between_fins_gets_its_reflected_light_with_the_defaults() {
     let default = finned_facade(None, None);
@@ -451,7 +453,7 @@ fn a_facade_between_fins_gets_its_reflected_light_with_the_defaults() {
         fine.radiosity().unwrap().node_count(),
         100.0 * worst
     );
-    assert!(worst < 0.03, "worst {worst}");
+    assert!(worst < 0.01, "worst {worst}");
 }
 
 /// A sun patch on a room's floor reflects the same light whatever the size

@@ -1,7 +1,8 @@
 //! The ground as it is lit (docs/method.md, "The ground as it is lit").
 //!
 //! Near the scene the ground plane z = 0 is a field of the interreflection
-//! like any surface: its exitance is bilinear on a tensor grid of nodes,
+//! like any surface: its exitance is bilinear on the cells of a tensor
+//! grid, split where surfaces stand close, with nodes at their corners,
 //! each lit by the sky and sun with the scene's shadows and by the light
 //! the scene reflects onto it. Beyond the grid, where the scene no longer
 //! matters, the ground is the uniform infinite plane (ρ_g E_h / π).
@@ -16,6 +17,16 @@
 //! geometrically, by [`SPACING_GROWTH`] of their distance from it, outside:
 //! the field varies on the scale of that distance there.
 //!
+//! Those lines follow the tallest wall; what stands on the ground is often
+//! smaller (fins, garden walls, columns), and the light on the ground
+//! changes on its scale. A cell is split in four, up to
+//! [`MAX_GROUND_REFINEMENT`] times, where the caller's test says a surface
+//! stands on it or comes close above it (the surfaces' proximity test).
+//! Where a split cell meets an unsplit one, the midpoint of the shared edge
+//! is an unknown of its own: the split side uses it, the unsplit side
+//! interpolates between the edge's ends, so the field may step there by the
+//! unsplit cell's interpolation error, and every cell has four corners.
+//!
 //! Nodes lying on a surface at the ground's level (a floor at z = 0, a
 //! ground mesh of the user's own) are not unknowns; the bilinear weights
 //! are spread over the other corners of a cell. A cell that a wall standing
@@ -24,7 +35,10 @@
 //! the ground, by [`CUT_SUBCELLS`]² sub-cells whose centres were tested
 //! against each corner with a ray just above the ground.
 
+use std::collections::HashMap;
+
 use glam::DVec3;
+use rayon::prelude::*;
 
 use crate::Scene;
 
@@ -70,6 +84,9 @@ const COVER_FRACTION: f64 = 1e-6;
 const MAX_LINES: usize = 4096;
 /// Sub-cells per side of a cell cut by a surface standing on the ground.
 pub const CUT_SUBCELLS: usize = 8;
+/// Most times a base cell is split in four: from the base spacing (a
+/// fifth of the tallest wall's height) down to the fins of a façade.
+pub const MAX_GROUND_REFINEMENT: u32 = 4;
 
 /// The lowest z of `scene` when it reaches below the ground plane (by more
 /// than a millionth of its size): such a scene cuts the plane, and its
@@ -96,33 +113,60 @@ fn bounds(scene: &Scene) -> Option<(DVec3, DVec3)> {
 /// The grid of ground nodes near a scene.
 #[derive(Clone, Debug, PartialEq)]
 pub struct GroundField {
-    /// Grid lines (m), increasing.
+    /// Base grid lines (m), increasing.
     xs: Vec<f64>,
     ys: Vec<f64>,
-    /// Per grid node (index i + j · xs.len()): its unknown, or `None` when
-    /// a surface lies on it.
+    /// The cells: the base cells first (index i + j · (xs.len() − 1)), then
+    /// the children of split ones, four at a time.
+    cells: Vec<Cell>,
+    /// Per point (cell corner): its position on the ground (m).
+    points: Vec<[f64; 2]>,
+    /// Per point: its unknown, or `None` when a surface lies on it.
     unknown: Vec<Option<u32>>,
-    /// Per unknown: its grid node.
+    /// Per unknown: its point.
     nodes: Vec<u32>,
     reach_m: f64,
-    /// Cells cut by a surface at ground level: per cell (by the index of
-    /// its lower-left node), the index of its masks in `cut_masks`, or
-    /// [`NOT_CUT`].
+    /// Leaves cut by a surface at ground level: per cell, the index of its
+    /// masks in `cut_masks`, or [`NOT_CUT`].
     cut: Vec<u32>,
     /// Per cut cell and sub-cell, which corners the sub-cell's centre sees
     /// (bit k for corner k of [`Self::cell_weights`]).
     cut_masks: Vec<CutMasks>,
 }
 
+/// A cell of the ground's quadtree.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Cell {
+    /// Corner points: (x₀, y₀), (x₁, y₀), (x₀, y₁), (x₁, y₁).
+    corners: [u32; 4],
+    /// Extent on the lattice of the finest cells: x₀, x₁, y₀, y₁.
+    lattice: [u32; 4],
+    /// The first of its four children (in the corners' order), or
+    /// [`NO_CHILD`] for a leaf.
+    child: u32,
+}
+
+/// [`Cell::child`] of a leaf.
+const NO_CHILD: u32 = u32::MAX;
+
 /// [`GroundField::cut`] of a cell no surface cuts.
 const NOT_CUT: u32 = u32::MAX;
+
+/// Lattice steps per base cell side: a base cell split
+/// [`MAX_GROUND_REFINEMENT`] times has leaves one step across.
+const LATTICE: u32 = 1 << MAX_GROUND_REFINEMENT;
 
 impl GroundField {
     /// The lit ground of `scene` with patches of `patch_size_m`, or `None`
     /// when the uniform plane is exact or the only choice: no geometry
     /// above the ground, a black ground, or a scene that reaches below it.
-    pub fn new(scene: &Scene, patch_size_m: f64) -> Option<GroundField> {
-        let tris = scene.triangles();
+    /// A cell is split in four, up to [`MAX_GROUND_REFINEMENT`] times,
+    /// where `split` says so of its corners (a surface stands close to it).
+    pub fn new(
+        scene: &Scene,
+        patch_size_m: f64,
+        split: &(dyn Fn([DVec3; 4]) -> bool + Sync),
+    ) -> Option<GroundField> {
         let (lo, hi) = bounds(scene)?;
         let size = (hi - lo).length();
         if scene.ground_reflectance() == 0.0
@@ -135,33 +179,135 @@ impl GroundField {
         let near = (NEAR_SPACING_OF_PATCH * patch_size_m).min(NEAR_SPACING_OF_HEIGHT * hi.z);
         let xs = grid_lines(lo.x, hi.x, near, reach_m)?;
         let ys = grid_lines(lo.y, hi.y, near, reach_m)?;
-        let cover = COVER_FRACTION * size;
-        let (mut unknown, mut nodes) = (Vec::new(), Vec::new());
-        for (j, &y) in ys.iter().enumerate() {
-            for (i, &x) in xs.iter().enumerate() {
-                let below = DVec3::new(x, y, -cover);
-                let covered = scene
-                    .bvh()
-                    .closest_hit(tris, below, DVec3::Z, 2.0 * cover)
-                    .is_some();
-                if covered {
-                    unknown.push(None);
-                } else {
-                    unknown.push(Some(nodes.len() as u32));
-                    nodes.push((i + j * xs.len()) as u32);
-                }
-            }
-        }
-        let (cut, cut_masks) = cut_cells(scene, &xs, &ys, cover);
-        Some(GroundField {
+        let mut field = GroundField {
             xs,
             ys,
-            unknown,
-            nodes,
+            cells: Vec::new(),
+            points: Vec::new(),
+            unknown: Vec::new(),
+            nodes: Vec::new(),
             reach_m,
-            cut,
-            cut_masks,
-        })
+            cut: Vec::new(),
+            cut_masks: Vec::new(),
+        };
+        let cover = COVER_FRACTION * size;
+        let mut lattice = Lattice::default();
+        field.base_cells(scene, cover, &mut lattice);
+        field.refine(scene, cover, &mut lattice, split);
+        let (cut, cut_masks) = cut_cells(scene, &field, cover);
+        field.cut = cut;
+        field.cut_masks = cut_masks;
+        Some(field)
+    }
+
+    /// The base grid's points and cells.
+    fn base_cells(&mut self, scene: &Scene, cover: f64, lattice: &mut Lattice) {
+        let (nx, ny) = (self.xs.len() as u32, self.ys.len() as u32);
+        for j in 0..ny {
+            for i in 0..nx {
+                self.point_at(scene, cover, lattice, [i * LATTICE, j * LATTICE]);
+            }
+        }
+        for j in 0..ny - 1 {
+            for i in 0..nx - 1 {
+                let at = |a: u32, b: u32| a + b * nx;
+                self.cells.push(Cell {
+                    corners: [at(i, j), at(i + 1, j), at(i, j + 1), at(i + 1, j + 1)],
+                    lattice: [i, i + 1, j, j + 1].map(|v| v * LATTICE),
+                    child: NO_CHILD,
+                });
+            }
+        }
+    }
+
+    /// Splits cells, level by level and in cell order, where `split` says
+    /// so and not every corner is covered.
+    fn refine(
+        &mut self,
+        scene: &Scene,
+        cover: f64,
+        lattice: &mut Lattice,
+        split: &(dyn Fn([DVec3; 4]) -> bool + Sync),
+    ) {
+        let mut candidates: Vec<u32> = (0..self.cells.len() as u32).collect();
+        while !candidates.is_empty() {
+            let chosen: Vec<bool> = candidates
+                .par_iter()
+                .map(|&c| {
+                    let cell = &self.cells[c as usize];
+                    cell.lattice[1] - cell.lattice[0] > 1
+                        && cell
+                            .corners
+                            .iter()
+                            .any(|&p| self.unknown[p as usize].is_some())
+                        && split(cell.corners.map(|p| self.position(p)))
+                })
+                .collect();
+            let mut next = Vec::new();
+            for (&c, chosen) in candidates.iter().zip(chosen) {
+                if chosen {
+                    let first = self.split(scene, cover, lattice, c);
+                    next.extend(first..first + 4);
+                }
+            }
+            candidates = next;
+        }
+    }
+
+    /// Splits cell `c` in four; the index of the first child.
+    fn split(&mut self, scene: &Scene, cover: f64, lattice: &mut Lattice, c: u32) -> u32 {
+        let [x0, x1, y0, y1] = self.cells[c as usize].lattice;
+        let (xm, ym) = ((x0 + x1) / 2, (y0 + y1) / 2);
+        let first = self.cells.len() as u32;
+        for [a, b, c, d] in [
+            [x0, xm, y0, ym],
+            [xm, x1, y0, ym],
+            [x0, xm, ym, y1],
+            [xm, x1, ym, y1],
+        ] {
+            let corners =
+                [[a, c], [b, c], [a, d], [b, d]].map(|at| self.point_at(scene, cover, lattice, at));
+            self.cells.push(Cell {
+                corners,
+                lattice: [a, b, c, d],
+                child: NO_CHILD,
+            });
+        }
+        self.cells[c as usize].child = first;
+        first
+    }
+
+    /// The point at lattice position `at`, made (with its unknown, unless a
+    /// surface lies on it) if it is new.
+    fn point_at(&mut self, scene: &Scene, cover: f64, lattice: &mut Lattice, at: [u32; 2]) -> u32 {
+        if let Some(&p) = lattice.points.get(&at) {
+            return p;
+        }
+        let p = self.points.len() as u32;
+        let xy = [
+            lattice_position(&self.xs, at[0]),
+            lattice_position(&self.ys, at[1]),
+        ];
+        self.points.push(xy);
+        let below = DVec3::new(xy[0], xy[1], -cover);
+        let covered = scene
+            .bvh()
+            .closest_hit(scene.triangles(), below, DVec3::Z, 2.0 * cover)
+            .is_some();
+        if covered {
+            self.unknown.push(None);
+        } else {
+            self.unknown.push(Some(self.nodes.len() as u32));
+            self.nodes.push(p);
+        }
+        lattice.points.insert(at, p);
+        p
+    }
+
+    /// The position of point `p` on the ground.
+    fn position(&self, p: u32) -> DVec3 {
+        let [x, y] = self.points[p as usize];
+        DVec3::new(x, y, 0.0)
     }
 
     /// How far beyond a footprint of `width_m` × `depth_m` and a height of
@@ -188,11 +334,14 @@ impl GroundField {
         self.nodes.is_empty()
     }
 
+    /// Number of leaf cells.
+    pub fn leaf_count(&self) -> usize {
+        self.cells.iter().filter(|c| c.child == NO_CHILD).count()
+    }
+
     /// The point of ground unknown `k` (on z = 0).
     pub fn point(&self, k: usize) -> DVec3 {
-        let g = self.nodes[k] as usize;
-        let nx = self.xs.len();
-        DVec3::new(self.xs[g % nx], self.ys[g / nx], 0.0)
+        self.position(self.nodes[k])
     }
 
     /// Bilinear weights of the ground unknowns at ground point (x, y),
@@ -202,32 +351,48 @@ impl GroundField {
         self.cell_weights(x, y).map(|(_, w)| w)
     }
 
-    /// The extent (x₀, x₁, y₀, y₁) of grid cell `cell` (as
+    /// The extent (x₀, x₁, y₀, y₁) of leaf cell `cell` (as
     /// [`Self::cell_weights`] numbers them).
     pub fn cell_bounds(&self, cell: u32) -> (f64, f64, f64, f64) {
-        let nx = self.xs.len();
-        let (i, j) = (cell as usize % nx, cell as usize / nx);
-        (self.xs[i], self.xs[i + 1], self.ys[j], self.ys[j + 1])
+        let c = &self.cells[cell as usize];
+        let [x0, y0] = self.points[c.corners[0] as usize];
+        let [x1, y1] = self.points[c.corners[3] as usize];
+        (x0, x1, y0, y1)
     }
 
-    /// [`Self::weights`] with the index of the grid cell holding (x, y).
+    /// The leaf cell holding (x, y) and the fractions across it.
+    fn leaf(&self, x: f64, y: f64) -> Option<(u32, f64, f64)> {
+        let (i, mut fx) = locate(&self.xs, x)?;
+        let (j, mut fy) = locate(&self.ys, y)?;
+        let mut cell = (i + j * (self.xs.len() - 1)) as u32;
+        loop {
+            let child = self.cells[cell as usize].child;
+            if child == NO_CHILD {
+                return Some((cell, fx, fy));
+            }
+            let (right, up) = (fx >= 0.5, fy >= 0.5);
+            fx = 2.0 * fx - f64::from(u8::from(right));
+            fy = 2.0 * fy - f64::from(u8::from(up));
+            cell = child + u32::from(right) + 2 * u32::from(up);
+        }
+    }
+
+    /// [`Self::weights`] with the index of the leaf cell holding (x, y).
     pub fn cell_weights(&self, x: f64, y: f64) -> Option<(u32, [(u32, f64); 4])> {
-        let (i, fx) = locate(&self.xs, x)?;
-        let (j, fy) = locate(&self.ys, y)?;
-        let nx = self.xs.len();
-        let corners = [
-            (i + j * nx, (1.0 - fx) * (1.0 - fy)),
-            (i + 1 + j * nx, fx * (1.0 - fy)),
-            (i + (j + 1) * nx, (1.0 - fx) * fy),
-            (i + 1 + (j + 1) * nx, fx * fy),
+        let (cell, fx, fy) = self.leaf(x, y)?;
+        let c = &self.cells[cell as usize];
+        let shape = [
+            (1.0 - fx) * (1.0 - fy),
+            fx * (1.0 - fy),
+            (1.0 - fx) * fy,
+            fx * fy,
         ];
-        let cell = (i + j * nx) as u32;
         let seen = match self.cut[cell as usize] {
             NOT_CUT => 0b1111,
-            c => {
+            k => {
                 let n = CUT_SUBCELLS;
                 let sub = |f: f64| ((f * n as f64) as usize).min(n - 1);
-                match self.cut_masks[c as usize][sub(fx) + n * sub(fy)] {
+                match self.cut_masks[k as usize][sub(fx) + n * sub(fy)] {
                     0 => 0b1111,
                     mask => mask,
                 }
@@ -235,10 +400,10 @@ impl GroundField {
         };
         let mut out = [(0u32, 0.0); 4];
         let mut total = 0.0;
-        for (k, (slot, (g, w))) in out.iter_mut().zip(corners).enumerate() {
-            if let (Some(u), true) = (self.unknown[g], seen & (1 << k) != 0) {
-                *slot = (u, w);
-                total += w;
+        for (k, slot) in out.iter_mut().enumerate() {
+            if let (Some(u), true) = (self.unknown[c.corners[k] as usize], seen & (1 << k) != 0) {
+                *slot = (u, shape[k]);
+                total += shape[k];
             }
         }
         if total <= 0.0 {
@@ -249,65 +414,81 @@ impl GroundField {
         }
         Some((cell, out))
     }
+
+    /// The leaf cells, in order.
+    fn leaves(&self) -> impl Iterator<Item = u32> + '_ {
+        (0..self.cells.len() as u32).filter(|&c| self.cells[c as usize].child == NO_CHILD)
+    }
+}
+
+/// The points made so far, by lattice position (the ground's points
+/// shared between cells are found here while the cells are split).
+#[derive(Default)]
+struct Lattice {
+    points: HashMap<[u32; 2], u32>,
+}
+
+/// The coordinate of lattice position `at` along the base `lines`: exactly
+/// a base line's where it is on one, so that neighbouring cells share it.
+fn lattice_position(lines: &[f64], at: u32) -> f64 {
+    let (i, step) = ((at / LATTICE) as usize, at % LATTICE);
+    if step == 0 {
+        return lines[i];
+    }
+    lines[i] + (lines[i + 1] - lines[i]) * f64::from(step) / f64::from(LATTICE)
 }
 
 /// Per sub-cell of a cut cell, the corners its centre sees.
 type CutMasks = [u8; CUT_SUBCELLS * CUT_SUBCELLS];
 
-/// The cells a surface crosses at ground level ([`GroundField::cut`]), with
-/// what each sub-cell's centre sees of the cell's corners (rays `cover`
-/// above the ground).
-fn cut_cells(scene: &Scene, xs: &[f64], ys: &[f64], cover: f64) -> (Vec<u32>, Vec<CutMasks>) {
+/// The leaves a surface crosses at ground level ([`GroundField::cut`]),
+/// with what each sub-cell's centre sees of the cell's corners (rays
+/// `cover` above the ground).
+fn cut_cells(scene: &Scene, field: &GroundField, cover: f64) -> (Vec<u32>, Vec<CutMasks>) {
     let tris = scene.triangles();
     let bvh = scene.bvh();
-    let nx = xs.len();
-    let mut index = vec![NOT_CUT; xs.len() * ys.len()];
+    let mut index = vec![NOT_CUT; field.cells.len()];
     let mut masks = Vec::new();
     let z = cover;
-    for j in 0..ys.len() - 1 {
-        for i in 0..nx - 1 {
-            let lo = DVec3::new(xs[i], ys[j], 0.0);
-            let hi = DVec3::new(xs[i + 1], ys[j + 1], 2.0 * z);
-            let mut crossed = false;
-            bvh.for_each_overlapping(lo, hi, |leaf| {
-                crossed = leaf.iter().any(|&t| {
-                    let b = crate::geometry::bvh::Aabb::of_triangle(&tris[t as usize]);
-                    b.max.cmpge(lo).all() && b.min.cmple(hi).all() && b.max.z > z
-                });
-                crossed
+    for cell in field.leaves() {
+        let (x0, x1, y0, y1) = field.cell_bounds(cell);
+        let lo = DVec3::new(x0, y0, 0.0);
+        let hi = DVec3::new(x1, y1, 2.0 * z);
+        let mut crossed = false;
+        bvh.for_each_overlapping(lo, hi, |leaf| {
+            crossed = leaf.iter().any(|&t| {
+                let b = crate::geometry::bvh::Aabb::of_triangle(&tris[t as usize]);
+                b.max.cmpge(lo).all() && b.min.cmple(hi).all() && b.max.z > z
             });
-            if !crossed {
-                continue;
-            }
-            let corners = [
-                DVec3::new(xs[i], ys[j], z),
-                DVec3::new(xs[i + 1], ys[j], z),
-                DVec3::new(xs[i], ys[j + 1], z),
-                DVec3::new(xs[i + 1], ys[j + 1], z),
-            ];
-            let n = CUT_SUBCELLS;
-            let subs: CutMasks = std::array::from_fn(|s| {
-                let fx = ((s % n) as f64 + 0.5) / n as f64;
-                let fy = ((s / n) as f64 + 0.5) / n as f64;
-                let p = DVec3::new(
-                    xs[i] + fx * (xs[i + 1] - xs[i]),
-                    ys[j] + fy * (ys[j + 1] - ys[j]),
-                    z,
-                );
-                corners.iter().enumerate().fold(0u8, |mask, (k, &c)| {
-                    let d = c - p;
-                    let len = d.length();
-                    let blocked = len > 0.0 && bvh.closest_hit(tris, p, d / len, len).is_some();
-                    if blocked {
-                        mask
-                    } else {
-                        mask | (1 << k)
-                    }
-                })
-            });
-            index[i + j * nx] = masks.len() as u32;
-            masks.push(subs);
+            crossed
+        });
+        if !crossed {
+            continue;
         }
+        let corners = [
+            DVec3::new(x0, y0, z),
+            DVec3::new(x1, y0, z),
+            DVec3::new(x0, y1, z),
+            DVec3::new(x1, y1, z),
+        ];
+        let n = CUT_SUBCELLS;
+        let subs: CutMasks = std::array::from_fn(|s| {
+            let fx = ((s % n) as f64 + 0.5) / n as f64;
+            let fy = ((s / n) as f64 + 0.5) / n as f64;
+            let p = DVec3::new(x0 + fx * (x1 - x0), y0 + fy * (y1 - y0), z);
+            corners.iter().enumerate().fold(0u8, |mask, (k, &c)| {
+                let d = c - p;
+                let len = d.length();
+                let blocked = len > 0.0 && bvh.closest_hit(tris, p, d / len, len).is_some();
+                if blocked {
+                    mask
+                } else {
+                    mask | (1 << k)
+                }
+            })
+        });
+        index[cell as usize] = masks.len() as u32;
+        masks.push(subs);
     }
     (index, masks)
 }
@@ -381,6 +562,103 @@ mod tests {
         let f = 10.0 * 64.0 / (2.0 * std::f64::consts::PI * d.powi(3));
         assert!(f <= FAR_OBSTRUCTION * (1.0 + 1e-12));
         assert!(d >= 8.0 / 10f64.to_radians().tan() - 1e-9);
+    }
+
+    /// A 4 × 2 × 3 m block standing on the ground.
+    fn block() -> Scene {
+        let mut b = Scene::builder();
+        let m = b.material(crate::geometry::Material::opaque("wall", 0.5));
+        let (lo, hi) = (DVec3::ZERO, DVec3::new(4.0, 2.0, 3.0));
+        let c = |i: usize| {
+            DVec3::new(
+                if i & 1 == 0 { lo.x } else { hi.x },
+                if i & 2 == 0 { lo.y } else { hi.y },
+                if i & 4 == 0 { lo.z } else { hi.z },
+            )
+        };
+        for [a, b2, c2, d] in [
+            [0, 1, 3, 2],
+            [4, 6, 7, 5],
+            [0, 4, 5, 1],
+            [2, 3, 7, 6],
+            [0, 2, 6, 4],
+            [1, 5, 7, 3],
+        ] {
+            b.triangle([c(a), c(b2), c(c2)], m);
+            b.triangle([c(a), c(c2), c(d)], m);
+        }
+        b.build().unwrap()
+    }
+
+    /// Split the cells within 0.5 m of the block's footprint.
+    fn near_block([a, _, _, d]: [DVec3; 4]) -> bool {
+        let margin = 0.5;
+        a.x < 4.0 + margin && d.x > -margin && a.y < 2.0 + margin && d.y > -margin
+    }
+
+    #[test]
+    fn cells_near_the_block_are_split_and_a_point_finds_its_leaf() {
+        let field = GroundField::new(&block(), 2.0, &near_block).unwrap();
+        let base = (field.xs.len() - 1) * (field.ys.len() - 1);
+        assert!(field.leaf_count() > base, "{} leaves", field.leaf_count());
+        let mut rng = 12345u64;
+        let mut next = || {
+            rng = rng
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (rng >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for _ in 0..2000 {
+            let (x, y) = (-8.0 + 20.0 * next(), -8.0 + 18.0 * next());
+            let (cell, _, _) = field.leaf(x, y).unwrap();
+            let (x0, x1, y0, y1) = field.cell_bounds(cell);
+            assert!(
+                x >= x0 && x <= x1 && y >= y0 && y <= y1,
+                "({x}, {y}) in {x0}..{x1}, {y0}..{y1}"
+            );
+            // Leaves next to the block are split to the finest level.
+            let beside = x > -0.05 && x < 4.05 && y > -0.4 && y < -0.05;
+            if beside {
+                let c = &field.cells[cell as usize];
+                assert_eq!(c.lattice[1] - c.lattice[0], 1, "({x}, {y})");
+            }
+        }
+    }
+
+    #[test]
+    fn the_weights_reproduce_a_linear_field_off_the_block() {
+        // Bilinear cells, split or not, are exact for a linear field; the
+        // leaves of different sizes meet without gaps or overlaps.
+        let field = GroundField::new(&block(), 2.0, &near_block).unwrap();
+        let f = |p: DVec3| 3.0 + 0.7 * p.x - 1.3 * p.y;
+        let mut rng = 777u64;
+        let mut next = || {
+            rng = rng
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (rng >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut checked = 0;
+        for _ in 0..4000 {
+            let (x, y) = (-10.0 + 24.0 * next(), -10.0 + 22.0 * next());
+            let Some((cell, w)) = field.cell_weights(x, y) else {
+                continue;
+            };
+            if field.cut[cell as usize] != NOT_CUT || w.iter().filter(|e| e.1 > 0.0).count() < 4 {
+                continue;
+            }
+            let got: f64 = w
+                .iter()
+                .map(|&(k, wk)| wk * f(field.point(k as usize)))
+                .sum();
+            let want = f(DVec3::new(x, y, 0.0));
+            assert!(
+                (got - want).abs() < 1e-9 * want.abs().max(1.0),
+                "({x}, {y}): {got} against {want}"
+            );
+            checked += 1;
+        }
+        assert!(checked > 2000, "{checked} points checked");
     }
 
     #[test]

@@ -92,6 +92,14 @@ pub const PROXIMITY_FRACTION: f64 = 0.3;
 /// path tracer improves from 9.5 % to 6.8 % RMS (docs/benchmarks.md,
 /// "Images against a path tracer").
 const PROXIMITY_MIN_WIDTH: f64 = 0.1;
+/// The ground's cells are split while a surface standing on them or
+/// close above them is narrower than their size over this fraction: they
+/// end a quarter of a fin's width across. At 0.5 the finned façade's
+/// ground light on its wall 0.3 m up was 1.2 % high next to a fin, at 0.25
+/// within 0.25 % (`tests/ground.rs`); walls as wide as they are high, whose
+/// ground the base grid follows, split nothing (docs/validation.md, "What
+/// the walls' lowest metre was missing").
+const GROUND_CELL_PER_WIDTH: f64 = 0.25;
 /// Pieces smaller than this fraction of the squared patch size are one
 /// constant element.
 const CONSTANT_AREA_FRACTION: f64 = 0.125;
@@ -326,7 +334,9 @@ impl Radiosity {
         Self::refine(scene, &mut elements);
         elements.finish();
         let ground = match ground {
-            GroundModel::Lit => GroundField::new(scene, patch_size_m),
+            GroundModel::Lit => GroundField::new(scene, patch_size_m, &|corners| {
+                Self::ground_cell_near(scene, &elements, corners)
+            }),
             GroundModel::Uniform => None,
         };
         Radiosity {
@@ -643,7 +653,7 @@ impl Radiosity {
                             normal,
                             lit,
                             PROXIMITY_FRACTION * size,
-                            PROXIMITY_MIN_WIDTH * size,
+                            (PROXIMITY_MIN_WIDTH * size, f64::INFINITY),
                         );
                         touching |= t;
                         near |= n;
@@ -660,6 +670,32 @@ impl Radiosity {
             }
             candidates = next;
         }
+    }
+
+    /// Whether a ground cell (its corners as [`GroundField`] orders them)
+    /// has a surface standing on it or the outline of one close above it
+    /// (the surfaces' test, [`proximity::neighbours_within`]) that is
+    /// narrower than [`GROUND_CELL_PER_WIDTH`] cells: the ground's light
+    /// changes there on the scale of that surface (the shadows of a
+    /// façade's fins on the ground in front of it). The base grid already
+    /// follows a wall as wide as it is high (docs/method.md, "The ground as
+    /// it is lit").
+    fn ground_cell_near(scene: &Scene, elements: &Elements, [a, b, c, d]: [DVec3; 4]) -> bool {
+        let size = (d - a).length();
+        [[a, b, d], [a, d, c]].iter().any(|&part| {
+            let (touching, near) = proximity::neighbours_within(
+                scene,
+                &elements.outline,
+                &elements.widths_m,
+                &[],
+                part,
+                DVec3::Z,
+                [true, false],
+                PROXIMITY_FRACTION * size,
+                (PROXIMITY_MIN_WIDTH * size, size / GROUND_CELL_PER_WIDTH),
+            );
+            touching || near
+        })
     }
 
     /// Direct light and form-factor row of node side `r`.

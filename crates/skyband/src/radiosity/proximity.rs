@@ -148,7 +148,8 @@ pub fn triangle_distance(a: [DVec3; 3], b: [DVec3; 3]) -> f64 {
 }
 
 /// Opaque triangles other than `own`, off the cell's plane and part of a
-/// surface at least `min_width` wide (`widths_m`, per triangle), that cross
+/// surface at least `widths.0` and less than `widths.1` wide (`widths_m`,
+/// per triangle), that cross
 /// the cell `cell` (normal `normal`) or whose outline comes within `radius`
 /// of it on one of its `lit` sides (0: towards `normal`, 1: away from it):
 /// (one touches the cell, one's outline is near without touching).
@@ -167,7 +168,7 @@ pub fn neighbours_within(
     normal: DVec3,
     lit: [bool; 2],
     radius: f64,
-    min_width: f64,
+    (min_width, max_width): (f64, f64),
 ) -> (bool, bool) {
     let (mut touching, mut near) = (false, false);
     let tris: &[Triangle] = scene.triangles();
@@ -185,7 +186,8 @@ pub fn neighbours_within(
             {
                 continue;
             }
-            if widths_m[ti as usize] < min_width {
+            let width = widths_m[ti as usize];
+            if width < min_width || width >= max_width {
                 continue;
             }
             let v = t.vertices;
