@@ -590,6 +590,18 @@ mod tests {
         b.build().unwrap()
     }
 
+    /// Uniform numbers in [0, 1) from a linear congruential generator
+    /// (Knuth's MMIX constants), the same for a seed on every machine.
+    fn uniform(seed: u64) -> impl FnMut() -> f64 {
+        let mut state = seed;
+        move || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
     /// Split the cells within 0.5 m of the block's footprint.
     fn near_block([a, _, _, d]: [DVec3; 4]) -> bool {
         let margin = 0.5;
@@ -601,13 +613,7 @@ mod tests {
         let field = GroundField::new(&block(), 2.0, &near_block).unwrap();
         let base = (field.xs.len() - 1) * (field.ys.len() - 1);
         assert!(field.leaf_count() > base, "{} leaves", field.leaf_count());
-        let mut rng = 12345u64;
-        let mut next = || {
-            rng = rng
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (rng >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = uniform(12345);
         for _ in 0..2000 {
             let (x, y) = (-8.0 + 20.0 * next(), -8.0 + 18.0 * next());
             let (cell, _, _) = field.leaf(x, y).unwrap();
@@ -631,13 +637,7 @@ mod tests {
         // leaves of different sizes meet without gaps or overlaps.
         let field = GroundField::new(&block(), 2.0, &near_block).unwrap();
         let f = |p: DVec3| 3.0 + 0.7 * p.x - 1.3 * p.y;
-        let mut rng = 777u64;
-        let mut next = || {
-            rng = rng
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (rng >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut next = uniform(777);
         let mut checked = 0;
         for _ in 0..4000 {
             let (x, y) = (-10.0 + 24.0 * next(), -10.0 + 22.0 * next());
