@@ -161,11 +161,11 @@ impl GroundField {
     /// when the uniform plane is exact or the only choice: no geometry
     /// above the ground, a black ground, or a scene that reaches below it.
     /// A cell is split in four, up to [`MAX_GROUND_REFINEMENT`] times,
-    /// where `split` says so of its corners (a surface stands close to it).
+    /// where `surface_near` says so of its corners (a surface stands close to it).
     pub fn new(
         scene: &Scene,
         patch_size_m: f64,
-        split: &(dyn Fn([DVec3; 4]) -> bool + Sync),
+        surface_near: &(dyn Fn([DVec3; 4]) -> bool + Sync),
     ) -> Option<GroundField> {
         let (lo, hi) = bounds(scene)?;
         let size = (hi - lo).length();
@@ -193,7 +193,7 @@ impl GroundField {
         let cover = COVER_FRACTION * size;
         let mut lattice = Lattice::default();
         field.base_cells(scene, cover, &mut lattice);
-        field.refine(scene, cover, &mut lattice, split);
+        field.refine(scene, cover, &mut lattice, surface_near);
         let (cut, cut_masks) = cut_cells(scene, &field, cover);
         field.cut = cut;
         field.cut_masks = cut_masks;
@@ -220,14 +220,14 @@ impl GroundField {
         }
     }
 
-    /// Splits cells, level by level and in cell order, where `split` says
-    /// so and not every corner is covered.
+    /// Splits cells, level by level and in cell order, where `surface_near`
+    /// says so and not every corner is covered.
     fn refine(
         &mut self,
         scene: &Scene,
         cover: f64,
         lattice: &mut Lattice,
-        split: &(dyn Fn([DVec3; 4]) -> bool + Sync),
+        surface_near: &(dyn Fn([DVec3; 4]) -> bool + Sync),
     ) {
         let mut candidates: Vec<u32> = (0..self.cells.len() as u32).collect();
         while !candidates.is_empty() {
@@ -240,7 +240,7 @@ impl GroundField {
                             .corners
                             .iter()
                             .any(|&p| self.unknown[p as usize].is_some())
-                        && split(cell.corners.map(|p| self.position(p)))
+                        && surface_near(cell.corners.map(|p| self.position(p)))
                 })
                 .collect();
             let mut next = Vec::new();
@@ -255,32 +255,32 @@ impl GroundField {
     }
 
     /// Splits cell `c` in four; the index of the first child.
-    fn split(&mut self, scene: &Scene, cover: f64, lattice: &mut Lattice, c: u32) -> u32 {
-        let [x0, x1, y0, y1] = self.cells[c as usize].lattice;
+    fn split(&mut self, scene: &Scene, cover: f64, lattice: &mut Lattice, cell: u32) -> u32 {
+        let [x0, x1, y0, y1] = self.cells[cell as usize].lattice;
         let (xm, ym) = ((x0 + x1) / 2, (y0 + y1) / 2);
         let first = self.cells.len() as u32;
-        for [a, b, c, d] in [
+        for [xa, xb, ya, yb] in [
             [x0, xm, y0, ym],
             [xm, x1, y0, ym],
             [x0, xm, ym, y1],
             [xm, x1, ym, y1],
         ] {
-            let corners =
-                [[a, c], [b, c], [a, d], [b, d]].map(|at| self.point_at(scene, cover, lattice, at));
+            let corners = [[xa, ya], [xb, ya], [xa, yb], [xb, yb]]
+                .map(|at| self.point_at(scene, cover, lattice, at));
             self.cells.push(Cell {
                 corners,
-                lattice: [a, b, c, d],
+                lattice: [xa, xb, ya, yb],
                 child: NO_CHILD,
             });
         }
-        self.cells[c as usize].child = first;
+        self.cells[cell as usize].child = first;
         first
     }
 
     /// The point at lattice position `at`, made (with its unknown, unless a
     /// surface lies on it) if it is new.
     fn point_at(&mut self, scene: &Scene, cover: f64, lattice: &mut Lattice, at: [u32; 2]) -> u32 {
-        if let Some(&p) = lattice.points.get(&at) {
+        if let Some(&p) = lattice.get(&at) {
             return p;
         }
         let p = self.points.len() as u32;
@@ -300,7 +300,7 @@ impl GroundField {
             self.unknown.push(Some(self.nodes.len() as u32));
             self.nodes.push(p);
         }
-        lattice.points.insert(at, p);
+        lattice.insert(at, p);
         p
     }
 
@@ -423,10 +423,7 @@ impl GroundField {
 
 /// The points made so far, by lattice position (the ground's points
 /// shared between cells are found here while the cells are split).
-#[derive(Default)]
-struct Lattice {
-    points: HashMap<[u32; 2], u32>,
-}
+type Lattice = HashMap<[u32; 2], u32>;
 
 /// The coordinate of lattice position `at` along the base `lines`: exactly
 /// a base line's where it is on one, so that neighbouring cells share it.
