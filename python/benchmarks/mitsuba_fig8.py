@@ -1,16 +1,19 @@
 #!/usr/bin/env python3
 """The paper's fig. 8 building (examples/fig8/b_overcast.toml: 1,008
-triangles, CIE overcast, ground 0.25) rendered by skyband with its defaults
-against Mitsuba 3 path traced to convergence (docs/benchmarks.md, "Images
-against a path tracer").
+triangles, CIE overcast, ground 0.25; or c_clear_sun.toml, the CIE clear
+sky with its sun) rendered by skyband with its defaults against Mitsuba 3
+path traced to convergence (docs/benchmarks.md, "Images against a path
+tracer").
 
     python python/benchmarks/mitsuba_fig8.py [--spp 8192] [--work DIR]
-        [--ground lit|uniform] [--no-interreflection] [--patch-size M]
+        [--scene b_overcast|c_clear_sun] [--ground lit|uniform]
+        [--no-interreflection] [--patch-size M]
 
 Needs what mitsuba_box.py needs. Mitsuba gets the scene's own triangles
 (split by material into one mesh each, the scene's RGB reflectances as
 diffuse BSDFs), the sky as a latitude-longitude map of skyband's sky
-luminance, a 20 km ground square and the scene's camera. Pixels are
+luminance, the sun (if any) as a directional emitter of the scene's direct
+normal illuminance, a 20 km ground square and the scene's camera. Pixels are
 compared by luminance (Rec. 709) where four sub-pixel samples of Mitsuba's
 geometry (normal and distance) agree, so anti-aliased edges are left out;
 ground farther than 300 m from the building too (see mitsuba_box.py).
@@ -55,7 +58,7 @@ def split_obj(path, out_dir):
     return files
 
 
-def mitsuba_scene(mi, variant, scene_toml, sky, spp, seed, work):
+def mitsuba_scene(mi, variant, scene_toml, sky, sun, spp, seed, work):
     cam = scene_toml["camera"]
     files = split_obj(os.path.join(FIG8, "building.obj"), work)
     mono = variant.endswith("mono")
@@ -80,6 +83,9 @@ def mitsuba_scene(mi, variant, scene_toml, sky, spp, seed, work):
             "bsdf": {"type": "diffuse", "reflectance": scene_toml["ground"]["reflectance"]},
         },
     }
+    if sun is not None:
+        towards, dni = sun
+        d["sun"] = {"type": "directional", "direction": (-np.asarray(towards)).tolist(), "irradiance": dni}
     for material, path in files.items():
         rho = scene_toml["materials"][material]["reflectance"]
         rgb = rho if isinstance(rho, list) else [rho] * 3
@@ -125,9 +131,10 @@ def main():
 
     def extra(ap):
         ap.add_argument("--patch-size", type=float, default=None, help="metres (default: skyband's)")
+        ap.add_argument("--scene", choices=["b_overcast", "c_clear_sun"], default="b_overcast")
 
     args, work = parse_args(__doc__, "skyband-fig8-", 8192, extra)
-    path = os.path.join(FIG8, "b_overcast.toml")
+    path = os.path.join(FIG8, f"{args.scene}.toml")
     with open(path, "rb") as f:
         scene_toml = tomllib.load(f)
     text = open(path, encoding="utf-8").read()
@@ -149,21 +156,25 @@ def main():
 
     variant = "llvm_ad_mono" if "llvm_ad_mono" in mi.variants() else "llvm_ad_rgb"
     mi.set_variant(variant)
-    ref_path = os.path.join(work, f"mitsuba_fig8_{args.spp}.npy")
+    sun = None
+    if scene.sun is not None and scene.direct_normal_illuminance:
+        sun = (np.asarray(scene.sun.direction), scene.direct_normal_illuminance)
+    tag = "" if args.scene == "b_overcast" else f"{args.scene}_"
+    ref_path = os.path.join(work, f"mitsuba_fig8_{tag}{args.spp}.npy")
     if os.path.exists(ref_path):
         halves = np.load(ref_path)
     else:
         t0 = time.perf_counter()
         out = []
         for seed in (1, 2):
-            d = mitsuba_scene(mi, variant, scene_toml, scene.sky, args.spp // 2, seed, work)
+            d = mitsuba_scene(mi, variant, scene_toml, scene.sky, sun, args.spp // 2, seed, work)
             img = np.array(mi.render(mi.load_dict(d), spp=args.spp // 2, seed=seed))
             out.append(img[..., 0] if img.shape[-1] == 1 else 0.2126 * img[..., 0] + 0.7152 * img[..., 1] + 0.0722 * img[..., 2])
         halves = np.stack(out)
         print(f"mitsuba: {time.perf_counter() - t0:.1f} s wall for {args.spp} spp")
         np.save(ref_path, halves)
     ref = halves.mean(axis=0)
-    d = mitsuba_scene(mi, variant, scene_toml, scene.sky, 1, 0, work)
+    d = mitsuba_scene(mi, variant, scene_toml, scene.sky, sun, 1, 0, work)
     mask, ground, centre = geometry_mask(mi, d, ours_l.shape[1], ours_l.shape[0])
     mask &= ref > 0
     noise = compare(halves[0], halves[1], mask)[0] / 2
@@ -179,7 +190,7 @@ def main():
         if m.sum():
             rms, mean = compare(ours_l, ref, m)
             print(f"{name:26s} {int(m.sum()):7d} {100 * rms:7.2f} {100 * mean:+7.2f}")
-    np.save(os.path.join(work, f"skyband_fig8_{args.ground}_{args.patch_size}.npy"), ours_l)
+    np.save(os.path.join(work, f"skyband_fig8_{tag}{args.ground}_{args.patch_size}.npy"), ours_l)
 
 
 if __name__ == "__main__":
