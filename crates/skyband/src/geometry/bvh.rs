@@ -474,18 +474,17 @@ impl Bvh {
         dir: DVec3,
         t_max: f64,
     ) -> f64 {
-        let mut limit = t_max;
         let mut blocked = false;
         // Glass met: (distance, triangle).
         let mut panes: Vec<(f64, u32)> = Vec::new();
-        self.walk_ray(origin, dir, &mut limit, |i, limit| {
+        self.walk_ray_within(origin, dir, t_max, |i| {
             let tri = &triangles[i as usize];
             let kind = materials[tri.material as usize].kind;
             if matches!(kind, MaterialKind::Opening) {
                 return false;
             }
             match intersect_triangle(tri, origin, dir) {
-                Some((t, _, _)) if t < *limit => match kind {
+                Some((t, _, _)) if t < t_max => match kind {
                     MaterialKind::Glass { .. } => {
                         panes.push((t, i));
                         false
@@ -573,6 +572,96 @@ impl Bvh {
                 }
             }
         }
+    }
+}
+
+impl Bvh {
+    /// Calls `visit(triangle)` for the triangles of every leaf whose box
+    /// the ray meets within `t_max`, nearer boxes first, until it returns
+    /// true. Nothing shortens the ray here (a shadow ray wants every
+    /// blocker or pane up to `t_max`), so each box is tested once, when its
+    /// parent is opened, and the stack lives on the call's stack frame:
+    /// the shadow rays of sun patches are most of a sunny solve's time.
+    fn walk_ray_within(
+        &self,
+        origin: DVec3,
+        dir: DVec3,
+        t_max: f64,
+        mut visit: impl FnMut(u32) -> bool,
+    ) {
+        let inv_dir = DVec3::ONE / dir;
+        let hit = |n: u32| self.nodes[n as usize].bounds.hit(origin, inv_dir, t_max);
+        if self.nodes.is_empty() || hit(0).is_none() {
+            return;
+        }
+        let mut stack = NodeStack::default();
+        stack.push(0);
+        while let Some(ni) = stack.pop() {
+            let node = &self.nodes[ni as usize];
+            if node.is_leaf() {
+                if self.leaf_triangles(node).iter().any(|&i| visit(i)) {
+                    return;
+                }
+                continue;
+            }
+            let (l, r) = (node.first, node.first + 1);
+            match (hit(l), hit(r)) {
+                // The farther first so that the nearer is visited first.
+                (Some(a), Some(b)) if a <= b => stack.extend([r, l]),
+                (Some(_), Some(_)) => stack.extend([l, r]),
+                (Some(_), None) => stack.push(l),
+                (None, Some(_)) => stack.push(r),
+                (None, None) => {}
+            }
+        }
+    }
+}
+
+/// Depth of a ray walk's stack held inline; deeper trees spill to the heap.
+const INLINE_STACK_NODES: usize = 64;
+
+/// The nodes still to visit in a ray walk.
+struct NodeStack {
+    inline: [u32; INLINE_STACK_NODES],
+    len: usize,
+    spill: Vec<u32>,
+}
+
+impl Default for NodeStack {
+    fn default() -> Self {
+        NodeStack {
+            inline: [0; INLINE_STACK_NODES],
+            len: 0,
+            spill: Vec::new(),
+        }
+    }
+}
+
+impl NodeStack {
+    #[inline]
+    fn push(&mut self, n: u32) {
+        if self.len < INLINE_STACK_NODES {
+            self.inline[self.len] = n;
+            self.len += 1;
+        } else {
+            self.spill.push(n);
+        }
+    }
+
+    #[inline]
+    fn extend(&mut self, nodes: [u32; 2]) {
+        for n in nodes {
+            self.push(n);
+        }
+    }
+
+    #[inline]
+    fn pop(&mut self) -> Option<u32> {
+        if let Some(n) = self.spill.pop() {
+            return Some(n);
+        }
+        self.len = self.len.checked_sub(1)?;
+        Some(self.inline[self.len])
     }
 }
 
@@ -747,6 +836,58 @@ mod tests {
                 "ray {k}"
             );
         }
+    }
+
+    /// Shadow rays of any length through a field of opaque and glass
+    /// triangles at several heights: the BVH's walk gives what testing
+    /// every triangle gives (blocked, or the product of the panes crossed
+    /// before the ray ends).
+    #[test]
+    fn shadow_rays_match_brute_force() {
+        let mut tris = grid(12);
+        for (k, t) in tris.iter_mut().enumerate() {
+            t.material = (k % 3 == 0) as u32;
+        }
+        let materials = [Material::glass("pane", 0.8), Material::opaque("wall", 0.5)];
+        let bvh = Bvh::build(&tris);
+        let mut next = uniform(0x2545_f491_4f6c_dd1du64);
+        for k in 0..2_000 {
+            let origin = DVec3::new(next() * 14.0 - 1.0, next() * 14.0 - 1.0, 0.2 + next() * 2.0);
+            let dir = DVec3::new(next() - 0.5, next() - 0.5, -next()).normalize();
+            let t_max = next() * 3.0;
+            let mut hits: Vec<(f64, usize)> = tris
+                .iter()
+                .enumerate()
+                .filter_map(|(i, t)| intersect_triangle(t, origin, dir).map(|h| (h.0, i)))
+                .filter(|h| h.0 < t_max)
+                .collect();
+            hits.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let brute = if hits.iter().any(|h| tris[h.1].material == 1) {
+                0.0
+            } else {
+                let g = super::super::glazing::Glazing::with_normal_transmittance(0.8);
+                hits.iter()
+                    .map(|h| g.transmittance(dir.dot(tris[h.1].normal())))
+                    .product()
+            };
+            let tau = bvh.transmittance(&tris, &materials, origin, dir, t_max);
+            assert_eq!(tau, brute, "ray {k} from {origin} along {dir} to {t_max}");
+        }
+    }
+
+    /// A walk's stack spills past its inline part and still pops last in,
+    /// first out.
+    #[test]
+    fn node_stack_spills_in_order() {
+        let mut stack = NodeStack::default();
+        let n = 3 * INLINE_STACK_NODES as u32;
+        for k in 0..n {
+            stack.push(k);
+        }
+        for k in (0..n).rev() {
+            assert_eq!(stack.pop(), Some(k));
+        }
+        assert_eq!(stack.pop(), None);
     }
 
     #[test]
