@@ -538,7 +538,7 @@ impl Bvh {
             return;
         }
         let inv_dir = DVec3::ONE / dir;
-        let mut stack: Vec<u32> = Vec::with_capacity(64);
+        let mut stack = NodeStack::default();
         stack.push(0);
         while let Some(ni) = stack.pop() {
             let node = &self.nodes[ni as usize];
