@@ -552,30 +552,12 @@ impl Bvh {
                     }
                 }
             } else {
-                let (l, r) = (node.first, node.first + 1);
-                let dl = self.nodes[l as usize].bounds.hit(origin, inv_dir, *limit);
-                let dr = self.nodes[r as usize].bounds.hit(origin, inv_dir, *limit);
-                match (dl, dr) {
-                    (Some(a), Some(b)) => {
-                        // Push the farther first so the nearer is visited first.
-                        if a <= b {
-                            stack.push(r);
-                            stack.push(l);
-                        } else {
-                            stack.push(l);
-                            stack.push(r);
-                        }
-                    }
-                    (Some(_), None) => stack.push(l),
-                    (None, Some(_)) => stack.push(r),
-                    (None, None) => {}
-                }
+                let hit = |n: u32| self.nodes[n as usize].bounds.hit(origin, inv_dir, *limit);
+                stack.push_hit_children(node.first, hit);
             }
         }
     }
-}
 
-impl Bvh {
     /// Calls `visit(triangle)` for the triangles of every leaf whose box
     /// the ray meets within `t_max`, nearer boxes first, until it returns
     /// true. Nothing shortens the ray here (a shadow ray wants every
@@ -604,15 +586,7 @@ impl Bvh {
                 }
                 continue;
             }
-            let (l, r) = (node.first, node.first + 1);
-            match (hit(l), hit(r)) {
-                // The farther first so that the nearer is visited first.
-                (Some(a), Some(b)) if a <= b => stack.extend([r, l]),
-                (Some(_), Some(_)) => stack.extend([l, r]),
-                (Some(_), None) => stack.push(l),
-                (None, Some(_)) => stack.push(r),
-                (None, None) => {}
-            }
+            stack.push_hit_children(node.first, hit);
         }
     }
 }
@@ -648,10 +622,24 @@ impl NodeStack {
         }
     }
 
+    /// Pushes the children `first` and `first + 1` whose boxes the ray
+    /// meets (`hit`: the distance to a node's box), the farther first so
+    /// that the nearer is visited first.
     #[inline]
-    fn extend(&mut self, nodes: [u32; 2]) {
-        for n in nodes {
-            self.push(n);
+    fn push_hit_children(&mut self, first: u32, hit: impl Fn(u32) -> Option<f64>) {
+        let (l, r) = (first, first + 1);
+        match (hit(l), hit(r)) {
+            (Some(a), Some(b)) if a <= b => {
+                self.push(r);
+                self.push(l);
+            }
+            (Some(_), Some(_)) => {
+                self.push(l);
+                self.push(r);
+            }
+            (Some(_), None) => self.push(l),
+            (None, Some(_)) => self.push(r),
+            (None, None) => {}
         }
     }
 
