@@ -319,6 +319,16 @@ fn a_black_ground_reflects_nothing_lit_or_uniform() {
     }
 }
 
+/// A black scene under a faint sky and a sun, and a point (position,
+/// normal) that receives the sunlit ground alone, with its reference.
+struct SunOnGround {
+    scene: Scene,
+    sun: Sun,
+    faint: Sky,
+    point: (DVec3, DVec3),
+    reference_lux: f64,
+}
+
 /// ∫ dx / (a² + u²)² with u = x − x₀, from u₀ to u₁ (closed form).
 fn inverse_square_squared(a2: f64, u0: f64, u1: f64) -> f64 {
     let a = a2.sqrt();
@@ -334,15 +344,7 @@ fn inverse_square_squared(a2: f64, u0: f64, u1: f64) -> f64 {
 /// here in closed form across (the x integral of 1/d⁴) and by
 /// Gauss–Legendre along y, split where the shadow and the opening's
 /// outline cross.
-struct WindowStrip {
-    scene: Scene,
-    sun: Sun,
-    faint: Sky,
-    point: (DVec3, DVec3),
-    reference_lux: f64,
-}
-
-fn window_strip() -> WindowStrip {
+fn window_strip() -> SunOnGround {
     let mut b = Scene::builder();
     b.ground_reflectance(0.2);
     common::room_5_11(&mut b, [1.0, 3.0, 1.0, 2.0]);
@@ -389,7 +391,7 @@ fn window_strip() -> WindowStrip {
             reference_lux += 0.5 * (hi - lo) * w * row(0.5 * (lo + hi) + 0.5 * (hi - lo) * t);
         }
     }
-    WindowStrip {
+    SunOnGround {
         scene,
         sun,
         faint,
@@ -542,4 +544,109 @@ fn the_lit_ground_is_the_same_bits_at_any_thread_count() {
     let one = run(1);
     assert!(one.0.iter().any(|&x| x != 0));
     assert_eq!(one, run(3));
+}
+
+/// A black plate 6 × 1 m held 3 m above the ground, its sun shadow a
+/// 1 m strip, and two black poles 20 m high some 40 m away that make the
+/// ground's cells 3.8 m across (half the default patch, a tenth of the
+/// scene's diagonal): the strip lies inside cells whose corners can all be
+/// in the sun. A point 1.5 m above
+/// the ground facing down sees the ground alone (the plate is above its
+/// horizon); the sky is negligible, so it receives ρ_g E_sun,h / π over the
+/// sunlit ground, π times that over the whole plane less the strip's share,
+/// ∫∫ h² / r⁴ dA (closed form across, Gauss–Legendre along). The poles'
+/// shadows and their view from the point, 30 m off, are below 10⁻⁵ of it.
+fn plate_shadow() -> SunOnGround {
+    let mut b = Scene::builder();
+    let black = b.material(Material::opaque("black", 0.0));
+    let plate_z = 3.0;
+    let (px, py) = ((-2.0, 4.0), (1.0, 2.0));
+    common::rect(
+        &mut b,
+        DVec3::new(px.0, py.0, plate_z),
+        DVec3::new(px.1, py.1, plate_z),
+        black,
+    );
+    // Poles off both ends, so that the footprint's box (whose edges carry
+    // grid lines) is not the plate's.
+    for (x, y) in [(40.0, -15.0), (-30.0, 15.0)] {
+        common::cuboid(
+            &mut b,
+            DVec3::new(x, y, 0.0),
+            DVec3::new(x + 0.1, y + 0.1, 20.0),
+            black,
+        );
+    }
+    b.ground_reflectance(GROUND_RHO);
+    let scene = b.build().unwrap();
+    // The sun in the west: the shadow keeps the plate's width in y.
+    let position = SunPosition::new(60.0, 270.0);
+    let sun = Sun {
+        position,
+        direct_normal_illuminance_lux: 60_000.0,
+    };
+    let faint = Sky::new(
+        SkyModel::uniform(),
+        Normalisation::ZenithLuminance(1e-3),
+        None,
+    )
+    .unwrap();
+    let d = position.direction();
+    let shift = -plate_z * d.x / d.z;
+    let (x0, x1) = (px.0 + shift, px.1 + shift);
+    let (p, h) = (DVec3::new(0.0, 1.5, 1.5), 1.5);
+    let lum = GROUND_RHO * sun.horizontal_illuminance_lux() / PI;
+    let (nodes, weights) = gauss_legendre(64);
+    let strip: f64 = nodes
+        .iter()
+        .zip(&weights)
+        .map(|(t, w)| {
+            let y = 0.5 * (py.0 + py.1) + 0.5 * (py.1 - py.0) * t - p.y;
+            0.5 * (py.1 - py.0) * w * inverse_square_squared(y * y + h * h, x0 - p.x, x1 - p.x)
+        })
+        .sum::<f64>()
+        * h
+        * h;
+    assert!(strip > 0.1 * PI, "the strip matters: {}", strip / PI);
+    SunOnGround {
+        scene,
+        sun,
+        faint,
+        point: (p, -DVec3::Z),
+        reference_lux: lum * (PI - strip),
+    }
+}
+
+#[test]
+fn a_shadow_inside_a_ground_cell_is_not_lost() {
+    let case = plate_shadow();
+    let daylight = Daylight::new(case.faint.clone(), Some(case.sun));
+    let (p, n) = case.point;
+    let got = ground_lux_at(&case.scene, &daylight, p, n);
+    // The target of docs/validation.md with sun: 2 %.
+    assert_close("under the plate's shadow", got, case.reference_lux, 0.02);
+}
+
+/// The same hour from annual coefficients: the hourly product's sub-cells
+/// find the shadow between the cell's corners too.
+#[test]
+fn the_hourly_product_finds_the_shadow_inside_a_cell() {
+    use skyband::annual::{Coefficients, HourLight};
+    let case = plate_shadow();
+    let light = HourLight {
+        sky: Some(case.faint.clone()),
+        sun: Some(case.sun),
+    };
+    let settings = skyband::Settings::default();
+    let c = Coefficients::compute(&case.scene, &[case.point], &settings, &|_, _| {});
+    let got = c
+        .hourly(&case.scene, std::slice::from_ref(&light), &|_| {})
+        .total_lux[0] as f64;
+    // Plus the sun's own: none reaches a point facing down.
+    assert_close(
+        "hourly, under the plate's shadow",
+        got,
+        case.reference_lux,
+        0.02,
+    );
 }

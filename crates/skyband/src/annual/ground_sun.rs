@@ -4,17 +4,18 @@
 //! The lit ground's exitance is bilinear between its nodes, and so would
 //! be the direct sun in it: a shadow's edge smeared over a cell. A
 //! single-instant evaluation puts the exact sun, by a shadow ray, at each
-//! point it sees in a cell whose corners disagree about the sun, and
-//! refines its sample planes on that light. The hourly product cannot
-//! refine per hour, so it spreads each of a sensor's ground samples over
-//! the patch of ground the sample stands for ([`SPREAD`]² points across its
-//! plane's width and along its run) and bins them into [`SUN_SUBSAMPLES`]²
-//! sub-cells of each ground cell. In an hour where a cell's corners
-//! disagree about the sun, the sunlit fraction of each sub-cell (shared by
-//! every sensor: a shadow ray at its centre, and [`EDGE_SUBSAMPLES`]² rays
-//! in a sub-cell whose centre disagrees with a neighbour's, where a
-//! shadow's edge passes) replaces the bilinear sun of the cell, whatever
-//! the spacing of the sensor's sample planes.
+//! point it sees in a cell a shadow crosses (its corners and probes
+//! disagree about the sun), and refines its sample planes on that light.
+//! The hourly product cannot refine per hour, so it spreads each of a
+//! sensor's ground samples over the patch of ground the sample stands for
+//! ([`SPREAD`]² points across its plane's width and along its run) and bins
+//! them into [`SUN_SUBSAMPLES`]² sub-cells of each ground cell. In an hour
+//! where a cell's corners or its sub-cells' centres disagree about the
+//! sun, the sunlit fraction of each sub-cell (shared by every sensor: a
+//! shadow ray at its centre, and [`EDGE_SUBSAMPLES`]² rays in a sub-cell
+//! whose centre disagrees with a neighbour's, where a shadow's edge passes)
+//! replaces the bilinear sun of the cell, whatever the spacing of the
+//! sensor's sample planes.
 
 use std::collections::BTreeMap;
 
@@ -124,16 +125,15 @@ impl GroundSun {
     }
 
     /// The direct sun (lux) per sub-cell of cell `c`, by its sunlit
-    /// fraction; `None` where the corners agree about the sun (the bilinear
-    /// sun holds).
+    /// fraction; `None` where the corners and the sub-cells' centres all
+    /// agree about the sun (the bilinear sun holds). The centres find a
+    /// shadow lying wholly between the corners, as the single-instant
+    /// solve's probes do (docs/method.md, "The ground as it is lit").
     fn sub_sun(&self, scene: &Scene, sun: &SunRay, side_sun: &[f64], c: u32) -> Option<Vec<f64>> {
         let cell = &self.cells[c as usize];
         let corners = cell.corners.iter().filter(|&&k| k != u32::MAX);
         let lit = corners.clone().any(|&k| side_sun[k as usize] > 0.0);
         let shaded = corners.clone().any(|&k| side_sun[k as usize] == 0.0);
-        if !(lit && shaded) {
-            return None;
-        }
         let n = SUN_SUBSAMPLES;
         let (x0, x1, y0, y1) = cell.bounds;
         let (dx, dy) = ((x1 - x0) / n as f64, (y1 - y0) / n as f64);
@@ -146,6 +146,10 @@ impl GroundSun {
                 ground_sun_lux(scene, sun, x, y)
             })
             .collect();
+        let agreed = |lit_corners: bool| centre.iter().all(|&e| (e > 0.0) == lit_corners);
+        if !(lit && shaded) && agreed(lit) {
+            return None;
+        }
         let m = EDGE_SUBSAMPLES;
         Some(
             (0..n * n)

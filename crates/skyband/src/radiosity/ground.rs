@@ -351,6 +351,25 @@ impl GroundField {
         self.cell_weights(x, y).map(|(_, w)| w)
     }
 
+    /// Number of cells, leaves and split ones ([`Self::cell_weights`]
+    /// numbers them).
+    pub fn cell_count(&self) -> usize {
+        self.cells.len()
+    }
+
+    /// Whether cell `cell` is a leaf (not split).
+    pub fn is_leaf(&self, cell: u32) -> bool {
+        self.cells[cell as usize].child == NO_CHILD
+    }
+
+    /// The unknowns at the corners of cell `cell` (`None` where a surface
+    /// lies on the corner).
+    pub fn corner_unknowns(&self, cell: u32) -> [Option<u32>; 4] {
+        self.cells[cell as usize]
+            .corners
+            .map(|p| self.unknown[p as usize])
+    }
+
     /// The extent (x₀, x₁, y₀, y₁) of leaf cell `cell` (as
     /// [`Self::cell_weights`] numbers them).
     pub fn cell_bounds(&self, cell: u32) -> (f64, f64, f64, f64) {

@@ -43,6 +43,7 @@
 pub mod buried;
 pub mod closed;
 pub mod ground;
+mod ground_sun;
 pub mod patches;
 pub mod proximity;
 pub mod regions;
@@ -55,6 +56,7 @@ use crate::bands::{BandSettings, SkyView, SurfaceLuminance, SurfaceSample, GROUN
 use crate::geometry::MaterialKind;
 use crate::{Daylight, Evaluator, Scene};
 pub use ground::{GroundField, GroundModel};
+use ground_sun::{CellSun, GroundSun};
 use patches::{Elements, Node, Sizing, CONSTANT_BIT};
 
 /// Gauss–Seidel stops when no exitance changes by more than this fraction
@@ -121,12 +123,9 @@ pub struct Radiosity {
     /// The lit ground near the scene: its unknowns follow the elements'
     /// (node side 2·(nodes + k) faces up, 2·(nodes + k) + 1 is never lit).
     ground: Option<GroundField>,
-    /// Per ground unknown: the exitance its direct sun gives, ρ_g E_sun
-    /// (zero where the sun does not reach it).
-    ground_sun: Vec<f64>,
-    /// The sun's direction and unshadowed horizontal illuminance (lux),
-    /// for the ground's sun where a shadow's edge crosses a cell.
-    sun: Option<(DVec3, f64)>,
+    /// The direct sun on the lit ground, per unknown and per cell, where
+    /// the solve has a sun.
+    ground_sun: Option<GroundSun>,
     /// ρ × the direct sun (lux) per grid point side (2·point + side), where
     /// the solve has a sun: where a cell's points disagree about the sun (a
     /// shadow's edge crosses it), the final gather takes the exact sun
@@ -262,6 +261,7 @@ impl Radiosity {
         if lit.exact_sun {
             rad.light_surface_sun(scene, &evaluator);
         }
+        rad.light_ground_sun(scene, &evaluator);
         let rows: Vec<(f64, Row)> = rad.map_rows(progress, |rad, r, w| {
             rad.row(&evaluator, r, lit.direct, w, None)
         });
@@ -270,7 +270,6 @@ impl Radiosity {
             .filter(|r| r.0 != 0.0 || !r.1.is_empty())
             .count();
         rad.direct = rows.iter().map(|r| r.0).collect();
-        rad.light_ground_sun(scene, &evaluator);
         let unknowns = rows.len();
         let rho = rad.reflectances(scene);
         // Gauss–Seidel on M = ρ (E₀ + Σ F M / π).
@@ -372,10 +371,11 @@ impl Radiosity {
             return;
         };
         let rho_g = scene.ground_reflectance();
-        self.sun = Some((sun.position.direction(), sun.horizontal_illuminance_lux()));
-        self.ground_sun = (0..ground.len())
+        let nodes = (0..ground.len())
             .map(|k| rho_g * evaluator.direct_sun_lux(ground.point(k), DVec3::Z))
             .collect();
+        let sun = (sun.position.direction(), sun.horizontal_illuminance_lux());
+        self.ground_sun = Some(GroundSun::new(scene, ground, sun, nodes));
     }
 
     /// ρ × the direct sun at every grid point side of the elements, for the
@@ -742,7 +742,7 @@ impl Radiosity {
         if self.point_sun.is_empty() {
             return 0.0;
         }
-        let mut excess = 0.0;
+        let mut excess = self.ground_sun_excess(scene, samples);
         for s in samples.iter().filter(|s| s.triangle != GROUND_SAMPLE) {
             let side = self.side_seen(s.triangle, s.direction);
             if let (_, Some(sun)) = self.interpolated(s.triangle, s.point, side) {
@@ -752,6 +752,26 @@ impl Radiosity {
             }
         }
         excess / std::f64::consts::PI
+    }
+
+    /// [`Self::sun_excess_lux`] of the samples on the lit ground (times π):
+    /// in cells a shadow's edge crosses, the exact ρ_g E_sun at each sample
+    /// beyond its bilinear interpolation.
+    fn ground_sun_excess(&self, scene: &Scene, samples: &[SurfaceSample]) -> f64 {
+        let (Some(ground), Some(sun)) = (&self.ground, &self.ground_sun) else {
+            return 0.0;
+        };
+        let rho_g = scene.ground_reflectance();
+        samples
+            .iter()
+            .filter(|s| s.triangle == GROUND_SAMPLE)
+            .filter_map(|s| {
+                let (cell, weights) = ground.cell_weights(s.point.x, s.point.y)?;
+                (sun.cell(cell) == CellSun::Mixed).then(|| {
+                    s.weight * (rho_g * sun.exact_lux(scene, s.point) - sun.interpolated(&weights))
+                })
+            })
+            .sum()
     }
 
     /// The node point and the normal of side `r` (index 2·node + side).
@@ -890,41 +910,6 @@ impl Radiosity {
     }
 }
 
-/// What the corners of a ground cell say about the sun.
-enum CellSun {
-    /// All corners that count agree: lit or not.
-    Agreed(bool),
-    /// A shadow's edge crosses the cell.
-    Mixed,
-}
-
-impl Radiosity {
-    /// The sun at the corners (with non-zero `weights`) of a ground cell;
-    /// `None` without sun.
-    fn cell_sun(&self, weights: &[(u32, f64); 4]) -> Option<CellSun> {
-        self.sun?;
-        let mut corners = weights
-            .iter()
-            .filter(|e| e.1 > 0.0)
-            .map(|&(k, _)| self.ground_sun[k as usize] > 0.0);
-        let first = corners.next()?;
-        Some(if corners.all(|lit| lit == first) {
-            CellSun::Agreed(first)
-        } else {
-            CellSun::Mixed
-        })
-    }
-
-    /// The direct sun (lux) on the ground at `point`, by a shadow ray.
-    fn exact_ground_sun(&self, scene: &Scene, point: DVec3) -> f64 {
-        let Some((dir, e_h)) = self.sun else {
-            return 0.0;
-        };
-        let origin = point + DVec3::Z * crate::bands::SURFACE_OFFSET_M;
-        e_h * scene.transmittance_to_infinity(origin, dir)
-    }
-}
-
 impl SurfaceLuminance for Radiosity {
     fn luminance_cd_m2(
         &self,
@@ -983,18 +968,18 @@ impl SurfaceLuminance for Radiosity {
     /// corners of the cell and not others (a shadow's edge crosses it), the
     /// direct sun is the exact one, by a shadow ray from `point`.
     fn ground_luminance_cd_m2(&self, scene: &Scene, point: DVec3) -> Option<f64> {
-        let weights = self.ground.as_ref()?.weights(point.x, point.y)?;
+        let (cell, weights) = self.ground.as_ref()?.cell_weights(point.x, point.y)?;
         let base = 2 * self.elements.nodes.len();
-        let m_at = |k: u32| self.exitance[base + 2 * k as usize];
-        let m: f64 = match self.cell_sun(&weights) {
-            Some(CellSun::Mixed) => {
-                let diffuse: f64 = weights
-                    .iter()
-                    .map(|&(k, w)| w * (m_at(k) - self.ground_sun[k as usize]))
-                    .sum();
-                diffuse + scene.ground_reflectance() * self.exact_ground_sun(scene, point)
+        let m: f64 = weights
+            .iter()
+            .map(|&(k, w)| w * self.exitance[base + 2 * k as usize])
+            .sum();
+        let m = match &self.ground_sun {
+            Some(sun) if sun.cell(cell) == CellSun::Mixed => {
+                m - sun.interpolated(&weights)
+                    + scene.ground_reflectance() * sun.exact_lux(scene, point)
             }
-            _ => weights.iter().map(|&(k, w)| w * m_at(k)).sum(),
+            _ => m,
         };
         Some(m.max(0.0) / std::f64::consts::PI)
     }
@@ -1002,11 +987,12 @@ impl SurfaceLuminance for Radiosity {
     fn ground_sun_visible(&self, scene: &Scene, point: DVec3) -> Option<bool> {
         // Without sun nothing to split: decided before any lookup (the
         // kernel asks at every probe of every ground run).
-        self.sun?;
-        let weights = self.ground.as_ref()?.weights(point.x, point.y)?;
-        match self.cell_sun(&weights)? {
-            CellSun::Agreed(lit) => Some(lit),
-            CellSun::Mixed => Some(self.exact_ground_sun(scene, point) > 0.0),
+        let sun = self.ground_sun.as_ref()?;
+        let (cell, _) = self.ground.as_ref()?.cell_weights(point.x, point.y)?;
+        match sun.cell(cell) {
+            CellSun::Lit => Some(true),
+            CellSun::Shaded => Some(false),
+            CellSun::Mixed => Some(sun.exact_lux(scene, point) > 0.0),
         }
     }
 
