@@ -43,7 +43,7 @@ pub struct RenderArgs {
     /// at 179 lm/W) or .exr (float RGB, cd/m²).
     #[arg(short, long)]
     pub output: PathBuf,
-    /// Anti-aliasing samples per axis at edges (1..=16; default 4 or [render] samples).
+    /// Anti-aliasing samples per axis at edges, twice as many on shadows' edges (1..=16; default 4 or [render] samples).
     #[arg(long)]
     pub samples: Option<u32>,
     /// PNG exposure: "auto" or a factor k in 1/(cd/m²) (k·L = 1 is white).

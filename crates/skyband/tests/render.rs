@@ -272,6 +272,76 @@ fn box_sun_shadow_falls_where_the_geometry_says() {
     assert!(checked > 1000);
 }
 
+/// Pixels on the box's shadow edges show the sunlit share of their area:
+/// each pixel's sun (its luminance less the diffuse part, over the full
+/// sun) against the lit fraction of its footprint on the ground, from a
+/// 64 × 64 grid of rays through the pixel (a box filter, as a path tracer
+/// averages). With n × n stratified samples a straight edge is placed with
+/// a spread of at most 1/(2 n^1.5) (n strata cut, each a Bernoulli's spread
+/// of at most 1/2 over n² samples; 0.41/n^1.5 on average over where the
+/// edge falls): the RMS over the edge pixels is held to that bound.
+#[test]
+fn shadow_edge_pixels_show_their_sunlit_share() {
+    let scene = shadow_scene();
+    let size = 256;
+    let cam = Camera::new(
+        DVec3::new(1.0, 3.0, 60.0),
+        DVec3::new(1.0, 3.0, 0.0),
+        DVec3::Y,
+        20.0,
+        size,
+        size,
+        Projection::Perspective,
+    )
+    .unwrap();
+    let out = run(&scene, &cam, &RenderSettings::default());
+    let rho_g = scene.scene.ground_reflectance();
+    let sun_h = 60_000.0 * 45f64.to_radians().sin();
+    let on_ground = |x: f64, y: f64| {
+        let d = cam.ray(x, y).unwrap();
+        cam.position + d * (-cam.position.z / d.z)
+    };
+    // The shadow: the footprint and the top cast 4 m north, x ∈ [0, 2],
+    // y ∈ [0, 6]; only its edges away from the box and the corners.
+    let shaded = |p: DVec3| (0.0..=2.0).contains(&p.x) && (0.0..=6.0).contains(&p.y);
+    let clear = |p: DVec3| p.y > 2.5 && p.y < 5.5 || p.y > 5.5 && p.x > 0.5 && p.x < 1.5;
+    let grid = 64;
+    let (mut se, mut count) = (0.0, 0);
+    for y in 0..size {
+        for x in 0..size {
+            let corners = [(0.0, 0.0), (1.0, 0.0), (0.0, 1.0), (1.0, 1.0)]
+                .map(|(a, b)| on_ground(x as f64 + a, y as f64 + b));
+            let lit = corners.iter().filter(|p| !shaded(**p)).count();
+            if !(1..4).contains(&lit) || !corners.iter().all(|p| clear(*p)) {
+                continue;
+            }
+            let lit_share = (0..grid * grid)
+                .filter(|k| {
+                    let (a, b) = ((k % grid) as f64 + 0.5, (k / grid) as f64 + 0.5);
+                    !shaded(on_ground(
+                        x as f64 + a / grid as f64,
+                        y as f64 + b / grid as f64,
+                    ))
+                })
+                .count() as f64
+                / (grid * grid) as f64;
+            let centre = on_ground(x as f64 + 0.5, y as f64 + 0.5);
+            let e_d = scene.illuminance(centre, DVec3::Z).sky_lux;
+            let sun = out.image.luminance(x, y) * PI / rho_g - e_d;
+            se += (sun / sun_h - lit_share).powi(2);
+            count += 1;
+        }
+    }
+    // The 8 × 8 samples docs/method.md promises a shadow's edge (4 × 4 give
+    // 0.062 here).
+    let n: f64 = 8.0;
+    let rms = (se / count as f64).sqrt();
+    let bound = 0.5 / n.powf(1.5);
+    eprintln!("{count} edge pixels: lit share RMS {rms:.4} (bound {bound:.4})");
+    assert!(count > 80, "{count} edge pixels");
+    assert!(rms < bound, "lit share RMS {rms} over {count} pixels");
+}
+
 /// Relative RMS difference of two renders over the pixels that show
 /// surfaces in both.
 fn rms_relative(a: &Rendered, b: &Rendered) -> (f64, f64, usize) {

@@ -20,12 +20,13 @@
 //! centre sees another surface key, or another sun/shadow state, than one
 //! of its eight neighbours is sampled again on an `n × n` stratified grid
 //! jittered by a hash of the pixel (deterministic), and shows the mean of
-//! those samples. Smooth regions keep the centre sample, which for a field
+//! those samples; on a shadow's edge `n` is [`SUN_EDGE_SAMPLE_FACTOR`]
+//! times as large. Smooth regions keep the centre sample, which for a field
 //! that is locally linear is the pixel's mean.
 //!
 //! ```toml
 //! [render]
-//! samples = 4          # n: n × n samples in pixels at edges and shadow boundaries
+//! samples = 4          # n: n × n samples in pixels at edges (2n × 2n on shadows' edges)
 //! exposure = "auto"    # PNG only: k in 1/(cd/m²), or "auto"
 //! tolerance = 0.01     # expert: relative error allowed in the interpolation test
 //! ```
@@ -50,6 +51,16 @@ use trace::{Sample, SurfaceKeys, Tracer, KEY_NONE};
 /// Default anti-aliasing samples per axis at edges (4 × 4 = 16 grey levels
 /// along an edge).
 pub const DEFAULT_SAMPLES: u32 = 4;
+/// A pixel on a shadow's edge (its centre in the sun and a neighbour's on
+/// the same surface not, or the reverse) takes this many times the samples
+/// per axis. The luminance steps there by the sun's share, often 3 to 5
+/// times the shade's; n × n stratified samples place a straight edge with
+/// an error of up to 1/(2 n^1.5) of that step (n strata cut, each off by
+/// at most a Bernoulli's spread, 1/2, over n² samples), 6 % at n = 4.
+/// Such samples are cheap (a primary ray, a shadow ray and the
+/// interpolated diffuse light), and the fig. 8 image with its sun has a
+/// sixth of its surface pixels on shadows' edges (docs/benchmarks.md).
+pub const SUN_EDGE_SAMPLE_FACTOR: u32 = 2;
 /// Most samples per axis.
 pub const MAX_SAMPLES: u32 = 16;
 /// Default relative tolerance of the interpolation test; with it the
@@ -159,7 +170,7 @@ pub fn render(
     };
     let centers = trace_centers(camera, &trace_at, progress);
     let edge = edge_pixels(camera, &centers, settings.samples);
-    let (subsamples, runs) = trace_subsamples(camera, &edge, settings.samples, &trace_at);
+    let (subsamples, runs) = trace_subsamples(camera, &edge, &trace_at);
 
     let eh_sky = evaluator.daylight().sky_horizontal_illuminance_lux();
     let diffuse = Diffuse {
@@ -230,63 +241,72 @@ fn trace_centers(
         .collect()
 }
 
-/// Edge pixels: another surface key or sun state than a neighbour (none
-/// when `n`, the samples per axis, is 1).
-fn edge_pixels(camera: &Camera, centers: &[Sample], n: u32) -> Vec<usize> {
+/// Edge pixels and their samples per axis: `n` where a neighbour sees
+/// another surface key, `n` × [`SUN_EDGE_SAMPLE_FACTOR`] (at most
+/// [`MAX_SAMPLES`]) where one on the same key has another sun state (none
+/// when `n` is 1).
+fn edge_pixels(camera: &Camera, centers: &[Sample], n: u32) -> Vec<(usize, u32)> {
     if n <= 1 {
         return Vec::new();
     }
     let (w, h) = (camera.width as i64, camera.height as i64);
-    let state = |s: &Sample| (s.key, s.sun_lux > 0.0);
+    let sun_n = (n * SUN_EDGE_SAMPLE_FACTOR).min(MAX_SAMPLES);
     (0..centers.len())
         .into_par_iter()
-        .filter(|&i| {
+        .filter_map(|i| {
             let (x, y) = (i as i64 % w, i as i64 / w);
-            let me = state(&centers[i]);
-            (-1..=1).any(|dy| {
-                (-1..=1).any(|dx| {
-                    let (nx, ny) = (x + dx, y + dy);
-                    nx >= 0
-                        && ny >= 0
-                        && nx < w
-                        && ny < h
-                        && state(&centers[(ny * w + nx) as usize]) != me
-                })
-            })
+            let me = &centers[i];
+            let (mut key_edge, mut sun_edge) = (false, false);
+            for (dx, dy) in (-1..=1).flat_map(|dy| (-1..=1).map(move |dx| (dx, dy))) {
+                let (nx, ny) = (x + dx, y + dy);
+                if nx < 0 || ny < 0 || nx >= w || ny >= h {
+                    continue;
+                }
+                let other = &centers[(ny * w + nx) as usize];
+                if other.key != me.key {
+                    key_edge = true;
+                } else if (other.sun_lux > 0.0) != (me.sun_lux > 0.0) {
+                    sun_edge = true;
+                }
+            }
+            match (sun_edge, key_edge) {
+                (true, _) => Some((i, sun_n)),
+                (false, true) => Some((i, n)),
+                _ => None,
+            }
         })
         .collect()
 }
 
-/// The `n × n` jittered samples of every edge pixel, and which of them
-/// belong to which pixel.
+/// The `n × n` jittered samples of every edge pixel (its own `n`), and
+/// which of them belong to which pixel.
 fn trace_subsamples(
     camera: &Camera,
-    edge: &[usize],
-    n: u32,
+    edge: &[(usize, u32)],
     trace_at: &(dyn Fn(f64, f64) -> Sample + Sync),
 ) -> (Vec<PlacedSample>, Vec<SubsampleRun>) {
     let w = camera.width;
-    let per = (n * n) as usize;
     let subsamples: Vec<PlacedSample> = edge
         .par_iter()
-        .flat_map_iter(|&i| {
+        .flat_map_iter(|&(i, n)| {
             let (x, y) = (i as u32 % w, i as u32 / w);
-            (0..per).map(move |k| {
-                let (a, b) = ((k as u32 % n) as f64, (k as u32 / n) as f64);
-                let (jx, jy) = jitter(x, y, k as u32);
+            (0..n * n).map(move |k| {
+                let (a, b) = ((k % n) as f64, (k / n) as f64);
+                let (jx, jy) = jitter(x, y, k);
                 let sx = x as f64 + (a + jx) / n as f64;
                 let sy = y as f64 + (b + jy) / n as f64;
                 ((sx, sy), trace_at(sx, sy))
             })
         })
         .collect();
+    let mut start = 0;
     let runs = edge
         .iter()
-        .enumerate()
-        .map(|(j, &pixel)| SubsampleRun {
-            pixel,
-            start: j * per,
-            end: (j + 1) * per,
+        .map(|&(pixel, n)| {
+            let end = start + (n * n) as usize;
+            let run = SubsampleRun { pixel, start, end };
+            start = end;
+            run
         })
         .collect();
     (subsamples, runs)
