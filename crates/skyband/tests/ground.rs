@@ -329,6 +329,46 @@ struct SunOnGround {
     reference_lux: f64,
 }
 
+impl SunOnGround {
+    /// What the point receives from the ground, single-instant.
+    fn single_instant_lux(&self) -> f64 {
+        let daylight = Daylight::new(self.faint.clone(), Some(self.sun));
+        ground_lux_at(&self.scene, &daylight, self.point.0, self.point.1)
+    }
+
+    /// What the point receives in that hour from annual coefficients (the
+    /// sun's own reaches none of the cases' points).
+    fn hourly_lux(&self) -> f64 {
+        use skyband::annual::{Coefficients, HourLight};
+        let light = HourLight {
+            sky: Some(self.faint.clone()),
+            sun: Some(self.sun),
+        };
+        let settings = skyband::Settings::default();
+        let c = Coefficients::compute(&self.scene, &[self.point], &settings, &|_, _| {});
+        c.hourly(&self.scene, std::slice::from_ref(&light), &|_| {})
+            .total_lux[0] as f64
+    }
+}
+
+/// A uniform sky too faint to matter beside the sun.
+fn faint_sky() -> Sky {
+    Sky::new(
+        SkyModel::uniform(),
+        Normalisation::ZenithLuminance(1e-3),
+        None,
+    )
+    .unwrap()
+}
+
+/// A sun at `position` of 60,000 lx direct normal.
+fn strong_sun(position: SunPosition) -> Sun {
+    Sun {
+        position,
+        direct_normal_illuminance_lux: 60_000.0,
+    }
+}
+
 /// ∫ dx / (a² + u²)² with u = x − x₀, from u₀ to u₁ (closed form).
 fn inverse_square_squared(a2: f64, u0: f64, u1: f64) -> f64 {
     let a = a2.sqrt();
@@ -350,16 +390,8 @@ fn window_strip() -> SunOnGround {
     common::room_5_11(&mut b, [1.0, 3.0, 1.0, 2.0]);
     let scene = b.build().unwrap();
     let position = SunPosition::new(65.0, 353.0);
-    let sun = Sun {
-        position,
-        direct_normal_illuminance_lux: 60_000.0,
-    };
-    let faint = Sky::new(
-        SkyModel::uniform(),
-        Normalisation::ZenithLuminance(1e-3),
-        None,
-    )
-    .unwrap();
+    let sun = strong_sun(position);
+    let faint = faint_sky();
     // The ground point (x, y, 0) is seen through the opening (x 1–3, z 1–2
     // in the plane y = 0) for y ∈ [−1.5, −0.375] and |x − 2| ≤ t with
     // t = (0.75 − y) / 0.75; the box's shadow is the hull of its footprint
@@ -403,10 +435,10 @@ fn window_strip() -> SunOnGround {
 #[test]
 fn sunlit_ground_seen_through_a_window_matches_a_quadrature() {
     let case = window_strip();
+    let got = case.single_instant_lux();
+    let reference = case.reference_lux;
     let daylight = Daylight::new(case.faint.clone(), Some(case.sun));
     let (p, n) = case.point;
-    let got = ground_lux_at(&case.scene, &daylight, p, n);
-    let reference = case.reference_lux;
     let plane = Evaluator::new(&case.scene, &daylight)
         .illuminance(p, n)
         .ground_lux;
@@ -420,19 +452,13 @@ fn sunlit_ground_seen_through_a_window_matches_a_quadrature() {
 /// ground").
 #[test]
 fn the_hourly_product_sees_the_sunlit_strip_too() {
-    use skyband::annual::{Coefficients, HourLight};
     let case = window_strip();
-    let light = HourLight {
-        sky: Some(case.faint.clone()),
-        sun: Some(case.sun),
-    };
-    let settings = skyband::Settings::default();
-    let c = Coefficients::compute(&case.scene, &[case.point], &settings, &|_, _| {});
-    let got = c
-        .hourly(&case.scene, std::slice::from_ref(&light), &|_| {})
-        .total_lux[0] as f64;
-    let reference = case.reference_lux;
-    assert_close("hourly product", got, reference, 0.02);
+    assert_close(
+        "hourly product",
+        case.hourly_lux(),
+        case.reference_lux,
+        0.02,
+    );
 }
 
 fn ground_lux_at(scene: &Scene, daylight: &Daylight, p: DVec3, n: DVec3) -> f64 {
@@ -581,16 +607,8 @@ fn plate_shadow() -> SunOnGround {
     let scene = b.build().unwrap();
     // The sun in the west: the shadow keeps the plate's width in y.
     let position = SunPosition::new(60.0, 270.0);
-    let sun = Sun {
-        position,
-        direct_normal_illuminance_lux: 60_000.0,
-    };
-    let faint = Sky::new(
-        SkyModel::uniform(),
-        Normalisation::ZenithLuminance(1e-3),
-        None,
-    )
-    .unwrap();
+    let sun = strong_sun(position);
+    let faint = faint_sky();
     let d = position.direction();
     let shift = -plate_z * d.x / d.z;
     let (x0, x1) = (px.0 + shift, px.1 + shift);
@@ -620,9 +638,7 @@ fn plate_shadow() -> SunOnGround {
 #[test]
 fn a_shadow_inside_a_ground_cell_is_not_lost() {
     let case = plate_shadow();
-    let daylight = Daylight::new(case.faint.clone(), Some(case.sun));
-    let (p, n) = case.point;
-    let got = ground_lux_at(&case.scene, &daylight, p, n);
+    let got = case.single_instant_lux();
     // The target of docs/validation.md with sun: 2 %.
     assert_close("under the plate's shadow", got, case.reference_lux, 0.02);
 }
@@ -631,18 +647,8 @@ fn a_shadow_inside_a_ground_cell_is_not_lost() {
 /// find the shadow between the cell's corners too.
 #[test]
 fn the_hourly_product_finds_the_shadow_inside_a_cell() {
-    use skyband::annual::{Coefficients, HourLight};
     let case = plate_shadow();
-    let light = HourLight {
-        sky: Some(case.faint.clone()),
-        sun: Some(case.sun),
-    };
-    let settings = skyband::Settings::default();
-    let c = Coefficients::compute(&case.scene, &[case.point], &settings, &|_, _| {});
-    let got = c
-        .hourly(&case.scene, std::slice::from_ref(&light), &|_| {})
-        .total_lux[0] as f64;
-    // Plus the sun's own: none reaches a point facing down.
+    let got = case.hourly_lux();
     assert_close(
         "hourly, under the plate's shadow",
         got,
