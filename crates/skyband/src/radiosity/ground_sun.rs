@@ -31,7 +31,8 @@ pub const GROUND_SUN_PROBES_PER_SIDE: usize = 16;
 pub(crate) enum CellSun {
     /// Sunlit at every corner and probe.
     Lit,
-    /// In shade at every corner and probe (or not a leaf).
+    /// In shade at every corner and probe (or never looked up: split, or
+    /// under a surface).
     Shaded,
     /// A shadow's edge crosses the cell.
     Mixed,
@@ -73,11 +74,13 @@ impl GroundSun {
     /// The state of cell `cell`: its corners that are unknowns, then its
     /// probes, until two disagree.
     fn probe(&self, scene: &Scene, ground: &GroundField, cell: u32) -> CellSun {
-        if !ground.is_leaf(cell) {
+        let corners = ground.corner_unknowns(cell);
+        // A cell under a surface (no corner an unknown) is never looked up.
+        if !ground.is_leaf(cell) || corners.iter().all(Option::is_none) {
             return CellSun::Shaded;
         }
         let mut seen = [false; 2];
-        for k in ground.corner_unknowns(cell).into_iter().flatten() {
+        for k in corners.into_iter().flatten() {
             seen[usize::from(self.node_exitance[k as usize] > 0.0)] = true;
         }
         let (x0, x1, y0, y1) = ground.cell_bounds(cell);

@@ -964,9 +964,9 @@ impl SurfaceLuminance for Radiosity {
             .cell_crossings(triangle as usize, from, to, edge);
     }
 
-    /// Bilinear in the ground's nodes, but where the sun reaches some
-    /// corners of the cell and not others (a shadow's edge crosses it), the
-    /// direct sun is the exact one, by a shadow ray from `point`.
+    /// Bilinear in the ground's nodes, but in a cell a shadow's edge
+    /// crosses (its corners and probes disagree about the sun) the direct
+    /// sun is the exact one, by a shadow ray from `point`.
     fn ground_luminance_cd_m2(&self, scene: &Scene, point: DVec3) -> Option<f64> {
         let (cell, weights) = self.ground.as_ref()?.cell_weights(point.x, point.y)?;
         let base = 2 * self.elements.nodes.len();
