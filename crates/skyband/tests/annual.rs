@@ -83,10 +83,11 @@ const FLOOR: f64 = 1e-4;
 /// gathers; the hourly product takes it at the cell's sub-cell centres
 /// (docs/annual.md, "Sun patches on surfaces"), and the sunlit ground a
 /// sensor sees by sub-cells too. On this room's default cells (1.3 m) the
-/// two differ by up to 11 % of the interreflected light (measured; within
-/// 2 % with 0.25 m cells); before either took the exact sun they agreed to
-/// 3 %, both 20 % off. Hours without direct sun get no allowance: within
-/// 1 %.
+/// two differ by up to 16 % of the interreflected light (measured, where a
+/// patch of sun lies wholly between a floor cell's points; 11 % before the
+/// hourly product found such cells, when both missed them and were 20 %
+/// low); before either took the exact sun they agreed to 3 %, both 20 %
+/// off. Hours without direct sun get no allowance: within 1 %.
 const INTERREFLECTION_ALLOWANCE: f64 = 0.15;
 
 fn compare(interreflection: bool) {

@@ -581,3 +581,88 @@ fn no_node_lies_inside_another_solid() {
         );
     }
 }
+
+/// A shadow narrower than the nodes' spacing, wholly inside a floor cell,
+/// is not lost: a black slat 8 cm wide, 3 m above a grey floor (ρ 0.5,
+/// 20 × 20 m) under a sun at 60° from the west, its shadow 8 cm wide and
+/// between the floor's nodes. A point 1.5 m above the floor, facing down,
+/// sees the floor alone (the black ground beyond it): ρ E_sun,h / π over
+/// the sunlit floor, that is ∫∫ h² / r⁴ dA over the floor less the shadow
+/// (closed form across, Gauss–Legendre along). The sky is faint enough to
+/// neglect. With the nodes' sun alone the shadow's 2.6 % share was lost.
+#[test]
+fn a_shadow_narrower_than_a_cell_is_not_lost() {
+    use skyband::sun::{Sun, SunPosition};
+    use skyband::{Daylight, Evaluator};
+    let (floor_z, slat_z, rho) = (1.0, 4.0, 0.5);
+    let (slat_x, slat_y) = ((-5.0, 5.0), (0.40, 0.48));
+    let mut b = skyband::Scene::builder();
+    let grey = b.material(Material::opaque("grey", rho));
+    let black = b.material(Material::opaque("black", 0.0));
+    let half = 10.0;
+    common::rect(
+        &mut b,
+        DVec3::new(-half, -half, floor_z),
+        DVec3::new(half, half, floor_z),
+        grey,
+    );
+    common::rect(
+        &mut b,
+        DVec3::new(slat_x.0, slat_y.0, slat_z),
+        DVec3::new(slat_x.1, slat_y.1, slat_z),
+        black,
+    );
+    b.ground_reflectance(0.0);
+    let scene = b.build().unwrap();
+    let position = SunPosition::new(60.0, 270.0);
+    let sun = Sun {
+        position,
+        direct_normal_illuminance_lux: 60_000.0,
+    };
+    let faint = Sky::new(
+        SkyModel::uniform(),
+        Normalisation::ZenithLuminance(1e-3),
+        None,
+    )
+    .unwrap();
+    let daylight = Daylight::new(faint, Some(sun));
+    let radiosity = Settings::default().solve_interreflection(&scene, &daylight, &|_, _| {});
+    let (p, h) = (DVec3::new(0.0, 0.44, floor_z + 1.5), 1.5);
+    let got = Evaluator::new(&scene, &daylight)
+        .with_interreflection(radiosity.as_ref())
+        .illuminance(p, -DVec3::Z)
+        .interreflected_lux;
+    // ∫∫ h² / r⁴ over x0..x1 × y0..y1 about p.
+    let view = |(x0, x1): (f64, f64), (y0, y1): (f64, f64)| {
+        let (nodes, weights) = common::quadrature::gauss_legendre(64);
+        nodes
+            .iter()
+            .zip(&weights)
+            .map(|(t, w)| {
+                let y = 0.5 * (y0 + y1) + 0.5 * (y1 - y0) * t - p.y;
+                let a2 = y * y + h * h;
+                let a = a2.sqrt();
+                let f = |u: f64| u / (2.0 * a2 * (a2 + u * u)) + (u / a).atan() / (2.0 * a2 * a);
+                0.5 * (y1 - y0) * w * (f(x1 - p.x) - f(x0 - p.x))
+            })
+            .sum::<f64>()
+            * h
+            * h
+    };
+    let d = position.direction();
+    let shift = -(slat_z - floor_z) * d.x / d.z;
+    let shadow = view((slat_x.0 + shift, slat_x.1 + shift), slat_y);
+    let floor = view((-half, half), (-half, half));
+    let lum = rho * sun.horizontal_illuminance_lux() / PI;
+    let reference = lum * (floor - shadow);
+    let share = shadow / floor;
+    assert!(share > 0.02, "the shadow matters: {share}");
+    let error = got / reference - 1.0;
+    eprintln!(
+        "under a thin shadow: {got:.2} lx, reference {reference:.2} lx ({:+.3} %; the shadow's share {:.2} %)",
+        100.0 * error,
+        100.0 * share
+    );
+    // Well inside the shadow's share: the exact sun, not a smear of it.
+    assert!(error.abs() < 0.005, "{:+.3} %", 100.0 * error);
+}

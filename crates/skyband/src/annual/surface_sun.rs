@@ -6,13 +6,17 @@
 //! reflected once, is wrong by what the smearing adds or takes away. A
 //! single-instant solve takes the exact sun at every surface point it
 //! gathers in such a cell. The hourly product cannot trace every sample of
-//! every hour, so in an hour where a cell's points disagree about the sun,
-//! each viewer of the cell (a node side or a sensor) gets the exact sun at
-//! the cell's [`crate::radiosity::CELL_SUN_SUBSAMPLES`]² sub-cell centres
-//! (shadow rays shared by every viewer), weighted by its samples' weights
-//! in each sub-cell, in place of the interpolated sun, which its samples'
-//! shape moments give exactly. A node side's excess is part of its direct
-//! light, so the sensors' responses carry it further.
+//! every hour, so in an hour where a shadow's edge crosses a cell (its
+//! points disagree about the sun, or what is cast onto it varies over it:
+//! `radiosity/shadow_lines.rs`), the cell's exact sun is taken at its
+//! [`crate::radiosity::CELL_SUN_SUBSAMPLES`]² sub-cell centres (shared by
+//! every viewer) in place of the interpolated sun, which a viewer's
+//! samples' shape moments give exactly. Where the points disagree, each
+//! viewer (a node side or a sensor) weights the sub-cells by its samples'
+//! weights in each; where they agree (a shadow or a patch of sun wholly
+//! inside the cell) the cell's quadratic fitted to the sub-cells' sun is
+//! gathered instead, by the shape moments. A node side's excess is part of
+//! its direct light, so the sensors' responses carry it further.
 
 use std::collections::BTreeMap;
 
@@ -122,16 +126,25 @@ impl SurfaceSun {
         let ray = (sun.direction(), sun.direct_normal_lux());
         let inv_pi = 1.0 / std::f64::consts::PI;
         for (k, &(cell, rho)) in self.cells.iter().enumerate() {
-            if !rad.cell_sun_mixed(&point_sun, cell) {
+            let Some(exact) =
+                rad.cell_sub_suns(scene, ray, cell, t.cell_sub_points(cell), rho, &point_sun)
+            else {
                 continue;
-            }
-            let exact = rad.cell_sub_suns(scene, ray, cell, t.cell_sub_points(cell), rho);
+            };
+            // A shadow or a patch of sun wholly inside the cell (its points
+            // agree): the cell's quadratic fitted to the sub-cells' sun,
+            // which keeps its flux; the viewers' few samples in the cell
+            // would each stand for a long piece of a step.
+            let fit = (!rad.cell_sun_mixed(&point_sun, cell))
+                .then(|| rad.cell_fit(cell, t.cell_sub_points(cell), &exact));
             let excess = |view: &CellView| {
-                let subs = &self.subs[view.first as usize..(view.first + view.count) as usize];
-                let sun: f64 = subs
-                    .iter()
-                    .map(|&(s, w)| w as f64 * exact[s as usize])
-                    .sum();
+                let sun: f64 = match &fit {
+                    Some(c) => view.shape.iter().zip(c).map(|(&s, &c)| s as f64 * c).sum(),
+                    None => self.subs[view.first as usize..(view.first + view.count) as usize]
+                        .iter()
+                        .map(|&(s, w)| w as f64 * exact[s as usize])
+                        .sum(),
+                };
                 (sun - rad.cell_value(&point_sun, cell, &view.shape)) * inv_pi
             };
             for (pos, view) in &self.nodes[self.node_start[k]..self.node_start[k + 1]] {

@@ -742,11 +742,11 @@ impl<'a> Kernel<'a> {
                             let (w, [sa, ca]) = line.at(alpha);
                             (w, sa, self.frame.origin + w * seg.depth_along([ca, sa]))
                         };
-                        let piece = |b0: f64, b1: f64| {
+                        let piece = |b0: f64, b1: f64, sun: Option<f64>| {
                             self.surface_line.pieces(b0, b1, |alpha| {
                                 let (w, sa, q) = seen(alpha);
                                 let g = if layers.is_empty() { 1.0 } else { glass(w) };
-                                lum.luminance_cd_m2(self.scene, tri, q, w) * g * sa * sa
+                                lum.luminance_cd_m2(self.scene, tri, q, w, sun) * g * sa * sa
                             })
                         };
                         let mut total = 0.0;
@@ -764,7 +764,7 @@ impl<'a> Kernel<'a> {
                             a0,
                             a1,
                         )
-                        .pieces(a0, a1, |b0, b1| total += piece(b0, b1));
+                        .pieces(a0, a1, |b0, b1, sun| total += piece(b0, b1, sun));
                         surface += r.transmittance * total;
                     }
                 }

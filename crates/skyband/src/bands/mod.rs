@@ -72,13 +72,16 @@ pub struct DiffuseParts {
 /// Luminance of the scene's surfaces as seen from outside (for interreflection).
 pub trait SurfaceLuminance: Sync + Send {
     /// Luminance (cd/m²) of triangle `triangle` of `scene` at world point
-    /// `point`, on the side facing direction `-towards_viewer`.
+    /// `point`, on the side facing direction `-towards_viewer`;
+    /// `sun_transmittance` is the sun's transmittance there where the
+    /// caller knows it (from [`Self::surface_sun_pieces`]).
     fn luminance_cd_m2(
         &self,
         scene: &Scene,
         triangle: u32,
         point: DVec3,
         towards_viewer: DVec3,
+        sun_transmittance: Option<f64>,
     ) -> f64;
 
     /// Luminance (cd/m²) of the ground plane z = 0 of `scene` at `point`
@@ -100,22 +103,27 @@ pub trait SurfaceLuminance: Sync + Send {
         false
     }
 
-    /// How much of the sun reaches triangle `triangle` at `point` (on the
-    /// side facing `-towards_viewer`: 0 in shade, 1 in full sun, a glass
-    /// transmittance through a pane) where a shadow's edge may cross the
-    /// surface there; `None` elsewhere. The kernel splits its runs over
-    /// surfaces where this changes, at a shadow's edge.
-    fn surface_sun_transmittance(
+    /// The pieces of the segment from `from` to `to` of triangle
+    /// `triangle` (on the side facing `-towards_viewer`; the segment lies
+    /// in one element cell) on which the sun is constant, where a shadow's
+    /// edge may cross the cell: `piece(λ₀, τ)` for each in order, λ₀ ∈
+    /// [0, 1) where it starts and τ the sun's transmittance on it (0 in
+    /// shade, 1 in full sun, a glass transmittance through a pane);
+    /// nothing elsewhere. The kernel splits its runs over surfaces at the
+    /// pieces' ends, at a shadow's edge, and passes τ to
+    /// [`Self::luminance_cd_m2`].
+    fn surface_sun_pieces(
         &self,
         _scene: &Scene,
         _triangle: u32,
-        _point: DVec3,
+        _from: DVec3,
+        _to: DVec3,
         _towards_viewer: DVec3,
-    ) -> Option<f64> {
-        None
+        _piece: &mut dyn FnMut(f64, f64),
+    ) {
     }
 
-    /// Whether [`Self::surface_sun_transmittance`] is ever `Some`.
+    /// Whether [`Self::surface_sun_pieces`] ever gives a piece.
     fn has_surface_sun(&self) -> bool {
         false
     }
@@ -367,7 +375,7 @@ fn record_samples(
                     } else {
                         &record_line
                     };
-                    splits.pieces(a0, a1, |b0, b1| push(rule, b0, b1, samples));
+                    splits.pieces(a0, a1, |b0, b1, _| push(rule, b0, b1, samples));
                 }
                 None => push(&record_line, a0, a1, samples),
             }

@@ -6,22 +6,24 @@
 use glam::DVec3;
 
 use super::frame::LineDirections;
-use super::kernel::shadow_edges;
 use super::SurfaceLuminance;
 use crate::Scene;
 
-/// Most places a surface run is split at ([`RunSplits`]).
-const MAX_RUN_SPLITS: usize = 128;
+/// Most cell edges along a surface run ([`RunSplits`]).
+const MAX_RUN_CELL_EDGES: usize = 128;
 
 /// The tilts inside a run over a surface where the light seen is not
 /// smooth: where it passes from one element cell into the next
 /// ([`SurfaceLuminance::cell_edges`]) and where a shadow's edge crosses it
-/// ([`SurfaceLuminance::surface_sun_transmittance`]). A quadrature over
-/// each piece between them is then as accurate as over smooth light, and
-/// does not depend on where the surface's triangles happen to end.
+/// ([`SurfaceLuminance::surface_sun_pieces`]), with the sun's transmittance
+/// on each piece between them where the luminance knows it. A quadrature
+/// over each piece is then as accurate as over smooth light, and does not
+/// depend on where the surface's triangles happen to end.
 pub(crate) struct RunSplits {
-    at: [f64; MAX_RUN_SPLITS],
-    len: usize,
+    /// (tilt, the sun's transmittance after it where known), by tilt.
+    at: Vec<(f64, Option<f64>)>,
+    /// The sun's transmittance at the run's start, where known.
+    first: Option<f64>,
 }
 
 impl RunSplits {
@@ -40,62 +42,98 @@ impl RunSplits {
         a1: f64,
     ) -> RunSplits {
         let mut out = RunSplits {
-            at: [0.0; MAX_RUN_SPLITS],
-            len: 0,
+            at: Vec::new(),
+            first: None,
         };
         let (p0, p1) = (seen(a0).1, seen(a1).1);
+        // The cells' edges as fractions λ of the segment p0–p1 (the points
+        // seen lie on it).
+        let mut cuts = [0.0; MAX_RUN_CELL_EDGES];
+        let mut n = 0;
         lum.cell_edges(triangle, p0, p1, &mut |l| {
-            out.push(line.alpha_of(p0 + (p1 - p0) * l - origin));
+            if n < MAX_RUN_CELL_EDGES {
+                cuts[n] = l;
+                n += 1;
+            }
         });
-        out.at[..out.len].sort_by(f64::total_cmp);
+        let cuts = &mut cuts[..n];
+        cuts.sort_by(f64::total_cmp);
+        let at = |l: f64| p0 + (p1 - p0) * l;
+        let alpha = |l: f64| line.alpha_of(at(l) - origin);
         if !lum.has_surface_sun() {
+            for &l in cuts.iter() {
+                out.push(alpha(l), None);
+            }
             return out;
         }
-        // Within each cell piece whose cell a shadow's edge crosses, the
-        // edges along the run (probed and bisected on that piece alone, so
-        // that every probe is in the cell).
-        let sun = |alpha: f64| {
-            let (w, q) = seen(alpha);
-            lum.surface_sun_transmittance(scene, triangle, q, w)
-        };
-        let cells = out.len;
-        let mut start = a0;
-        for k in 0..=cells {
-            let end = if k < cells {
-                out.at[k].clamp(start, a1)
+        // Within each cell piece, the pieces on which the sun is constant
+        // (the cell's own shadow lines decide, so every edge is in the
+        // cell); the first one's sun is that after the cell's edge.
+        let mut start = 0.0;
+        for k in 0..=n {
+            let end = if k < n {
+                cuts[k].clamp(start, 1.0)
             } else {
-                a1
+                1.0
             };
-            if end > start && sun(0.5 * (start + end)).is_some() {
-                shadow_edges(start, end, &sun, &mut |e| out.push(e));
+            let mut entry = None;
+            if end > start {
+                let (q0, q1) = (at(start), at(end));
+                let towards = (0.5 * (q0 + q1) - origin).normalize();
+                lum.surface_sun_pieces(scene, triangle, q0, q1, towards, &mut |l, sun| {
+                    if l == 0.0 {
+                        entry = Some(sun);
+                    } else {
+                        out.push(alpha(start + (end - start) * l), Some(sun));
+                    }
+                });
+            }
+            if k == 0 {
+                out.first = entry;
+            } else {
+                out.push(alpha(cuts[k - 1]), entry);
             }
             start = end;
         }
-        out.at[..out.len].sort_by(f64::total_cmp);
+        out.sort();
         out
     }
 
-    fn push(&mut self, alpha: f64) {
-        if self.len < MAX_RUN_SPLITS {
-            self.at[self.len] = alpha;
-            self.len += 1;
-        }
+    fn push(&mut self, alpha: f64, sun: Option<f64>) {
+        self.at.push((alpha, sun));
+    }
+
+    fn sort(&mut self) {
+        self.at.sort_by(|a, b| a.0.total_cmp(&b.0));
     }
 
     /// Whether any split falls inside (a0, a1).
     pub(crate) fn cuts(&self, a0: f64, a1: f64) -> bool {
-        self.at[..self.len].iter().any(|&e| e > a0 && e < a1)
+        self.at.iter().any(|&(e, _)| e > a0 && e < a1)
     }
 
-    /// Calls `f(b0, b1)` for each piece of [a0, a1] between the splits.
-    pub(crate) fn pieces(&self, a0: f64, a1: f64, mut f: impl FnMut(f64, f64)) {
+    /// Calls `f(b0, b1, sun)` for each piece of [a0, a1] between the
+    /// splits, `sun` being the sun's transmittance on it where known (not
+    /// where two splits fall at one tilt).
+    pub(crate) fn pieces(&self, a0: f64, a1: f64, mut f: impl FnMut(f64, f64, Option<f64>)) {
         let mut start = a0;
-        for &e in &self.at[..self.len] {
-            if e > start && e < a1 {
-                f(start, e);
-                start = e;
+        let mut sun = self.first;
+        let mut last = f64::NEG_INFINITY;
+        for &(e, after) in &self.at {
+            if e >= a1 {
+                break;
             }
+            if e > start {
+                f(start, e, sun);
+                start = e;
+                sun = after;
+            } else if e == last {
+                sun = None;
+            } else {
+                sun = after;
+            }
+            last = e;
         }
-        f(start, a1);
+        f(start, a1, sun);
     }
 }

@@ -47,6 +47,7 @@ mod ground_sun;
 pub mod patches;
 pub mod proximity;
 pub mod regions;
+mod shadow_lines;
 pub mod transport;
 
 use glam::DVec3;
@@ -58,6 +59,7 @@ use crate::{Daylight, Evaluator, Scene};
 pub use ground::{GroundField, GroundModel};
 use ground_sun::{CellSun, GroundSun};
 use patches::{Elements, Node, Sizing, CONSTANT_BIT};
+use shadow_lines::{CellShadow, ShadowLines, SunCell};
 
 /// Gauss–Seidel stops when no exitance changes by more than this fraction
 /// of the largest exitance.
@@ -133,6 +135,10 @@ pub struct Radiosity {
     point_sun: Vec<f64>,
     /// The sun's direction and direct normal illuminance (lux).
     sun_normal: Option<(DVec3, f64)>,
+    /// What stands between the sun and each cell side whose points
+    /// disagree about the sun, cast onto the cell: where runs over it are
+    /// split.
+    shadow_lines: ShadowLines,
     /// Luminous reflectance per scene triangle.
     triangle_rho: Vec<f64>,
     /// Gauss–Seidel sweeps the solve took.
@@ -395,7 +401,9 @@ impl Radiosity {
             })
             .collect();
         self.point_sun = self.elements.point_values(&node_sun);
-        self.sun_normal = Some((sun.position.direction(), sun.direct_normal_illuminance_lux));
+        let dir = sun.position.direction();
+        self.sun_normal = Some((dir, sun.direct_normal_illuminance_lux));
+        self.shadow_lines = ShadowLines::new(scene, dir, &self.sun_cells(dir));
         let materials = scene.materials();
         self.triangle_rho = scene
             .triangles()
@@ -404,24 +412,38 @@ impl Radiosity {
             .collect();
     }
 
-    /// The direct sun (lux) on triangle `tri` at `point`, on the side
-    /// facing `-towards_viewer`, by a shadow ray.
+    /// The direct sun (lux) on triangle `tri` at `point` of cell side
+    /// `cell_side`, on the side facing `-towards_viewer`: from what is cast
+    /// onto the cell, or by a shadow ray.
     fn exact_surface_sun(
         &self,
         scene: &Scene,
         tri: u32,
         point: DVec3,
         towards_viewer: DVec3,
+        cell_side: u32,
     ) -> f64 {
-        let Some((dir, dni)) = self.sun_normal else {
+        let e = self.surface_sun_lux(tri, towards_viewer);
+        let Some((dir, _)) = self.sun_normal.filter(|_| e > 0.0) else {
             return 0.0;
         };
         let n = self.side_normal(tri, towards_viewer);
-        let e = dni * n.dot(dir).max(0.0);
-        if e <= 0.0 {
+        let ray =
+            |p: DVec3| scene.transmittance_to_infinity(p + n * crate::bands::SURFACE_OFFSET_M, dir);
+        let v = self
+            .shadow_lines
+            .sun_at(cell_side, point, n, &ray)
+            .unwrap_or_else(|| ray(point));
+        e * v
+    }
+
+    /// The direct sun (lux) on the side of triangle `tri` facing
+    /// `-towards_viewer` where nothing shades it.
+    fn surface_sun_lux(&self, tri: u32, towards_viewer: DVec3) -> f64 {
+        let Some((dir, dni)) = self.sun_normal else {
             return 0.0;
-        }
-        e * scene.transmittance_to_infinity(point + n * crate::bands::SURFACE_OFFSET_M, dir)
+        };
+        dni * self.side_normal(tri, towards_viewer).dot(dir).max(0.0)
     }
 
     /// The unit normal of the side of triangle `tri` that faces the viewer
@@ -437,9 +459,9 @@ impl Radiosity {
     }
 
     /// The interpolated exitance (lm/m²) of triangle `tri` at `point` on
-    /// side `side`, and whether the cell's points disagree about the sun
-    /// (then also the interpolated ρ × sun).
-    fn interpolated(&self, tri: u32, point: DVec3, side: u32) -> (f64, Option<f64>) {
+    /// side `side`, and, where a shadow's edge crosses the cell, the
+    /// interpolated ρ × sun and the cell side.
+    fn interpolated(&self, tri: u32, point: DVec3, side: u32) -> (f64, Option<(f64, u32)>) {
         let Some((leaf, w)) = self.elements.shape_at(tri as usize, point) else {
             return (0.0, None);
         };
@@ -456,10 +478,11 @@ impl Radiosity {
         } else {
             field(&self.point_exitance)
         };
+        let cell_side = 2 * leaf + side;
         let mixed = !self.point_sun.is_empty()
             && leaf & CONSTANT_BIT == 0
-            && self.cell_sun_mixed(&self.point_sun, 2 * leaf + side);
-        (m, mixed.then(|| field(&self.point_sun)))
+            && self.shadow_lines.has(cell_side);
+        (m, mixed.then(|| (field(&self.point_sun), cell_side)))
     }
 
     /// The element cell side (2·leaf + side) a surface sample falls in,
@@ -481,6 +504,31 @@ impl Radiosity {
         let pts = self.elements.leaf_points(leaf);
         let value = |q: &u32| point_sun[(2 * q + side) as usize];
         pts.iter().any(|q| value(q) > 0.0) && pts.iter().any(|q| value(q) <= 0.0)
+    }
+
+    /// The leaf cell sides the sun (unit direction `sun`) faces, outside
+    /// closed shells, in ascending order, with their geometry and whether
+    /// their points disagree about the sun.
+    fn sun_cells(&self, sun: DVec3) -> Vec<SunCell> {
+        let mut out = Vec::new();
+        for leaf in self.elements.leaves() {
+            let (triangles, normal, outside) = self.elements.cell_geometry(leaf);
+            for side in 0..2u32 {
+                let normal = if side == 0 { normal } else { -normal };
+                if !outside[side as usize] || normal.dot(sun) <= 0.0 {
+                    continue;
+                }
+                let cell_side = 2 * leaf + side;
+                out.push(SunCell {
+                    cell_side,
+                    triangles: triangles.clone(),
+                    normal,
+                    points_disagree: self.cell_sun_mixed(&self.point_sun, cell_side),
+                });
+            }
+        }
+        out.sort_by_key(|c| c.cell_side);
+        out
     }
 
     /// The [`CELL_SUN_SUBSAMPLES`]² points that stand for equal parts of a
@@ -512,9 +560,12 @@ impl Radiosity {
         out
     }
 
-    /// ρ × the exact sun (lux, by a shadow ray) at each of `points` (the
-    /// cell side's [`Self::cell_sub_points`]), for the sun along
-    /// `direction` with direct normal illuminance `dni_lux`.
+    /// ρ × the exact sun (lux) at each of `points` (the cell side's
+    /// [`Self::cell_sub_points`]) for the sun along `direction` with direct
+    /// normal illuminance `dni_lux`, where a shadow's edge crosses cell side
+    /// `cell_side`: where its points disagree in `point_sun` or what is
+    /// cast onto it varies over it ([`CellShadow::of`]); `None` where the
+    /// sun is the same all over the cell.
     pub(crate) fn cell_sub_suns(
         &self,
         scene: &Scene,
@@ -522,22 +573,61 @@ impl Radiosity {
         cell_side: u32,
         points: &[DVec3],
         rho: f64,
-    ) -> Vec<f64> {
+        point_sun: &[f64],
+    ) -> Option<Vec<f64>> {
         let (leaf, side) = (cell_side / 2, cell_side % 2);
-        let pts = self.elements.leaf_points(leaf);
-        let normal =
-            self.elements.points[pts[0] as usize].normal * if side == 0 { 1.0 } else { -1.0 };
+        let (triangles, normal, _) = self.elements.cell_geometry(leaf);
+        let normal = if side == 0 { normal } else { -normal };
         let e = rho * dni_lux * normal.dot(direction).max(0.0);
-        points
-            .iter()
-            .map(|&q| {
-                if e <= 0.0 {
-                    return 0.0;
+        if e <= 0.0 {
+            return None;
+        }
+        let cell = SunCell {
+            cell_side,
+            triangles,
+            normal,
+            points_disagree: self.cell_sun_mixed(point_sun, cell_side),
+        };
+        let shadow = CellShadow::of(scene, direction, &cell)?;
+        let ray = |q: DVec3| {
+            scene.transmittance_to_infinity(q + normal * crate::bands::SURFACE_OFFSET_M, direction)
+        };
+        Some(
+            points
+                .iter()
+                .map(|&q| e * shadow.sun_at(q, normal, &ray))
+                .collect(),
+        )
+    }
+
+    /// The cell's own quadratic (its shape functions) nearest, in least
+    /// squares, to `values` at `points` (the cell side's
+    /// [`Self::cell_sub_points`], equal parts of it): its values at the
+    /// cell's points, in [`Elements::leaf_points`] order. The fit keeps the
+    /// field's integral over the cell, and a viewer's gather of it is exact
+    /// from the viewer's shape moments.
+    pub(crate) fn cell_fit(&self, cell_side: u32, points: &[DVec3], values: &[f64]) -> [f64; 9] {
+        let leaf = cell_side / 2;
+        let n = self.elements.leaf_points(leaf).len();
+        let tri = self.elements.cell_triangle(leaf) as usize;
+        let mut a = [[0.0; 9]; 9];
+        let mut b = [0.0; 9];
+        for (&q, &f) in points.iter().zip(values) {
+            let Some((l, w)) = self.elements.shape_at(tri, q) else {
+                continue;
+            };
+            if l != leaf {
+                continue;
+            }
+            for i in 0..n {
+                b[i] += w[i] * f;
+                for j in 0..n {
+                    a[i][j] += w[i] * w[j];
                 }
-                let origin = q + normal * crate::bands::SURFACE_OFFSET_M;
-                e * scene.transmittance_to_infinity(origin, direction)
-            })
-            .collect()
+            }
+        }
+        solve_small(&mut a, &mut b, n);
+        b
     }
 
     /// The scene triangle of cell side `cell_side`'s domain.
@@ -745,9 +835,9 @@ impl Radiosity {
         let mut excess = self.ground_sun_excess(scene, samples);
         for s in samples.iter().filter(|s| s.triangle != GROUND_SAMPLE) {
             let side = self.side_seen(s.triangle, s.direction);
-            if let (_, Some(sun)) = self.interpolated(s.triangle, s.point, side) {
+            if let (_, Some((sun, cell_side))) = self.interpolated(s.triangle, s.point, side) {
                 let exact = self.triangle_rho[s.triangle as usize]
-                    * self.exact_surface_sun(scene, s.triangle, s.point, s.direction);
+                    * self.exact_surface_sun(scene, s.triangle, s.point, s.direction, cell_side);
                 excess += s.weight * (exact - sun);
             }
         }
@@ -917,42 +1007,54 @@ impl SurfaceLuminance for Radiosity {
         triangle: u32,
         point: DVec3,
         towards_viewer: DVec3,
+        sun_transmittance: Option<f64>,
     ) -> f64 {
         let side = self.side_seen(triangle, towards_viewer);
         let m = match self.interpolated(triangle, point, side) {
             (m, None) => m,
             // A shadow's edge crosses the cell: the diffuse part
             // interpolated, the sun exact.
-            (m, Some(sun)) => {
-                (m - sun).max(0.0)
-                    + self.triangle_rho[triangle as usize]
-                        * self.exact_surface_sun(scene, triangle, point, towards_viewer)
+            (m, Some((sun, cell_side))) => {
+                let exact = match sun_transmittance {
+                    Some(t) => t * self.surface_sun_lux(triangle, towards_viewer),
+                    None => {
+                        self.exact_surface_sun(scene, triangle, point, towards_viewer, cell_side)
+                    }
+                };
+                (m - sun).max(0.0) + self.triangle_rho[triangle as usize] * exact
             }
         };
         // Quadratics may undershoot a little next to a sharp change.
         m.max(0.0) / std::f64::consts::PI
     }
 
-    /// In a cell a shadow's edge crosses, the sun's transmittance to the
-    /// point by a shadow ray.
-    fn surface_sun_transmittance(
+    /// In a cell a shadow's edge crosses, the pieces between the segment's
+    /// crossings with the outlines of what the sun casts onto the cell
+    /// (`radiosity/shadow_lines.rs`), each piece's sun from the casts.
+    fn surface_sun_pieces(
         &self,
         scene: &Scene,
         triangle: u32,
-        point: DVec3,
+        from: DVec3,
+        to: DVec3,
         towards_viewer: DVec3,
-    ) -> Option<f64> {
+        piece: &mut dyn FnMut(f64, f64),
+    ) {
+        let Some((dir, _)) = self.sun_normal else {
+            return;
+        };
+        let Some((leaf, _)) = self.elements.shape_at(triangle as usize, 0.5 * (from + to)) else {
+            return;
+        };
+        if leaf & CONSTANT_BIT != 0 {
+            return;
+        }
         let side = self.side_seen(triangle, towards_viewer);
-        let (leaf, _) = self.elements.shape_at(triangle as usize, point)?;
-        if leaf & CONSTANT_BIT != 0 || !self.cell_sun_mixed(&self.point_sun, 2 * leaf + side) {
-            return None;
-        }
-        let (dir, _) = self.sun_normal?;
         let n = self.side_normal(triangle, towards_viewer);
-        if n.dot(dir) <= 0.0 {
-            return Some(0.0);
-        }
-        Some(scene.transmittance_to_infinity(point + n * crate::bands::SURFACE_OFFSET_M, dir))
+        let sun =
+            |p: DVec3| scene.transmittance_to_infinity(p + n * crate::bands::SURFACE_OFFSET_M, dir);
+        self.shadow_lines
+            .pieces(2 * leaf + side, from, to, n, &sun, piece);
     }
 
     fn has_surface_sun(&self) -> bool {
@@ -998,5 +1100,36 @@ impl SurfaceLuminance for Radiosity {
 
     fn lights_ground(&self) -> bool {
         self.ground.is_some()
+    }
+}
+
+/// Solves the n × n system `a x = b` (n ≤ 9, symmetric positive definite
+/// here) by Gaussian elimination with partial pivoting; `b` becomes x.
+fn solve_small(a: &mut [[f64; 9]; 9], b: &mut [f64; 9], n: usize) {
+    for k in 0..n {
+        let p = (k..n)
+            .max_by(|&i, &j| a[i][k].abs().total_cmp(&a[j][k].abs()))
+            .unwrap_or(k);
+        a.swap(k, p);
+        b.swap(k, p);
+        if a[k][k] == 0.0 {
+            continue;
+        }
+        let (pivot, pivot_b) = (a[k], b[k]);
+        for (row, bi) in a[k + 1..n].iter_mut().zip(&mut b[k + 1..n]) {
+            let f = row[k] / pivot[k];
+            for (x, p) in row[k..n].iter_mut().zip(&pivot[k..n]) {
+                *x -= f * p;
+            }
+            *bi -= f * pivot_b;
+        }
+    }
+    for k in (0..n).rev() {
+        let s: f64 = (k + 1..n).map(|j| a[k][j] * b[j]).sum();
+        b[k] = if a[k][k] == 0.0 {
+            0.0
+        } else {
+            (b[k] - s) / a[k][k]
+        };
     }
 }

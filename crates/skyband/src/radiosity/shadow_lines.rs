@@ -1,0 +1,635 @@
+//! Where a shadow's edge can cross an element cell: whatever stands
+//! between the cell and the sun, cast along the sun's direction onto the
+//! cell's plane (docs/method.md, "Sun patches").
+//!
+//! The sun reaching a point of the cell is decided by which triangles its
+//! shadow ray meets, and the ray from a point meets a triangle exactly when
+//! the point lies in the triangle's cast. So the sun on a run over the cell
+//! changes only where the run crosses a cast's outline: the run is cut
+//! exactly there, and on each piece between two crossings the sun is
+//! constant — no probes that a narrow shadow could slip between, no
+//! bisection. Behind opaque triangles alone the piece's sun is whether its
+//! midpoint lies in a cast (a test in the plane); where glass is cast too,
+//! a shadow ray at the midpoint gives its transmittance.
+
+use glam::{DVec2, DVec3};
+use rayon::prelude::*;
+
+use crate::bands::SURFACE_OFFSET_M;
+use crate::geometry::bvh::{Aabb, FrontToBack};
+use crate::geometry::MaterialKind;
+use crate::Scene;
+
+/// Slack of a cell's box in its plane, relative to the cell's size, so that
+/// a cast through a corner or along a side is kept.
+const BOX_SLACK: f64 = 1e-9;
+/// Below this |sin| of the angle between a run and a cast's edge the two
+/// are parallel: the run does not cross the edge (the piece's own test
+/// then tells its sun).
+const PARALLEL_SINE: f64 = 1e-12;
+/// Crossings closer than this (as fractions of the run) are one, and a
+/// piece shorter than this is not a piece of its own.
+const SAME_CROSSING: f64 = 1e-12;
+/// Slack along a cast's edge, as a fraction of its length, within which a
+/// run through its end point still crosses it.
+const EDGE_END_SLACK: f64 = 1e-9;
+
+/// Below this many cast edges on a cell whose points agree about the sun,
+/// the cell is searched for a shadow's edge inside it (every face of the
+/// casts' arrangement tested); beyond it the cell is taken to have one.
+const MAX_SEARCHED_EDGES: usize = 96;
+/// How far beside a cast's edge its two faces are tested, relative to the
+/// cell's size.
+const FACE_OFFSET: f64 = 1e-7;
+/// Within this distance of a cast's outline, relative to the cell's size
+/// (at least 1 m), whether a point is inside the cast depends on rounding:
+/// a shadow ray decides there. Casts are computed to about 1e-15 of the
+/// coordinates.
+const NEAR_OUTLINE: f64 = 1e-9;
+
+/// A cell side to cast onto: its world triangles, the unit normal of the
+/// side the sun reaches, and whether its points disagree about the sun.
+pub(crate) struct SunCell {
+    pub cell_side: u32,
+    pub triangles: Vec<[DVec3; 3]>,
+    pub normal: DVec3,
+    pub points_disagree: bool,
+}
+
+/// One triangle's cast onto a cell's plane: a convex polygon of up to four
+/// vertices in the plane's coordinates.
+#[derive(Clone, Copy, Debug)]
+struct Cast {
+    vertices: [DVec2; 4],
+    len: u8,
+    /// Whether the triangle is glass (it passes some of the sun).
+    glass: bool,
+}
+
+/// What is cast onto one cell side a shadow's edge crosses: the cell's
+/// plane and the casts that fall on it.
+#[derive(Clone, Debug)]
+pub(crate) struct CellShadow {
+    /// The plane's origin (on the plane the shadow rays leave from) and
+    /// unit axes.
+    origin: DVec3,
+    axes: [DVec3; 2],
+    /// Whether any cast is glass: the sun then needs a ray.
+    glass: bool,
+    /// Within this distance of a cast's outline a shadow ray decides.
+    near: f64,
+    casts: Vec<Cast>,
+}
+
+impl CellShadow {
+    /// What the sun (unit direction `sun`, towards it) casts onto `cell`,
+    /// where a shadow's edge crosses it: where its points disagree about
+    /// the sun, or where the casts' arrangement has faces of different sun
+    /// (a shadow, or a patch of sun, wholly inside the cell); `None` where
+    /// the sun is the same all over the cell.
+    pub(crate) fn of(scene: &Scene, sun: DVec3, cell: &SunCell) -> Option<CellShadow> {
+        let (frame, casts) = casts_onto(scene, sun, &cell.triangles, cell.normal)?;
+        let ray = |p: DVec2| scene.transmittance_to_infinity(frame.world(p), sun);
+        let crossed = cell.points_disagree
+            || (!casts.is_empty() && sun_varies(&frame, &cell.triangles, &casts, &ray));
+        crossed.then(|| CellShadow {
+            origin: frame.origin,
+            axes: frame.axes,
+            glass: casts.iter().any(|c| c.glass),
+            near: NEAR_OUTLINE * (frame.hi - frame.lo).max_element().max(1.0),
+            casts,
+        })
+    }
+
+    /// The sun's transmittance at `point` of the cell (on the side of unit
+    /// normal `normal`): from the casts, or `ray(point)` where glass is
+    /// cast or the point lies on a cast's outline.
+    pub(crate) fn sun_at(&self, point: DVec3, normal: DVec3, ray: &dyn Fn(DVec3) -> f64) -> f64 {
+        match self.glass {
+            false => opaque_sun(&self.casts, self.plane(point, normal), self.near)
+                .unwrap_or_else(|| ray(point)),
+            true => ray(point),
+        }
+    }
+
+    /// Plane coordinates of `x`, a point of the cell (on the side of unit
+    /// normal `normal`), moved to the plane the shadow rays leave from.
+    fn plane(&self, x: DVec3, normal: DVec3) -> DVec2 {
+        let d = x + normal * SURFACE_OFFSET_M - self.origin;
+        DVec2::new(d.dot(self.axes[0]), d.dot(self.axes[1]))
+    }
+}
+
+/// The casts onto the cells a shadow's edge crosses, per cell side.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct ShadowLines {
+    /// (cell side, what is cast onto it), in ascending cell side.
+    cells: Vec<(u32, CellShadow)>,
+}
+
+impl ShadowLines {
+    /// What is cast onto those of `cells` (in ascending `cell_side`) that a
+    /// shadow's edge crosses ([`CellShadow::of`]), under the sun in the
+    /// unit direction `sun` (towards it).
+    pub(crate) fn new(scene: &Scene, sun: DVec3, cells: &[SunCell]) -> ShadowLines {
+        let cells = cells
+            .par_iter()
+            .filter_map(|c| Some((c.cell_side, CellShadow::of(scene, sun, c)?)))
+            .collect();
+        ShadowLines { cells }
+    }
+
+    /// Whether a shadow's edge crosses cell side `cell_side`.
+    pub(crate) fn has(&self, cell_side: u32) -> bool {
+        self.cell(cell_side).is_some()
+    }
+
+    /// The sun's transmittance at `point` of cell side `cell_side` (on the
+    /// side of unit normal `normal`, [`CellShadow::sun_at`]); `None` for a
+    /// cell side no shadow's edge crosses.
+    pub(crate) fn sun_at(
+        &self,
+        cell_side: u32,
+        point: DVec3,
+        normal: DVec3,
+        ray: &dyn Fn(DVec3) -> f64,
+    ) -> Option<f64> {
+        Some(self.cell(cell_side)?.sun_at(point, normal, ray))
+    }
+
+    fn cell(&self, cell_side: u32) -> Option<&CellShadow> {
+        let k = self.cells.binary_search_by_key(&cell_side, |c| c.0).ok()?;
+        Some(&self.cells[k].1)
+    }
+
+    /// The pieces of the segment `from`–`to` (inside cell side
+    /// `cell_side`, on the side of unit normal `normal`) on which the sun
+    /// is constant: `piece(λ₀, τ)` for each in order, λ₀ where it starts (0
+    /// for the first) and τ the sun's transmittance on it — by the casts
+    /// where only opaque triangles are cast, else `ray(point)` at its
+    /// midpoint. Nothing for a cell side without casts.
+    pub(crate) fn pieces(
+        &self,
+        cell_side: u32,
+        from: DVec3,
+        to: DVec3,
+        normal: DVec3,
+        ray: &dyn Fn(DVec3) -> f64,
+        piece: &mut dyn FnMut(f64, f64),
+    ) {
+        let Some(cell) = self.cell(cell_side) else {
+            return;
+        };
+        let (a, b) = (cell.plane(from, normal), cell.plane(to, normal));
+        let mut at: Vec<f64> = Vec::new();
+        for c in &cell.casts {
+            let v = &c.vertices[..c.len as usize];
+            for j in 0..v.len() {
+                let (p, q) = (v[j], v[(j + 1) % v.len()]);
+                at.extend(crossing(a, b - a, p, q - p));
+            }
+        }
+        at.sort_by(f64::total_cmp);
+        at.dedup_by(|later, earlier| *later - *earlier < SAME_CROSSING);
+        at.push(1.0);
+        let sun = |l: f64| match cell.glass {
+            false => opaque_sun(&cell.casts, a + (b - a) * l, cell.near)
+                .unwrap_or_else(|| ray(from + (to - from) * l)),
+            true => ray(from + (to - from) * l),
+        };
+        let mut start = 0.0;
+        let mut before: Option<f64> = None;
+        for &end in &at {
+            if end - start < SAME_CROSSING {
+                continue;
+            }
+            let here = sun(0.5 * (start + end));
+            if before != Some(here) {
+                piece(if before.is_none() { 0.0 } else { start }, here);
+            }
+            before = Some(here);
+            start = end;
+        }
+    }
+}
+
+/// The sun at plane point `p` behind opaque casts alone: 0 inside one, 1
+/// (what a ray that meets nothing passes) outside all; `None` where that
+/// depends on rounding (within `near` of a cast's outline and inside
+/// none): there a shadow ray decides, as it would have. (A wall standing
+/// on a floor casts its base onto the floor's own edge, where the gathers
+/// of the nodes in the corner put many of their samples.)
+fn opaque_sun(casts: &[Cast], p: DVec2, near: f64) -> Option<f64> {
+    let mut unsure = false;
+    for c in casts {
+        match c.place(p, near) {
+            Place::Inside => return Some(0.0),
+            Place::Near => unsure = true,
+            Place::Outside => {}
+        }
+    }
+    (!unsure).then_some(1.0)
+}
+
+/// Whether the sun differs between faces of the casts' arrangement on the
+/// cell (`triangles`), `ray(p)` giving the sun at plane point `p` where
+/// glass is cast. Every stretch of a cast's edge inside the cell, between
+/// its crossings with the others, is tested on both sides: where the sun
+/// changes inside the cell it changes across one of them.
+fn sun_varies(
+    frame: &CastFrame,
+    triangles: &[[DVec3; 3]],
+    casts: &[Cast],
+    ray: &dyn Fn(DVec2) -> f64,
+) -> bool {
+    let glass = casts.iter().any(|c| c.glass);
+    let size = (frame.hi - frame.lo).max_element();
+    let near = NEAR_OUTLINE * size.max(1.0);
+    let sun = |p: DVec2| match glass {
+        false => opaque_sun(casts, p, near).unwrap_or_else(|| ray(p)),
+        true => ray(p),
+    };
+    let outline = frame.outline(triangles);
+    let mut edges: Vec<(DVec2, DVec2)> = Vec::new();
+    for c in casts {
+        let v = &c.vertices[..c.len as usize];
+        for j in 0..v.len() {
+            if let Some(e) = clip_to_convex(v[j], v[(j + 1) % v.len()], &outline) {
+                edges.push(e);
+            }
+        }
+    }
+    if edges.is_empty() {
+        return false;
+    }
+    if edges.len() > MAX_SEARCHED_EDGES {
+        return true;
+    }
+    let centre = outline.iter().copied().sum::<DVec2>() / outline.len() as f64;
+    let reference = sun(centre);
+    for (i, &(p, q)) in edges.iter().enumerate() {
+        let mut at: Vec<f64> = vec![0.0, 1.0];
+        for (j, &(r, s)) in edges.iter().enumerate() {
+            if i != j {
+                at.extend(crossing(p, q - p, r, s - r));
+            }
+        }
+        at.sort_by(f64::total_cmp);
+        let side = (q - p).perp().normalize_or_zero() * (FACE_OFFSET * size);
+        for w in at.windows(2) {
+            if w[1] - w[0] < SAME_CROSSING {
+                continue;
+            }
+            let m = p + (q - p) * (0.5 * (w[0] + w[1]));
+            for probe in [m + side, m - side] {
+                if inside_convex(probe, &outline) && sun(probe) != reference {
+                    return true;
+                }
+            }
+        }
+    }
+    false
+}
+
+/// The part of the segment `p`–`q` inside the convex polygon `outline`
+/// (counter-clockwise or clockwise), if any of positive length.
+fn clip_to_convex(p: DVec2, q: DVec2, outline: &[DVec2]) -> Option<(DVec2, DVec2)> {
+    let orientation = signed_area(outline).signum();
+    let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
+    let d = q - p;
+    for k in 0..outline.len() {
+        let (a, b) = (outline[k], outline[(k + 1) % outline.len()]);
+        // Inside where orientation · (b − a) × (x − a) ≥ 0.
+        let num = orientation * (b - a).perp_dot(p - a);
+        let den = orientation * (b - a).perp_dot(d);
+        if den == 0.0 {
+            if num < 0.0 {
+                return None;
+            }
+            continue;
+        }
+        let t = -num / den;
+        if den > 0.0 {
+            t0 = t0.max(t);
+        } else {
+            t1 = t1.min(t);
+        }
+        if t1 - t0 <= SAME_CROSSING {
+            return None;
+        }
+    }
+    Some((p + d * t0, p + d * t1))
+}
+
+fn signed_area(outline: &[DVec2]) -> f64 {
+    (0..outline.len())
+        .map(|k| outline[k].perp_dot(outline[(k + 1) % outline.len()]))
+        .sum()
+}
+
+/// Whether `p` lies strictly inside the convex polygon `outline`.
+fn inside_convex(p: DVec2, outline: &[DVec2]) -> bool {
+    let orientation = signed_area(outline).signum();
+    (0..outline.len()).all(|k| {
+        let (a, b) = (outline[k], outline[(k + 1) % outline.len()]);
+        orientation * (b - a).perp_dot(p - a) > 0.0
+    })
+}
+
+/// Where a point lies against a cast ([`Cast::place`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Place {
+    Inside,
+    Near,
+    Outside,
+}
+
+impl Cast {
+    /// Where `p` lies against the (convex) cast: inside or outside by
+    /// more than `near`, or nearer its outline than that.
+    fn place(&self, p: DVec2, near: f64) -> Place {
+        let v = &self.vertices[..self.len as usize];
+        let area: f64 = (0..v.len())
+            .map(|j| v[j].perp_dot(v[(j + 1) % v.len()]))
+            .sum();
+        let mut inside = area != 0.0;
+        for j in 0..v.len() {
+            let (a, b) = (v[j], v[(j + 1) % v.len()]);
+            let e = b - a;
+            let length = e.length();
+            if length == 0.0 {
+                continue;
+            }
+            // Signed distance from the edge's line, positive inwards.
+            let d = area.signum() * e.perp_dot(p - a) / length;
+            let t = (p - a).dot(e) / (length * length);
+            let beside = (-near / length..=1.0 + near / length).contains(&t);
+            if d.abs() <= near && beside {
+                return Place::Near;
+            }
+            inside &= d > near;
+        }
+        if inside {
+            Place::Inside
+        } else {
+            Place::Outside
+        }
+    }
+}
+
+/// Where the run `a + λ·run` crosses the edge `p + μ·e`: λ ∈ (0, 1),
+/// μ ∈ [0, 1].
+fn crossing(a: DVec2, run: DVec2, p: DVec2, e: DVec2) -> Option<f64> {
+    let den = run.perp_dot(e);
+    if den.abs() <= PARALLEL_SINE * run.length() * e.length() {
+        return None;
+    }
+    let ap = p - a;
+    let lambda = ap.perp_dot(e) / den;
+    let mu = ap.perp_dot(run) / den;
+    (lambda > 0.0 && lambda < 1.0 && (-EDGE_END_SLACK..=1.0 + EDGE_END_SLACK).contains(&mu))
+        .then_some(lambda)
+}
+
+/// The casts onto the cell (`triangles`, side of unit normal `normal`) of
+/// every triangle between it and the sun (unit direction `sun`) whose cast
+/// falls on the cell's box. A triangle is clipped to the half-space the
+/// cell's shadow rays travel in (they leave the surface
+/// [`SURFACE_OFFSET_M`] above it); openings stop no light and cast nothing.
+fn casts_onto(
+    scene: &Scene,
+    sun: DVec3,
+    triangles: &[[DVec3; 3]],
+    normal: DVec3,
+) -> Option<(CastFrame, Vec<Cast>)> {
+    if sun.dot(normal) <= 0.0 || triangles.is_empty() {
+        return None;
+    }
+    let frame = CastFrame::new(sun, triangles, normal);
+    let mut visit = CastVisit {
+        scene,
+        frame: &frame,
+        casts: Vec::new(),
+    };
+    let mut stack = Vec::new();
+    scene
+        .bvh()
+        .walk_front_to_back(frame.origin, (), &mut visit, &mut stack);
+    let casts = visit.casts;
+    Some((frame, casts))
+}
+
+/// The cell's plane, the cast along the sun onto it, and the cell's box in
+/// the plane's coordinates.
+struct CastFrame {
+    /// A point of the plane the shadow rays leave from (the cell's plane
+    /// moved [`SURFACE_OFFSET_M`] along the normal).
+    origin: DVec3,
+    normal: DVec3,
+    sun: DVec3,
+    /// sun · normal (> 0).
+    sun_normal: f64,
+    /// Unit axes of the plane.
+    axes: [DVec3; 2],
+    /// The cell's box in the plane's coordinates, with slack.
+    lo: DVec2,
+    hi: DVec2,
+}
+
+impl CastFrame {
+    fn new(sun: DVec3, triangles: &[[DVec3; 3]], normal: DVec3) -> CastFrame {
+        let origin = triangles[0][0] + normal * SURFACE_OFFSET_M;
+        let u = (triangles[0][1] - triangles[0][0]).normalize();
+        let axes = [u, normal.cross(u)];
+        let mut frame = CastFrame {
+            origin,
+            normal,
+            sun,
+            sun_normal: sun.dot(normal),
+            axes,
+            lo: DVec2::splat(f64::INFINITY),
+            hi: DVec2::splat(f64::NEG_INFINITY),
+        };
+        for v in triangles.iter().flatten() {
+            let p = frame.plane(*v + normal * SURFACE_OFFSET_M);
+            frame.lo = frame.lo.min(p);
+            frame.hi = frame.hi.max(p);
+        }
+        let slack = BOX_SLACK * (frame.hi - frame.lo).max_element().max(1.0);
+        frame.lo -= DVec2::splat(slack);
+        frame.hi += DVec2::splat(slack);
+        frame
+    }
+
+    /// Height above the plane the shadow rays leave from.
+    fn height(&self, x: DVec3) -> f64 {
+        (x - self.origin).dot(self.normal)
+    }
+
+    /// Plane coordinates of `x` cast along the sun onto the rays' plane.
+    fn cast(&self, x: DVec3) -> DVec2 {
+        self.plane(x - self.sun * (self.height(x) / self.sun_normal))
+    }
+
+    /// Plane coordinates of a point of the rays' plane.
+    fn plane(&self, x: DVec3) -> DVec2 {
+        let d = x - self.origin;
+        DVec2::new(d.dot(self.axes[0]), d.dot(self.axes[1]))
+    }
+
+    /// The point of the rays' plane at plane coordinates `p`.
+    fn world(&self, p: DVec2) -> DVec3 {
+        self.origin + self.axes[0] * p.x + self.axes[1] * p.y
+    }
+
+    /// The cell's outline (a triangle, or the parallelogram of two) in
+    /// plane coordinates.
+    fn outline(&self, triangles: &[[DVec3; 3]]) -> Vec<DVec2> {
+        let up = self.normal * SURFACE_OFFSET_M;
+        let mut out: Vec<DVec2> = triangles[0].iter().map(|&v| self.plane(v + up)).collect();
+        if let Some(t) = triangles.get(1) {
+            // [p0, p1, p2] and [p0, p2, p3]: p3 closes the outline.
+            out.push(self.plane(t[2] + up));
+        }
+        out
+    }
+
+    fn overlaps(&self, lo: DVec2, hi: DVec2) -> bool {
+        lo.cmple(self.hi).all() && hi.cmpge(self.lo).all()
+    }
+}
+
+struct CastVisit<'a> {
+    scene: &'a Scene,
+    frame: &'a CastFrame,
+    casts: Vec<Cast>,
+}
+
+impl FrontToBack for CastVisit<'_> {
+    type State = ();
+
+    /// A box is entered when some of it lies above the plane and its cast
+    /// (within the hull of its cast corners) overlaps the cell.
+    fn enter(&mut self, bounds: &Aabb, _: ()) -> Option<()> {
+        let corners = bounds.corners();
+        if corners.iter().all(|&c| self.frame.height(c) <= 0.0) {
+            return None;
+        }
+        let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
+        for c in corners {
+            let p = self.frame.cast(c);
+            lo = lo.min(p);
+            hi = hi.max(p);
+        }
+        self.frame.overlaps(lo, hi).then_some(())
+    }
+
+    fn leaf(&mut self, triangles: &[u32], _: ()) {
+        let all = self.scene.triangles();
+        let materials = self.scene.materials();
+        for &i in triangles {
+            let t = &all[i as usize];
+            let glass = match materials[t.material as usize].kind {
+                MaterialKind::Opening => continue,
+                MaterialKind::Glass { .. } => true,
+                _ => false,
+            };
+            let (poly, n) = clip_above(&t.vertices, |x| self.frame.height(x));
+            if n == 0 {
+                continue;
+            }
+            let mut cast = Cast {
+                vertices: [DVec2::ZERO; 4],
+                len: n as u8,
+                glass,
+            };
+            let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
+            for (slot, &x) in cast.vertices.iter_mut().zip(&poly[..n]) {
+                *slot = self.frame.cast(x);
+                lo = lo.min(*slot);
+                hi = hi.max(*slot);
+            }
+            if self.frame.overlaps(lo, hi) {
+                self.casts.push(cast);
+            }
+        }
+    }
+}
+
+/// The part of the triangle `v` where `height` > 0 (Sutherland–Hodgman
+/// against one plane): up to four vertices, and how many (none when less
+/// than a triangle is left).
+fn clip_above(v: &[DVec3; 3], height: impl Fn(DVec3) -> f64) -> ([DVec3; 4], usize) {
+    let h = v.map(&height);
+    let mut out = [DVec3::ZERO; 4];
+    let mut n = 0;
+    for i in 0..3 {
+        let j = (i + 1) % 3;
+        if h[i] > 0.0 {
+            out[n] = v[i];
+            n += 1;
+        }
+        if (h[i] > 0.0) != (h[j] > 0.0) {
+            let s = h[i] / (h[i] - h[j]);
+            out[n] = v[i] + (v[j] - v[i]) * s;
+            n += 1;
+        }
+    }
+    if n < 3 {
+        n = 0;
+    }
+    (out, n)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_run_crosses_an_edge_where_the_two_meet() {
+        let a = DVec2::new(0.0, 0.0);
+        let run = DVec2::new(4.0, 0.0);
+        let p = DVec2::new(1.0, -1.0);
+        let e = DVec2::new(0.0, 2.0);
+        let l = crossing(a, run, p, e).unwrap();
+        assert!((l - 0.25).abs() < 1e-15);
+        // Beyond the edge's end: no crossing.
+        assert!(crossing(a, run, p + DVec2::Y * 1.5, e).is_none());
+        // Parallel: none.
+        assert!(crossing(a, run, p, DVec2::X).is_none());
+    }
+
+    #[test]
+    fn clipping_keeps_the_part_above() {
+        let v = [
+            DVec3::new(0.0, 0.0, -1.0),
+            DVec3::new(1.0, 0.0, 1.0),
+            DVec3::new(0.0, 1.0, 1.0),
+        ];
+        let (p, n) = clip_above(&v, |x| x.z);
+        assert_eq!(n, 4);
+        assert!(p[..n].iter().all(|x| x.z >= 0.0));
+        let (_, n) = clip_above(&v, |x| x.z - 2.0);
+        assert_eq!(n, 0);
+    }
+
+    #[test]
+    fn a_cast_contains_its_inside_only() {
+        let cast = Cast {
+            vertices: [
+                DVec2::new(0.0, 0.0),
+                DVec2::new(0.0, 1.0),
+                DVec2::new(1.0, 0.0),
+                DVec2::ZERO,
+            ],
+            len: 3,
+            glass: false,
+        };
+        let near = 1e-9;
+        assert_eq!(cast.place(DVec2::new(0.25, 0.25), near), Place::Inside);
+        assert_eq!(cast.place(DVec2::new(0.75, 0.75), near), Place::Outside);
+        assert_eq!(cast.place(DVec2::new(-0.1, 0.5), near), Place::Outside);
+        assert_eq!(cast.place(DVec2::new(1e-17, 0.5), near), Place::Near);
+        assert_eq!(cast.place(DVec2::new(-1e-17, 0.5), near), Place::Near);
+    }
+}
