@@ -5,34 +5,29 @@
 //! sun: a shadow's edge is smeared over a cell, and a shadow lying wholly
 //! inside a cell whose corners are all in the sun (a canopy's 2 m shadow
 //! between grid lines 4 m apart) is lost altogether, so the ground next to
-//! it is seen too bright. Each leaf cell is therefore probed by shadow rays
-//! on a regular grid besides its corners; where they disagree, the cell is
+//! it is seen too bright. So each leaf cell is checked with what the sun
+//! casts onto it (`radiosity/shadow_lines.rs`): where its corners disagree
+//! about the sun, or the casts' faces inside it differ, the cell is
 //! [`CellSun::Mixed`] and every gather (the rows and the final gather)
-//! takes the exact sun at each ground sample in it, the diffuse part from
-//! the nodes.
+//! takes the exact sun at each ground sample in it, from the casts, the
+//! diffuse part from the nodes.
 
 use glam::DVec3;
 use rayon::prelude::*;
 
 use super::ground::GroundField;
+use super::shadow_lines::{CellShadow, SunCell};
 use crate::Scene;
 
-/// Shadow-ray probes per side of a ground cell, at the centres of a
-/// regular split, besides its corners. A shadow is found in a cell when it
-/// covers a probe: a strip wider than √2 × the spacing (a cell's side over
-/// this) always does. The cells in front of a tall block are a fifth of
-/// its height across (0.2 × 22 m on the fig. 8 site): 16 probes a side
-/// find a 0.4 m column's shadow there. 256 rays a cell cost far less than
-/// the cell's own row.
-pub const GROUND_SUN_PROBES_PER_SIDE: usize = 16;
+/// No cast listed for a ground cell (not [`CellSun::Mixed`]).
+const NO_SHADOW: u32 = u32::MAX;
 
 /// What the sun does on a ground cell.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub(crate) enum CellSun {
-    /// Sunlit at every corner and probe.
+    /// Sunlit all over.
     Lit,
-    /// In shade at every corner and probe (or never looked up: split, or
-    /// under a surface).
+    /// In shade all over (or never looked up: split, or under a surface).
     Shaded,
     /// A shadow's edge crosses the cell.
     Mixed,
@@ -45,8 +40,13 @@ pub(crate) struct GroundSun {
     sun: (DVec3, f64),
     /// Per ground unknown: the exitance its direct sun gives, ρ_g E_sun.
     node_exitance: Vec<f64>,
-    /// Per ground cell (leaves only probed).
+    /// Per ground cell (leaves only looked at).
     cells: Vec<CellSun>,
+    /// Per ground cell, its entry in `shadows` where it is mixed, else
+    /// [`NO_SHADOW`].
+    shadow_of: Vec<u32>,
+    /// What the sun casts onto the mixed cells.
+    shadows: Vec<CellShadow>,
 }
 
 impl GroundSun {
@@ -63,52 +63,74 @@ impl GroundSun {
             sun: (direction, horizontal_lux),
             node_exitance,
             cells: Vec::new(),
+            shadow_of: Vec::new(),
+            shadows: Vec::new(),
         };
-        out.cells = (0..ground.cell_count() as u32)
+        let states: Vec<(CellSun, Option<CellShadow>)> = (0..ground.cell_count() as u32)
             .into_par_iter()
-            .map(|c| out.probe(scene, ground, c))
+            .map(|c| out.look(scene, ground, c))
             .collect();
+        for (state, shadow) in states {
+            out.cells.push(state);
+            out.shadow_of.push(match shadow {
+                Some(s) => {
+                    out.shadows.push(s);
+                    (out.shadows.len() - 1) as u32
+                }
+                None => NO_SHADOW,
+            });
+        }
         out
     }
 
-    /// The state of cell `cell`: its corners that are unknowns, then its
-    /// probes, until two disagree.
-    fn probe(&self, scene: &Scene, ground: &GroundField, cell: u32) -> CellSun {
+    /// The state of cell `cell`, and what the sun casts onto it where a
+    /// shadow's edge crosses it.
+    fn look(
+        &self,
+        scene: &Scene,
+        ground: &GroundField,
+        cell: u32,
+    ) -> (CellSun, Option<CellShadow>) {
         let corners = ground.corner_unknowns(cell);
         // A cell under a surface (no corner an unknown) is never looked up.
         if !ground.is_leaf(cell) || corners.iter().all(Option::is_none) {
-            return CellSun::Shaded;
+            return (CellSun::Shaded, None);
         }
         let mut seen = [false; 2];
         for k in corners.into_iter().flatten() {
             seen[usize::from(self.node_exitance[k as usize] > 0.0)] = true;
         }
         let (x0, x1, y0, y1) = ground.cell_bounds(cell);
-        let n = GROUND_SUN_PROBES_PER_SIDE;
-        for i in 0..n * n {
-            if seen == [true, true] {
-                return CellSun::Mixed;
-            }
-            let (a, b) = ((i % n) as f64 + 0.5, (i / n) as f64 + 0.5);
-            let p = DVec3::new(
-                x0 + (x1 - x0) * a / n as f64,
-                y0 + (y1 - y0) * b / n as f64,
-                0.0,
-            );
-            seen[usize::from(self.exact_lux(scene, p) > 0.0)] = true;
-        }
-        match seen {
-            [true, true] => CellSun::Mixed,
-            [_, true] => CellSun::Lit,
-            _ => CellSun::Shaded,
+        let at = |x: f64, y: f64| DVec3::new(x, y, 0.0);
+        let square = SunCell {
+            cell_side: cell,
+            triangles: vec![
+                [at(x0, y0), at(x1, y0), at(x1, y1)],
+                [at(x0, y0), at(x1, y1), at(x0, y1)],
+            ],
+            normal: DVec3::Z,
+            points_disagree: seen == [true, true],
+        };
+        match CellShadow::of(scene, self.sun.0, &square) {
+            Some(shadow) => (CellSun::Mixed, Some(shadow)),
+            None if seen[1] => (CellSun::Lit, None),
+            None => (CellSun::Shaded, None),
         }
     }
 
-    /// The direct sun (lux) on the ground at `point`, by a shadow ray.
-    pub fn exact_lux(&self, scene: &Scene, point: DVec3) -> f64 {
+    /// The direct sun (lux) on the ground at `point` of cell `cell`: from
+    /// what the sun casts onto the cell where it is mixed, else by a
+    /// shadow ray.
+    pub fn exact_lux(&self, scene: &Scene, cell: u32, point: DVec3) -> f64 {
         let (dir, e_h) = self.sun;
-        let origin = point + DVec3::Z * crate::bands::SURFACE_OFFSET_M;
-        e_h * scene.transmittance_to_infinity(origin, dir)
+        let ray = |p: DVec3| {
+            scene.transmittance_to_infinity(p + DVec3::Z * crate::bands::SURFACE_OFFSET_M, dir)
+        };
+        let t = match self.shadow_of.get(cell as usize) {
+            Some(&k) if k != NO_SHADOW => self.shadows[k as usize].sun_at(point, DVec3::Z, &ray),
+            _ => ray(point),
+        };
+        e_h * t
     }
 
     /// ρ_g E_sun at ground unknown `k`.

@@ -858,7 +858,8 @@ impl Radiosity {
             .filter_map(|s| {
                 let (cell, weights) = ground.cell_weights(s.point.x, s.point.y)?;
                 (sun.cell(cell) == CellSun::Mixed).then(|| {
-                    s.weight * (rho_g * sun.exact_lux(scene, s.point) - sun.interpolated(&weights))
+                    s.weight
+                        * (rho_g * sun.exact_lux(scene, cell, s.point) - sun.interpolated(&weights))
                 })
             })
             .sum()
@@ -1079,7 +1080,7 @@ impl SurfaceLuminance for Radiosity {
         let m = match &self.ground_sun {
             Some(sun) if sun.cell(cell) == CellSun::Mixed => {
                 m - sun.interpolated(&weights)
-                    + scene.ground_reflectance() * sun.exact_lux(scene, point)
+                    + scene.ground_reflectance() * sun.exact_lux(scene, cell, point)
             }
             _ => m,
         };
@@ -1094,7 +1095,7 @@ impl SurfaceLuminance for Radiosity {
         match sun.cell(cell) {
             CellSun::Lit => Some(true),
             CellSun::Shaded => Some(false),
-            CellSun::Mixed => Some(sun.exact_lux(scene, point) > 0.0),
+            CellSun::Mixed => Some(sun.exact_lux(scene, cell, point) > 0.0),
         }
     }
 

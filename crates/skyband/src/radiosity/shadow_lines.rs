@@ -64,6 +64,9 @@ struct Cast {
     len: u8,
     /// Whether the triangle is glass (it passes some of the sun).
     glass: bool,
+    /// Its box, for a quick answer far from it.
+    lo: DVec2,
+    hi: DVec2,
 }
 
 /// What is cast onto one cell side a shadow's edge crosses: the cell's
@@ -123,20 +126,34 @@ impl CellShadow {
 /// The casts onto the cells a shadow's edge crosses, per cell side.
 #[derive(Clone, Debug, Default)]
 pub(crate) struct ShadowLines {
-    /// (cell side, what is cast onto it), in ascending cell side.
-    cells: Vec<(u32, CellShadow)>,
+    /// Per cell side (2·leaf + side), its entry in `cells`, or
+    /// [`NO_CELL`] (looked up at every sample a gather takes).
+    index: Vec<u32>,
+    cells: Vec<CellShadow>,
 }
+
+/// No entry in [`ShadowLines::cells`].
+const NO_CELL: u32 = u32::MAX;
 
 impl ShadowLines {
     /// What is cast onto those of `cells` (in ascending `cell_side`) that a
     /// shadow's edge crosses ([`CellShadow::of`]), under the sun in the
     /// unit direction `sun` (towards it).
     pub(crate) fn new(scene: &Scene, sun: DVec3, cells: &[SunCell]) -> ShadowLines {
-        let cells = cells
+        let found: Vec<(u32, CellShadow)> = cells
             .par_iter()
             .filter_map(|c| Some((c.cell_side, CellShadow::of(scene, sun, c)?)))
             .collect();
-        ShadowLines { cells }
+        let mut out = ShadowLines::default();
+        for (cell_side, shadow) in found {
+            let k = cell_side as usize;
+            if out.index.len() <= k {
+                out.index.resize(k + 1, NO_CELL);
+            }
+            out.index[k] = out.cells.len() as u32;
+            out.cells.push(shadow);
+        }
+        out
     }
 
     /// Whether a shadow's edge crosses cell side `cell_side`.
@@ -158,8 +175,10 @@ impl ShadowLines {
     }
 
     fn cell(&self, cell_side: u32) -> Option<&CellShadow> {
-        let k = self.cells.binary_search_by_key(&cell_side, |c| c.0).ok()?;
-        Some(&self.cells[k].1)
+        match self.index.get(cell_side as usize) {
+            Some(&k) if k != NO_CELL => Some(&self.cells[k as usize]),
+            _ => None,
+        }
     }
 
     /// The pieces of the segment `from`–`to` (inside cell side
@@ -345,9 +364,30 @@ enum Place {
 }
 
 impl Cast {
+    /// The cast of `len` (≤ 4) `vertices`.
+    fn new(vertices: [DVec2; 4], len: usize, glass: bool) -> Cast {
+        let v = &vertices[..len];
+        let lo = v.iter().fold(DVec2::splat(f64::INFINITY), |m, &p| m.min(p));
+        let hi = v
+            .iter()
+            .fold(DVec2::splat(f64::NEG_INFINITY), |m, &p| m.max(p));
+        Cast {
+            vertices,
+            len: len as u8,
+            glass,
+            lo,
+            hi,
+        }
+    }
+
     /// Where `p` lies against the (convex) cast: inside or outside by
     /// more than `near`, or nearer its outline than that.
     fn place(&self, p: DVec2, near: f64) -> Place {
+        if (p + DVec2::splat(near)).cmplt(self.lo).any()
+            || (p - DVec2::splat(near)).cmpgt(self.hi).any()
+        {
+            return Place::Outside;
+        }
         let v = &self.vertices[..self.len as usize];
         let area: f64 = (0..v.len())
             .map(|j| v[j].perp_dot(v[(j + 1) % v.len()]))
@@ -538,18 +578,12 @@ impl FrontToBack for CastVisit<'_> {
             if n == 0 {
                 continue;
             }
-            let mut cast = Cast {
-                vertices: [DVec2::ZERO; 4],
-                len: n as u8,
-                glass,
-            };
-            let (mut lo, mut hi) = (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY));
-            for (slot, &x) in cast.vertices.iter_mut().zip(&poly[..n]) {
+            let mut vertices = [DVec2::ZERO; 4];
+            for (slot, &x) in vertices.iter_mut().zip(&poly[..n]) {
                 *slot = self.frame.cast(x);
-                lo = lo.min(*slot);
-                hi = hi.max(*slot);
             }
-            if self.frame.overlaps(lo, hi) {
+            let cast = Cast::new(vertices, n, glass);
+            if self.frame.overlaps(cast.lo, cast.hi) {
                 self.casts.push(cast);
             }
         }
@@ -615,16 +649,16 @@ mod tests {
 
     #[test]
     fn a_cast_contains_its_inside_only() {
-        let cast = Cast {
-            vertices: [
+        let cast = Cast::new(
+            [
                 DVec2::new(0.0, 0.0),
                 DVec2::new(0.0, 1.0),
                 DVec2::new(1.0, 0.0),
                 DVec2::ZERO,
             ],
-            len: 3,
-            glass: false,
-        };
+            3,
+            false,
+        );
         let near = 1e-9;
         assert_eq!(cast.place(DVec2::new(0.25, 0.25), near), Place::Inside);
         assert_eq!(cast.place(DVec2::new(0.75, 0.75), near), Place::Outside);
