@@ -16,7 +16,7 @@ mod common;
 
 use std::f64::consts::PI;
 
-use common::quadrature::gauss_legendre;
+use common::quadrature::{gauss_legendre, inverse_square_squared};
 use glam::DVec3;
 use skyband::geometry::Material;
 use skyband::radiosity::Radiosity;
@@ -367,13 +367,6 @@ fn strong_sun(position: SunPosition) -> Sun {
         position,
         direct_normal_illuminance_lux: 60_000.0,
     }
-}
-
-/// ∫ dx / (a² + u²)² with u = x − x₀, from u₀ to u₁ (closed form).
-fn inverse_square_squared(a2: f64, u0: f64, u1: f64) -> f64 {
-    let a = a2.sqrt();
-    let f = |u: f64| u / (2.0 * a2 * (a2 + u * u)) + (u / a).atan() / (2.0 * a2 * a);
-    f(u1) - f(u0)
 }
 
 /// A black room (CIE 171's 4 × 4 × 3 m box with a 2 × 1 m opening, sill

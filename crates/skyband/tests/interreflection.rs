@@ -640,10 +640,9 @@ fn a_shadow_narrower_than_a_cell_is_not_lost() {
             .zip(&weights)
             .map(|(t, w)| {
                 let y = 0.5 * (y0 + y1) + 0.5 * (y1 - y0) * t - p.y;
-                let a2 = y * y + h * h;
-                let a = a2.sqrt();
-                let f = |u: f64| u / (2.0 * a2 * (a2 + u * u)) + (u / a).atan() / (2.0 * a2 * a);
-                0.5 * (y1 - y0) * w * (f(x1 - p.x) - f(x0 - p.x))
+                let across =
+                    common::quadrature::inverse_square_squared(y * y + h * h, x0 - p.x, x1 - p.x);
+                0.5 * (y1 - y0) * w * across
             })
             .sum::<f64>()
             * h

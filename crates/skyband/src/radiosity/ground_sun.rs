@@ -16,7 +16,7 @@ use glam::DVec3;
 use rayon::prelude::*;
 
 use super::ground::GroundField;
-use super::shadow_lines::{CellShadow, SunCell};
+use super::shadow_lines::{surface_ray, CellShadow, SunCell};
 use crate::Scene;
 
 /// No cast listed for a ground cell (not [`CellSun::Mixed`]).
@@ -123,9 +123,7 @@ impl GroundSun {
     /// shadow ray.
     pub fn exact_lux(&self, scene: &Scene, cell: u32, point: DVec3) -> f64 {
         let (dir, e_h) = self.sun;
-        let ray = |p: DVec3| {
-            scene.transmittance_to_infinity(p + DVec3::Z * crate::bands::SURFACE_OFFSET_M, dir)
-        };
+        let ray = surface_ray(scene, DVec3::Z, dir);
         let t = match self.shadow_of.get(cell as usize) {
             Some(&k) if k != NO_SHADOW => self.shadows[k as usize].sun_at(point, DVec3::Z, &ray),
             _ => ray(point),

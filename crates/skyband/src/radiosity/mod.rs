@@ -59,7 +59,7 @@ use crate::{Daylight, Evaluator, Scene};
 pub use ground::{GroundField, GroundModel};
 use ground_sun::{CellSun, GroundSun};
 use patches::{Elements, Node, Sizing, CONSTANT_BIT};
-use shadow_lines::{CellShadow, ShadowLines, SunCell};
+use shadow_lines::{surface_ray, CellShadow, ShadowLines, SunCell};
 
 /// Gauss–Seidel stops when no exitance changes by more than this fraction
 /// of the largest exitance.
@@ -428,8 +428,7 @@ impl Radiosity {
             return 0.0;
         };
         let n = self.side_normal(tri, towards_viewer);
-        let ray =
-            |p: DVec3| scene.transmittance_to_infinity(p + n * crate::bands::SURFACE_OFFSET_M, dir);
+        let ray = surface_ray(scene, n, dir);
         let v = self
             .shadow_lines
             .sun_at(cell_side, point, n, &ray)
@@ -589,9 +588,7 @@ impl Radiosity {
             points_disagree: self.cell_sun_mixed(point_sun, cell_side),
         };
         let shadow = CellShadow::of(scene, direction, &cell)?;
-        let ray = |q: DVec3| {
-            scene.transmittance_to_infinity(q + normal * crate::bands::SURFACE_OFFSET_M, direction)
-        };
+        let ray = surface_ray(scene, normal, direction);
         Some(
             points
                 .iter()
@@ -1052,10 +1049,9 @@ impl SurfaceLuminance for Radiosity {
         }
         let side = self.side_seen(triangle, towards_viewer);
         let n = self.side_normal(triangle, towards_viewer);
-        let sun =
-            |p: DVec3| scene.transmittance_to_infinity(p + n * crate::bands::SURFACE_OFFSET_M, dir);
+        let ray = surface_ray(scene, n, dir);
         self.shadow_lines
-            .pieces(2 * leaf + side, from, to, n, &sun, piece);
+            .pieces(2 * leaf + side, from, to, n, &ray, piece);
     }
 
     fn has_surface_sun(&self) -> bool {
@@ -1068,8 +1064,8 @@ impl SurfaceLuminance for Radiosity {
     }
 
     /// Bilinear in the ground's nodes, but in a cell a shadow's edge
-    /// crosses (its corners and probes disagree about the sun) the direct
-    /// sun is the exact one, by a shadow ray from `point`.
+    /// crosses the direct sun is the exact one, from what the sun casts
+    /// onto the cell (`radiosity/ground_sun.rs`).
     fn ground_luminance_cd_m2(&self, scene: &Scene, point: DVec3) -> Option<f64> {
         let (cell, weights) = self.ground.as_ref()?.cell_weights(point.x, point.y)?;
         let base = 2 * self.elements.nodes.len();

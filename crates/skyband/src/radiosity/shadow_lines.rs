@@ -47,6 +47,13 @@ const FACE_OFFSET: f64 = 1e-7;
 /// coordinates.
 const NEAR_OUTLINE: f64 = 1e-9;
 
+/// The sun's transmittance along the shadow ray from a point of a surface
+/// whose side towards the sun has unit normal `normal` (the ray leaves
+/// [`SURFACE_OFFSET_M`] above it), towards the sun in unit direction `sun`.
+pub(crate) fn surface_ray(scene: &Scene, normal: DVec3, sun: DVec3) -> impl Fn(DVec3) -> f64 + '_ {
+    move |p| scene.transmittance_to_infinity(p + normal * SURFACE_OFFSET_M, sun)
+}
+
 /// A cell side to cast onto: its world triangles, the unit normal of the
 /// side the sun reaches, and whether its points disagree about the sun.
 pub(crate) struct SunCell {
@@ -67,6 +74,8 @@ struct Cast {
     /// Its box, for a quick answer far from it.
     lo: DVec2,
     hi: DVec2,
+    /// The sign of its signed area (0 for a cast seen edge-on).
+    orientation: f64,
 }
 
 /// What is cast onto one cell side a shadow's edge crosses: the cell's
@@ -92,27 +101,96 @@ impl CellShadow {
     /// the sun is the same all over the cell.
     pub(crate) fn of(scene: &Scene, sun: DVec3, cell: &SunCell) -> Option<CellShadow> {
         let (frame, casts) = casts_onto(scene, sun, &cell.triangles, cell.normal)?;
-        let ray = |p: DVec2| scene.transmittance_to_infinity(frame.world(p), sun);
-        let crossed = cell.points_disagree
-            || (!casts.is_empty() && sun_varies(&frame, &cell.triangles, &casts, &ray));
-        crossed.then(|| CellShadow {
+        let shadow = CellShadow {
             origin: frame.origin,
             axes: frame.axes,
             glass: casts.iter().any(|c| c.glass),
-            near: NEAR_OUTLINE * (frame.hi - frame.lo).max_element().max(1.0),
+            near: NEAR_OUTLINE * frame.size().max(1.0),
             casts,
-        })
+        };
+        let ray = |p: DVec2| scene.transmittance_to_infinity(frame.world(p), sun);
+        let crossed = cell.points_disagree
+            || (!shadow.casts.is_empty()
+                && shadow.varies(&frame.outline(&cell.triangles), frame.size(), &ray));
+        crossed.then_some(shadow)
     }
 
     /// The sun's transmittance at `point` of the cell (on the side of unit
     /// normal `normal`): from the casts, or `ray(point)` where glass is
     /// cast or the point lies on a cast's outline.
     pub(crate) fn sun_at(&self, point: DVec3, normal: DVec3, ray: &dyn Fn(DVec3) -> f64) -> f64 {
-        match self.glass {
-            false => opaque_sun(&self.casts, self.plane(point, normal), self.near)
-                .unwrap_or_else(|| ray(point)),
-            true => ray(point),
+        self.sun_in_plane(self.plane(point, normal), || ray(point))
+    }
+
+    /// The sun's transmittance at plane point `p`: 0 inside an opaque
+    /// cast, 1 (what a ray that meets nothing passes) outside all, `ray()`
+    /// where glass is cast or where that depends on rounding (within
+    /// `near` of a cast's outline and inside none: a wall standing on a
+    /// floor casts its base onto the floor's own edge, where the gathers of
+    /// the nodes in the corner put many of their samples).
+    fn sun_in_plane(&self, p: DVec2, ray: impl FnOnce() -> f64) -> f64 {
+        if self.glass {
+            return ray();
         }
+        let mut unsure = false;
+        for c in &self.casts {
+            match c.place(p, self.near) {
+                Place::Inside => return 0.0,
+                Place::Near => unsure = true,
+                Place::Outside => {}
+            }
+        }
+        if unsure {
+            ray()
+        } else {
+            1.0
+        }
+    }
+
+    /// Whether the sun differs between faces of the casts' arrangement on
+    /// the cell (`outline` in plane coordinates, `size` across), `ray(p)`
+    /// giving the sun at plane point `p`. Every stretch of a cast's edge
+    /// inside the cell, between its crossings with the others, is tested on
+    /// both sides: where the sun changes inside the cell it changes across
+    /// one of them.
+    fn varies(&self, outline: &[DVec2], size: f64, ray: &dyn Fn(DVec2) -> f64) -> bool {
+        let sun = |p: DVec2| self.sun_in_plane(p, || ray(p));
+        let edges: Vec<(DVec2, DVec2)> = self
+            .casts
+            .iter()
+            .flat_map(|c| polygon_edges(c.outline()))
+            .filter_map(|(p, q)| clip_to_convex(p, q, outline))
+            .collect();
+        if edges.is_empty() {
+            return false;
+        }
+        if edges.len() > MAX_SEARCHED_EDGES {
+            return true;
+        }
+        let centre = outline.iter().copied().sum::<DVec2>() / outline.len() as f64;
+        let reference = sun(centre);
+        for (i, &(p, q)) in edges.iter().enumerate() {
+            let mut at: Vec<f64> = vec![0.0, 1.0];
+            for (j, &(r, s)) in edges.iter().enumerate() {
+                if i != j {
+                    at.extend(crossing(p, q - p, r, s - r));
+                }
+            }
+            at.sort_by(f64::total_cmp);
+            let side = (q - p).perp().normalize_or_zero() * (FACE_OFFSET * size);
+            for w in at.windows(2) {
+                if w[1] - w[0] < SAME_CROSSING {
+                    continue;
+                }
+                let m = p + (q - p) * (0.5 * (w[0] + w[1]));
+                for probe in [m + side, m - side] {
+                    if inside_convex(probe, outline) && sun(probe) != reference {
+                        return true;
+                    }
+                }
+            }
+        }
+        false
     }
 
     /// Plane coordinates of `x`, a point of the cell (on the side of unit
@@ -200,22 +278,16 @@ impl ShadowLines {
             return;
         };
         let (a, b) = (cell.plane(from, normal), cell.plane(to, normal));
-        let mut at: Vec<f64> = Vec::new();
-        for c in &cell.casts {
-            let v = &c.vertices[..c.len as usize];
-            for j in 0..v.len() {
-                let (p, q) = (v[j], v[(j + 1) % v.len()]);
-                at.extend(crossing(a, b - a, p, q - p));
-            }
-        }
+        let mut at: Vec<f64> = cell
+            .casts
+            .iter()
+            .flat_map(|c| polygon_edges(c.outline()))
+            .filter_map(|(p, q)| crossing(a, b - a, p, q - p))
+            .collect();
         at.sort_by(f64::total_cmp);
         at.dedup_by(|later, earlier| *later - *earlier < SAME_CROSSING);
         at.push(1.0);
-        let sun = |l: f64| match cell.glass {
-            false => opaque_sun(&cell.casts, a + (b - a) * l, cell.near)
-                .unwrap_or_else(|| ray(from + (to - from) * l)),
-            true => ray(from + (to - from) * l),
-        };
+        let sun = |l: f64| cell.sun_in_plane(a + (b - a) * l, || ray(from + (to - from) * l));
         let mut start = 0.0;
         let mut before: Option<f64> = None;
         for &end in &at {
@@ -232,82 +304,9 @@ impl ShadowLines {
     }
 }
 
-/// The sun at plane point `p` behind opaque casts alone: 0 inside one, 1
-/// (what a ray that meets nothing passes) outside all; `None` where that
-/// depends on rounding (within `near` of a cast's outline and inside
-/// none): there a shadow ray decides, as it would have. (A wall standing
-/// on a floor casts its base onto the floor's own edge, where the gathers
-/// of the nodes in the corner put many of their samples.)
-fn opaque_sun(casts: &[Cast], p: DVec2, near: f64) -> Option<f64> {
-    let mut unsure = false;
-    for c in casts {
-        match c.place(p, near) {
-            Place::Inside => return Some(0.0),
-            Place::Near => unsure = true,
-            Place::Outside => {}
-        }
-    }
-    (!unsure).then_some(1.0)
-}
-
-/// Whether the sun differs between faces of the casts' arrangement on the
-/// cell (`triangles`), `ray(p)` giving the sun at plane point `p` where
-/// glass is cast. Every stretch of a cast's edge inside the cell, between
-/// its crossings with the others, is tested on both sides: where the sun
-/// changes inside the cell it changes across one of them.
-fn sun_varies(
-    frame: &CastFrame,
-    triangles: &[[DVec3; 3]],
-    casts: &[Cast],
-    ray: &dyn Fn(DVec2) -> f64,
-) -> bool {
-    let glass = casts.iter().any(|c| c.glass);
-    let size = (frame.hi - frame.lo).max_element();
-    let near = NEAR_OUTLINE * size.max(1.0);
-    let sun = |p: DVec2| match glass {
-        false => opaque_sun(casts, p, near).unwrap_or_else(|| ray(p)),
-        true => ray(p),
-    };
-    let outline = frame.outline(triangles);
-    let mut edges: Vec<(DVec2, DVec2)> = Vec::new();
-    for c in casts {
-        let v = &c.vertices[..c.len as usize];
-        for j in 0..v.len() {
-            if let Some(e) = clip_to_convex(v[j], v[(j + 1) % v.len()], &outline) {
-                edges.push(e);
-            }
-        }
-    }
-    if edges.is_empty() {
-        return false;
-    }
-    if edges.len() > MAX_SEARCHED_EDGES {
-        return true;
-    }
-    let centre = outline.iter().copied().sum::<DVec2>() / outline.len() as f64;
-    let reference = sun(centre);
-    for (i, &(p, q)) in edges.iter().enumerate() {
-        let mut at: Vec<f64> = vec![0.0, 1.0];
-        for (j, &(r, s)) in edges.iter().enumerate() {
-            if i != j {
-                at.extend(crossing(p, q - p, r, s - r));
-            }
-        }
-        at.sort_by(f64::total_cmp);
-        let side = (q - p).perp().normalize_or_zero() * (FACE_OFFSET * size);
-        for w in at.windows(2) {
-            if w[1] - w[0] < SAME_CROSSING {
-                continue;
-            }
-            let m = p + (q - p) * (0.5 * (w[0] + w[1]));
-            for probe in [m + side, m - side] {
-                if inside_convex(probe, &outline) && sun(probe) != reference {
-                    return true;
-                }
-            }
-        }
-    }
-    false
+/// The edges of the polygon `v`, each from a vertex to the next.
+fn polygon_edges(v: &[DVec2]) -> impl Iterator<Item = (DVec2, DVec2)> + '_ {
+    (0..v.len()).map(move |j| (v[j], v[(j + 1) % v.len()]))
 }
 
 /// The part of the segment `p`–`q` inside the convex polygon `outline`
@@ -316,8 +315,7 @@ fn clip_to_convex(p: DVec2, q: DVec2, outline: &[DVec2]) -> Option<(DVec2, DVec2
     let orientation = signed_area(outline).signum();
     let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
     let d = q - p;
-    for k in 0..outline.len() {
-        let (a, b) = (outline[k], outline[(k + 1) % outline.len()]);
+    for (a, b) in polygon_edges(outline) {
         // Inside where orientation · (b − a) × (x − a) ≥ 0.
         let num = orientation * (b - a).perp_dot(p - a);
         let den = orientation * (b - a).perp_dot(d);
@@ -341,18 +339,13 @@ fn clip_to_convex(p: DVec2, q: DVec2, outline: &[DVec2]) -> Option<(DVec2, DVec2
 }
 
 fn signed_area(outline: &[DVec2]) -> f64 {
-    (0..outline.len())
-        .map(|k| outline[k].perp_dot(outline[(k + 1) % outline.len()]))
-        .sum()
+    polygon_edges(outline).map(|(a, b)| a.perp_dot(b)).sum()
 }
 
 /// Whether `p` lies strictly inside the convex polygon `outline`.
 fn inside_convex(p: DVec2, outline: &[DVec2]) -> bool {
     let orientation = signed_area(outline).signum();
-    (0..outline.len()).all(|k| {
-        let (a, b) = (outline[k], outline[(k + 1) % outline.len()]);
-        orientation * (b - a).perp_dot(p - a) > 0.0
-    })
+    polygon_edges(outline).all(|(a, b)| orientation * (b - a).perp_dot(p - a) > 0.0)
 }
 
 /// Where a point lies against a cast ([`Cast::place`]).
@@ -377,7 +370,12 @@ impl Cast {
             glass,
             lo,
             hi,
+            orientation: signed_area(v).signum(),
         }
+    }
+
+    fn outline(&self) -> &[DVec2] {
+        &self.vertices[..self.len as usize]
     }
 
     /// Where `p` lies against the (convex) cast: inside or outside by
@@ -388,20 +386,15 @@ impl Cast {
         {
             return Place::Outside;
         }
-        let v = &self.vertices[..self.len as usize];
-        let area: f64 = (0..v.len())
-            .map(|j| v[j].perp_dot(v[(j + 1) % v.len()]))
-            .sum();
-        let mut inside = area != 0.0;
-        for j in 0..v.len() {
-            let (a, b) = (v[j], v[(j + 1) % v.len()]);
+        let mut inside = self.orientation != 0.0;
+        for (a, b) in polygon_edges(self.outline()) {
             let e = b - a;
             let length = e.length();
             if length == 0.0 {
                 continue;
             }
             // Signed distance from the edge's line, positive inwards.
-            let d = area.signum() * e.perp_dot(p - a) / length;
+            let d = self.orientation * e.perp_dot(p - a) / length;
             let t = (p - a).dot(e) / (length * length);
             let beside = (-near / length..=1.0 + near / length).contains(&t);
             if d.abs() <= near && beside {
@@ -495,7 +488,7 @@ impl CastFrame {
             frame.lo = frame.lo.min(p);
             frame.hi = frame.hi.max(p);
         }
-        let slack = BOX_SLACK * (frame.hi - frame.lo).max_element().max(1.0);
+        let slack = BOX_SLACK * frame.size().max(1.0);
         frame.lo -= DVec2::splat(slack);
         frame.hi += DVec2::splat(slack);
         frame
@@ -536,6 +529,11 @@ impl CastFrame {
 
     fn overlaps(&self, lo: DVec2, hi: DVec2) -> bool {
         lo.cmple(self.hi).all() && hi.cmpge(self.lo).all()
+    }
+
+    /// The cell's size across (its box's longer side).
+    fn size(&self) -> f64 {
+        (self.hi - self.lo).max_element()
     }
 }
 

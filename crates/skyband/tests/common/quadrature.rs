@@ -30,3 +30,12 @@ pub fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
     }
     (x, w)
 }
+
+/// ∫ du / (a² + u²)² from u₀ to u₁, closed form (a² = `a2` > 0): the
+/// integral across a strip of h² / r⁴ for a point at height h above a
+/// plane, a² being h² plus the squared offset along the strip.
+pub fn inverse_square_squared(a2: f64, u0: f64, u1: f64) -> f64 {
+    let a = a2.sqrt();
+    let f = |u: f64| u / (2.0 * a2 * (a2 + u * u)) + (u / a).atan() / (2.0 * a2 * a);
+    f(u1) - f(u0)
+}
