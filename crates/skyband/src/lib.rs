@@ -56,6 +56,7 @@ pub mod geometry;
 pub mod radiosity;
 pub mod render;
 pub mod scene;
+mod sets;
 pub mod settings;
 pub mod sky;
 pub mod sun;

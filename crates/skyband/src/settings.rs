@@ -17,7 +17,7 @@ pub struct Settings {
     /// off, the sky and ground components alone (the ground uniform).
     pub interreflection: bool,
     /// Patch size for interreflection, metres (default: a tenth of the
-    /// scene's bounding-box diagonal, [`crate::radiosity::Radiosity::default_patch_size`]).
+    /// diagonal of each surface's neighbourhood, [`crate::radiosity::neighbourhoods`]).
     pub patch_size_m: Option<f64>,
     /// How the ground is lit when interreflection is on.
     pub ground: GroundModel,
@@ -48,12 +48,6 @@ impl Settings {
         Ok(())
     }
 
-    /// The patch size of interreflection: the given one, or the scene's default.
-    pub fn patch_size_for(&self, scene: &Scene) -> f64 {
-        self.patch_size_m
-            .unwrap_or_else(|| Radiosity::default_patch_size(scene))
-    }
-
     /// The interreflection of `scene` under `daylight` when these settings
     /// ask for it (`None` otherwise): the explicit, sky-aware solve step.
     pub fn solve_interreflection(
@@ -66,7 +60,7 @@ impl Settings {
             Radiosity::solve(
                 scene,
                 daylight,
-                self.patch_size_for(scene),
+                self.patch_size_m,
                 self.bands,
                 self.ground,
                 progress,

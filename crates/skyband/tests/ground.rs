@@ -91,11 +91,10 @@ fn sky_fraction(x: f64) -> f64 {
 /// The interreflection of `scene` under `daylight` with the default patches
 /// and bands, the ground as `model` says.
 fn solve(scene: &Scene, daylight: &Daylight, model: GroundModel) -> Radiosity {
-    let patch = Radiosity::default_patch_size(scene);
     Radiosity::solve(
         scene,
         daylight,
-        patch,
+        None,
         BandSettings::default(),
         model,
         &|_, _| {},

@@ -13,6 +13,7 @@ use std::f64::consts::PI;
 use glam::DVec3;
 use skyband::bands::BandSettings;
 use skyband::geometry::Material;
+use skyband::radiosity::neighbourhoods::Neighbourhoods;
 use skyband::radiosity::Radiosity;
 use skyband::sky::{Normalisation, Sky, SkyModel};
 use skyband::Settings;
@@ -65,7 +66,7 @@ fn closed_box_flux_balance() {
         let rad = Radiosity::solve_with(
             &scene.scene,
             &scene.daylight,
-            0.5,
+            Some(0.5),
             BandSettings::default(),
             &direct,
         );
@@ -176,6 +177,47 @@ fn room(rho: f64, patch: Option<f64>) -> common::Lit {
     });
     common::room_5_11_grey(&mut b, [1.0, 3.0, 1.0, 2.0], rho);
     b.build().unwrap()
+}
+
+/// What a far object may change: a 1 m box 400 m away subtends at most
+/// 1 m² / (400 m)² ≈ 6e-6 sr from the room, so it blocks or sends at most
+/// that fraction of a point's light (ω/π ≈ 2e-6); allowed ten times that.
+const FAR_OBJECT_EFFECT: f64 = 2e-5;
+
+/// The CIE 171 room under the overcast sky with the default settings,
+/// alone and with a 1 m box 400 m away: the same light at the work plane
+/// and on the façade (which sees the lit ground) within the box's solid
+/// angle. When the patches and the ground's grid were sized by the scene's
+/// diagonal, the box gave the room 56 m patches and the ground's 0.6 m lines
+/// spanned the 400 m: here the reflected light came out 11.5 % high, and
+/// on `examples/room` 30 % high in 16 times the time.
+#[test]
+fn a_far_object_changes_nothing_in_a_room() {
+    let with_box = |far: bool| {
+        let mut b = common::lit(overcast());
+        b.ground_reflectance(0.2);
+        b.settings(Settings::default());
+        common::room_5_11_grey(&mut b, [1.0, 3.0, 1.0, 2.0], 0.5);
+        if far {
+            let m = b.material(Material::opaque("far", 0.5));
+            common::cuboid(&mut b, DVec3::splat(400.0), DVec3::splat(401.0), m);
+        }
+        b.build().unwrap()
+    };
+    let mut pts: Vec<(DVec3, DVec3)> = work_plane().into_iter().map(|p| (p, DVec3::Z)).collect();
+    pts.extend([0.5, 1.5, 2.5].map(|z| (DVec3::new(0.5, -0.01, z), -DVec3::Y)));
+    let (alone, far) = (with_box(false), with_box(true));
+    let a = alone.illuminance_many(&pts, &|_| {});
+    let b = far.illuminance_many(&pts, &|_| {});
+    for (k, (x, y)) in a.iter().zip(&b).enumerate() {
+        let e = y.total_lux / x.total_lux - 1.0;
+        eprintln!(
+            "{:?}: {:.3} vs {:.3} lux, reflected {:.3} vs {:.3}",
+            pts[k].0, x.total_lux, y.total_lux, x.interreflected_lux, y.interreflected_lux
+        );
+        assert!(e.abs() < FAR_OBJECT_EFFECT, "{:?}: {:+.2e}", pts[k].0, e);
+        assert!(x.ground_lux > 0.0 || pts[k].1 == DVec3::Z);
+    }
 }
 
 fn work_plane() -> Vec<DVec3> {
@@ -320,7 +362,7 @@ fn default_daylight_factors_are_within_one_percent_of_a_much_finer_solution() {
     assert_eq!(pts.len(), 87);
     let t0 = std::time::Instant::now();
     let default = office(None, None);
-    let h = Radiosity::default_patch_size(&default.scene);
+    let h = Neighbourhoods::new(&default.scene, None).patch_size_m(0);
     let fine = office(Some(h / 2.0), Some(fine_bands()));
     eprintln!(
         "default: {} nodes; reference: {} nodes ({:.1} s)",
@@ -422,7 +464,7 @@ fn finned_facade(patch: Option<f64>, bands: Option<BandSettings>) -> common::Lit
 #[test]
 fn a_facade_between_fins_gets_its_reflected_light_with_the_defaults() {
     let default = finned_facade(None, None);
-    let h = Radiosity::default_patch_size(&default.scene);
+    let h = Neighbourhoods::new(&default.scene, None).patch_size_m(0);
     let fine = finned_facade(Some(h / 4.0), Some(fine_bands()));
     let mut pts = Vec::new();
     for k in 0..6 {

@@ -285,7 +285,7 @@ impl SurfaceViews {
             let t = Transport::build(
                 scene,
                 &reference_daylight(),
-                settings.patch_size_for(scene),
+                settings.patch_size_m,
                 settings.bands.for_coefficients(),
                 settings.ground,
                 progress,

@@ -62,3 +62,27 @@ impl Triangle {
 pub struct TriangleMesh {
     pub triangles: Vec<Triangle>,
 }
+
+/// The 12 triangles of the closed axis-aligned box from `lo` to `hi`,
+/// outward-facing (the unit tests' blocks and houses).
+#[cfg(test)]
+pub(crate) fn cuboid(lo: DVec3, hi: DVec3) -> Vec<[DVec3; 3]> {
+    let c = |i: usize| {
+        DVec3::new(
+            if i & 1 == 0 { lo.x } else { hi.x },
+            if i & 2 == 0 { lo.y } else { hi.y },
+            if i & 4 == 0 { lo.z } else { hi.z },
+        )
+    };
+    [
+        [0, 1, 3, 2],
+        [4, 6, 7, 5],
+        [0, 4, 5, 1],
+        [2, 3, 7, 6],
+        [0, 2, 6, 4],
+        [1, 5, 7, 3],
+    ]
+    .iter()
+    .flat_map(|&[a, b, c2, d]| [[c(a), c(b), c(c2)], [c(a), c(c2), c(d)]])
+    .collect()
+}

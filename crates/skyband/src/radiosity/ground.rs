@@ -7,7 +7,7 @@
 //! the scene reflects onto it. Beyond the grid, where the scene no longer
 //! matters, the ground is the uniform infinite plane (ρ_g E_h / π).
 //!
-//! The grid covers the scene's footprint widened by [`GroundField::reach_m`]
+//! The grid covers each neighbourhood's footprint widened by [`GroundField::reach`]
 //! on every side: the distance beyond which the scene blocks less than
 //! [`FAR_OBSTRUCTION`] of a ground point's sky (a wall of width W and height
 //! H at distance d ≫ W, H has the configuration factor W H² / (2π d³) from
@@ -40,6 +40,7 @@ use std::collections::HashMap;
 use glam::DVec3;
 use rayon::prelude::*;
 
+use super::neighbourhoods::Neighbourhood;
 use crate::Scene;
 
 /// How the ground below the horizon is lit.
@@ -82,6 +83,9 @@ const BELOW_GROUND_FRACTION: f64 = 1e-6;
 const COVER_FRACTION: f64 = 1e-6;
 /// Most grid lines along an axis (a guard against degenerate extents).
 const MAX_LINES: usize = 4096;
+/// Where neighbourhoods' grid lines meet, a line closer than this fraction
+/// of its own spacing to a finer one is dropped ([`merged_lines`]).
+const MERGE_FRACTION: f64 = 0.5;
 /// Sub-cells per side of a cell cut by a surface standing on the ground.
 pub const CUT_SUBCELLS: usize = 8;
 /// Most times a base cell is split in four: from the base spacing (a
@@ -121,11 +125,17 @@ pub struct GroundField {
     cells: Vec<Cell>,
     /// Per point (cell corner): its position on the ground (m).
     points: Vec<[f64; 2]>,
-    /// Per point: its unknown, or `None` when a surface lies on it.
+    /// Per point: its unknown, or `None` when a surface lies on it or it
+    /// is not modelled.
     unknown: Vec<Option<u32>>,
+    /// Per point: out of every neighbourhood's span. A cell with such a
+    /// corner is the uniform plane ([`Self::cell_weights`] gives `None`).
+    far: Vec<bool>,
     /// Per unknown: its point.
     nodes: Vec<u32>,
-    reach_m: f64,
+    /// Per base point (i + j · xs.len()): whether it lies within some
+    /// neighbourhood's reach (elsewhere the ground is the uniform plane).
+    modelled: Vec<bool>,
     /// Leaves cut by a surface at ground level: per cell, the index of its
     /// masks in `cut_masks`, or [`NOT_CUT`].
     cut: Vec<u32>,
@@ -157,14 +167,15 @@ const NOT_CUT: u32 = u32::MAX;
 const LATTICE: u32 = 1 << MAX_GROUND_REFINEMENT;
 
 impl GroundField {
-    /// The lit ground of `scene` with patches of `patch_size_m`, or `None`
-    /// when the uniform plane is exact or the only choice: no geometry
-    /// above the ground, a black ground, or a scene that reaches below it.
-    /// A cell is split in four, up to [`MAX_GROUND_REFINEMENT`] times,
-    /// where `surface_near` says so of its corners (a surface stands close to it).
+    /// The lit ground of `scene` about its neighbourhoods `hoods` (each
+    /// with its own patch size), or `None` when the uniform plane is exact
+    /// or the only choice: no geometry above the ground, a black ground, or
+    /// a scene that reaches below it. A cell is split in four, up to
+    /// [`MAX_GROUND_REFINEMENT`] times, where `surface_near` says so of its
+    /// corners (a surface stands close to it).
     pub fn new(
         scene: &Scene,
-        patch_size_m: f64,
+        hoods: &[Neighbourhood],
         surface_near: &(dyn Fn([DVec3; 4]) -> bool + Sync),
     ) -> Option<GroundField> {
         let (lo, hi) = bounds(scene)?;
@@ -175,18 +186,41 @@ impl GroundField {
         {
             return None;
         }
-        let reach_m = Self::reach(hi.x - lo.x, hi.y - lo.y, hi.z);
-        let near = (NEAR_SPACING_OF_PATCH * patch_size_m).min(NEAR_SPACING_OF_HEIGHT * hi.z);
-        let xs = grid_lines(lo.x, hi.x, near, reach_m)?;
-        let ys = grid_lines(lo.y, hi.y, near, reach_m)?;
+        let spans: Vec<[Vec<f64>; 2]> = hoods
+            .iter()
+            .map(|h| {
+                let reach_m = Self::reach(h.hi_m.x - h.lo_m.x, h.hi_m.y - h.lo_m.y, h.hi_m.z);
+                let near =
+                    (NEAR_SPACING_OF_PATCH * h.patch_size_m).min(NEAR_SPACING_OF_HEIGHT * h.hi_m.z);
+                Some([
+                    grid_lines(h.lo_m.x, h.hi_m.x, near, reach_m)?,
+                    grid_lines(h.lo_m.y, h.hi_m.y, near, reach_m)?,
+                ])
+            })
+            .collect::<Option<_>>()?;
+        let xs = merged_lines(spans.iter().map(|s| &s[0]))?;
+        let ys = merged_lines(spans.iter().map(|s| &s[1]))?;
+        let mut modelled = vec![false; xs.len() * ys.len()];
+        for [sx, sy] in &spans {
+            let range = |lines: &[f64], span: &[f64]| {
+                lines.partition_point(|&l| l < span[0])
+                    ..lines.partition_point(|&l| l <= span[span.len() - 1])
+            };
+            for j in range(&ys, sy) {
+                for i in range(&xs, sx) {
+                    modelled[i + j * xs.len()] = true;
+                }
+            }
+        }
         let mut field = GroundField {
             xs,
             ys,
             cells: Vec::new(),
             points: Vec::new(),
             unknown: Vec::new(),
+            far: Vec::new(),
             nodes: Vec::new(),
-            reach_m,
+            modelled,
             cut: Vec::new(),
             cut_masks: Vec::new(),
         };
@@ -198,6 +232,17 @@ impl GroundField {
         field.cut = cut;
         field.cut_masks = cut_masks;
         Some(field)
+    }
+
+    /// Whether lattice position `at` is modelled: a base point within a
+    /// neighbourhood's span, or a point of a split cell (only cells whose
+    /// corners are all modelled are split).
+    fn is_modelled(&self, [x, y]: [u32; 2]) -> bool {
+        if x % LATTICE != 0 || y % LATTICE != 0 {
+            return true;
+        }
+        let (i, j) = ((x / LATTICE) as usize, (y / LATTICE) as usize);
+        self.modelled[i + j * self.xs.len()]
     }
 
     /// The base grid's points and cells.
@@ -221,7 +266,7 @@ impl GroundField {
     }
 
     /// Splits cells, level by level and in cell order, where `surface_near`
-    /// says so and not every corner is covered.
+    /// says so, not every corner is covered and none is far.
     fn refine(
         &mut self,
         scene: &Scene,
@@ -240,6 +285,7 @@ impl GroundField {
                             .corners
                             .iter()
                             .any(|&p| self.unknown[p as usize].is_some())
+                        && !cell.corners.iter().any(|&p| self.far[p as usize])
                         && surface_near(cell.corners.map(|p| self.position(p)))
                 })
                 .collect();
@@ -290,11 +336,16 @@ impl GroundField {
         ];
         self.points.push(xy);
         let below = DVec3::new(xy[0], xy[1], -cover);
-        let covered = scene
-            .bvh()
-            .closest_hit(scene.triangles(), below, DVec3::Z, 2.0 * cover)
-            .is_some();
-        if covered {
+        let covered = || {
+            scene
+                .bvh()
+                .closest_hit(scene.triangles(), below, DVec3::Z, 2.0 * cover)
+                .is_some()
+        };
+        let far = !self.is_modelled(at);
+        self.far.push(far);
+        // Out of every neighbourhood's span, or under a surface: no unknown.
+        if far || covered() {
             self.unknown.push(None);
         } else {
             self.unknown.push(Some(self.nodes.len() as u32));
@@ -318,11 +369,6 @@ impl GroundField {
             (w * height_m * height_m / (2.0 * std::f64::consts::PI * FAR_OBSTRUCTION)).cbrt();
         let shadow = height_m / SHADOW_SUN_ALTITUDE_DEG.to_radians().tan();
         obstruction.max(shadow)
-    }
-
-    /// The distance the grid reaches beyond the footprint (m).
-    pub fn reach_m(&self) -> f64 {
-        self.reach_m
     }
 
     /// Number of ground unknowns.
@@ -400,6 +446,9 @@ impl GroundField {
     pub fn cell_weights(&self, x: f64, y: f64) -> Option<(u32, [(u32, f64); 4])> {
         let (cell, fx, fy) = self.leaf(x, y)?;
         let c = &self.cells[cell as usize];
+        if c.corners.iter().any(|&p| self.far[p as usize]) {
+            return None;
+        }
         let shape = [
             (1.0 - fx) * (1.0 - fy),
             fx * (1.0 - fy),
@@ -540,6 +589,37 @@ fn grid_lines(lo: f64, hi: f64, near: f64, reach: f64) -> Option<Vec<f64>> {
     Some(lines)
 }
 
+/// The union of the neighbourhoods' line sets: finest first, a line is
+/// kept unless a kept one lies closer than [`MERGE_FRACTION`] of its own
+/// spacing (the gap to its nearer neighbour in its set), so that where one
+/// neighbourhood's fine lines lie, another's coarse ones add no slivers. A
+/// single set comes back as it is.
+fn merged_lines<'a>(sets: impl Iterator<Item = &'a Vec<f64>>) -> Option<Vec<f64>> {
+    let mut all: Vec<(f64, f64)> = Vec::new();
+    for lines in sets {
+        all.extend(lines.iter().enumerate().map(|(k, &x)| {
+            let gap = |j: Option<usize>| {
+                j.and_then(|j| lines.get(j))
+                    .map_or(f64::INFINITY, |&y| (y - x).abs())
+            };
+            (gap(k.checked_sub(1)).min(gap(Some(k + 1))), x)
+        }));
+    }
+    all.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.total_cmp(&b.1)));
+    let mut kept: Vec<f64> = Vec::new();
+    for (spacing, x) in all {
+        let at = kept.partition_point(|&y| y < x);
+        let close = |j: usize| {
+            kept.get(j)
+                .is_some_and(|&y| (y - x).abs() < MERGE_FRACTION * spacing)
+        };
+        if !(close(at) || at > 0 && close(at - 1)) {
+            kept.insert(at, x);
+        }
+    }
+    (kept.len() <= MAX_LINES).then_some(kept)
+}
+
 /// The cell of sorted `lines` holding `x` and the fraction across it.
 fn locate(lines: &[f64], x: f64) -> Option<(usize, f64)> {
     let (first, last) = (*lines.first()?, *lines.last()?);
@@ -580,28 +660,19 @@ mod tests {
         assert!(d >= 8.0 / 10f64.to_radians().tan() - 1e-9);
     }
 
+    /// The neighbourhoods of `scene` with patches of `patch_m`.
+    fn hoods(scene: &Scene, patch_m: f64) -> Vec<Neighbourhood> {
+        super::super::neighbourhoods::Neighbourhoods::new(scene, Some(patch_m))
+            .list()
+            .to_vec()
+    }
+
     /// A 4 × 2 × 3 m block standing on the ground.
     fn block() -> Scene {
         let mut b = Scene::builder();
         let m = b.material(crate::geometry::Material::opaque("wall", 0.5));
-        let (lo, hi) = (DVec3::ZERO, DVec3::new(4.0, 2.0, 3.0));
-        let c = |i: usize| {
-            DVec3::new(
-                if i & 1 == 0 { lo.x } else { hi.x },
-                if i & 2 == 0 { lo.y } else { hi.y },
-                if i & 4 == 0 { lo.z } else { hi.z },
-            )
-        };
-        for [a, b2, c2, d] in [
-            [0, 1, 3, 2],
-            [4, 6, 7, 5],
-            [0, 4, 5, 1],
-            [2, 3, 7, 6],
-            [0, 2, 6, 4],
-            [1, 5, 7, 3],
-        ] {
-            b.triangle([c(a), c(b2), c(c2)], m);
-            b.triangle([c(a), c(c2), c(d)], m);
+        for t in crate::geometry::mesh::cuboid(DVec3::ZERO, DVec3::new(4.0, 2.0, 3.0)) {
+            b.triangle(t, m);
         }
         b.build().unwrap()
     }
@@ -626,7 +697,7 @@ mod tests {
 
     #[test]
     fn cells_near_the_block_are_split_and_a_point_finds_its_leaf() {
-        let field = GroundField::new(&block(), 2.0, &near_block).unwrap();
+        let field = GroundField::new(&block(), &hoods(&block(), 2.0), &near_block).unwrap();
         let base = (field.xs.len() - 1) * (field.ys.len() - 1);
         assert!(field.leaf_count() > base, "{} leaves", field.leaf_count());
         let mut next = uniform(12345);
@@ -648,10 +719,63 @@ mod tests {
     }
 
     #[test]
+    fn merged_lines_keep_each_sets_fine_lines_and_add_no_slivers() {
+        let a = grid_lines(0.0, 10.0, 0.5, 40.0).unwrap();
+        let b = grid_lines(400.0, 401.0, 0.1, 10.0).unwrap();
+        assert_eq!(merged_lines([&a].into_iter()).unwrap(), a);
+        let m = merged_lines([&a, &b].into_iter()).unwrap();
+        let part = |lo: f64, hi: f64, v: &[f64]| -> Vec<f64> {
+            v.iter().copied().filter(|&x| x >= lo && x <= hi).collect()
+        };
+        assert_eq!(part(-1.0, 11.0, &m), part(-1.0, 11.0, &a));
+        assert_eq!(part(399.0, 402.0, &m), part(399.0, 402.0, &b));
+        // No gap anywhere is below half the finer set's spacing there.
+        assert!(
+            m.windows(2).all(|w| w[1] - w[0] >= 0.5 * 2e-3 * 0.1),
+            "{m:?}"
+        );
+        let (fa, fb) = (a[0], *b.last().unwrap());
+        assert!(m[0] == fa && *m.last().unwrap() == fb);
+    }
+
+    #[test]
+    fn a_far_block_gets_its_own_ground_and_none_between() {
+        let mut b = Scene::builder();
+        let m = b.material(crate::geometry::Material::opaque("wall", 0.5));
+        for (lo, hi) in [
+            (DVec3::ZERO, DVec3::new(4.0, 2.0, 3.0)),
+            (DVec3::new(300.0, 300.0, 0.0), DVec3::new(302.0, 302.0, 2.0)),
+        ] {
+            for t in crate::geometry::mesh::cuboid(lo, hi) {
+                b.triangle(t, m);
+            }
+        }
+        let two = b.build().unwrap();
+        let both = GroundField::new(&two, &hoods(&two, 2.0), &|_| false).unwrap();
+        let one = GroundField::new(&block(), &hoods(&block(), 2.0), &|_| false).unwrap();
+        // Beside either block the ground is modelled; where one block's x
+        // meets the other's y, and half-way between them, it is not.
+        assert!(both.weights(2.0, -1.0).is_some());
+        assert!(both.weights(301.0, 303.0).is_some());
+        assert!(both.weights(2.0, 301.0).is_none());
+        assert!(both.weights(150.0, 150.0).is_none());
+        // Next to the first block, its cells are those it has alone.
+        let (c1, _) = both.cell_weights(2.0, -1.0).unwrap();
+        let (c0, _) = one.cell_weights(2.0, -1.0).unwrap();
+        assert_eq!(both.cell_bounds(c1), one.cell_bounds(c0));
+        assert!(
+            both.len() < 3 * one.len(),
+            "{} vs {}",
+            both.len(),
+            one.len()
+        );
+    }
+
+    #[test]
     fn the_weights_reproduce_a_linear_field_off_the_block() {
         // Bilinear cells, split or not, are exact for a linear field; the
         // leaves of different sizes meet without gaps or overlaps.
-        let field = GroundField::new(&block(), 2.0, &near_block).unwrap();
+        let field = GroundField::new(&block(), &hoods(&block(), 2.0), &near_block).unwrap();
         let f = |p: DVec3| 3.0 + 0.7 * p.x - 1.3 * p.y;
         let mut next = uniform(777);
         let mut checked = 0;

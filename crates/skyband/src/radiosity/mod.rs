@@ -37,13 +37,15 @@
 //! ```toml
 //! [settings]
 //! interreflection = true
-//! patch_size = 0.5        # metres, optional (default: scene diagonal / 10)
+//! patch_size = 0.5        # metres, optional (default: a tenth of the
+//!                         # diagonal of each surface's neighbourhood)
 //! ```
 
 pub mod buried;
 pub mod closed;
 pub mod ground;
 mod ground_sun;
+pub mod neighbourhoods;
 pub mod patches;
 pub mod proximity;
 pub mod regions;
@@ -58,6 +60,7 @@ use crate::geometry::MaterialKind;
 use crate::{Daylight, Evaluator, Scene};
 pub use ground::{GroundField, GroundModel};
 use ground_sun::{CellSun, GroundSun};
+use neighbourhoods::Neighbourhoods;
 use patches::{Elements, Node, Sizing, CONSTANT_BIT};
 use shadow_lines::{surface_ray, CellShadow, ShadowLines, SunCell};
 
@@ -72,11 +75,6 @@ pub const SOLVER_TOLERANCE: f64 = 1e-9;
 pub const CELL_SUN_SUBSAMPLES: usize = 15;
 /// Safety limit on solver sweeps (reached only with reflectances near 1).
 pub const SOLVER_MAX_SWEEPS: usize = 10_000;
-/// Default patch size (the node spacing of the base cells) as a fraction of
-/// the scene's bounding-box diagonal: 0.78 m in the 6 × 4 × 3 m furnished
-/// office, where it keeps the work-plane daylight factors within 1 % of the
-/// converged values (`tests/interreflection.rs`).
-pub const DEFAULT_PATCH_FRACTION_OF_DIAGONAL: f64 = 0.1;
 /// Most base cells along a side of an element.
 const MAX_DIVISIONS: u32 = 64;
 /// Most times a base cell is split in four.
@@ -197,28 +195,16 @@ impl RowWork {
 }
 
 impl Radiosity {
-    /// The patch size used when the scene sets none.
-    pub fn default_patch_size(scene: &Scene) -> f64 {
-        let mut lo = DVec3::splat(f64::INFINITY);
-        let mut hi = DVec3::splat(f64::NEG_INFINITY);
-        for t in scene.triangles() {
-            for v in t.vertices {
-                lo = lo.min(v);
-                hi = hi.max(v);
-            }
-        }
-        ((hi - lo).length() * DEFAULT_PATCH_FRACTION_OF_DIAGONAL).max(1e-3)
-    }
-
     /// Solves the interreflection of `scene` under `daylight` (direct light
-    /// from its sky, ground and sun), with elements of `patch_size_m` and
+    /// from its sky, ground and sun), with elements of `patch_size_m` (by
+    /// default each surface's neighbourhood's, [`neighbourhoods`]) and
     /// the form-factor preset of `bands` ([`BandSettings::for_form_factors`]).
     /// `progress(finished, total)` reports kernel runs (one per node side)
     /// from worker threads.
     pub fn solve(
         scene: &Scene,
         daylight: &Daylight,
-        patch_size_m: f64,
+        patch_size_m: Option<f64>,
         bands: BandSettings,
         ground: GroundModel,
         progress: Progress<'_>,
@@ -241,7 +227,7 @@ impl Radiosity {
     pub fn solve_with(
         scene: &Scene,
         daylight: &Daylight,
-        patch_size_m: f64,
+        patch_size_m: Option<f64>,
         bands: BandSettings,
         direct: &(dyn Fn(DVec3, DVec3, f64) -> f64 + Sync),
     ) -> Radiosity {
@@ -257,7 +243,7 @@ impl Radiosity {
 
     fn solve_lit(
         scene: &Scene,
-        patch_size_m: f64,
+        patch_size_m: Option<f64>,
         bands: BandSettings,
         lit: &Lighting<'_>,
         progress: Progress<'_>,
@@ -303,12 +289,12 @@ impl Radiosity {
         rad
     }
 
-    /// The elements of `scene` (cells sized by `patch_size_m`, refined where
-    /// other surfaces come close) and, for a lit ground, its grid, with
-    /// nothing solved yet.
+    /// The elements of `scene` (cells sized by `patch_size_m`, or by each
+    /// surface's neighbourhood, refined where other surfaces come close)
+    /// and, for a lit ground, its grid, with nothing solved yet.
     fn elements_of(
         scene: &Scene,
-        patch_size_m: f64,
+        patch_size_m: Option<f64>,
         closed_shells_dark: bool,
         ground: GroundModel,
     ) -> Radiosity {
@@ -327,19 +313,20 @@ impl Radiosity {
         } else {
             vec![None; tris.len()]
         };
-        let sizing = Sizing {
-            patch_size_m,
+        let hoods = Neighbourhoods::new(scene, patch_size_m);
+        let sizing = |t: usize| Sizing {
+            patch_size_m: hoods.patch_size_m(t),
             max_level: MAX_REFINEMENT,
             constant_area_fraction: CONSTANT_AREA_FRACTION,
             max_cells: MAX_DIVISIONS,
         };
         let solids = buried::Solids::new(scene, &shells);
-        let mut elements = Elements::new(tris, &opaque, &inside, sizing, Some(&solids));
+        let mut elements = Elements::new(tris, &opaque, &inside, &sizing, Some(&solids));
         buried::unbury_constants(&mut elements, &solids);
         Self::refine(scene, &mut elements);
         elements.finish();
         let ground = match ground {
-            GroundModel::Lit => GroundField::new(scene, patch_size_m, &|corners| {
+            GroundModel::Lit => GroundField::new(scene, hoods.list(), &|corners| {
                 Self::ground_cell_near(scene, &elements, corners)
             }),
             GroundModel::Uniform => None,

@@ -623,12 +623,13 @@ impl Elements {
     /// reflect; `inside[t]` is `Some(front_is_inside)` for triangles of
     /// closed shells. Coplanar pieces of one surface are laid out as the
     /// surface they make ([`super::regions`]), without the parts inside or
-    /// against other `solids` ([`super::buried`]) when those are given.
+    /// against other `solids` ([`super::buried`]) when those are given;
+    /// `sizing_of(t)` sizes the surface of scene triangle `t`.
     pub fn new(
         triangles: &[Triangle],
         opaque: &[bool],
         inside: &[Option<bool>],
-        sizing: Sizing,
+        sizing_of: &dyn Fn(usize) -> Sizing,
         solids: Option<&Solids<'_>>,
     ) -> Elements {
         let mut out = Elements {
@@ -669,6 +670,8 @@ impl Elements {
                 out.outline[k] = runs;
             }
             let side = inside_of[members[0]];
+            // A region's triangles touch, so they share one neighbourhood.
+            let sizing = sizing_of(members[0]);
             match region.shape {
                 RegionShape::Triangle([a, b, c]) => {
                     let longest = (b - a).length().max((c - b).length()).max((a - c).length());
@@ -720,6 +723,7 @@ impl Elements {
             if !loose[ti] || out.elements[ti] != Element::None {
                 continue;
             }
+            let sizing = sizing_of(ti);
             match pairs[ti] {
                 Some((u, [a, b, c, d])) => {
                     let (ns, nt) = (
@@ -1499,7 +1503,13 @@ mod tests {
     #[test]
     fn a_rectangle_is_one_parallelogram_with_a_grid_of_nodes() {
         let tris = rectangle();
-        let mut e = Elements::new(&tris, &[true, true], &[None, None], sizing(0.25, 1), None);
+        let mut e = Elements::new(
+            &tris,
+            &[true, true],
+            &[None, None],
+            &|_| sizing(0.25, 1),
+            None,
+        );
         e.finish();
         assert_eq!(e.domains.len(), 1);
         // 4 × 2 base cells of 0.5 m: a 9 × 5 grid of nodes.
@@ -1521,7 +1531,7 @@ mod tests {
             DVec3::new(2.0, 1.0, 0.0),
             0,
         ));
-        let mut e = Elements::new(&tris, &[true; 3], &[None; 3], sizing(0.25, 2), None);
+        let mut e = Elements::new(&tris, &[true; 3], &[None; 3], &|_| sizing(0.25, 2), None);
         assert_eq!(e.domains.len(), 2);
         // Split a cell of each domain, then one of each's children.
         for d in 0..2 {

@@ -130,7 +130,7 @@ impl Transport {
     pub fn build(
         scene: &Scene,
         reference: &Daylight,
-        patch_size_m: f64,
+        patch_size_m: Option<f64>,
         bands: BandSettings,
         ground: GroundModel,
         progress: Progress<'_>,

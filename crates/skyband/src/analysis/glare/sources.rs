@@ -11,6 +11,7 @@ use std::collections::HashMap;
 use glam::DVec3;
 
 use super::pixels::Pixel;
+use crate::sets::Sets;
 
 /// The pixels of one glare source (its luminance, solid angle and centre
 /// are summed in [`super::evaluate`]).
@@ -18,27 +19,6 @@ use super::pixels::Pixel;
 pub struct Cluster {
     /// Indices into the pixel list.
     pub members: Vec<usize>,
-}
-
-/// Union–find over pixel indices.
-struct Sets(Vec<usize>);
-
-impl Sets {
-    fn find(&mut self, mut i: usize) -> usize {
-        while self.0[i] != i {
-            self.0[i] = self.0[self.0[i]];
-            i = self.0[i];
-        }
-        i
-    }
-    fn join(&mut self, a: usize, b: usize) {
-        let (ra, rb) = (self.find(a), self.find(b));
-        if ra != rb {
-            // The smaller root wins, so the result does not depend on order.
-            let (lo, hi) = (ra.min(rb), ra.max(rb));
-            self.0[hi] = lo;
-        }
-    }
 }
 
 /// Groups `candidates` (indices into `pixels`) by single linkage: two
@@ -53,7 +33,7 @@ pub fn single_linkage(pixels: &[Pixel], candidates: &[usize], angle_rad: f64) ->
     for (k, &i) in candidates.iter().enumerate() {
         grid.entry(cell(pixels[i].direction)).or_default().push(k);
     }
-    let mut sets = Sets((0..candidates.len()).collect());
+    let mut sets = Sets::new(candidates.len());
     for (k, &i) in candidates.iter().enumerate() {
         let d = pixels[i].direction;
         let c = cell(d);
