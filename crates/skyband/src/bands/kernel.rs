@@ -24,6 +24,10 @@ use crate::{Daylight, Scene};
 /// a tall wall's visible width shrinks towards its top). A smooth sky departs
 /// by ~4e-4 over a base band, so this does not refine open sky.
 const CURVATURE_TOLERANCE: f64 = 1e-3;
+/// A band at the depth limit whose error estimate exceeds its allowance by
+/// this factor is split once more at its vertex tilts
+/// ([`Kernel::at_depth_limit`]).
+const DEPTH_LIMIT_ERROR_FACTOR: f64 = 100.0;
 /// Vertex tilts closer than this to a band edge, or to each other, count as
 /// one (radians).
 const KINK_MERGE_RAD: f64 = 1e-7;
@@ -300,7 +304,10 @@ impl<'a> Kernel<'a> {
         // (Only `SignatureEdges::AllBoundaries` records those boundaries.)
         let surfaces = |q: &PlaneEval| sig(q).iter().copied().filter(|&e| is_surfaces_entry(e));
         let strict = !(surfaces(pa).eq(surfaces(pm)) && surfaces(pm).eq(surfaces(pb)));
-        if band.depth >= self.bands.max_depth || (!gaps && small && !strict) {
+        if band.depth >= self.bands.max_depth {
+            return self.at_depth_limit(s, band, error, tolerance * scale * weight * 0.5, same);
+        }
+        if !gaps && small && !strict {
             return Verdict::Accept;
         }
         if gaps || same {
@@ -316,6 +323,41 @@ impl<'a> Kernel<'a> {
             Verdict::Accept
         } else {
             Verdict::Bisect
+        }
+    }
+
+    /// A band at the depth limit is accepted, unless its error is more than
+    /// [`DEPTH_LIMIT_ERROR_FACTOR`] times what it may have (`allowed`) and
+    /// its planes see different edges: then it is split once more at their
+    /// vertex tilts (the pieces are accepted as they come; a limit of 0
+    /// keeps plain bands, no refinement at all). A bisection
+    /// forced by geometry between the planes (a piece of a wall cut into
+    /// four) can leave an edge seen inside the last band, where the same
+    /// surfaces uncut would have been split at its tilt.
+    fn at_depth_limit(
+        &self,
+        s: &mut Scratch,
+        band: &Band,
+        error: f64,
+        allowed: f64,
+        same: bool,
+    ) -> Verdict {
+        let plain = self.bands.max_depth == 0;
+        if plain
+            || band.depth > self.bands.max_depth
+            || same
+            || error <= DEPTH_LIMIT_ERROR_FACTOR * allowed
+        {
+            return Verdict::Accept;
+        }
+        let (start_kink, end_kink) = self.collect_kinks(s, band);
+        if !s.kinks.is_empty() || start_kink || end_kink {
+            Verdict::SplitAtKinks {
+                start_kink,
+                end_kink,
+            }
+        } else {
+            Verdict::Accept
         }
     }
 

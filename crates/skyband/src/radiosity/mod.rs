@@ -546,6 +546,41 @@ impl Radiosity {
         out
     }
 
+    /// The index, in [`Self::cell_sub_points`]' order, of the part of leaf
+    /// cell `leaf`'s regular split that holds `point` (a point of the cell,
+    /// located by its coordinates along the cell's sides).
+    pub(crate) fn sub_cell_of(&self, leaf: u32, point: DVec3) -> u8 {
+        let pts = self.elements.leaf_points(leaf);
+        let at = |k: usize| self.elements.points[pts[k] as usize].point;
+        let n = CELL_SUN_SUBSAMPLES;
+        let (o, u, v) = if pts.len() == 9 {
+            (at(0), at(1) - at(0), at(3) - at(0))
+        } else {
+            (at(0), at(1) - at(0), at(2) - at(0))
+        };
+        let (d11, d12, d22) = (u.dot(u), u.dot(v), v.dot(v));
+        let inv = 1.0 / (d11 * d22 - d12 * d12);
+        let (pu, pv) = ((point - o).dot(u), (point - o).dot(v));
+        let scaled = |x: f64| (x * n as f64).max(0.0);
+        let (x, y) = (
+            scaled((pu * d22 - pv * d12) * inv),
+            scaled((pv * d11 - pu * d12) * inv),
+        );
+        let index = if pts.len() == 9 {
+            let (i, j) = ((x as usize).min(n - 1), (y as usize).min(n - 1));
+            i + n * j
+        } else {
+            // Rows a of the split: up-triangles (a, b) for b < n − a, each
+            // but the last followed by its down-triangle.
+            let a = (x as usize).min(n - 1);
+            let b = (y as usize).min(n - 1 - a);
+            let down = x - a as f64 + (y - b as f64) > 1.0 && a + b + 1 < n;
+            let row_start = a * (2 * n - a);
+            row_start + 2 * b + usize::from(down)
+        };
+        index as u8
+    }
+
     /// ρ × the exact sun (lux) at each of `points` (the cell side's
     /// [`Self::cell_sub_points`]) for the sun along `direction` with direct
     /// normal illuminance `dni_lux`, where a shadow's edge crosses cell side
@@ -1115,5 +1150,59 @@ fn solve_small(a: &mut [[f64; 9]; 9], b: &mut [f64; 9], n: usize) {
         } else {
             (b[k] - s) / a[k][k]
         };
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Material;
+
+    /// Every sub-cell centre of every cell — of a rectangle's cells
+    /// (parallelograms) and of a lone triangle's (triangles) — lies in its
+    /// own sub-cell, and points nudged a little off it in any direction
+    /// still do.
+    #[test]
+    fn a_sub_cells_centre_is_found_in_its_own_sub_cell() {
+        let mut b = Scene::builder();
+        let m = b.material(Material::opaque("grey", 0.5));
+        let (p, q, r, s) = (
+            DVec3::ZERO,
+            DVec3::new(3.0, 0.0, 0.0),
+            DVec3::new(3.0, 2.0, 0.0),
+            DVec3::new(0.0, 2.0, 0.0),
+        );
+        b.triangle([p, q, r], m).triangle([p, r, s], m);
+        b.triangle(
+            [
+                DVec3::new(0.0, 0.0, 1.0),
+                DVec3::new(2.0, 0.3, 1.0),
+                DVec3::new(0.7, 1.9, 1.0),
+            ],
+            m,
+        );
+        let scene = b.build().unwrap();
+        let rad = Radiosity::elements_of(&scene, Some(0.5), false, GroundModel::Uniform);
+        let (mut quads, mut triangles) = (0, 0);
+        for leaf in rad.elements.leaves() {
+            let centres = rad.cell_sub_points(2 * leaf);
+            if rad.elements.leaf_points(leaf).len() == 9 {
+                quads += 1;
+            } else {
+                triangles += 1;
+            }
+            // Well inside a sub-cell: a twentieth of the centres' spacing.
+            let nudge = 0.05 * centres[0].distance(centres[1]);
+            for (k, &c) in centres.iter().enumerate() {
+                for d in [DVec3::ZERO, DVec3::X, -DVec3::X, DVec3::Y, -DVec3::Y] {
+                    assert_eq!(
+                        rad.sub_cell_of(leaf, c + nudge * d) as usize,
+                        k,
+                        "leaf {leaf}"
+                    );
+                }
+            }
+        }
+        assert!(quads > 0 && triangles > 0, "{quads} {triangles}");
     }
 }

@@ -8,15 +8,17 @@
 //! changes only where the run crosses a cast's outline: the run is cut
 //! exactly there, and on each piece between two crossings the sun is
 //! constant — no probes that a narrow shadow could slip between, no
-//! bisection. Behind opaque triangles alone the piece's sun is whether its
-//! midpoint lies in a cast (a test in the plane); where glass is cast too,
-//! a shadow ray at the midpoint gives its transmittance.
+//! bisection. The piece's sun is a test of its midpoint in the plane: 0
+//! inside an opaque cast, else the product of the transmittances of the
+//! glass casts it lies in (each pane's at the sun's incidence on it, as a
+//! shadow ray multiplies them).
 
 use glam::{DVec2, DVec3};
 use rayon::prelude::*;
 
 use crate::bands::SURFACE_OFFSET_M;
 use crate::geometry::bvh::{Aabb, FrontToBack};
+use crate::geometry::glazing::Glazing;
 use crate::geometry::MaterialKind;
 use crate::Scene;
 
@@ -69,8 +71,9 @@ pub(crate) struct SunCell {
 struct Cast {
     vertices: [DVec2; 4],
     len: u8,
-    /// Whether the triangle is glass (it passes some of the sun).
-    glass: bool,
+    /// The sun's transmittance through the triangle (0 for an opaque one;
+    /// glass's at the sun's incidence on it).
+    tau: f64,
     /// Its box, for a quick answer far from it.
     lo: DVec2,
     hi: DVec2,
@@ -86,8 +89,6 @@ pub(crate) struct CellShadow {
     /// unit axes.
     origin: DVec3,
     axes: [DVec3; 2],
-    /// Whether any cast is glass: the sun then needs a ray.
-    glass: bool,
     /// Within this distance of a cast's outline a shadow ray decides.
     near: f64,
     casts: Vec<Cast>,
@@ -104,7 +105,6 @@ impl CellShadow {
         let shadow = CellShadow {
             origin: frame.origin,
             axes: frame.axes,
-            glass: casts.iter().any(|c| c.glass),
             near: NEAR_OUTLINE * frame.size().max(1.0),
             casts,
         };
@@ -116,26 +116,27 @@ impl CellShadow {
     }
 
     /// The sun's transmittance at `point` of the cell (on the side of unit
-    /// normal `normal`): from the casts, or `ray(point)` where glass is
-    /// cast or the point lies on a cast's outline.
+    /// normal `normal`): from the casts, or `ray(point)` where the point
+    /// lies on a cast's outline.
     pub(crate) fn sun_at(&self, point: DVec3, normal: DVec3, ray: &dyn Fn(DVec3) -> f64) -> f64 {
         self.sun_in_plane(self.plane(point, normal), || ray(point))
     }
 
     /// The sun's transmittance at plane point `p`: 0 inside an opaque
-    /// cast, 1 (what a ray that meets nothing passes) outside all, `ray()`
-    /// where glass is cast or where that depends on rounding (within
-    /// `near` of a cast's outline and inside none: a wall standing on a
+    /// cast, else the product of the glass casts' transmittances that hold
+    /// it (1 outside all, what a ray that meets nothing passes); `ray()`
+    /// where that depends on rounding (within `near` of a cast's outline
+    /// and inside no opaque one: a ray through the edge two triangles of
+    /// one pane share counts the pane once; a wall standing on a
     /// floor casts its base onto the floor's own edge, where the gathers of
     /// the nodes in the corner put many of their samples).
     fn sun_in_plane(&self, p: DVec2, ray: impl FnOnce() -> f64) -> f64 {
-        if self.glass {
-            return ray();
-        }
         let mut unsure = false;
+        let mut tau = 1.0;
         for c in &self.casts {
             match c.place(p, self.near) {
-                Place::Inside => return 0.0,
+                Place::Inside if c.tau == 0.0 => return 0.0,
+                Place::Inside => tau *= c.tau,
                 Place::Near => unsure = true,
                 Place::Outside => {}
             }
@@ -143,7 +144,7 @@ impl CellShadow {
         if unsure {
             ray()
         } else {
-            1.0
+            tau
         }
     }
 
@@ -357,8 +358,9 @@ enum Place {
 }
 
 impl Cast {
-    /// The cast of `len` (≤ 4) `vertices`.
-    fn new(vertices: [DVec2; 4], len: usize, glass: bool) -> Cast {
+    /// The cast of `len` (≤ 4) `vertices`, of a triangle that passes `tau`
+    /// of the sun.
+    fn new(vertices: [DVec2; 4], len: usize, tau: f64) -> Cast {
         let v = &vertices[..len];
         let lo = v.iter().fold(DVec2::splat(f64::INFINITY), |m, &p| m.min(p));
         let hi = v
@@ -367,7 +369,7 @@ impl Cast {
         Cast {
             vertices,
             len: len as u8,
-            glass,
+            tau,
             lo,
             hi,
             orientation: signed_area(v).signum(),
@@ -567,10 +569,14 @@ impl FrontToBack for CastVisit<'_> {
         let materials = self.scene.materials();
         for &i in triangles {
             let t = &all[i as usize];
-            let glass = match materials[t.material as usize].kind {
+            let tau = match materials[t.material as usize].kind {
                 MaterialKind::Opening => continue,
-                MaterialKind::Glass { .. } => true,
-                _ => false,
+                // As a shadow ray weighs the pane (geometry/bvh.rs).
+                MaterialKind::Glass {
+                    normal_transmittance,
+                } => Glazing::with_normal_transmittance(normal_transmittance)
+                    .transmittance(self.frame.sun.dot(t.normal())),
+                _ => 0.0,
             };
             let (poly, n) = clip_above(&t.vertices, |x| self.frame.height(x));
             if n == 0 {
@@ -580,7 +586,7 @@ impl FrontToBack for CastVisit<'_> {
             for (slot, &x) in vertices.iter_mut().zip(&poly[..n]) {
                 *slot = self.frame.cast(x);
             }
-            let cast = Cast::new(vertices, n, glass);
+            let cast = Cast::new(vertices, n, tau);
             if self.frame.overlaps(cast.lo, cast.hi) {
                 self.casts.push(cast);
             }
@@ -655,7 +661,7 @@ mod tests {
                 DVec2::ZERO,
             ],
             3,
-            false,
+            0.0,
         );
         let near = 1e-9;
         assert_eq!(cast.place(DVec2::new(0.25, 0.25), near), Place::Inside);

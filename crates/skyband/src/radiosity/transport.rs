@@ -65,18 +65,14 @@ pub struct CellWeights {
 }
 
 /// A viewer's surface samples gathered per element cell side: their shape
-/// moments and their weights per sub-cell (`sub_points`: every cell's
-/// sub-cell centres, by leaf).
-fn cell_weights(
-    rad: &Radiosity,
-    sub_points: &[Vec<DVec3>],
-    samples: &[SurfaceSample],
-) -> CellWeights {
+/// moments and their weights per sub-cell (the part of the cell's regular
+/// split each sample lies in, [`Radiosity::sub_cell_of`]).
+fn cell_weights(rad: &Radiosity, samples: &[SurfaceSample]) -> CellWeights {
     let mut entries: Vec<(u32, u8, f64, [f64; 9])> = samples
         .iter()
         .filter_map(|s| {
             let (cell, shape) = rad.sample_cell(s)?;
-            let sub = nearest(&sub_points[(cell / 2) as usize], s.point);
+            let sub = rad.sub_cell_of(cell / 2, s.point);
             Some((cell, sub, s.weight, shape))
         })
         .collect();
@@ -109,18 +105,6 @@ fn cell_weights(
     out
 }
 
-/// The index of the point of `points` nearest to `q`.
-fn nearest(points: &[DVec3], q: DVec3) -> u8 {
-    let mut best = (f64::INFINITY, 0u8);
-    for (i, p) in points.iter().enumerate() {
-        let d = p.distance_squared(q);
-        if d < best.0 {
-            best = (d, i as u8);
-        }
-    }
-    best.1
-}
-
 impl Transport {
     /// The elements of `scene` with patches of `patch_size_m`, their form
     /// factors and open views; the bands are refined as for `reference`
@@ -142,7 +126,7 @@ impl Transport {
         let rows: Vec<(Row, SkyView, CellWeights)> = base.map_rows(progress, |rad, r, w| {
             let mut view = SkyView::default();
             let (_, row) = rad.row(&evaluator, r, &no_direct, w, Some(&mut view));
-            let cells = cell_weights(rad, &subs, &w.samples);
+            let cells = cell_weights(rad, &w.samples);
             (row, view, cells)
         });
         let mut views = Vec::with_capacity(rows.len());
@@ -176,7 +160,7 @@ impl Transport {
     /// A sensor's surface samples gathered per element cell side, as a
     /// node side's [`Self::cell_view`].
     pub fn sensor_cells(&self, samples: &[SurfaceSample]) -> CellWeights {
-        cell_weights(&self.base, &self.sub_points, samples)
+        cell_weights(&self.base, samples)
     }
 
     /// The element cells node side `i` sees (surface cells, not the
