@@ -313,16 +313,25 @@ impl<'a> Kernel<'a> {
         if gaps || same {
             return Verdict::Bisect;
         }
+        let otherwise = if small {
+            Verdict::Accept
+        } else {
+            Verdict::Bisect
+        };
+        self.kinks_or(s, band, otherwise)
+    }
+
+    /// A split at the vertex tilts that bound what the band's planes see
+    /// ([`Self::collect_kinks`]), or `otherwise` where there are none.
+    fn kinks_or(&self, s: &mut Scratch, band: &Band, otherwise: Verdict) -> Verdict {
         let (start_kink, end_kink) = self.collect_kinks(s, band);
         if !s.kinks.is_empty() || start_kink || end_kink {
             Verdict::SplitAtKinks {
                 start_kink,
                 end_kink,
             }
-        } else if small {
-            Verdict::Accept
         } else {
-            Verdict::Bisect
+            otherwise
         }
     }
 
@@ -350,15 +359,7 @@ impl<'a> Kernel<'a> {
         {
             return Verdict::Accept;
         }
-        let (start_kink, end_kink) = self.collect_kinks(s, band);
-        if !s.kinks.is_empty() || start_kink || end_kink {
-            Verdict::SplitAtKinks {
-                start_kink,
-                end_kink,
-            }
-        } else {
-            Verdict::Accept
-        }
+        self.kinks_or(s, band, Verdict::Accept)
     }
 
     /// Adds an accepted band's quadrature (Simpson in cos δ) to the planes'

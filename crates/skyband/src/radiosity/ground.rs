@@ -186,9 +186,11 @@ impl GroundField {
         {
             return None;
         }
+        // A neighbourhood with no lines (one lying flat on the ground, or so
+        // low that its lines would be too many) keeps the uniform plane.
         let spans: Vec<[Vec<f64>; 2]> = hoods
             .iter()
-            .map(|h| {
+            .filter_map(|h| {
                 let reach_m = Self::reach(h.hi_m.x - h.lo_m.x, h.hi_m.y - h.lo_m.y, h.hi_m.z);
                 let near =
                     (NEAR_SPACING_OF_PATCH * h.patch_size_m).min(NEAR_SPACING_OF_HEIGHT * h.hi_m.z);
@@ -197,7 +199,10 @@ impl GroundField {
                     grid_lines(h.lo_m.y, h.hi_m.y, near, reach_m)?,
                 ])
             })
-            .collect::<Option<_>>()?;
+            .collect();
+        if spans.is_empty() {
+            return None;
+        }
         let xs = merged_lines(spans.iter().map(|s| &s[0]))?;
         let ys = merged_lines(spans.iter().map(|s| &s[1]))?;
         let mut modelled = vec![false; xs.len() * ys.len()];
@@ -769,6 +774,23 @@ mod tests {
             both.len(),
             one.len()
         );
+    }
+
+    #[test]
+    fn a_far_patch_flat_on_the_ground_leaves_the_blocks_ground_lit() {
+        let mut b = Scene::builder();
+        let m = b.material(crate::geometry::Material::opaque("wall", 0.5));
+        for t in crate::geometry::mesh::cuboid(DVec3::ZERO, DVec3::new(4.0, 2.0, 3.0)) {
+            b.triangle(t, m);
+        }
+        let (p, q) = (DVec3::new(300.0, 0.0, 0.0), DVec3::new(310.0, 10.0, 0.0));
+        b.triangle([p, DVec3::new(q.x, p.y, 0.0), q], m)
+            .triangle([p, q, DVec3::new(p.x, q.y, 0.0)], m);
+        let scene = b.build().unwrap();
+        let field = GroundField::new(&scene, &hoods(&scene, 2.0), &|_| false).unwrap();
+        let one = GroundField::new(&block(), &hoods(&block(), 2.0), &|_| false).unwrap();
+        assert_eq!(field.len(), one.len());
+        assert!(field.weights(305.0, 5.0).is_none());
     }
 
     #[test]

@@ -132,6 +132,8 @@ fn groups(scene: &Scene, boxes: &[Aabb]) -> Vec<u32> {
         .into_par_iter()
         .flat_map_iter(|i| {
             let b = boxes[i];
+            // A pair is met at least from the larger triangle's search,
+            // which reaches the larger gap.
             let gap = TOUCH_FRACTION * diagonal(&b);
             let mut found = Vec::new();
             scene
@@ -140,8 +142,8 @@ fn groups(scene: &Scene, boxes: &[Aabb]) -> Vec<u32> {
                     for &j in leaf {
                         let c = &boxes[j as usize];
                         let gap = TOUCH_FRACTION * diagonal(&b).max(diagonal(c));
-                        if (j as usize) > i && within(&b, c, gap) {
-                            found.push((i as u32, j));
+                        if j as usize != i && within(&b, c, gap) {
+                            found.push((i.min(j as usize) as u32, i.max(j as usize) as u32));
                         }
                     }
                     false

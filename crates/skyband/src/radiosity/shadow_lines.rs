@@ -9,9 +9,10 @@
 //! exactly there, and on each piece between two crossings the sun is
 //! constant — no probes that a narrow shadow could slip between, no
 //! bisection. The piece's sun is a test of its midpoint in the plane: 0
-//! inside an opaque cast, else the product of the transmittances of the
-//! glass casts it lies in (each pane's at the sun's incidence on it, as a
-//! shadow ray multiplies them).
+//! inside an opaque cast, else the transmittance of the glass cast it lies
+//! in (the pane's at the sun's incidence on it, as a shadow ray weighs it);
+//! behind two glass casts or more, a shadow ray (which counts a pane
+//! modelled with both faces once).
 
 use glam::{DVec2, DVec3};
 use rayon::prelude::*;
@@ -123,25 +124,31 @@ impl CellShadow {
     }
 
     /// The sun's transmittance at plane point `p`: 0 inside an opaque
-    /// cast, else the product of the glass casts' transmittances that hold
-    /// it (1 outside all, what a ray that meets nothing passes); `ray()`
-    /// where that depends on rounding (within `near` of a cast's outline
-    /// and inside no opaque one: a ray through the edge two triangles of
-    /// one pane share counts the pane once; a wall standing on a
+    /// cast, else the transmittance of the one glass cast that holds it (1
+    /// outside all, what a ray that meets nothing passes); `ray()` inside
+    /// two glass casts or more, and where the answer depends on rounding
+    /// (within `near` of a cast's outline and inside no opaque one: a ray
+    /// through the edge two triangles of one pane share counts the pane
+    /// once; a wall standing on a
     /// floor casts its base onto the floor's own edge, where the gathers of
     /// the nodes in the corner put many of their samples).
     fn sun_in_plane(&self, p: DVec2, ray: impl FnOnce() -> f64) -> f64 {
         let mut unsure = false;
-        let mut tau = 1.0;
+        let (mut tau, mut panes) = (1.0, 0);
         for c in &self.casts {
             match c.place(p, self.near) {
                 Place::Inside if c.tau == 0.0 => return 0.0,
-                Place::Inside => tau *= c.tau,
+                Place::Inside => {
+                    tau = c.tau;
+                    panes += 1;
+                }
                 Place::Near => unsure = true,
                 Place::Outside => {}
             }
         }
-        if unsure {
+        // Behind two panes or more the ray decides: it counts a pane
+        // modelled twice (both faces, or overlapping triangles) once.
+        if unsure || panes > 1 {
             ray()
         } else {
             tau
@@ -263,9 +270,8 @@ impl ShadowLines {
     /// The pieces of the segment `from`–`to` (inside cell side
     /// `cell_side`, on the side of unit normal `normal`) on which the sun
     /// is constant: `piece(λ₀, τ)` for each in order, λ₀ where it starts (0
-    /// for the first) and τ the sun's transmittance on it — by the casts
-    /// where only opaque triangles are cast, else `ray(point)` at its
-    /// midpoint. Nothing for a cell side without casts.
+    /// for the first) and τ the sun's transmittance on it, at its midpoint
+    /// ([`CellShadow::sun_at`]). Nothing for a cell side without casts.
     pub(crate) fn pieces(
         &self,
         cell_side: u32,
@@ -635,6 +641,67 @@ mod tests {
         assert!(crossing(a, run, p + DVec2::Y * 1.5, e).is_none());
         // Parallel: none.
         assert!(crossing(a, run, p, DVec2::X).is_none());
+    }
+
+    /// A square at height `z` over 0.5..1.5 in x and y as two triangles,
+    /// facing up (or down, `flip`).
+    fn square(z: f64, flip: bool) -> [[DVec3; 3]; 2] {
+        let c = |x: f64, y: f64| DVec3::new(x, y, z);
+        let (a, b, d, e) = (c(0.5, 0.5), c(1.5, 0.5), c(1.5, 1.5), c(0.5, 1.5));
+        if flip {
+            [[a, d, b], [a, e, d]]
+        } else {
+            [[a, b, d], [a, d, e]]
+        }
+    }
+
+    /// Behind glass the casts give what a shadow ray gives: one pane (two
+    /// triangles), two panes, and one pane modelled with both faces (which
+    /// the ray counts once).
+    #[test]
+    fn the_sun_behind_glass_from_the_casts_is_the_rays() {
+        use crate::geometry::Material;
+        let sun = DVec3::new(0.3, 0.2, 1.0).normalize();
+        for panes in [
+            vec![(1.0, false)],
+            vec![(1.0, false), (1.2, false)],
+            vec![(1.0, false), (1.0, true)],
+        ] {
+            let mut b = Scene::builder();
+            let floor = b.material(Material::opaque("floor", 0.3));
+            let glass = b.material(Material::glass("glass", 0.8));
+            let cell = square(0.0, false).map(|t| t.map(|p| (p - DVec3::new(0.5, 0.5, 0.0)) * 2.0));
+            for t in cell {
+                b.triangle(t, floor);
+            }
+            for &(z, flip) in &panes {
+                for t in square(z, flip) {
+                    b.triangle(t, glass);
+                }
+            }
+            let scene = b.build().unwrap();
+            let sun_cell = SunCell {
+                cell_side: 0,
+                triangles: cell.to_vec(),
+                normal: DVec3::Z,
+                points_disagree: true,
+            };
+            let shadow = CellShadow::of(&scene, sun, &sun_cell).unwrap();
+            let ray = surface_ray(&scene, DVec3::Z, sun);
+            let mut behind = 0;
+            for i in 0..20 {
+                for j in 0..20 {
+                    let p = DVec3::new(0.05 + 0.1 * i as f64, 0.05 + 0.1 * j as f64, 0.0);
+                    let (cast, traced) = (shadow.sun_at(p, DVec3::Z, &ray), ray(p));
+                    assert!(
+                        (cast - traced).abs() < 1e-15,
+                        "{panes:?} at {p}: {cast} vs {traced}"
+                    );
+                    behind += usize::from(traced < 1.0);
+                }
+            }
+            assert!(behind > 50, "{panes:?}: {behind} points behind the glass");
+        }
     }
 
     #[test]
