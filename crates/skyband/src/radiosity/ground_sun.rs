@@ -16,11 +16,8 @@ use glam::DVec3;
 use rayon::prelude::*;
 
 use super::ground::GroundField;
-use super::shadow_lines::{surface_ray, CellShadow, SunCell};
+use super::shadow_lines::{surface_ray, CellShadow, ShadowLines, SunCell};
 use crate::Scene;
-
-/// No cast listed for a ground cell (not [`CellSun::Mixed`]).
-const NO_SHADOW: u32 = u32::MAX;
 
 /// What the sun does on a ground cell.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -42,11 +39,8 @@ pub(crate) struct GroundSun {
     node_exitance: Vec<f64>,
     /// Per ground cell (leaves only looked at).
     cells: Vec<CellSun>,
-    /// Per ground cell, its entry in `shadows` where it is mixed, else
-    /// [`NO_SHADOW`].
-    shadow_of: Vec<u32>,
-    /// What the sun casts onto the mixed cells.
-    shadows: Vec<CellShadow>,
+    /// What the sun casts onto the mixed cells, by cell.
+    shadows: ShadowLines,
 }
 
 impl GroundSun {
@@ -63,23 +57,18 @@ impl GroundSun {
             sun: (direction, horizontal_lux),
             node_exitance,
             cells: Vec::new(),
-            shadow_of: Vec::new(),
-            shadows: Vec::new(),
+            shadows: ShadowLines::default(),
         };
         let states: Vec<(CellSun, Option<CellShadow>)> = (0..ground.cell_count() as u32)
             .into_par_iter()
             .map(|c| out.look(scene, ground, c))
             .collect();
-        for (state, shadow) in states {
+        let mut found = Vec::new();
+        for (cell, (state, shadow)) in states.into_iter().enumerate() {
             out.cells.push(state);
-            out.shadow_of.push(match shadow {
-                Some(s) => {
-                    out.shadows.push(s);
-                    (out.shadows.len() - 1) as u32
-                }
-                None => NO_SHADOW,
-            });
+            found.extend(shadow.map(|s| (cell as u32, s)));
         }
+        out.shadows = ShadowLines::from_found(found);
         out
     }
 
@@ -124,11 +113,8 @@ impl GroundSun {
     pub fn exact_lux(&self, scene: &Scene, cell: u32, point: DVec3) -> f64 {
         let (dir, e_h) = self.sun;
         let ray = surface_ray(scene, DVec3::Z, dir);
-        let t = match self.shadow_of.get(cell as usize) {
-            Some(&k) if k != NO_SHADOW => self.shadows[k as usize].sun_at(point, DVec3::Z, &ray),
-            _ => ray(point),
-        };
-        e_h * t
+        let t = self.shadows.sun_at(cell, point, DVec3::Z, &ray);
+        e_h * t.unwrap_or_else(|| ray(point))
     }
 
     /// ρ_g E_sun at ground unknown `k`.

@@ -410,11 +410,14 @@ impl Radiosity {
         towards_viewer: DVec3,
         cell_side: u32,
     ) -> f64 {
-        let e = self.surface_sun_lux(tri, towards_viewer);
-        let Some((dir, _)) = self.sun_normal.filter(|_| e > 0.0) else {
+        let Some((dir, dni)) = self.sun_normal else {
             return 0.0;
         };
         let n = self.side_normal(tri, towards_viewer);
+        let e = dni * n.dot(dir).max(0.0);
+        if e <= 0.0 {
+            return 0.0;
+        }
         let ray = surface_ray(scene, n, dir);
         let v = self
             .shadow_lines
@@ -517,21 +520,29 @@ impl Radiosity {
         out
     }
 
+    /// Leaf cell `leaf`'s corner o and sides u, v (p = o + x·u + y·v, x, y
+    /// in [0, 1], x + y ≤ 1 for a triangle), and whether it is a
+    /// parallelogram: the frame of its regular split into sub-cells.
+    fn cell_frame(&self, leaf: u32) -> (DVec3, DVec3, DVec3, bool) {
+        let pts = self.elements.leaf_points(leaf);
+        let at = |k: usize| self.elements.points[pts[k] as usize].point;
+        let quad = pts.len() == 9;
+        let far = if quad { at(3) } else { at(2) };
+        (at(0), at(1) - at(0), far - at(0), quad)
+    }
+
     /// The [`CELL_SUN_SUBSAMPLES`]² points that stand for equal parts of a
     /// cell (the centres of a regular split of it), in a fixed order.
     pub(crate) fn cell_sub_points(&self, cell_side: u32) -> Vec<DVec3> {
-        let pts = self.elements.leaf_points(cell_side / 2);
-        let at = |k: usize| self.elements.points[pts[k] as usize].point;
+        let (o, u, v, quad) = self.cell_frame(cell_side / 2);
         let n = CELL_SUN_SUBSAMPLES;
         let mut out = Vec::with_capacity(n * n);
-        if pts.len() == 9 {
-            let (o, u, v) = (at(0), at(1) - at(0), at(3) - at(0));
+        if quad {
             for i in 0..n * n {
                 let (a, b) = ((i % n) as f64 + 0.5, (i / n) as f64 + 0.5);
                 out.push(o + u * (a / n as f64) + v * (b / n as f64));
             }
         } else {
-            let (o, u, v) = (at(0), at(1) - at(0), at(2) - at(0));
             for a in 0..n {
                 for b in 0..n - a {
                     let up = (a as f64 + 1.0 / 3.0, b as f64 + 1.0 / 3.0);
@@ -550,14 +561,8 @@ impl Radiosity {
     /// cell `leaf`'s regular split that holds `point` (a point of the cell,
     /// located by its coordinates along the cell's sides).
     pub(crate) fn sub_cell_of(&self, leaf: u32, point: DVec3) -> u8 {
-        let pts = self.elements.leaf_points(leaf);
-        let at = |k: usize| self.elements.points[pts[k] as usize].point;
+        let (o, u, v, quad) = self.cell_frame(leaf);
         let n = CELL_SUN_SUBSAMPLES;
-        let (o, u, v) = if pts.len() == 9 {
-            (at(0), at(1) - at(0), at(3) - at(0))
-        } else {
-            (at(0), at(1) - at(0), at(2) - at(0))
-        };
         let (d11, d12, d22) = (u.dot(u), u.dot(v), v.dot(v));
         let inv = 1.0 / (d11 * d22 - d12 * d12);
         let (pu, pv) = ((point - o).dot(u), (point - o).dot(v));
@@ -566,7 +571,7 @@ impl Radiosity {
             scaled((pu * d22 - pv * d12) * inv),
             scaled((pv * d11 - pu * d12) * inv),
         );
-        let index = if pts.len() == 9 {
+        let index = if quad {
             let (i, j) = ((x as usize).min(n - 1), (y as usize).min(n - 1));
             i + n * j
         } else {

@@ -226,10 +226,16 @@ impl ShadowLines {
     /// shadow's edge crosses ([`CellShadow::of`]), under the sun in the
     /// unit direction `sun` (towards it).
     pub(crate) fn new(scene: &Scene, sun: DVec3, cells: &[SunCell]) -> ShadowLines {
-        let found: Vec<(u32, CellShadow)> = cells
-            .par_iter()
-            .filter_map(|c| Some((c.cell_side, CellShadow::of(scene, sun, c)?)))
-            .collect();
+        Self::from_found(
+            cells
+                .par_iter()
+                .filter_map(|c| Some((c.cell_side, CellShadow::of(scene, sun, c)?)))
+                .collect(),
+        )
+    }
+
+    /// The casts `found` onto cells (by cell index, ascending).
+    pub(crate) fn from_found(found: Vec<(u32, CellShadow)>) -> ShadowLines {
         let mut out = ShadowLines::default();
         for (cell_side, shadow) in found {
             let k = cell_side as usize;
