@@ -14,9 +14,10 @@ use glam::DVec3;
 /// The allowance: the accuracy target of the whole method (CIE 171's 1 %,
 /// docs/validation.md "Accuracy targets"). Identical elements and runs
 /// split at cell and shadow edges leave the band quadrature of what each
-/// node sees, which follows the triangles' vertices: measured up to 0.20 %
-/// on the fixed room, 0.78 % on random rooms under the sky and 0.73 % with
-/// sun (the aim is 0.5 %, docs/method.md "Meshing independence").
+/// node sees, which follows the triangles' vertices: measured up to 0.36 %
+/// on the fixed room, 0.15 % on random rooms under the sky and 0.61 % with
+/// sun, 0.19 % for a wall ear-clipped against four rectangles (the aim is
+/// 0.5 %, docs/validation.md "Any meshing").
 const RELATIVE: f64 = 1e-2;
 
 fn v(x: f64, y: f64, z: f64) -> DVec3 {
@@ -240,14 +241,10 @@ fn random_rooms_cut_into_four(sun: bool) {
 }
 
 /// An exporter's triangulation of a wall with a window (slivers from the
-/// wall's corners) against the same wall as four rectangles. The elements
-/// differ here (one region gridded through the window's corners against four
-/// rectangles meeting at T-junctions) and so, today, do the results: within
-/// 0.1 % on the fixed room, but up to 3 % at the point under the overhang
-/// of a narrow-windowed random room. Not yet held in CI:
-/// `cargo test --release -p skyband-scene --test meshing -- --ignored`.
+/// wall's corners) against the same wall as four rectangles, which meet at
+/// T-junctions: both are one region (`radiosity/junctions.rs`), so the
+/// elements are the same and what is left is the band quadrature.
 #[test]
-#[ignore = "known gap: up to 3 % under an overhang (docs/method.md, Meshing independence)"]
 fn a_wall_ear_clipped_around_its_window_gives_the_rectangles_results() {
     let mut rng = Rng(0x636c_6970);
     for case in 0..3 {

@@ -120,7 +120,7 @@ impl<'a> Solids<'a> {
                 triangles: crossing,
                 buried: &buried,
             };
-            if let Some(g) = cut_grid(tris, &region.triangles, cuts) {
+            if let Some(g) = cut_grid(tris, region, cuts) {
                 region.shape = if g.inside.iter().any(|&x| x) {
                     RegionShape::Grid(g)
                 } else {

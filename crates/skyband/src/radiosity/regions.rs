@@ -4,8 +4,10 @@
 //! around its window into long slivers; the light on it is the same, so its
 //! elements must be too. Triangles of one material and one closed-shell side
 //! that share an edge, lie in one plane and sit on opposite sides of that
-//! edge form a *region*. Its outline (the edges used once) and the outline's
-//! corners (where it turns) depend only on the region's shape. A region
+//! edge form a *region*; so do two whose edges overlap along a line at
+//! T-junctions ([`super::junctions`]), each such edge cut at the other's
+//! vertices. Its outline (the edges used once) and the outline's corners
+//! (where it turns) depend only on the region's shape. A region
 //! whose outline runs along two directions only — a rectangle, a wall with
 //! rectangular openings, an L-shaped floor — is described by the grid of the
 //! lines through its corners, each slab of which is wholly inside or
@@ -20,6 +22,7 @@ use std::collections::HashMap;
 
 use glam::DVec3;
 
+use super::junctions::{Junctions, Seams};
 use crate::geometry::Triangle;
 
 /// Coplanar triangles merge when their unit normals agree this closely
@@ -50,6 +53,8 @@ pub struct Region {
     /// Its scene triangles, in scene order.
     pub triangles: Vec<u32>,
     pub shape: RegionShape,
+    /// Where its triangles' edges are cut at T-junctions ([`Junctions`]).
+    pub seams: Seams,
 }
 
 /// What a region's outline is.
@@ -151,6 +156,24 @@ pub fn regions<C: PartialEq>(triangles: &[Triangle], class: &[Option<C>]) -> Vec
             }
         }
     }
+    // Coplanar triangles whose edges overlap at T-junctions, among the
+    // edges no other triangle shares.
+    let open: Vec<(u32, u8)> = edges
+        .iter()
+        .filter(|(_, list)| list.len() == 1)
+        .map(|(e, list)| {
+            let v = triangles[list[0] as usize].vertices;
+            let k = (0..3)
+                .find(|&k| edge_key(v[k], v[(k + 1) % 3]) == *e)
+                .expect("an edge of its triangle");
+            (list[0], k as u8)
+        })
+        .collect();
+    let junctions = Junctions::find(triangles, class, &open);
+    for &(a, b) in &junctions.joined {
+        let (ra, rb) = (root(&mut parent, a), root(&mut parent, b));
+        parent[ra.max(rb) as usize] = ra.min(rb);
+    }
     let mut index: HashMap<u32, usize> = HashMap::new();
     let mut members: Vec<Vec<u32>> = Vec::new();
     for ti in 0..triangles.len() as u32 {
@@ -167,22 +190,30 @@ pub fn regions<C: PartialEq>(triangles: &[Triangle], class: &[Option<C>]) -> Vec
     members
         .into_iter()
         .map(|triangles_of| {
-            let shape = shape_of(triangles, &triangles_of, Cuts::NONE);
-            Region {
+            let seams = junctions.seams_of(&triangles_of, triangles);
+            let mut region = Region {
                 triangles: triangles_of,
-                shape,
-            }
+                shape: RegionShape::Loose,
+                seams,
+            };
+            region.shape = shape_of(triangles, &region, Cuts::NONE);
+            region
         })
         .collect()
+}
+
+/// Whether two triangles' planes are parallel (within [`COPLANAR_COS`]).
+pub(super) fn mergeable_normals(a: &Triangle, b: &Triangle) -> bool {
+    a.normal().dot(b.normal()).abs() > 1.0 - COPLANAR_COS
 }
 
 /// Whether two triangles that share an edge lie in one plane on opposite
 /// sides of it.
 fn mergeable(a: &Triangle, b: &Triangle) -> bool {
-    let (na, nb) = (a.normal(), b.normal());
-    if na.dot(nb).abs() <= 1.0 - COPLANAR_COS {
+    if !mergeable_normals(a, b) {
         return false;
     }
+    let na = a.normal();
     let (ka, kb) = (a.vertices.map(key), b.vertices.map(key));
     let Some(far_a) = (0..3).find(|&i| !kb.contains(&ka[i])) else {
         return false;
@@ -195,13 +226,19 @@ fn mergeable(a: &Triangle, b: &Triangle) -> bool {
     side(a.vertices[far_a]) * side(b.vertices[far_b]) < 0.0
 }
 
-/// The outline of a region: its edges used once, sorted.
-fn outline(triangles: &[Triangle], members: &[u32]) -> Option<Vec<(DVec3, DVec3)>> {
+/// The pieces of each edge of `region`'s triangle `t` between its
+/// T-junctions: per edge k, from vertex k.
+fn edge_pieces(triangles: &[Triangle], region: &Region, t: u32) -> [Vec<(DVec3, DVec3)>; 3] {
+    let v = triangles[t as usize].vertices;
+    [0, 1, 2].map(|k| region.seams.pieces(t, k, v[k], v[(k + 1) % 3]))
+}
+
+/// The outline of a region: its edges (cut at its T-junctions) used once,
+/// sorted.
+fn outline(triangles: &[Triangle], region: &Region) -> Option<Vec<(DVec3, DVec3)>> {
     let mut count: HashMap<(Key, Key), (u32, DVec3, DVec3)> = HashMap::new();
-    for &ti in members {
-        let v = triangles[ti as usize].vertices;
-        for e in 0..3 {
-            let (p, q) = (v[e], v[(e + 1) % 3]);
+    for &ti in &region.triangles {
+        for (p, q) in edge_pieces(triangles, region, ti).into_iter().flatten() {
             count.entry(edge_key(p, q)).or_insert((0, p, q)).0 += 1;
         }
     }
@@ -259,7 +296,7 @@ fn extent(edges: &[(DVec3, DVec3)]) -> f64 {
 /// tiled into ten pieces is one run).
 pub fn outline_runs(triangles: &[Triangle], region: &Region) -> Vec<[Option<[DVec3; 2]>; 3]> {
     let mut out = vec![[None; 3]; region.triangles.len()];
-    let Some(edges) = outline(triangles, &region.triangles) else {
+    let Some(edges) = outline(triangles, region) else {
         // Edges used by more than two triangles: each edge on its own.
         for (slot, &t) in out.iter_mut().zip(&region.triangles) {
             let v = triangles[t as usize].vertices;
@@ -291,14 +328,34 @@ pub fn outline_runs(triangles: &[Triangle], region: &Region) -> Vec<[Option<[DVe
     let outline_keys: std::collections::HashSet<(Key, Key)> =
         edges.iter().map(|&(p, q)| edge_key(p, q)).collect();
     for (slot, &t) in out.iter_mut().zip(&region.triangles) {
-        let v = triangles[t as usize].vertices;
-        for k in 0..3 {
-            let (p, q) = (v[k], v[(k + 1) % 3]);
-            if outline_keys.contains(&edge_key(p, q)) {
-                let a = end_of_run(key(q), (key(p), p));
-                let b = end_of_run(key(p), (key(q), q));
-                slot[k] = Some([a, b]);
-            }
+        for (k, pieces) in edge_pieces(triangles, region, t).into_iter().enumerate() {
+            // An edge cut at T-junctions may be outline in part only: the
+            // runs of its outline pieces together, from the first run's
+            // start to the last one's end along the edge.
+            let runs: Vec<[DVec3; 2]> = pieces
+                .iter()
+                .filter(|&&(p, q)| outline_keys.contains(&edge_key(p, q)))
+                .map(|&(p, q)| {
+                    [
+                        end_of_run(key(q), (key(p), p)),
+                        end_of_run(key(p), (key(q), q)),
+                    ]
+                })
+                .collect();
+            slot[k] = match runs[..] {
+                [] => None,
+                [run] => Some(run),
+                _ => {
+                    let (p, q) = (pieces[0].0, pieces[pieces.len() - 1].1);
+                    let along = |x: DVec3| (x - p).dot(q - p);
+                    let ends = runs.iter().flatten();
+                    let first = ends
+                        .clone()
+                        .min_by(|a, b| along(**a).total_cmp(&along(**b)));
+                    let last = ends.max_by(|a, b| along(**a).total_cmp(&along(**b)));
+                    Some([*first.expect("runs"), *last.expect("runs")])
+                }
+            };
         }
     }
     out
@@ -311,11 +368,12 @@ fn area(triangles: &[Triangle], members: &[u32]) -> f64 {
         .sum()
 }
 
-fn shape_of(triangles: &[Triangle], members: &[u32], cuts: Cuts<'_>) -> RegionShape {
+fn shape_of(triangles: &[Triangle], region: &Region, cuts: Cuts<'_>) -> RegionShape {
+    let members = &region.triangles[..];
     if members.len() == 1 {
         return RegionShape::Triangle(triangles[members[0] as usize].vertices);
     }
-    let Some(edges) = outline(triangles, members) else {
+    let Some(edges) = outline(triangles, region) else {
         return RegionShape::Loose;
     };
     let size = extent(&edges);
@@ -359,10 +417,10 @@ impl Cuts<'_> {
 /// `None` when the region is no grid or the grid would be too large.
 pub(super) fn cut_grid(
     triangles: &[Triangle],
-    members: &[u32],
+    region: &Region,
     cuts: Cuts<'_>,
 ) -> Option<RegionGrid> {
-    match shape_of(triangles, members, cuts) {
+    match shape_of(triangles, region, cuts) {
         RegionShape::Grid(g) => Some(g),
         _ => None,
     }
@@ -735,6 +793,16 @@ mod tests {
         out
     }
 
+    /// A region of the triangles `members` without T-junctions (its shape
+    /// not yet known).
+    fn plain_region(members: &[u32]) -> Region {
+        Region {
+            triangles: members.to_vec(),
+            shape: RegionShape::Loose,
+            seams: Seams::default(),
+        }
+    }
+
     fn one_region(t: &[Triangle]) -> Region {
         let class = vec![Some(0u32); t.len()];
         let mut r = regions(t, &class);
@@ -805,8 +873,8 @@ mod tests {
         let p = |x: f64, y: f64| DVec3::new(x, y, 0.0);
         let mut floor = quad([p(0., 0.), p(4., 0.), p(4., 2.), p(0., 2.)], 0).to_vec();
         floor.extend(quad([p(0., 2.), p(2., 2.), p(2., 5.), p(0., 5.)], 0));
-        // The second quad shares only part of the first's edge: no merge
-        // across a T-junction, so cut the first at x = 2 to share it.
+        // The second quad shares only part of the first's edge (a
+        // T-junction); the same floor with the first cut at x = 2 shares it.
         let mut shared = quad([p(0., 0.), p(2., 0.), p(2., 2.), p(0., 2.)], 0).to_vec();
         shared.extend(quad([p(2., 0.), p(4., 0.), p(4., 2.), p(2., 2.)], 0));
         shared.extend(quad([p(0., 2.), p(2., 2.), p(2., 5.), p(0., 5.)], 0));
@@ -814,8 +882,8 @@ mod tests {
         let g = grid_of(&r);
         assert_eq!(g.slabs(), (2, 2));
         assert_eq!(g.inside.iter().filter(|&&x| x).count(), 3);
-        let class = vec![Some(0u32); floor.len()];
-        assert_eq!(regions(&floor, &class).len(), 2);
+        // Joined across the T-junction: the same grid.
+        assert_eq!(one_region(&floor).shape, r.shape);
         // A gable end: a rectangle under a triangle.
         let mut gable = quad([v(0., 0.), v(6., 0.), v(6., 3.), v(0., 3.)], 0).to_vec();
         gable.push(Triangle::new(v(0., 3.), v(6., 3.), v(3., 5.), 0));
@@ -850,7 +918,7 @@ mod tests {
     #[test]
     fn solids_that_cut_a_region_give_lines_and_buried_slabs() {
         let wall = quad([v(0., 0.), v(6., 0.), v(6., 3.), v(0., 3.)], 0);
-        let members = [0, 1];
+        let members = plain_region(&[0, 1]);
         let segments = [
             [v(2.0, 0.0), v(2.0, 3.0)],
             [v(2.3, 0.0), v(2.3, 3.0)],
@@ -890,7 +958,7 @@ mod tests {
     #[test]
     fn a_short_edge_between_two_lines_closes_their_cell() {
         let face = quad([v(0., 0.), v(6., 0.), v(6., 1.2), v(0., 1.2)], 0);
-        let members = [0, 1];
+        let members = plain_region(&[0, 1]);
         let segments = [
             [v(2.0, 0.0), v(2.0, 0.6)],
             [v(2.3, 0.0), v(2.3, 0.6)],
