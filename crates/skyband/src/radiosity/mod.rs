@@ -45,7 +45,7 @@ pub mod buried;
 pub mod closed;
 pub mod ground;
 mod ground_sun;
-mod junctions;
+pub mod junctions;
 pub mod neighbourhoods;
 pub mod patches;
 pub mod proximity;
