@@ -11,14 +11,15 @@ mod common;
 use common::*;
 use glam::DVec3;
 
-/// The allowance: the accuracy target of the whole method (CIE 171's 1 %,
-/// docs/validation.md "Accuracy targets"). Identical elements and runs
-/// split at cell and shadow edges leave the band quadrature of what each
-/// node sees, which follows the triangles' vertices: measured up to 0.36 %
-/// on the fixed room, 0.15 % on random rooms under the sky and 0.61 % with
-/// sun, 0.19 % for a wall ear-clipped against four rectangles (the aim is
-/// 0.5 %, docs/validation.md "Any meshing").
-const RELATIVE: f64 = 1e-2;
+/// The allowance: half the accuracy target of the whole method (CIE 171's
+/// 1 %, docs/validation.md "Accuracy targets"), the meshing independence
+/// the method promises. Identical elements and runs split at cell and
+/// shadow edges leave the band quadrature of what each node sees, which
+/// follows the triangles' vertices: measured up to 0.11 % on the fixed
+/// room, 0.15 % on random rooms under the sky and with sun, 0.14 % for a
+/// wall ear-clipped against four rectangles (docs/validation.md "Any
+/// meshing").
+const RELATIVE: f64 = 5e-3;
 
 fn v(x: f64, y: f64, z: f64) -> DVec3 {
     DVec3::new(x, y, z)

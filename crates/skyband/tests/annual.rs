@@ -87,8 +87,12 @@ const FLOOR: f64 = 1e-4;
 /// patch of sun lies wholly between a floor cell's points; 11 % before the
 /// hourly product found such cells, when both missed them and were 20 %
 /// low); before either took the exact sun they agreed to 3 %, both 20 %
-/// off. Hours without direct sun get no allowance: within 1 %.
-const INTERREFLECTION_ALLOWANCE: f64 = 0.15;
+/// off. Measured again when the single-instant rows took 48 bands under
+/// sun (144 in this test's converged settings, was 72): 15.0 % beyond the
+/// 1 % at a ceiling point over the sun patch (hour 7; 14.6 % before at
+/// another ceiling point). Hours without direct sun get no allowance:
+/// within 1 %.
+const INTERREFLECTION_ALLOWANCE: f64 = 0.16;
 
 fn compare(interreflection: bool) {
     let scene = scene();

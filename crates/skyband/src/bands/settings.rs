@@ -42,6 +42,17 @@ pub const IMAGE_SURFACE_GL_ORDER: usize = 4;
 /// 24 up to 3.6 % at a point near the window and most within 1 % (the rows'
 /// quadrature does not refine on a sun patch's edge) ...
 pub const FORM_FACTOR_BAND_FRACTION: f64 = 0.75;
+/// Under direct sun, the rows use this fraction instead (48 of the default
+/// 32 base bands): a sun patch on a surface is a sharp-edged source much
+/// brighter than the sky, and its edges are no boundaries that tell the
+/// rows' planes apart, so a band that holds one is not refined. Against
+/// rows of 96 bands, the fig. 9 office's 96 work-plane points (CIE clear
+/// sky and sun) were −0.21 % on average and −0.54 % at worst with 24 bands,
+/// −0.05 % and −0.14 % with 48; a random room with a sun patch on its floor
+/// differed by 0.61 % between its surfaces uncut and cut into four with 24,
+/// 0.15 % with 48. Under the CIE overcast sky 24 bands are within 0.06 % of
+/// 96 (docs/validation.md, "Any meshing").
+pub const SUN_FORM_FACTOR_BAND_FRACTION: f64 = 1.5;
 /// ... and this many fewer bisections (2 of the default 8). They carry the
 /// interreflected part only; finer settings change the work-plane daylight
 /// factors of the furnished office by less than 0.2 % ...
@@ -121,12 +132,18 @@ impl BandSettings {
     }
 
     /// The preset of the form-factor and direct-light runs of
-    /// interreflection: [`FORM_FACTOR_BAND_FRACTION`] of the base bands,
-    /// [`FORM_FACTOR_DEPTH_REDUCTION`] fewer bisections and at least
-    /// [`FORM_FACTOR_REFINE_TOLERANCE`].
-    pub fn for_form_factors(self) -> Self {
+    /// interreflection: [`FORM_FACTOR_BAND_FRACTION`] of the base bands
+    /// ([`SUN_FORM_FACTOR_BAND_FRACTION`] where the surfaces carry sun
+    /// patches, `sun_patches`), [`FORM_FACTOR_DEPTH_REDUCTION`] fewer
+    /// bisections and at least [`FORM_FACTOR_REFINE_TOLERANCE`].
+    pub fn for_form_factors(self, sun_patches: bool) -> Self {
+        let fraction = if sun_patches {
+            SUN_FORM_FACTOR_BAND_FRACTION
+        } else {
+            FORM_FACTOR_BAND_FRACTION
+        };
         Self {
-            base_bands: ((self.base_bands as f64 * FORM_FACTOR_BAND_FRACTION).ceil() as u32).max(1),
+            base_bands: ((self.base_bands as f64 * fraction).ceil() as u32).max(1),
             max_depth: self.max_depth.saturating_sub(FORM_FACTOR_DEPTH_REDUCTION),
             refine_tolerance: self.refine_tolerance.max(FORM_FACTOR_REFINE_TOLERANCE),
             ..self

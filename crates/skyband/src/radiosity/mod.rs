@@ -250,7 +250,13 @@ impl Radiosity {
         progress: Progress<'_>,
     ) -> Radiosity {
         let mut rad = Self::elements_of(scene, patch_size_m, lit.closed_shells_dark, lit.ground);
-        let evaluator = Evaluator::new(scene, lit.daylight).with_bands(bands.for_form_factors());
+        let sun_patches = lit.exact_sun
+            && lit
+                .daylight
+                .sun()
+                .is_some_and(|s| s.horizontal_illuminance_lux() > 0.0);
+        let evaluator =
+            Evaluator::new(scene, lit.daylight).with_bands(bands.for_form_factors(sun_patches));
         if lit.exact_sun {
             rad.light_surface_sun(scene, &evaluator);
         }

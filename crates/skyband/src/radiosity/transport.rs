@@ -120,7 +120,9 @@ impl Transport {
         progress: Progress<'_>,
     ) -> Transport {
         let base = Radiosity::elements_of(scene, patch_size_m, true, ground);
-        let evaluator = Evaluator::new(scene, reference).with_bands(bands.for_form_factors());
+        // The reference sky has no sun: the hours' sun patches are the
+        // hourly product's (`annual/surface_sun.rs`).
+        let evaluator = Evaluator::new(scene, reference).with_bands(bands.for_form_factors(false));
         let no_direct = |_: DVec3, _: DVec3, _: f64| 0.0;
         let subs = base.all_cell_sub_points();
         let rows: Vec<(Row, SkyView, CellWeights)> = base.map_rows(progress, |rad, r, w| {
