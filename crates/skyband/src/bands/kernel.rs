@@ -10,8 +10,8 @@ use super::frame::Frame;
 use super::integrate::{band_weights, sin2_integral, LineIntegrator, GL_ORDER_ALPHA};
 use super::occlusion::Coverage;
 use super::plane::{
-    alpha_of_pseudo, glass_factor, is_surfaces_entry, resolve, signature_triangle, ResolveScratch,
-    Run, Seen, Segment,
+    alpha_of_pseudo, glass_factor, is_surfaces_entry, resolve, signature_triangle, sun_edge_cell,
+    sun_edge_entry, ResolveScratch, Run, Seen, Segment,
 };
 use super::settings::BandSettings;
 use super::{gauss_rule, ground_point, DiffuseParts, SurfaceLuminance};
@@ -433,6 +433,21 @@ impl<'a> Kernel<'a> {
         }
         changed.sort_unstable();
         changed.dedup();
+        // Shadows' edges not crossed on all three planes: the corners of
+        // what the sun casts onto their cells.
+        let mut sun_cells: Vec<u32> = sa
+            .iter()
+            .chain(sm)
+            .chain(sb)
+            .filter(|&&e| {
+                ka.binary_search(&e).is_err()
+                    || km.binary_search(&e).is_err()
+                    || kb.binary_search(&e).is_err()
+            })
+            .filter_map(|&e| sun_edge_cell(e))
+            .collect();
+        sun_cells.sort_unstable();
+        sun_cells.dedup();
         // Where two boundaries that are neighbours on a plane meet, what is
         // seen between them appears or vanishes: G has a kink at the tilt
         // where the two edges cross as seen from the point, which need not
@@ -471,16 +486,24 @@ impl<'a> Kernel<'a> {
         // each once however many triangles share it.
         let mut inside = std::mem::take(&mut s.inside);
         inside.clear();
+        let mut vertex = |v: DVec3| {
+            let l = self.frame.local(v);
+            if l.z <= COPLANAR_EPS_M {
+                return;
+            }
+            let pv = pseudo_angle(l.y, l.z);
+            if pv >= pseudo_lo && pv <= pseudo_hi {
+                inside.push((pv, l.y, l.z));
+            }
+        };
         for &t in &changed {
             for v in self.scene.triangles()[t as usize].vertices {
-                let l = self.frame.local(v);
-                if l.z <= COPLANAR_EPS_M {
-                    continue;
-                }
-                let pv = pseudo_angle(l.y, l.z);
-                if pv >= pseudo_lo && pv <= pseudo_hi {
-                    inside.push((pv, l.y, l.z));
-                }
+                vertex(v);
+            }
+        }
+        if let Some(lum) = self.surfaces {
+            for &cell_side in &sun_cells {
+                lum.sun_edge_corners(cell_side, &mut vertex);
             }
         }
         inside.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
@@ -676,8 +699,13 @@ impl<'a> Kernel<'a> {
                 self.scene.free_edges(),
             );
             let plane = &s.planes[pi as usize];
-            let (g, gg, gs) =
-                self.integrate_plane(plane.delta, plane.region, &s.runs, &s.plane_segments);
+            let (g, gg, gs) = self.integrate_plane(
+                plane.delta,
+                plane.region,
+                &s.runs,
+                &s.plane_segments,
+                &mut s.signature,
+            );
             let plane = &mut s.planes[pi as usize];
             if self.record {
                 plane.rec_runs = (s.rec_runs.len() as u32, s.runs.len() as u32);
@@ -734,12 +762,16 @@ impl<'a> Kernel<'a> {
     }
 
     /// G(δ) split into sky, ground and surface parts (cd/m² · rad).
+    /// G(δ) of the plane at tilt `delta` from its `runs`, split into sky,
+    /// ground and surface parts; the shadows' edges its runs over surfaces
+    /// cross are added to its `signature`.
     fn integrate_plane(
         &self,
         delta: f64,
         region: Region,
         runs: &[Run],
         segments: &[Segment],
+        signature: &mut Vec<u64>,
     ) -> (f64, f64, f64) {
         let (mut sky, mut ground, mut surface) = (0.0, 0.0, 0.0);
         let triangles = self.scene.triangles();
@@ -797,7 +829,7 @@ impl<'a> Kernel<'a> {
                             let (w, _, q) = seen(alpha);
                             (w, q)
                         };
-                        super::run_splits::RunSplits::of(
+                        let splits = super::run_splits::RunSplits::of(
                             lum,
                             self.scene,
                             tri,
@@ -806,8 +838,18 @@ impl<'a> Kernel<'a> {
                             &seen_at,
                             a0,
                             a1,
-                        )
-                        .pieces(a0, a1, |b0, b1, sun| total += piece(b0, b1, sun));
+                        );
+                        splits.pieces(a0, a1, |b0, b1, sun| total += piece(b0, b1, sun));
+                        if self.bands.signature_edges
+                            == super::settings::SignatureEdges::AllBoundaries
+                        {
+                            signature.extend(
+                                splits
+                                    .sun_edges()
+                                    .iter()
+                                    .map(|e| sun_edge_entry(e.cell_side, e.edge)),
+                            );
+                        }
                         surface += r.transmittance * total;
                     }
                 }

@@ -106,12 +106,14 @@ pub trait SurfaceLuminance: Sync + Send {
     /// The pieces of the segment from `from` to `to` of triangle
     /// `triangle` (on the side facing `-towards_viewer`; the segment lies
     /// in one element cell) on which the sun is constant, where a shadow's
-    /// edge may cross the cell: `piece(λ₀, τ)` for each in order, λ₀ ∈
-    /// [0, 1) where it starts and τ the sun's transmittance on it (0 in
-    /// shade, 1 in full sun, a glass transmittance through a pane);
-    /// nothing elsewhere. The kernel splits its runs over surfaces at the
-    /// pieces' ends, at a shadow's edge, and passes τ to
-    /// [`Self::luminance_cd_m2`].
+    /// edge may cross the cell: `piece(λ₀, τ, edge)` for each in order,
+    /// λ₀ ∈ [0, 1) where it starts, τ the sun's transmittance on it (0 in
+    /// shade, 1 in full sun, a glass transmittance through a pane) and
+    /// `edge` the shadow's edge crossed at λ₀ (`None` for the first
+    /// piece); nothing elsewhere. The kernel splits its runs over surfaces
+    /// at the pieces' ends, at a shadow's edge, passes τ to
+    /// [`Self::luminance_cd_m2`], and tells its planes apart by the edges
+    /// they cross.
     fn surface_sun_pieces(
         &self,
         _scene: &Scene,
@@ -119,9 +121,14 @@ pub trait SurfaceLuminance: Sync + Send {
         _from: DVec3,
         _to: DVec3,
         _towards_viewer: DVec3,
-        _piece: &mut dyn FnMut(f64, f64),
+        _piece: &mut dyn FnMut(f64, f64, Option<SunEdge>),
     ) {
     }
+
+    /// The corners of the shadows' edges on element cell side `cell_side`
+    /// ([`SunEdge::cell_side`]): where G(δ) may kink as the planes sweep
+    /// over a patch of sun, so a band is split at their tilts.
+    fn sun_edge_corners(&self, _cell_side: u32, _corner: &mut dyn FnMut(DVec3)) {}
 
     /// Whether [`Self::surface_sun_pieces`] ever gives a piece.
     fn has_surface_sun(&self) -> bool {
@@ -133,6 +140,15 @@ pub trait SurfaceLuminance: Sync + Send {
     /// λ ∈ (0, 1) increasing): the light is smooth between them and only
     /// continuous across them, so the kernel splits its runs there.
     fn cell_edges(&self, _triangle: u32, _from: DVec3, _to: DVec3, _edge: &mut dyn FnMut(f64)) {}
+}
+
+/// A shadow's edge on a surface that a run crosses
+/// ([`SurfaceLuminance::surface_sun_pieces`]): the element cell side it
+/// lies in and which edge of what the sun casts onto that cell.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SunEdge {
+    pub cell_side: u32,
+    pub edge: u32,
 }
 
 /// [`SurfaceSample::triangle`] of a sample on the ground plane z = 0 (no

@@ -65,11 +65,36 @@ pub const SIGNATURE_ENDS: u64 = 2 << 62;
 /// boundary entry: where an opening may appear on a neighbouring plane.
 pub const SIGNATURE_SURFACES: u64 = 3 << 62;
 
+/// The edge code (bits 1–7) of a [`SIGNATURE_SURFACES`] entry that names
+/// a shadow's edge on a surface instead of a triangle's edge
+/// ([`sun_edge_entry`]).
+const SUN_EDGE_CODE: u64 = 0x7f;
+
+/// The signature entry of a shadow's edge that a run over a surface
+/// crosses: a boundary between surfaces, so that planes that cross other
+/// shadows' edges are split at the corners of those edges (a patch of sun
+/// is a sharp-edged source that no triangle's edge bounds). The cell side
+/// in bits 24–61, the cast edge in bits 8–23.
+#[inline]
+pub fn sun_edge_entry(cell_side: u32, edge: u32) -> u64 {
+    SIGNATURE_SURFACES
+        | (cell_side as u64) << 24
+        | ((edge as u64) & 0xffff) << 8
+        | SUN_EDGE_CODE << 1
+}
+
+/// The cell side of a [`sun_edge_entry`].
+#[inline]
+pub fn sun_edge_cell(entry: u64) -> Option<u32> {
+    (entry & SIGNATURE_KIND_MASK == SIGNATURE_SURFACES && (entry >> 1) & 0x7f == SUN_EDGE_CODE)
+        .then_some(((entry & !SIGNATURE_KIND_MASK) >> 24) as u32)
+}
+
 /// The triangle named by a boundary entry of a signature.
 #[inline]
 pub fn signature_triangle(entry: u64) -> Option<u32> {
     let kind = entry & SIGNATURE_KIND_MASK;
-    (kind == SIGNATURE_BOUNDARY || kind == SIGNATURE_SURFACES)
+    ((kind == SIGNATURE_BOUNDARY || kind == SIGNATURE_SURFACES) && sun_edge_cell(entry).is_none())
         .then_some(((entry & !SIGNATURE_KIND_MASK) >> 8) as u32)
 }
 

@@ -6,7 +6,7 @@
 use glam::DVec3;
 
 use super::frame::LineDirections;
-use super::SurfaceLuminance;
+use super::{SunEdge, SurfaceLuminance};
 use crate::Scene;
 
 /// Most cell edges along a surface run ([`RunSplits`]).
@@ -24,6 +24,8 @@ pub(crate) struct RunSplits {
     at: Vec<(f64, Option<f64>)>,
     /// The sun's transmittance at the run's start, where known.
     first: Option<f64>,
+    /// The shadows' edges crossed, in order along the run.
+    sun_edges: Vec<SunEdge>,
 }
 
 impl RunSplits {
@@ -44,6 +46,7 @@ impl RunSplits {
         let mut out = RunSplits {
             at: Vec::new(),
             first: None,
+            sun_edges: Vec::new(),
         };
         let (p0, p1) = (seen(a0).1, seen(a1).1);
         // The cells' edges as fractions λ of the segment p0–p1 (the points
@@ -80,12 +83,13 @@ impl RunSplits {
             if end > start {
                 let (q0, q1) = (at(start), at(end));
                 let towards = (0.5 * (q0 + q1) - origin).normalize();
-                lum.surface_sun_pieces(scene, triangle, q0, q1, towards, &mut |l, sun| {
+                lum.surface_sun_pieces(scene, triangle, q0, q1, towards, &mut |l, sun, edge| {
                     if l == 0.0 {
                         entry = Some(sun);
                     } else {
                         out.push(alpha(start + (end - start) * l), Some(sun));
                     }
+                    out.sun_edges.extend(edge);
                 });
             }
             if k == 0 {
@@ -97,6 +101,11 @@ impl RunSplits {
         }
         out.sort();
         out
+    }
+
+    /// The shadows' edges the run crosses, in order along it.
+    pub(crate) fn sun_edges(&self) -> &[SunEdge] {
+        &self.sun_edges
     }
 
     fn push(&mut self, alpha: f64, sun: Option<f64>) {

@@ -56,7 +56,9 @@ pub mod transport;
 use glam::DVec3;
 use rayon::prelude::*;
 
-use crate::bands::{BandSettings, SkyView, SurfaceLuminance, SurfaceSample, GROUND_SAMPLE};
+use crate::bands::{
+    BandSettings, SkyView, SunEdge, SurfaceLuminance, SurfaceSample, GROUND_SAMPLE,
+};
 use crate::geometry::MaterialKind;
 use crate::{Daylight, Evaluator, Scene};
 pub use ground::{GroundField, GroundModel};
@@ -1070,7 +1072,7 @@ impl SurfaceLuminance for Radiosity {
         from: DVec3,
         to: DVec3,
         towards_viewer: DVec3,
-        piece: &mut dyn FnMut(f64, f64),
+        piece: &mut dyn FnMut(f64, f64, Option<SunEdge>),
     ) {
         let Some((dir, _)) = self.sun_normal else {
             return;
@@ -1084,8 +1086,16 @@ impl SurfaceLuminance for Radiosity {
         let side = self.side_seen(triangle, towards_viewer);
         let n = self.side_normal(triangle, towards_viewer);
         let ray = surface_ray(scene, n, dir);
+        let cell_side = 2 * leaf + side;
         self.shadow_lines
-            .pieces(2 * leaf + side, from, to, n, &ray, piece);
+            .pieces(cell_side, from, to, n, &ray, &mut |l, sun, edge| {
+                let edge = (edge != shadow_lines::NO_EDGE).then_some(SunEdge { cell_side, edge });
+                piece(l, sun, edge)
+            });
+    }
+
+    fn sun_edge_corners(&self, cell_side: u32, corner: &mut dyn FnMut(DVec3)) {
+        self.shadow_lines.corners(cell_side, corner);
     }
 
     fn has_surface_sun(&self) -> bool {

@@ -220,6 +220,8 @@ pub(crate) struct ShadowLines {
 
 /// No entry in [`ShadowLines::cells`].
 const NO_CELL: u32 = u32::MAX;
+/// No cast edge: the first piece of [`ShadowLines::pieces`].
+pub(crate) const NO_EDGE: u32 = u32::MAX;
 
 impl ShadowLines {
     /// What is cast onto those of `cells` (in ascending `cell_side`) that a
@@ -275,9 +277,11 @@ impl ShadowLines {
 
     /// The pieces of the segment `from`–`to` (inside cell side
     /// `cell_side`, on the side of unit normal `normal`) on which the sun
-    /// is constant: `piece(λ₀, τ)` for each in order, λ₀ where it starts (0
-    /// for the first) and τ the sun's transmittance on it, at its midpoint
-    /// ([`CellShadow::sun_at`]). Nothing for a cell side without casts.
+    /// is constant: `piece(λ₀, τ, edge)` for each in order, λ₀ where it
+    /// starts (0 for the first), τ the sun's transmittance on it, at its
+    /// midpoint ([`CellShadow::sun_at`]), and `edge` the cast edge crossed
+    /// at λ₀ (`4 · cast + edge`; [`NO_EDGE`] for the first). Nothing for a
+    /// cell side without casts.
     pub(crate) fn pieces(
         &self,
         cell_side: u32,
@@ -285,34 +289,56 @@ impl ShadowLines {
         to: DVec3,
         normal: DVec3,
         ray: &dyn Fn(DVec3) -> f64,
-        piece: &mut dyn FnMut(f64, f64),
+        piece: &mut dyn FnMut(f64, f64, u32),
     ) {
         let Some(cell) = self.cell(cell_side) else {
             return;
         };
         let (a, b) = (cell.plane(from, normal), cell.plane(to, normal));
-        let mut at: Vec<f64> = cell
+        let mut at: Vec<(f64, u32)> = cell
             .casts
             .iter()
-            .flat_map(|c| polygon_edges(c.outline()))
-            .filter_map(|(p, q)| crossing(a, b - a, p, q - p))
+            .enumerate()
+            .flat_map(|(k, c)| {
+                polygon_edges(c.outline())
+                    .enumerate()
+                    .map(move |(e, edge)| (4 * k as u32 + e as u32, edge))
+            })
+            .filter_map(|(id, (p, q))| Some((crossing(a, b - a, p, q - p)?, id)))
             .collect();
-        at.sort_by(f64::total_cmp);
-        at.dedup_by(|later, earlier| *later - *earlier < SAME_CROSSING);
-        at.push(1.0);
+        at.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+        at.dedup_by(|later, earlier| later.0 - earlier.0 < SAME_CROSSING);
+        at.push((1.0, NO_EDGE));
         let sun = |l: f64| cell.sun_in_plane(a + (b - a) * l, || ray(from + (to - from) * l));
-        let mut start = 0.0;
+        let (mut start, mut start_edge) = (0.0, NO_EDGE);
         let mut before: Option<f64> = None;
-        for &end in &at {
+        for &(end, edge) in &at {
             if end - start < SAME_CROSSING {
                 continue;
             }
             let here = sun(0.5 * (start + end));
             if before != Some(here) {
-                piece(if before.is_none() { 0.0 } else { start }, here);
+                match before {
+                    None => piece(0.0, here, NO_EDGE),
+                    Some(_) => piece(start, here, start_edge),
+                }
             }
             before = Some(here);
             start = end;
+            start_edge = edge;
+        }
+    }
+
+    /// The corners of what the sun casts onto cell side `cell_side` (the
+    /// casts' vertices, on the plane the shadow rays leave from): where the
+    /// edge of a patch of sun on the cell turns.
+    pub(crate) fn corners(&self, cell_side: u32, corner: &mut dyn FnMut(DVec3)) {
+        if let Some(cell) = self.cell(cell_side) {
+            for c in &cell.casts {
+                for v in c.outline() {
+                    corner(cell.origin + cell.axes[0] * v.x + cell.axes[1] * v.y);
+                }
+            }
         }
     }
 }
