@@ -761,10 +761,9 @@ impl<'a> Kernel<'a> {
         total + excess(start, a1)
     }
 
-    /// G(δ) split into sky, ground and surface parts (cd/m² · rad).
     /// G(δ) of the plane at tilt `delta` from its `runs`, split into sky,
-    /// ground and surface parts; the shadows' edges its runs over surfaces
-    /// cross are added to its `signature`.
+    /// ground and surface parts (cd/m² · rad); the shadows' edges its runs
+    /// over surfaces cross are added to its `signature`.
     fn integrate_plane(
         &self,
         delta: f64,

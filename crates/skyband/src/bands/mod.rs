@@ -125,9 +125,12 @@ pub trait SurfaceLuminance: Sync + Send {
     ) {
     }
 
-    /// The corners of the shadows' edges on element cell side `cell_side`
-    /// ([`SunEdge::cell_side`]): where G(δ) may kink as the planes sweep
-    /// over a patch of sun, so a band is split at their tilts.
+    /// The corners of what the sun casts onto element cell side
+    /// `cell_side` ([`SunEdge::cell_side`]): where the edge of a patch of
+    /// sun turns, so G(δ) kinks as the planes sweep over it, and a band is
+    /// split at their tilts. (Where two casts' edges cross, or one meets
+    /// the surface's outline, it turns too; those are not given, and the
+    /// error estimate refines there as before.)
     fn sun_edge_corners(&self, _cell_side: u32, _corner: &mut dyn FnMut(DVec3)) {}
 
     /// Whether [`Self::surface_sun_pieces`] ever gives a piece.

@@ -74,9 +74,14 @@ const SUN_EDGE_CODE: u64 = 0x7f;
 /// crosses: a boundary between surfaces, so that planes that cross other
 /// shadows' edges are split at the corners of those edges (a patch of sun
 /// is a sharp-edged source that no triangle's edge bounds). The cell side
-/// in bits 24–61, the cast edge in bits 8–23.
+/// in bits 24–55, the cast edge in bits 8–23 (16 bits: a cell with more
+/// than 16,383 casts would alias its edges, which can only cost a split).
 #[inline]
 pub fn sun_edge_entry(cell_side: u32, edge: u32) -> u64 {
+    debug_assert!(
+        edge < 1 << 16,
+        "cast edge {edge} beyond the entry's 16 bits"
+    );
     SIGNATURE_SURFACES
         | (cell_side as u64) << 24
         | ((edge as u64) & 0xffff) << 8

@@ -28,9 +28,9 @@ const COLLINEAR_RELATIVE: f64 = 1e-6;
 /// The T-junctions of a scene's triangles.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Junctions {
-    /// Per (triangle, edge k from vertex k to k + 1): the other triangles'
-    /// vertices strictly inside it, in order from vertex k.
-    pub(super) cuts: HashMap<(u32, u8), Vec<DVec3>>,
+    /// Per triangle, per edge k (from vertex k to k + 1) that has them: the
+    /// other triangles' vertices strictly inside it, in order from vertex k.
+    pub(super) cuts: HashMap<u32, Vec<(u8, Vec<DVec3>)>>,
     /// Pairs of triangles whose edges overlap along a line, one on each
     /// side of it, in one plane and of one class: they join one region.
     pub(super) joined: Vec<(u32, u32)>,
@@ -66,10 +66,14 @@ impl Seams {
                 let cuts = &self.cuts[i].1;
                 let mut out = Vec::with_capacity(cuts.len() + 1);
                 let mut from = p;
+                // Two cuts welded onto one position (or onto an end) would
+                // leave a piece of no length, a false corner.
                 for &c in cuts {
                     let c = welded(c);
-                    out.push((from, c));
-                    from = c;
+                    if key(c) != key(from) && key(c) != key(q) {
+                        out.push((from, c));
+                        from = c;
+                    }
                 }
                 out.push((from, q));
                 out
@@ -156,9 +160,8 @@ impl Junctions {
                             }
                         }
                     }
-                    if e.triangle < f.triangle {
-                        out.joined.push((e.triangle, f.triangle));
-                    }
+                    let (a, b) = (e.triangle.min(f.triangle), e.triangle.max(f.triangle));
+                    out.joined.push((a, b));
                 }
                 false
             });
@@ -166,7 +169,9 @@ impl Junctions {
                 inside.sort_by(|a, b| a.0.total_cmp(&b.0));
                 inside.dedup_by(|a, b| a.1 == b.1);
                 out.cuts
-                    .insert((e.triangle, e.k), inside.into_iter().map(|x| x.1).collect());
+                    .entry(e.triangle)
+                    .or_default()
+                    .push((e.k, inside.into_iter().map(|x| x.1).collect()));
             }
         }
         out.joined.sort_unstable();
@@ -177,11 +182,10 @@ impl Junctions {
 
     /// The share of the region of `members` (sorted).
     pub(super) fn seams_of(&self, members: &[u32], triangles: &[Triangle]) -> Seams {
-        let mut cuts: Vec<((u32, u8), Vec<DVec3>)> = self
-            .cuts
+        let mut cuts: Vec<((u32, u8), Vec<DVec3>)> = members
             .iter()
-            .filter(|(k, _)| members.binary_search(&k.0).is_ok())
-            .map(|(&k, c)| (k, c.clone()))
+            .filter_map(|t| Some((*t, self.cuts.get(t)?)))
+            .flat_map(|(t, edges)| edges.iter().map(move |(k, c)| ((t, *k), c.clone())))
             .collect();
         cuts.sort_unstable_by_key(|e| e.0);
         let mut weld: Vec<(Key, DVec3)> = Vec::new();
@@ -321,9 +325,9 @@ mod tests {
         let j = find(&t, &vec![Some(0); t.len()]);
         // The bottom rectangle's top edge (triangle 1, edge 1: (6, 1) to
         // (0, 1)) is cut at the side rectangles' corners, from its start.
-        assert_eq!(j.cuts.get(&(1, 1)), Some(&vec![v(4., 1.), v(2., 1.)]));
+        assert_eq!(j.cuts.get(&1), Some(&vec![(1, vec![v(4., 1.), v(2., 1.)])]));
         // And so is the top rectangle's bottom edge (triangle 2, edge 0).
-        assert_eq!(j.cuts.get(&(2, 0)), Some(&vec![v(2., 2.), v(4., 2.)]));
+        assert_eq!(j.cuts.get(&2), Some(&vec![(0, vec![v(2., 2.), v(4., 2.)])]));
         // The side rectangles join the bottom and top ones; the bottom and
         // top ones meet nothing of each other.
         for pair in [(1, 4), (1, 6), (2, 5), (2, 7)] {
@@ -379,6 +383,27 @@ mod tests {
             super::super::regions::RegionShape::Grid(g) => {
                 assert_eq!(g.slabs(), (3, 3));
                 assert_eq!(g.inside.iter().filter(|&&x| x).count(), 8);
+            }
+            other => panic!("not a grid: {other:?}"),
+        }
+    }
+
+    /// Two panels side by side on a long rectangle's top edge, their
+    /// shared side a rounding apart (x = 3 on one, the next float on the
+    /// other): both corners cut the long edge, and welded they are one
+    /// position, not a piece of no length (a false corner, a grid line).
+    #[test]
+    fn cuts_welded_onto_one_position_leave_no_empty_piece() {
+        let next = f64::from_bits(3.0f64.to_bits() + 1);
+        let mut t = Vec::new();
+        t.extend(quad(v(0., 0.), v(6., 0.), v(6., 1.), v(0., 1.)));
+        t.extend(quad(v(0., 1.), v(3., 1.), v(3., 2.), v(0., 2.)));
+        t.extend(quad(v(next, 1.), v(6., 1.), v(6., 2.), v(next, 2.)));
+        let r = super::super::regions::regions(&t, &vec![Some(0); t.len()]);
+        assert_eq!(r.len(), 1);
+        match &r[0].shape {
+            super::super::regions::RegionShape::Grid(g) => {
+                assert_eq!((g.slabs(), g.inside.clone()), ((1, 1), vec![true]))
             }
             other => panic!("not a grid: {other:?}"),
         }

@@ -331,7 +331,9 @@ pub fn outline_runs(triangles: &[Triangle], region: &Region) -> Vec<[Option<[DVe
         for (k, pieces) in edge_pieces(triangles, region, t).into_iter().enumerate() {
             // An edge cut at T-junctions may be outline in part only: the
             // runs of its outline pieces together, from the first run's
-            // start to the last one's end along the edge.
+            // start to the last one's end along the edge (across a joined
+            // stretch between them, if any: the proximity test then errs
+            // towards refining).
             let runs: Vec<[DVec3; 2]> = pieces
                 .iter()
                 .filter(|&&(p, q)| outline_keys.contains(&edge_key(p, q)))
