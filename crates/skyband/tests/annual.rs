@@ -15,8 +15,6 @@ mod common;
 
 use glam::DVec3;
 use skyband::annual::{Coefficients, HourLight};
-use skyband::bands::settings::SignatureEdges;
-use skyband::bands::BandSettings;
 use skyband::sky::{Normalisation, Perez, PerezInput, Sky, SkyModel};
 use skyband::sun::{Sun, SunPosition};
 use skyband::{Daylight, Evaluator, Scene, Settings};
@@ -105,13 +103,7 @@ fn compare(interreflection: bool) {
     let hours = hours();
     let results = coefficients.hourly(&scene, &hours, &|_| {});
     let converged = Settings {
-        bands: BandSettings {
-            base_bands: 96,
-            max_depth: 10,
-            refine_tolerance: 1e-6,
-            signature_edges: SignatureEdges::AllBoundaries,
-            ..BandSettings::default()
-        },
+        bands: common::converged_bands(),
         ..settings
     };
     let mut worst: f64 = 0.0;

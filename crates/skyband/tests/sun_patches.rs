@@ -13,8 +13,6 @@
 
 mod common;
 
-use skyband::bands::settings::SignatureEdges;
-use skyband::bands::BandSettings;
 use skyband::sky::{Normalisation, Sky, SkyModel};
 use skyband::sun::{Sun, SunPosition};
 use skyband::{Daylight, Evaluator, Settings};
@@ -49,13 +47,7 @@ fn a_patch_of_sun_seen_across_a_room_is_converged_with_the_defaults() {
         .map(|(_, p, n)| (p, n))
         .collect();
     let fine = Settings {
-        bands: BandSettings {
-            base_bands: 96,
-            max_depth: 10,
-            refine_tolerance: 1e-6,
-            signature_edges: SignatureEdges::AllBoundaries,
-            ..BandSettings::default()
-        },
+        bands: common::converged_bands(),
         ..Settings::default()
     };
     let totals = |settings: &Settings| -> Vec<f64> {

@@ -14,6 +14,19 @@ use glam::DVec3;
 use skyband::geometry::{Material, MaterialId};
 use skyband::SceneBuilder;
 
+/// Band settings refined far beyond the defaults (96 base bands, 10
+/// bisections, a tolerance of 1e-6, planes told apart by every boundary):
+/// the converged reference of the tests that judge the defaults.
+pub fn converged_bands() -> skyband::bands::BandSettings {
+    skyband::bands::BandSettings {
+        base_bands: 96,
+        max_depth: 10,
+        refine_tolerance: 1e-6,
+        signature_edges: skyband::bands::settings::SignatureEdges::AllBoundaries,
+        ..skyband::bands::BandSettings::default()
+    }
+}
+
 /// Adds the axis-aligned rectangle with corners `a` and `b` (equal in one
 /// coordinate) as two triangles.
 pub fn rect(b: &mut SceneBuilder, lo: DVec3, hi: DVec3, m: MaterialId) {
