@@ -433,17 +433,19 @@ impl<'a> Kernel<'a> {
         }
         changed.sort_unstable();
         changed.dedup();
+        // An entry not on all three planes.
+        let is_changed = |e: u64| {
+            ka.binary_search(&e).is_err()
+                || km.binary_search(&e).is_err()
+                || kb.binary_search(&e).is_err()
+        };
         // Shadows' edges not crossed on all three planes: the corners of
         // what the sun casts onto their cells.
         let mut sun_cells: Vec<u32> = sa
             .iter()
             .chain(sm)
             .chain(sb)
-            .filter(|&&e| {
-                ka.binary_search(&e).is_err()
-                    || km.binary_search(&e).is_err()
-                    || kb.binary_search(&e).is_err()
-            })
+            .filter(|&&e| is_changed(e))
             .filter_map(|&e| sun_edge_cell(e))
             .collect();
         sun_cells.sort_unstable();
@@ -453,11 +455,6 @@ impl<'a> Kernel<'a> {
         // where the two edges cross as seen from the point, which need not
         // be any vertex's tilt (a gap opening between a window's jamb and an
         // overhang's edge).
-        let is_changed = |e: u64| {
-            ka.binary_search(&e).is_err()
-                || km.binary_search(&e).is_err()
-                || kb.binary_search(&e).is_err()
-        };
         for sig in [sa, sm, sb] {
             // Neighbours among the boundaries (a glass entry between two of
             // them does not part them).
