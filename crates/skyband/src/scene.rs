@@ -226,4 +226,11 @@ impl Scene {
             f64::INFINITY,
         )
     }
+
+    /// Transmittance along the ray from `origin` in the unit direction `dir`
+    /// over the distance `t_max_m`, as [`Self::transmittance_to_infinity`].
+    pub fn transmittance_to(&self, origin: DVec3, dir: DVec3, t_max_m: f64) -> f64 {
+        self.bvh
+            .transmittance(&self.mesh.triangles, &self.materials, origin, dir, t_max_m)
+    }
 }

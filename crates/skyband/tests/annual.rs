@@ -78,19 +78,16 @@ const FLOOR: f64 = 1e-4;
 /// Allowed difference in the interreflected part of an hour with direct
 /// sun, as a fraction of it. Where a shadow's edge crosses an element cell
 /// the single-instant run takes the exact sun at every surface point it
-/// gathers; the hourly product takes it at the cell's sub-cell centres
+/// gathers; the hourly product takes each sub-cell's mean sun, gathered
+/// through the viewer's kernel where it sees the whole cell
 /// (docs/annual.md, "Sun patches on surfaces"), and the sunlit ground a
-/// sensor sees by sub-cells too. On this room's default cells (1.3 m) the
-/// two differ by up to 16 % of the interreflected light (measured, where a
-/// patch of sun lies wholly between a floor cell's points; 11 % before the
-/// hourly product found such cells, when both missed them and were 20 %
-/// low); before either took the exact sun they agreed to 3 %, both 20 %
-/// off. Measured again when the single-instant rows took 48 bands under
-/// sun (144 in this test's converged settings, was 72): 15.0 % beyond the
-/// 1 % at a ceiling point over the sun patch (hour 7; 14.6 % before at
-/// another ceiling point). Hours without direct sun get no allowance:
-/// within 1 %.
-const INTERREFLECTION_ALLOWANCE: f64 = 0.16;
+/// sensor sees by sub-cells. Measured: at most 1.0 % of the interreflected
+/// light beyond the 1 % (hour 10, a ceiling point that sees the sunlit
+/// ground through the window); 16 % before the viewers' kernels and the
+/// sub-cells' means, when single sub-cell centres and a viewer's few
+/// samples in a cell held a 15 cm strip of sun. Hours without direct sun
+/// get no allowance: within 1 %.
+const INTERREFLECTION_ALLOWANCE: f64 = 0.02;
 
 fn compare(interreflection: bool) {
     let scene = scene();
@@ -155,6 +152,99 @@ fn hourly_products_equal_single_instant_runs_without_interreflection() {
 #[test]
 fn hourly_products_equal_single_instant_runs_with_interreflection() {
     compare(true);
+}
+
+/// The CIE 171 room with only its floor grey (ρ 0.5), the rest black, on a
+/// black ground: the light reflected to a point is the floor's first
+/// bounce.
+fn floor_only_room() -> Scene {
+    use skyband::geometry::Material;
+    let mut b = Scene::builder();
+    b.ground_reflectance(0.0);
+    let floor = b.material(Material::opaque("floor", 0.5));
+    let black = b.material(Material::opaque("black", 0.0));
+    common::rect(&mut b, DVec3::ZERO, DVec3::new(4.0, 4.0, 0.0), floor);
+    common::rect(
+        &mut b,
+        DVec3::new(0.0, 0.0, 3.0),
+        DVec3::new(4.0, 4.0, 3.0),
+        black,
+    );
+    common::rect(
+        &mut b,
+        DVec3::new(0.0, 4.0, 0.0),
+        DVec3::new(4.0, 4.0, 3.0),
+        black,
+    );
+    common::rect(&mut b, DVec3::ZERO, DVec3::new(0.0, 4.0, 3.0), black);
+    common::rect(
+        &mut b,
+        DVec3::new(4.0, 0.0, 0.0),
+        DVec3::new(4.0, 4.0, 3.0),
+        black,
+    );
+    common::rect_with_hole(
+        &mut b,
+        (0, 2, 1),
+        0.0,
+        [0.0, 4.0, 0.0, 3.0],
+        [1.0, 3.0, 1.0, 2.0],
+        black,
+    );
+    b.build().unwrap()
+}
+
+/// A strip of sun on the floor, 15 cm wide along the window wall (the sun
+/// at 45° from 261°, nearly along the façade), seen from the ceiling and a
+/// side wall, the sky all but dark: the hourly product equals the
+/// converged single-instant run within 1 % at every point. The strip is
+/// narrower than the floor's cells and its long edges run along their
+/// rows; the points' samples in the cells are few. Before the viewers'
+/// kernels and the sub-cells' means (docs/annual.md, "Sun patches on
+/// surfaces") the hourly product was 1–94 % off at these points (−63 % at
+/// one ceiling point, +56 % at a wall point); measured now within 0.07 %.
+#[test]
+fn a_strip_of_sun_narrower_than_a_cell_is_reflected_as_single_instant_runs() {
+    let scene = floor_only_room();
+    let points: Vec<(DVec3, DVec3)> = (0..8)
+        .map(|i| (DVec3::new(2.0, 0.25 + 0.5 * i as f64, 3.0), -DVec3::Z))
+        .chain((0..4).map(|i| (DVec3::new(0.0, 0.5 + i as f64, 1.5), DVec3::X)))
+        .collect();
+    let sun = SunPosition::new(45.0, 261.0);
+    let model = SkyModel::cie_general(8, sun).unwrap();
+    let sky = Sky::new(model, Normalisation::ZenithLuminance(1e-3), Some(sun)).unwrap();
+    let direct = Sun {
+        position: sun,
+        direct_normal_illuminance_lux: 60_000.0,
+    };
+    let light = HourLight {
+        sky: Some(sky.clone()),
+        sun: Some(direct),
+    };
+    let settings = Settings::default();
+    let (total, _) =
+        Coefficients::compute(&scene, &points, &settings, &|_, _| {}).hour(&scene, &light);
+    let daylight = Daylight::new(sky, Some(direct));
+    let converged = Settings {
+        bands: common::converged_bands(),
+        ..settings
+    };
+    let radiosity = converged.solve_interreflection(&scene, &daylight, &|_, _| {});
+    let evaluator = Evaluator::new(&scene, &daylight)
+        .with_bands(converged.bands)
+        .with_interreflection(radiosity.as_ref());
+    for (p, &(pos, n)) in points.iter().enumerate() {
+        let want = evaluator.illuminance(pos, n);
+        assert!(
+            want.interreflected_lux > 10.0,
+            "point {p}: the strip is seen"
+        );
+        let got = total[p] as f64;
+        assert!(
+            (got - want.total_lux).abs() <= 0.01 * want.total_lux,
+            "point {p} ({pos}): annual {got} vs {want:?}"
+        );
+    }
 }
 
 /// A night hour, and an hour with neither sky nor sun, give nothing.

@@ -204,7 +204,7 @@ impl Coefficients {
         };
         let surface_sun = surfaces.interreflection.as_ref().map(|ir| {
             let samples = seen.iter().map(|(s, _)| s.as_slice());
-            let table = SurfaceSun::new(&ir.transport, scene, &ir.nodes.lit, samples);
+            let table = SurfaceSun::new(&ir.transport, scene, &ir.nodes.lit, samples, points);
             (Arc::clone(ir), table)
         });
         Coefficients {

@@ -8,25 +8,58 @@
 //! gathers in such a cell. The hourly product cannot trace every sample of
 //! every hour, so in an hour where a shadow's edge crosses a cell (its
 //! points disagree about the sun, or what is cast onto it varies over it:
-//! `radiosity/shadow_lines.rs`), the cell's exact sun is taken at its
-//! [`crate::radiosity::CELL_SUN_SUBSAMPLES`]² sub-cell centres (shared by
-//! every viewer) in place of the interpolated sun, which a viewer's
-//! samples' shape moments give exactly. Where the points disagree, each
-//! viewer (a node side or a sensor) weights the sub-cells by its samples'
-//! weights in each; where they agree (a shadow or a patch of sun wholly
-//! inside the cell) the cell's quadratic fitted to the sub-cells' sun is
-//! gathered instead, by the shape moments. A node side's excess is part of
-//! its direct light, so the sensors' responses carry it further.
+//! `radiosity/shadow_lines.rs`), the cell's mean sun over each of its
+//! [`crate::radiosity::CELL_SUN_SUBSAMPLES`]² sub-cells (exact along lines
+//! through them, `radiosity/sub_cells.rs`; shared by every viewer) takes
+//! the place of the interpolated sun, which a viewer's samples' shape
+//! moments give exactly. How a viewer (a node side or a sensor) gathers
+//! that exact sun (`radiosity/cell_kernel.rs`, decided once per viewer and
+//! cell):
+//!
+//! * seeing the whole cell from afar, through its kernel's exact moments
+//!   over the cell's shape functions, applied to the cell's quadratic fitted
+//!   to the sub-cells' sun (which keeps its flux);
+//! * seeing the whole cell from close by, sub-cell by sub-cell through its
+//!   kernel (the nearest sub-cells as exact polygons);
+//! * seeing it in part, through its own samples: their weights per sub-cell
+//!   where the cell's points disagree, their shape moments applied to the
+//!   fitted quadratic where they agree (a shadow or a patch of sun wholly
+//!   inside the cell, where a few samples would each stand for a long piece
+//!   of a step).
+//!
+//! The samples of one viewer in one cell are few (a cell is crossed by a
+//! few of its sample planes): they give a sharp patch's light only roughly,
+//! which is why the closed-form kernel is preferred wherever the cell is
+//! seen whole. A node side's excess is part of its direct light, so the
+//! sensors' responses carry it further.
 
 use std::collections::BTreeMap;
 
+use glam::DVec3;
+use rayon::prelude::*;
+
 use super::sun_ray::SunRay;
 use crate::bands::SurfaceSample;
+use crate::radiosity::cell_kernel::{near_gather, CellGather};
 use crate::radiosity::transport::{CellView, Transport};
+use crate::radiosity::Radiosity;
 use crate::Scene;
 
-/// The viewers of one cell: (viewer, its view of the cell) with the
-/// sub-cell weights in a shared list.
+/// One viewer of a cell: who (lit node side by position, or sensor), its
+/// samples' view of the cell (sub-cell weights in a shared list), and how
+/// it gathers the cell's exact sun.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Viewer {
+    id: u32,
+    view: CellView,
+    gather: CellGather,
+}
+
+/// A cell side whose normal points down within this cosine of the nadir
+/// never has the sun above the horizon on it (a ceiling).
+const NEVER_SUNLIT_COSINE: f64 = 1.0 - 1e-9;
+
+/// The viewers of one cell, before their exact moments.
 type Views = Vec<(u32, CellView)>;
 
 /// The cells some node side or sensor sees, and who sees them.
@@ -38,20 +71,22 @@ pub struct SurfaceSun {
     /// `nodes[node_start[k]..node_start[k + 1]]`, its sensors likewise;
     /// each view's sub-cell weights index `subs`.
     node_start: Vec<usize>,
-    nodes: Views,
+    nodes: Vec<Viewer>,
     sensor_start: Vec<usize>,
-    sensors: Views,
+    sensors: Vec<Viewer>,
     subs: Vec<(u8, f32)>,
 }
 
 impl SurfaceSun {
     /// From the cells each lit node side sees (`lit`: the lit node sides in
-    /// order) and each sensor's surface samples.
+    /// order) and each sensor's surface samples, with the sensors' points
+    /// and normals (`points`).
     pub fn new<'s>(
         t: &Transport,
         scene: &Scene,
         lit: &[usize],
         sensors: impl Iterator<Item = &'s [SurfaceSample]>,
+        points: &[(DVec3, DVec3)],
     ) -> SurfaceSun {
         let mut out = SurfaceSun {
             node_start: vec![0],
@@ -86,10 +121,37 @@ impl SurfaceSun {
         }
         let rad = t.radiosity();
         let (tris, materials) = (scene.triangles(), scene.materials());
-        for (cell, (nodes, sensors)) in table {
-            let triangle = rad.cell_triangle(cell);
+        let table: Vec<(u32, (Views, Views))> = table.into_iter().collect();
+        let cells: Vec<(Vec<Viewer>, Vec<Viewer>)> = table
+            .par_iter()
+            .map(|(cell, (nodes, sensors))| {
+                let kernel = rad.cell_kernel(*cell, t.cell_sub_points(*cell));
+                // A side facing straight down never has the sun.
+                let sunlit = rad.cell_side_frame(*cell, 1).0.z > -NEVER_SUNLIT_COSINE;
+                let viewers = |views: &Views, at: &dyn Fn(u32) -> (DVec3, DVec3)| {
+                    views
+                        .iter()
+                        .map(|&(id, view)| Viewer {
+                            id,
+                            view,
+                            gather: if sunlit {
+                                kernel.gather(scene, at(id))
+                            } else {
+                                CellGather::Samples
+                            },
+                        })
+                        .collect::<Vec<_>>()
+                };
+                (
+                    viewers(nodes, &|id| t.node_side(lit[id as usize])),
+                    viewers(sensors, &|id| points[id as usize]),
+                )
+            })
+            .collect();
+        for ((cell, _), (nodes, sensors)) in table.iter().zip(cells) {
+            let triangle = rad.cell_triangle(*cell);
             let rho = materials[tris[triangle as usize].material as usize].reflectance_luminous();
-            out.cells.push((cell, rho));
+            out.cells.push((*cell, rho));
             out.nodes.extend(nodes);
             out.node_start.push(out.nodes.len());
             out.sensors.extend(sensors);
@@ -126,33 +188,86 @@ impl SurfaceSun {
         let ray = (sun.direction(), sun.direct_normal_lux());
         let inv_pi = 1.0 / std::f64::consts::PI;
         for (k, &(cell, rho)) in self.cells.iter().enumerate() {
-            let Some(exact) =
-                rad.cell_sub_suns(scene, ray, cell, t.cell_sub_points(cell), rho, &point_sun)
-            else {
+            let subs = t.cell_sub_points(cell);
+            let Some(exact) = rad.cell_sub_suns(scene, ray, cell, rho, &point_sun) else {
                 continue;
             };
-            // A shadow or a patch of sun wholly inside the cell (its points
-            // agree): the cell's quadratic fitted to the sub-cells' sun,
-            // which keeps its flux; the viewers' few samples in the cell
-            // would each stand for a long piece of a step.
-            let fit = (!rad.cell_sun_mixed(&point_sun, cell))
-                .then(|| rad.cell_fit(cell, t.cell_sub_points(cell), &exact));
-            let excess = |view: &CellView| {
-                let sun: f64 = match &fit {
-                    Some(c) => view.shape.iter().zip(c).map(|(&s, &c)| s as f64 * c).sum(),
-                    None => self.subs[view.first as usize..(view.first + view.count) as usize]
-                        .iter()
-                        .map(|&(s, w)| w as f64 * exact[s as usize])
-                        .sum(),
-                };
-                (sun - rad.cell_value(&point_sun, cell, &view.shape)) * inv_pi
-            };
-            for (pos, view) in &self.nodes[self.node_start[k]..self.node_start[k + 1]] {
-                node_excess[*pos as usize] += excess(view);
+            let gather = CellSunGather::new(rad, cell, subs, exact, &point_sun);
+            for v in &self.nodes[self.node_start[k]..self.node_start[k + 1]] {
+                node_excess[v.id as usize] += gather.excess(v, &self.subs) * inv_pi;
             }
-            for (p, view) in &self.sensors[self.sensor_start[k]..self.sensor_start[k + 1]] {
-                sensor_excess[*p as usize] += excess(view);
+            for v in &self.sensors[self.sensor_start[k]..self.sensor_start[k + 1]] {
+                sensor_excess[v.id as usize] += gather.excess(v, &self.subs) * inv_pi;
             }
         }
+    }
+}
+
+/// One cell's exact sun in one hour, ready for its viewers.
+struct CellSunGather<'a> {
+    rad: &'a Radiosity,
+    cell: u32,
+    subs: &'a [DVec3],
+    /// ρ × the mean sun on each sub-cell (lux).
+    exact: Vec<f64>,
+    /// The cell's quadratic fitted to `exact`, at its points.
+    fit: [f64; 9],
+    /// Whether the cell's points disagree about the sun.
+    mixed: bool,
+    point_sun: &'a [f64],
+    /// The cell side's normal and the area of one sub-cell (m²).
+    frame: (DVec3, f64),
+    /// The cell's corner and sides ([`Radiosity::cell_frame`]).
+    sides: (DVec3, DVec3, DVec3, bool),
+}
+
+impl<'a> CellSunGather<'a> {
+    fn new(
+        rad: &'a Radiosity,
+        cell: u32,
+        subs: &'a [DVec3],
+        exact: Vec<f64>,
+        point_sun: &'a [f64],
+    ) -> Self {
+        CellSunGather {
+            rad,
+            cell,
+            subs,
+            fit: rad.cell_fit(cell, subs, &exact),
+            mixed: rad.cell_sun_mixed(point_sun, cell),
+            point_sun,
+            frame: rad.cell_side_frame(cell, subs.len()),
+            sides: rad.cell_frame(cell / 2),
+            exact,
+        }
+    }
+
+    /// `v`'s gather of the exact sun beyond the interpolated one (lux · π);
+    /// `sub_weights` holds the viewers' samples' weights by sub-cell.
+    fn excess(&self, v: &Viewer, sub_weights: &[(u8, f32)]) -> f64 {
+        let view = &v.view;
+        let dot =
+            |m: &[f32; 9]| -> f64 { m.iter().zip(&self.fit).map(|(&s, &c)| s as f64 * c).sum() };
+        let sun = match v.gather {
+            CellGather::Near(p, n) => near_gather(
+                (p, n),
+                (self.sides, self.frame.0),
+                self.subs,
+                self.frame.1,
+                &self.exact,
+            ),
+            CellGather::Moments(m) => dot(&m),
+            // A shadow or a patch of sun wholly inside the cell (its points
+            // agree): the fitted quadratic, which keeps its flux; the
+            // viewer's few samples in the cell would each stand for a long
+            // piece of a step.
+            CellGather::Samples if !self.mixed => dot(&view.shape),
+            CellGather::Samples => sub_weights
+                [view.first as usize..(view.first + view.count) as usize]
+                .iter()
+                .map(|&(s, w)| w as f64 * self.exact[s as usize])
+                .sum(),
+        };
+        sun - self.rad.cell_value(self.point_sun, self.cell, &view.shape)
     }
 }

@@ -42,6 +42,7 @@
 //! ```
 
 pub mod buried;
+pub(crate) mod cell_kernel;
 pub mod closed;
 pub mod ground;
 mod ground_sun;
@@ -51,6 +52,7 @@ pub mod patches;
 pub mod proximity;
 pub mod regions;
 mod shadow_lines;
+mod sub_cells;
 pub mod transport;
 
 use glam::DVec3;
@@ -70,11 +72,12 @@ use shadow_lines::{surface_ray, CellShadow, ShadowLines, SunCell};
 /// Gauss–Seidel stops when no exitance changes by more than this fraction
 /// of the largest exitance.
 pub const SOLVER_TOLERANCE: f64 = 1e-9;
-/// Sub-cells per side of an element cell whose points disagree about the
-/// sun, in an annual hour (a shadow ray at each centre, 225 a cell): on the
-/// CIE 171 room's 1.3 m cells 4 left the hourly sun patches 20 % from the
-/// single-instant runs, 12 and 15 about 11 % (at most 255, a sub-cell's
-/// index is a byte).
+/// Sub-cells per side of an element cell that a shadow's edge crosses, in
+/// an annual hour (225 a cell; at most 255, a sub-cell's index is a byte):
+/// when they were sampled at their centres, on the CIE 171 room's 1.3 m
+/// cells 4 left the hourly sun patches 20 % from the single-instant runs,
+/// 12 and 15 about 11 %; their means along lines
+/// (`radiosity/sub_cells.rs`) leave far less.
 pub const CELL_SUN_SUBSAMPLES: usize = 15;
 /// Safety limit on solver sweeps (reached only with reflectances near 1).
 pub const SOLVER_MAX_SWEEPS: usize = 10_000;
@@ -532,7 +535,7 @@ impl Radiosity {
     /// Leaf cell `leaf`'s corner o and sides u, v (p = o + x·u + y·v, x, y
     /// in [0, 1], x + y ≤ 1 for a triangle), and whether it is a
     /// parallelogram: the frame of its regular split into sub-cells.
-    fn cell_frame(&self, leaf: u32) -> (DVec3, DVec3, DVec3, bool) {
+    pub(crate) fn cell_frame(&self, leaf: u32) -> (DVec3, DVec3, DVec3, bool) {
         let pts = self.elements.leaf_points(leaf);
         let at = |k: usize| self.elements.points[pts[k] as usize].point;
         let quad = pts.len() == 9;
@@ -595,7 +598,7 @@ impl Radiosity {
         index as u8
     }
 
-    /// ρ × the exact sun (lux) at each of `points` (the cell side's
+    /// ρ × the exact mean sun (lux) over each sub-cell (in the order of
     /// [`Self::cell_sub_points`]) for the sun along `direction` with direct
     /// normal illuminance `dni_lux`, where a shadow's edge crosses cell side
     /// `cell_side`: where its points disagree in `point_sun` or what is
@@ -606,7 +609,6 @@ impl Radiosity {
         scene: &Scene,
         (direction, dni_lux): (DVec3, f64),
         cell_side: u32,
-        points: &[DVec3],
         rho: f64,
         point_sun: &[f64],
     ) -> Option<Vec<f64>> {
@@ -625,12 +627,13 @@ impl Radiosity {
         };
         let shadow = CellShadow::of(scene, direction, &cell)?;
         let ray = surface_ray(scene, normal, direction);
-        Some(
-            points
-                .iter()
-                .map(|&q| e * shadow.sun_at(q, normal, &ray))
-                .collect(),
-        )
+        let frame = self.cell_frame(leaf);
+        let means = sub_cells::mean_sun(frame, &mut |from, to, piece| {
+            shadow.pieces(from, to, normal, &ray, &mut |start, tau, _| {
+                piece(start, tau)
+            });
+        });
+        Some(means.into_iter().map(|t| e * t).collect())
     }
 
     /// The cell's own quadratic (its shape functions) nearest, in least

@@ -201,6 +201,53 @@ impl CellShadow {
         false
     }
 
+    /// The pieces of the segment `from`–`to` (in the cell, on the side of
+    /// unit normal `normal`) on which the sun is constant, as
+    /// [`ShadowLines::pieces`].
+    pub(crate) fn pieces(
+        &self,
+        from: DVec3,
+        to: DVec3,
+        normal: DVec3,
+        ray: &dyn Fn(DVec3) -> f64,
+        piece: &mut dyn FnMut(f64, f64, u32),
+    ) {
+        let cell = self;
+        let (a, b) = (cell.plane(from, normal), cell.plane(to, normal));
+        let mut at: Vec<(f64, u32)> = cell
+            .casts
+            .iter()
+            .enumerate()
+            .flat_map(|(k, c)| {
+                polygon_edges(c.outline())
+                    .enumerate()
+                    .map(move |(e, edge)| (4 * k as u32 + e as u32, edge))
+            })
+            .filter_map(|(id, (p, q))| Some((crossing(a, b - a, p, q - p)?, id)))
+            .collect();
+        at.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+        at.dedup_by(|later, earlier| later.0 - earlier.0 < SAME_CROSSING);
+        at.push((1.0, NO_EDGE));
+        let sun = |l: f64| cell.sun_in_plane(a + (b - a) * l, || ray(from + (to - from) * l));
+        let (mut start, mut start_edge) = (0.0, NO_EDGE);
+        let mut before: Option<f64> = None;
+        for &(end, edge) in &at {
+            if end - start < SAME_CROSSING {
+                continue;
+            }
+            let here = sun(0.5 * (start + end));
+            if before != Some(here) {
+                match before {
+                    None => piece(0.0, here, NO_EDGE),
+                    Some(_) => piece(start, here, start_edge),
+                }
+            }
+            before = Some(here);
+            start = end;
+            start_edge = edge;
+        }
+    }
+
     /// Plane coordinates of `x`, a point of the cell (on the side of unit
     /// normal `normal`), moved to the plane the shadow rays leave from.
     fn plane(&self, x: DVec3, normal: DVec3) -> DVec2 {
@@ -291,41 +338,8 @@ impl ShadowLines {
         ray: &dyn Fn(DVec3) -> f64,
         piece: &mut dyn FnMut(f64, f64, u32),
     ) {
-        let Some(cell) = self.cell(cell_side) else {
-            return;
-        };
-        let (a, b) = (cell.plane(from, normal), cell.plane(to, normal));
-        let mut at: Vec<(f64, u32)> = cell
-            .casts
-            .iter()
-            .enumerate()
-            .flat_map(|(k, c)| {
-                polygon_edges(c.outline())
-                    .enumerate()
-                    .map(move |(e, edge)| (4 * k as u32 + e as u32, edge))
-            })
-            .filter_map(|(id, (p, q))| Some((crossing(a, b - a, p, q - p)?, id)))
-            .collect();
-        at.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
-        at.dedup_by(|later, earlier| later.0 - earlier.0 < SAME_CROSSING);
-        at.push((1.0, NO_EDGE));
-        let sun = |l: f64| cell.sun_in_plane(a + (b - a) * l, || ray(from + (to - from) * l));
-        let (mut start, mut start_edge) = (0.0, NO_EDGE);
-        let mut before: Option<f64> = None;
-        for &(end, edge) in &at {
-            if end - start < SAME_CROSSING {
-                continue;
-            }
-            let here = sun(0.5 * (start + end));
-            if before != Some(here) {
-                match before {
-                    None => piece(0.0, here, NO_EDGE),
-                    Some(_) => piece(start, here, start_edge),
-                }
-            }
-            before = Some(here);
-            start = end;
-            start_edge = edge;
+        if let Some(cell) = self.cell(cell_side) {
+            cell.pieces(from, to, normal, ray, piece);
         }
     }
 

@@ -1,0 +1,298 @@
+//! A viewer's exact view of one element cell, where the whole cell is in
+//! view: the moments of its cosine kernel against the cell's shape
+//! functions, or, for a viewer close to the cell, the kernel at each
+//! sub-cell (docs/annual.md, "Sun patches on surfaces").
+//!
+//! A viewer (a sensor, or a node side) gathers the light of a cell through
+//! the kernel `K(q) = cos θ · cos θ' / r²` (its cosine to the surface point
+//! `q`, the cell's cosine back, the distance): the illuminance from an
+//! exitance field `M` over the cell is `∫ K M dA / π`. The band kernel's
+//! samples give that integral well for the smooth fields of the
+//! interpolation over a whole surface, but the part of it that falls in one
+//! cell they give only roughly: a cell is crossed by a few sample planes,
+//! each with a few points. For a sharp patch of sun inside the cell that
+//! roughness is the result's error (a ceiling point 2.75 m above a 0.5 m
+//! floor cell holding a strip of sun got 0 or twice its light, by where the
+//! samples fell). Where the cell is wholly in view, `K` is known in closed
+//! form:
+//!
+//! * seen from afar it is smooth over the cell, so its moments
+//!   `∫ K φ_j dA` over the cell's shape functions `φ_j` (by quadrature over
+//!   the sub-cells) gather the cell's own quadratic fitted to any field;
+//! * seen from close by ([`NEAR_CELL_RADII`]) it varies too fast over the
+//!   cell for a quadratic (a wall node 0.25 m above the corner of a 1 m
+//!   floor cell got 33 % too much of its sun that way), so the hourly
+//!   product weights each sub-cell's sun by `K` at its centre.
+
+use glam::DVec3;
+
+use super::sub_cells::part_corners;
+use super::Radiosity;
+use crate::bands::SURFACE_OFFSET_M;
+use crate::Scene;
+
+/// How far the probes are moved from the cell's points towards its centre,
+/// as a fraction of the way: off the cell's edges, where the surfaces
+/// beside it meet it.
+const PROBE_INSET: f64 = 1e-3;
+
+/// A viewer nearer to a cell's centre than this many times the cell's
+/// radius (its centre's distance to its farthest point) gathers the cell
+/// sub-cell by sub-cell, not through moments.
+pub const NEAR_CELL_RADII: f64 = 2.0;
+
+/// How a viewer gathers a cell's sun.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum CellGather {
+    /// Through its own samples (the cell is partly hidden from it, edge-on,
+    /// or behind glass).
+    Samples,
+    /// Through its kernel's moments over the cell's shape functions (m²).
+    Moments([f32; 9]),
+    /// Sub-cell by sub-cell, from its point and normal.
+    Near(DVec3, DVec3),
+}
+
+/// One cell side's sub-cells with their shape weights, and the points that
+/// decide whether a viewer sees all of it.
+pub(crate) struct CellKernel {
+    /// The sub-cells' centres and the cell's shape weights there.
+    subs: Vec<(DVec3, [f64; 9])>,
+    /// The area of one sub-cell (they are equal parts), m².
+    sub_area_m2: f64,
+    /// The cell side's outward normal.
+    normal: DVec3,
+    /// The cell's centre and radius (m).
+    centre: DVec3,
+    radius_m: f64,
+    /// The cell's corners, moved off its edges, and its centre, a hair off
+    /// its surface on this side: a viewer sees the whole cell when it sees
+    /// every one (the cell is convex; an obstacle that hides part of it
+    /// but none of these is missed).
+    probes: Vec<DVec3>,
+}
+
+impl Radiosity {
+    /// The kernel quadrature of cell side `cell_side` at its sub-cell
+    /// centres `sub_points` ([`Radiosity::cell_sub_points`]).
+    pub(crate) fn cell_kernel(&self, cell_side: u32, sub_points: &[DVec3]) -> CellKernel {
+        let leaf = cell_side / 2;
+        let (normal, sub_area_m2) = self.cell_side_frame(cell_side, sub_points.len());
+        let tri = self.elements.cell_triangle(leaf) as usize;
+        let subs = sub_points
+            .iter()
+            .filter_map(|&q| match self.elements.shape_at(tri, q) {
+                Some((l, w)) if l == leaf => Some((q, w)),
+                _ => None,
+            })
+            .collect();
+        // The corners (the first 4 or 3 of the leaf's points) and the centre.
+        let points = self.elements.leaf_points(leaf);
+        let corners = if points.len() == 9 { 4 } else { 3 };
+        let corners: Vec<DVec3> = points[..corners]
+            .iter()
+            .map(|&q| self.elements.points[q as usize].point)
+            .collect();
+        let centre = sub_points.iter().sum::<DVec3>() / sub_points.len().max(1) as f64;
+        let radius_m = corners
+            .iter()
+            .map(|p| p.distance(centre))
+            .fold(0.0, f64::max);
+        let probes = corners
+            .iter()
+            .map(|&q| q + (centre - q) * PROBE_INSET)
+            .chain([centre])
+            .map(|q| q + normal * SURFACE_OFFSET_M)
+            .collect();
+        CellKernel {
+            subs,
+            sub_area_m2,
+            normal,
+            centre,
+            radius_m,
+            probes,
+        }
+    }
+
+    /// Cell side `cell_side`'s outward normal and the area of one of its
+    /// `parts` equal sub-cells (m²).
+    pub(crate) fn cell_side_frame(&self, cell_side: u32, parts: usize) -> (DVec3, f64) {
+        let (triangles, normal, _) = self.elements.cell_geometry(cell_side / 2);
+        let normal = if cell_side.is_multiple_of(2) {
+            normal
+        } else {
+            -normal
+        };
+        let area: f64 = triangles
+            .iter()
+            .map(|t| 0.5 * (t[1] - t[0]).cross(t[2] - t[0]).length())
+            .sum();
+        (normal, area / parts.max(1) as f64)
+    }
+}
+
+impl CellKernel {
+    /// How the viewer at `point` facing `normal` gathers the cell: through
+    /// its samples unless it sees every probe of the cell, in front of it
+    /// and of the cell, through no surface (glazing included); then sub-cell
+    /// by sub-cell when it is near, else through the moments.
+    pub fn gather(&self, scene: &Scene, (point, normal): (DVec3, DVec3)) -> CellGather {
+        let origin = point + normal * SURFACE_OFFSET_M;
+        for &q in &self.probes {
+            let d = q - origin;
+            let dist = d.length();
+            if dist <= 0.0 || normal.dot(d) <= 0.0 || self.normal.dot(d) >= 0.0 {
+                return CellGather::Samples;
+            }
+            if scene.transmittance_to(origin, d / dist, dist) < 1.0 {
+                return CellGather::Samples;
+            }
+        }
+        if point.distance(self.centre) < NEAR_CELL_RADII * self.radius_m {
+            return CellGather::Near(point, normal);
+        }
+        let mut m = [0.0; 9];
+        for (q, w) in &self.subs {
+            let k = kernel(point, normal, *q, self.normal) * self.sub_area_m2;
+            for (a, &wj) in m.iter_mut().zip(w) {
+                *a += k * wj;
+            }
+        }
+        CellGather::Moments(m.map(|x| x as f32))
+    }
+}
+
+/// `cos θ · cos θ' / r²` (1/m²) between a viewer at `p` facing `n` and the
+/// surface point `q` facing `nq`; zero where either faces away.
+#[inline]
+fn kernel(p: DVec3, n: DVec3, q: DVec3, nq: DVec3) -> f64 {
+    let d = q - p;
+    let r2 = d.length_squared();
+    let u = d / r2.sqrt();
+    n.dot(u).max(0.0) * (-nq.dot(u)).max(0.0) / r2
+}
+
+/// A part nearer to the viewer than this many times its size (the square
+/// root of its area) is integrated exactly, as a polygon; farther ones by
+/// the kernel at their centre (a midpoint rule, within about 1 % there).
+pub const NEAR_PART_SIZES: f64 = 5.0;
+
+/// `∫ K dA` over the polygon `corners` wholly in front of the viewer at `p`
+/// facing `n` and seen whole (m⁰: π × the form factor, by Lambert's
+/// contour formula, `½ Σ θ_i n · ĝ_i` over the edges, θ_i the angle an edge
+/// subtends and ĝ_i the unit normal of the plane through it and `p`).
+pub fn polygon_kernel(p: DVec3, n: DVec3, corners: &[DVec3]) -> f64 {
+    let mut sum = 0.0;
+    for (i, &a) in corners.iter().enumerate() {
+        let b = corners[(i + 1) % corners.len()];
+        let (ra, rb) = ((a - p).normalize(), (b - p).normalize());
+        let g = ra.cross(rb);
+        let len = g.length();
+        if len > 0.0 {
+            sum += ra.dot(rb).clamp(-1.0, 1.0).acos() * n.dot(g / len);
+        }
+    }
+    0.5 * sum.abs()
+}
+
+/// `∫ K M dA` (lux · π) over a cell side with outward normal `cell_normal`
+/// and the frame `frame` ([`Radiosity::cell_frame`]), whose equal parts of
+/// `part_area_m2` are centred at `sub_points` with the mean exitance
+/// `values`, for the viewer at `point` facing `normal`: parts within
+/// [`NEAR_PART_SIZES`] exactly, the others by their centre.
+pub(crate) fn near_gather(
+    (point, normal): (DVec3, DVec3),
+    (frame, cell_normal): ((DVec3, DVec3, DVec3, bool), DVec3),
+    sub_points: &[DVec3],
+    part_area_m2: f64,
+    values: &[f64],
+) -> f64 {
+    let near = NEAR_PART_SIZES * part_area_m2.sqrt();
+    let mut sum = 0.0;
+    for (k, (&q, &m)) in sub_points.iter().zip(values).enumerate() {
+        if m == 0.0 {
+            continue;
+        }
+        sum += m * if q.distance(point) < near {
+            let (corners, count) = part_corners(frame, k);
+            polygon_kernel(point, normal, &corners[..count])
+        } else {
+            kernel(point, normal, q, cell_normal) * part_area_m2
+        };
+    }
+    sum
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A point at height c above the corner of an a × b rectangle, facing
+    /// it: π × the closed-form form factor (Howell's catalogue, case B-3,
+    /// "differential planar element parallel to a rectangle, normal through
+    /// its corner").
+    #[test]
+    fn polygon_kernel_is_the_form_factor_of_a_parallel_rectangle() {
+        for (a, b, c) in [(1.0f64, 2.0f64, 0.5f64), (0.3, 0.3, 2.0), (4.0, 0.1, 0.05)] {
+            let (x, y) = (a / c, b / c);
+            let f = (x / (1.0 + x * x).sqrt() * (y / (1.0 + x * x).sqrt()).atan()
+                + y / (1.0 + y * y).sqrt() * (x / (1.0 + y * y).sqrt()).atan())
+                / (2.0 * std::f64::consts::PI);
+            let corners = [
+                DVec3::new(0.0, 0.0, 0.0),
+                DVec3::new(a, 0.0, 0.0),
+                DVec3::new(a, b, 0.0),
+                DVec3::new(0.0, b, 0.0),
+            ];
+            let got = polygon_kernel(DVec3::new(0.0, 0.0, c), -DVec3::Z, &corners);
+            let want = std::f64::consts::PI * f;
+            assert!(
+                (got - want).abs() < 1e-12 * want.max(1.0),
+                "{a} {b} {c}: {got} vs {want}"
+            );
+        }
+    }
+
+    /// Close to a cell, the sub-cell sum with the nearest parts as polygons
+    /// equals a fine midpoint quadrature of the kernel over a uniform
+    /// field, for a wall point 0.05–1 m from a floor cell's edge.
+    #[test]
+    fn near_gather_integrates_the_kernel_over_the_cell() {
+        let n = crate::radiosity::CELL_SUN_SUBSAMPLES;
+        let frame = (DVec3::ZERO, DVec3::X, DVec3::Y, true);
+        let subs: Vec<DVec3> = (0..n * n)
+            .map(|i| {
+                DVec3::new(
+                    ((i % n) as f64 + 0.5) / n as f64,
+                    ((i / n) as f64 + 0.5) / n as f64,
+                    0.0,
+                )
+            })
+            .collect();
+        let values = vec![1.0; n * n];
+        for h in [0.05, 0.25, 1.0] {
+            let viewer = (DVec3::new(0.3, -1e-6, h), DVec3::Y);
+            let got = near_gather(
+                viewer,
+                (frame, DVec3::Z),
+                &subs,
+                1.0 / (n * n) as f64,
+                &values,
+            );
+            let fine = 2000;
+            let mut want = 0.0;
+            for i in 0..fine {
+                for j in 0..fine {
+                    let q = DVec3::new(
+                        (i as f64 + 0.5) / fine as f64,
+                        (j as f64 + 0.5) / fine as f64,
+                        0.0,
+                    );
+                    want += kernel(viewer.0, viewer.1, q, DVec3::Z);
+                }
+            }
+            want /= (fine * fine) as f64;
+            assert!((got - want).abs() < 5e-3 * want, "h {h}: {got} vs {want}");
+        }
+    }
+}
