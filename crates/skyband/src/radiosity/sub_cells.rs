@@ -132,7 +132,10 @@ fn strip_lines(
         } else if !work.sun.iter().map(|s| s.1).eq(work.first.iter().copied()) {
             same = false;
         }
-        accumulate(&work.stretches, &work.sun, &mut work.sums);
+        // A triangle's lines shorten towards its tip: each stretch counts
+        // by its length, (1 − x) × its share of the line.
+        let length = if quad { 1.0 } else { 1.0 - at };
+        accumulate(&work.stretches, &work.sun, length, &mut work.sums);
     }
     same
 }
@@ -193,12 +196,14 @@ fn triangle_column(a: usize, x: f64, out: &mut Vec<(f64, f64, usize)>) {
 
 /// Adds to `sums` each part of `stretches` ((λ₀, λ₁, part), in order
 /// along the line) with the integral of the transmittance over it and its
-/// length, the transmittance piecewise constant as `sun` ((λ₀, τ) in
-/// order, each to the next's start, the last to 1).
+/// length, both in units of `length` per unit of λ, the transmittance
+/// piecewise constant as `sun` ((λ₀, τ) in order, each to the next's start,
+/// the last to 1).
 fn accumulate(
     stretches: &[(f64, f64, usize)],
     sun: &[(f64, f64)],
-    sums: &mut Vec<(usize, f64, f64)>,
+    length: f64,
+    sums: &mut Vec<LineSum>,
 ) {
     let mut k = 0;
     for &(a, b, part) in stretches {
@@ -219,7 +224,7 @@ fn accumulate(
             num += tau * (end.min(b) - start.max(a)).max(0.0);
             j += 1;
         }
-        sums.push((part, num, b - a));
+        sums.push((part, num * length, (b - a) * length));
     }
 }
 
@@ -281,7 +286,8 @@ mod tests {
         let n = CELL_SUN_SUBSAMPLES;
         for quad in [true, false] {
             for k in [0usize, 1] {
-                for c in [0.137, 0.5, 0.8123] {
+                // The last, cutting a triangle's tip parts (column n − 1).
+                for c in [0.137, 0.5, 0.8123, 14.5 / 15.0] {
                     let lit_at = |p: DVec3| if p[k] < c { 1.0 } else { 0.0 };
                     let mut pieces = |from: DVec3, to: DVec3, piece: &mut dyn FnMut(f64, f64)| {
                         let (a, b) = (from[k], to[k]);
