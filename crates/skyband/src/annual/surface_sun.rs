@@ -40,7 +40,7 @@ use rayon::prelude::*;
 
 use super::sun_ray::SunRay;
 use crate::bands::SurfaceSample;
-use crate::radiosity::cell_kernel::{near_gather, CellGather};
+use crate::radiosity::cell_kernel::CellGather;
 use crate::radiosity::transport::{CellView, Transport};
 use crate::radiosity::Radiosity;
 use crate::Scene;
@@ -48,7 +48,7 @@ use crate::Scene;
 /// One viewer of a cell: who (lit node side by position, or sensor), its
 /// samples' view of the cell (sub-cell weights in a shared list), and how
 /// it gathers the cell's exact sun.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 struct Viewer {
     id: u32,
     view: CellView,
@@ -207,7 +207,6 @@ impl SurfaceSun {
 struct CellSunGather<'a> {
     rad: &'a Radiosity,
     cell: u32,
-    subs: &'a [DVec3],
     /// ρ × the mean sun on each sub-cell (lux).
     exact: Vec<f64>,
     /// The cell's quadratic fitted to `exact`, at its points.
@@ -215,10 +214,6 @@ struct CellSunGather<'a> {
     /// Whether the cell's points disagree about the sun.
     mixed: bool,
     point_sun: &'a [f64],
-    /// The cell side's normal and the area of one sub-cell (m²).
-    frame: (DVec3, f64),
-    /// The cell's corner and sides ([`Radiosity::cell_frame`]).
-    sides: (DVec3, DVec3, DVec3, bool),
 }
 
 impl<'a> CellSunGather<'a> {
@@ -232,12 +227,9 @@ impl<'a> CellSunGather<'a> {
         CellSunGather {
             rad,
             cell,
-            subs,
             fit: rad.cell_fit(cell, subs, &exact),
             mixed: rad.cell_sun_mixed(point_sun, cell),
             point_sun,
-            frame: rad.cell_side_frame(cell, subs.len()),
-            sides: rad.cell_frame(cell / 2),
             exact,
         }
     }
@@ -248,15 +240,9 @@ impl<'a> CellSunGather<'a> {
         let view = &v.view;
         let dot =
             |m: &[f32; 9]| -> f64 { m.iter().zip(&self.fit).map(|(&s, &c)| s as f64 * c).sum() };
-        let sun = match v.gather {
-            CellGather::Near(p, n) => near_gather(
-                (p, n),
-                (self.sides, self.frame.0),
-                self.subs,
-                self.frame.1,
-                &self.exact,
-            ),
-            CellGather::Moments(m) => dot(&m),
+        let sun = match &v.gather {
+            CellGather::Near(w) => w.iter().zip(&self.exact).map(|(&w, &e)| w as f64 * e).sum(),
+            CellGather::Moments(m) => dot(m),
             // A shadow or a patch of sun wholly inside the cell (its points
             // agree): the fitted quadratic, which keeps its flux; the
             // viewer's few samples in the cell would each stand for a long

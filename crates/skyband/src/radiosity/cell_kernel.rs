@@ -42,15 +42,16 @@ const PROBE_INSET: f64 = 1e-3;
 pub const NEAR_CELL_RADII: f64 = 2.0;
 
 /// How a viewer gathers a cell's sun.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub enum CellGather {
     /// Through its own samples (the cell is partly hidden from it, edge-on,
     /// or behind glass).
     Samples,
     /// Through its kernel's moments over the cell's shape functions (m²).
     Moments([f32; 9]),
-    /// Sub-cell by sub-cell, from its point and normal.
-    Near(DVec3, DVec3),
+    /// Sub-cell by sub-cell: `∫ K dA` over each (sr, in the sub-cells'
+    /// order).
+    Near(Box<[f32]>),
 }
 
 /// One cell side's sub-cells with their shape weights, and the points that
@@ -62,6 +63,10 @@ pub(crate) struct CellKernel {
     sub_area_m2: f64,
     /// The cell side's outward normal.
     normal: DVec3,
+    /// Every sub-cell's centre, in order, and the cell's frame
+    /// ([`Radiosity::cell_frame`]) that gives their corners.
+    parts: Vec<DVec3>,
+    frame: (DVec3, DVec3, DVec3, bool),
     /// The cell's centre and radius (m).
     centre: DVec3,
     radius_m: f64,
@@ -108,6 +113,8 @@ impl Radiosity {
             subs,
             sub_area_m2,
             normal,
+            parts: sub_points.to_vec(),
+            frame: self.cell_frame(leaf),
             centre,
             radius_m,
             probes,
@@ -132,6 +139,26 @@ impl Radiosity {
 }
 
 impl CellKernel {
+    /// `∫ K dA` over each sub-cell for the viewer at `point` facing
+    /// `normal`: those within [`NEAR_PART_SIZES`] exactly, as polygons, the
+    /// others by the kernel at their centre.
+    fn near_weights(&self, point: DVec3, normal: DVec3) -> Box<[f32]> {
+        let near = NEAR_PART_SIZES * self.sub_area_m2.sqrt();
+        self.parts
+            .iter()
+            .enumerate()
+            .map(|(k, &q)| {
+                let w = if q.distance(point) < near {
+                    let (corners, count) = part_corners(self.frame, k);
+                    polygon_kernel(point, normal, &corners[..count])
+                } else {
+                    kernel(point, normal, q, self.normal) * self.sub_area_m2
+                };
+                w as f32
+            })
+            .collect()
+    }
+
     /// How the viewer at `point` facing `normal` gathers the cell: through
     /// its samples unless it sees every probe of the cell, in front of it
     /// and of the cell, through no surface (glazing included); then sub-cell
@@ -149,7 +176,7 @@ impl CellKernel {
             }
         }
         if point.distance(self.centre) < NEAR_CELL_RADII * self.radius_m {
-            return CellGather::Near(point, normal);
+            return CellGather::Near(self.near_weights(point, normal));
         }
         let mut m = [0.0; 9];
         for (q, w) in &self.subs {
@@ -195,34 +222,6 @@ pub fn polygon_kernel(p: DVec3, n: DVec3, corners: &[DVec3]) -> f64 {
     0.5 * sum.abs()
 }
 
-/// `∫ K M dA` (lux · π) over a cell side with outward normal `cell_normal`
-/// and the frame `frame` ([`Radiosity::cell_frame`]), whose equal parts of
-/// `part_area_m2` are centred at `sub_points` with the mean exitance
-/// `values`, for the viewer at `point` facing `normal`: parts within
-/// [`NEAR_PART_SIZES`] exactly, the others by their centre.
-pub(crate) fn near_gather(
-    (point, normal): (DVec3, DVec3),
-    (frame, cell_normal): ((DVec3, DVec3, DVec3, bool), DVec3),
-    sub_points: &[DVec3],
-    part_area_m2: f64,
-    values: &[f64],
-) -> f64 {
-    let near = NEAR_PART_SIZES * part_area_m2.sqrt();
-    let mut sum = 0.0;
-    for (k, (&q, &m)) in sub_points.iter().zip(values).enumerate() {
-        if m == 0.0 {
-            continue;
-        }
-        sum += m * if q.distance(point) < near {
-            let (corners, count) = part_corners(frame, k);
-            polygon_kernel(point, normal, &corners[..count])
-        } else {
-            kernel(point, normal, q, cell_normal) * part_area_m2
-        };
-    }
-    sum
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -253,14 +252,14 @@ mod tests {
         }
     }
 
-    /// Close to a cell, the sub-cell sum with the nearest parts as polygons
-    /// equals a fine midpoint quadrature of the kernel over a uniform
-    /// field, for a wall point 0.05–1 m from a floor cell's edge.
+    /// Close to a cell, the sub-cells' weights (the nearest parts as
+    /// polygons) sum to a fine midpoint quadrature of the kernel over the
+    /// cell, for a wall point 0.05–1 m from a floor cell's edge (measured
+    /// within 1.3e-3).
     #[test]
-    fn near_gather_integrates_the_kernel_over_the_cell() {
+    fn near_weights_integrate_the_kernel_over_the_cell() {
         let n = crate::radiosity::CELL_SUN_SUBSAMPLES;
-        let frame = (DVec3::ZERO, DVec3::X, DVec3::Y, true);
-        let subs: Vec<DVec3> = (0..n * n)
+        let parts: Vec<DVec3> = (0..n * n)
             .map(|i| {
                 DVec3::new(
                     ((i % n) as f64 + 0.5) / n as f64,
@@ -269,16 +268,19 @@ mod tests {
                 )
             })
             .collect();
-        let values = vec![1.0; n * n];
+        let cell = CellKernel {
+            subs: Vec::new(),
+            sub_area_m2: 1.0 / (n * n) as f64,
+            normal: DVec3::Z,
+            parts,
+            frame: (DVec3::ZERO, DVec3::X, DVec3::Y, true),
+            centre: DVec3::new(0.5, 0.5, 0.0),
+            radius_m: 0.5f64.sqrt(),
+            probes: Vec::new(),
+        };
         for h in [0.05, 0.25, 1.0] {
-            let viewer = (DVec3::new(0.3, -1e-6, h), DVec3::Y);
-            let got = near_gather(
-                viewer,
-                (frame, DVec3::Z),
-                &subs,
-                1.0 / (n * n) as f64,
-                &values,
-            );
+            let (p, n) = (DVec3::new(0.3, -1e-6, h), DVec3::Y);
+            let got: f64 = cell.near_weights(p, n).iter().map(|&w| w as f64).sum();
             let fine = 2000;
             let mut want = 0.0;
             for i in 0..fine {
@@ -288,7 +290,7 @@ mod tests {
                         (j as f64 + 0.5) / fine as f64,
                         0.0,
                     );
-                    want += kernel(viewer.0, viewer.1, q, DVec3::Z);
+                    want += kernel(p, n, q, DVec3::Z);
                 }
             }
             want /= (fine * fine) as f64;
