@@ -194,56 +194,65 @@ fn floor_only_room() -> Scene {
     b.build().unwrap()
 }
 
-/// A strip of sun on the floor, 15 cm wide along the window wall (the sun
-/// at 45° from 261°, nearly along the façade), seen from the ceiling and a
-/// side wall, the sky all but dark: the hourly product equals the
-/// converged single-instant run within 1 % at every point. The strip is
-/// narrower than the floor's cells and its long edges run along their
-/// rows; the points' samples in the cells are few. Before the viewers'
-/// kernels and the sub-cells' means (docs/annual.md, "Sun patches on
-/// surfaces") the hourly product was 1–94 % off at these points (−63 % at
-/// one ceiling point, +56 % at a wall point); measured now within 0.07 %.
+/// Patches of sun on the floor seen from the ceiling and a side wall, the
+/// sky all but dark: the hourly product equals the converged
+/// single-instant run within 1 % at every point (docs/annual.md, "Sun
+/// patches on surfaces").
+///
+/// * A strip 15 cm wide along the window wall (the sun at 45° from 261°,
+///   nearly along the façade), narrower than the floor's cells, its long
+///   edges along their rows; the points' samples in the cells are few.
+///   Before the viewers' kernels and the sub-cells' means the hourly
+///   product was 1–94 % off (−63 % at one ceiling point, +56 % at a wall
+///   point); measured now within 0.07 %.
+/// * The window's patch at 40° from 238° over cells of two sizes: the
+///   samples of the points at the back passed over some of its cells
+///   (−28 % and −40 % at two points), and a shaded cell beside a coarser
+///   one carried negative sun at the points that follow the coarser edge
+///   (−1.4 % at the rest); measured now within 0.14 %.
 #[test]
-fn a_strip_of_sun_narrower_than_a_cell_is_reflected_as_single_instant_runs() {
+fn patches_of_sun_on_the_floor_are_reflected_as_single_instant_runs() {
     let scene = floor_only_room();
     let points: Vec<(DVec3, DVec3)> = (0..8)
         .map(|i| (DVec3::new(2.0, 0.25 + 0.5 * i as f64, 3.0), -DVec3::Z))
         .chain((0..4).map(|i| (DVec3::new(0.0, 0.5 + i as f64, 1.5), DVec3::X)))
         .collect();
-    let sun = SunPosition::new(45.0, 261.0);
-    let model = SkyModel::cie_general(8, sun).unwrap();
-    let sky = Sky::new(model, Normalisation::ZenithLuminance(1e-3), Some(sun)).unwrap();
-    let direct = Sun {
-        position: sun,
-        direct_normal_illuminance_lux: 60_000.0,
-    };
-    let light = HourLight {
-        sky: Some(sky.clone()),
-        sun: Some(direct),
-    };
     let settings = Settings::default();
-    let (total, _) =
-        Coefficients::compute(&scene, &points, &settings, &|_, _| {}).hour(&scene, &light);
-    let daylight = Daylight::new(sky, Some(direct));
+    let coefficients = Coefficients::compute(&scene, &points, &settings, &|_, _| {});
     let converged = Settings {
         bands: common::converged_bands(),
         ..settings
     };
-    let radiosity = converged.solve_interreflection(&scene, &daylight, &|_, _| {});
-    let evaluator = Evaluator::new(&scene, &daylight)
-        .with_bands(converged.bands)
-        .with_interreflection(radiosity.as_ref());
-    for (p, &(pos, n)) in points.iter().enumerate() {
-        let want = evaluator.illuminance(pos, n);
-        assert!(
-            want.interreflected_lux > 10.0,
-            "point {p}: the strip is seen"
-        );
-        let got = total[p] as f64;
-        assert!(
-            (got - want.total_lux).abs() <= 0.01 * want.total_lux,
-            "point {p} ({pos}): annual {got} vs {want:?}"
-        );
+    for (altitude, azimuth) in [(45.0, 261.0), (40.0, 238.0)] {
+        let sun = SunPosition::new(altitude, azimuth);
+        let model = SkyModel::cie_general(8, sun).unwrap();
+        let sky = Sky::new(model, Normalisation::ZenithLuminance(1e-3), Some(sun)).unwrap();
+        let direct = Sun {
+            position: sun,
+            direct_normal_illuminance_lux: 60_000.0,
+        };
+        let light = HourLight {
+            sky: Some(sky.clone()),
+            sun: Some(direct),
+        };
+        let (total, _) = coefficients.hour(&scene, &light);
+        let daylight = Daylight::new(sky, Some(direct));
+        let radiosity = converged.solve_interreflection(&scene, &daylight, &|_, _| {});
+        let evaluator = Evaluator::new(&scene, &daylight)
+            .with_bands(converged.bands)
+            .with_interreflection(radiosity.as_ref());
+        for (p, &(pos, n)) in points.iter().enumerate() {
+            let want = evaluator.illuminance(pos, n);
+            assert!(
+                want.interreflected_lux > 10.0,
+                "point {p}: the patch is seen"
+            );
+            let got = total[p] as f64;
+            assert!(
+                (got - want.total_lux).abs() <= 0.01 * want.total_lux,
+                "sun {altitude}/{azimuth}, point {p} ({pos}): annual {got} vs {want:?}"
+            );
+        }
     }
 }
 

@@ -96,21 +96,49 @@ impl SurfaceSun {
         // Per cell: (node views, sensor views), sub-cell weights moved into
         // the shared list as they come.
         let mut table: BTreeMap<u32, (Views, Views)> = BTreeMap::new();
+        let neighbours = t.radiosity().leaf_neighbours();
         let mut take = |out: &mut SurfaceSun,
                         viewer: u32,
                         w: &crate::radiosity::transport::CellWeights,
                         node: bool| {
-            for v in &w.cells {
-                let first = out.subs.len() as u32;
-                out.subs
-                    .extend_from_slice(&w.subs[v.first as usize..(v.first + v.count) as usize]);
-                let view = CellView { first, ..*v };
-                let e = table.entry(v.cell).or_default();
+            let mut push = |cell: u32, view: CellView| {
+                let e = table.entry(cell).or_default();
                 if node {
                     e.0.push((viewer, view));
                 } else {
                     e.1.push((viewer, view));
                 }
+            };
+            for v in &w.cells {
+                let first = out.subs.len() as u32;
+                out.subs
+                    .extend_from_slice(&w.subs[v.first as usize..(v.first + v.count) as usize]);
+                push(v.cell, CellView { first, ..*v });
+            }
+            // The cells beside those, which the samples passed over: a
+            // small cell between two sample planes (kept only where seen
+            // whole).
+            let seen = |c: u32| w.cells.binary_search_by_key(&c, |v| v.cell).is_ok();
+            let mut missed: Vec<u32> = w
+                .cells
+                .iter()
+                .flat_map(|v| neighbours.of(v.cell / 2))
+                .flat_map(|leaf| [2 * leaf, 2 * leaf + 1])
+                .filter(|&c| !seen(c))
+                .collect();
+            missed.sort_unstable();
+            missed.dedup();
+            for cell in missed {
+                let first = out.subs.len() as u32;
+                push(
+                    cell,
+                    CellView {
+                        cell,
+                        shape: [0.0; 9],
+                        first,
+                        count: 0,
+                    },
+                );
             }
         };
         for (pos, &i) in lit.iter().enumerate() {
@@ -131,14 +159,20 @@ impl SurfaceSun {
                 let viewers = |views: &Views, at: &dyn Fn(u32) -> (DVec3, DVec3)| {
                     views
                         .iter()
-                        .map(|&(id, view)| Viewer {
-                            id,
-                            view,
-                            gather: if sunlit {
+                        .filter_map(|&(id, view)| {
+                            let gather = if sunlit {
                                 kernel.gather(scene, at(id))
                             } else {
                                 CellGather::Samples
-                            },
+                            };
+                            // A cell no sample fell in counts only when
+                            // seen whole.
+                            let sampled = view.count > 0;
+                            (sampled || gather != CellGather::Samples).then_some(Viewer {
+                                id,
+                                view,
+                                gather,
+                            })
                         })
                         .collect::<Vec<_>>()
                 };
@@ -188,15 +222,44 @@ impl SurfaceSun {
         let ray = (sun.direction(), sun.direct_normal_lux());
         let inv_pi = 1.0 / std::f64::consts::PI;
         for (k, &(cell, rho)) in self.cells.iter().enumerate() {
+            let nodes = &self.nodes[self.node_start[k]..self.node_start[k + 1]];
+            let sensors = &self.sensors[self.sensor_start[k]..self.sensor_start[k + 1]];
             let subs = t.cell_sub_points(cell);
             let Some(exact) = rad.cell_sub_suns(scene, ray, cell, rho, &point_sun) else {
+                // The sun the same all over the cell. Lit, its interpolation
+                // is exact, and a viewer that sees it whole gathers it
+                // through its kernel's moments instead of its samples'. In
+                // shadow, a point that follows a coarser neighbour's edge
+                // can still carry a little negative sun from that edge's
+                // quadratic: the exact sun there is none.
+                let (lit_point, negative_point) = rad.cell_sun_signs(&point_sun, cell);
+                if !lit_point && !negative_point {
+                    continue;
+                }
+                let values = rad.cell_point_values(&point_sun, cell);
+                let uniform = |v: &Viewer| {
+                    inv_pi
+                        * match &v.gather {
+                            _ if !lit_point => -dot9(&v.view.shape, &values),
+                            CellGather::Moments(m) | CellGather::Near(_, m) => {
+                                dot9(m, &values) - dot9(&v.view.shape, &values)
+                            }
+                            CellGather::Samples => 0.0,
+                        }
+                };
+                for v in nodes {
+                    node_excess[v.id as usize] += uniform(v);
+                }
+                for v in sensors {
+                    sensor_excess[v.id as usize] += uniform(v);
+                }
                 continue;
             };
             let gather = CellSunGather::new(rad, cell, subs, exact, &point_sun);
-            for v in &self.nodes[self.node_start[k]..self.node_start[k + 1]] {
+            for v in nodes {
                 node_excess[v.id as usize] += gather.excess(v, &self.subs) * inv_pi;
             }
-            for v in &self.sensors[self.sensor_start[k]..self.sensor_start[k + 1]] {
+            for v in sensors {
                 sensor_excess[v.id as usize] += gather.excess(v, &self.subs) * inv_pi;
             }
         }
@@ -204,32 +267,23 @@ impl SurfaceSun {
 }
 
 /// One cell's exact sun in one hour, ready for its viewers.
-struct CellSunGather<'a> {
-    rad: &'a Radiosity,
-    cell: u32,
+struct CellSunGather {
     /// ρ × the mean sun on each sub-cell (lux).
     exact: Vec<f64>,
     /// The cell's quadratic fitted to `exact`, at its points.
     fit: [f64; 9],
+    /// The interpolated sun at the cell's points.
+    values: [f64; 9],
     /// Whether the cell's points disagree about the sun.
     mixed: bool,
-    point_sun: &'a [f64],
 }
 
-impl<'a> CellSunGather<'a> {
-    fn new(
-        rad: &'a Radiosity,
-        cell: u32,
-        subs: &'a [DVec3],
-        exact: Vec<f64>,
-        point_sun: &'a [f64],
-    ) -> Self {
+impl CellSunGather {
+    fn new(rad: &Radiosity, cell: u32, subs: &[DVec3], exact: Vec<f64>, point_sun: &[f64]) -> Self {
         CellSunGather {
-            rad,
-            cell,
             fit: rad.cell_fit(cell, subs, &exact),
             mixed: rad.cell_sun_mixed(point_sun, cell),
-            point_sun,
+            values: rad.cell_point_values(point_sun, cell),
             exact,
         }
     }
@@ -238,10 +292,9 @@ impl<'a> CellSunGather<'a> {
     /// `sub_weights` holds the viewers' samples' weights by sub-cell.
     fn excess(&self, v: &Viewer, sub_weights: &[(u8, f32)]) -> f64 {
         let view = &v.view;
-        let dot =
-            |m: &[f32; 9]| -> f64 { m.iter().zip(&self.fit).map(|(&s, &c)| s as f64 * c).sum() };
+        let dot = |m: &[f32; 9]| dot9(m, &self.fit);
         let sun = match &v.gather {
-            CellGather::Near(w) => w.iter().zip(&self.exact).map(|(&w, &e)| w as f64 * e).sum(),
+            CellGather::Near(w, _) => w.iter().zip(&self.exact).map(|(&w, &e)| w as f64 * e).sum(),
             CellGather::Moments(m) => dot(m),
             // A shadow or a patch of sun wholly inside the cell (its points
             // agree): the fitted quadratic, which keeps its flux; the
@@ -254,6 +307,12 @@ impl<'a> CellSunGather<'a> {
                 .map(|&(s, w)| w as f64 * self.exact[s as usize])
                 .sum(),
         };
-        sun - self.rad.cell_value(self.point_sun, self.cell, &view.shape)
+        sun - dot9(&view.shape, &self.values)
     }
+}
+
+/// Σ m_j · v_j over a cell's (up to) nine points.
+#[inline]
+fn dot9(m: &[f32; 9], v: &[f64; 9]) -> f64 {
+    m.iter().zip(v).map(|(&a, &b)| a as f64 * b).sum()
 }

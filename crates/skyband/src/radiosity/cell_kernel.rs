@@ -50,22 +50,22 @@ pub enum CellGather {
     /// Through its kernel's moments over the cell's shape functions (m²).
     Moments([f32; 9]),
     /// Sub-cell by sub-cell: `∫ K dA` over each (sr, in the sub-cells'
-    /// order).
-    Near(Box<[f32]>),
+    /// order), and the moments those give (as `Moments`, for a cell
+    /// wholly lit or wholly shaded).
+    Near(Box<[f32]>, [f32; 9]),
 }
 
 /// One cell side's sub-cells with their shape weights, and the points that
 /// decide whether a viewer sees all of it.
 pub(crate) struct CellKernel {
-    /// The sub-cells' centres and the cell's shape weights there.
+    /// The sub-cells' centres and the cell's shape weights there, in order.
     subs: Vec<(DVec3, [f64; 9])>,
     /// The area of one sub-cell (they are equal parts), m².
     sub_area_m2: f64,
     /// The cell side's outward normal.
     normal: DVec3,
-    /// Every sub-cell's centre, in order, and the cell's frame
-    /// ([`Radiosity::cell_frame`]) that gives their corners.
-    parts: Vec<DVec3>,
+    /// The cell's frame ([`Radiosity::cell_frame`]), which gives the
+    /// sub-cells' corners.
     frame: (DVec3, DVec3, DVec3, bool),
     /// The cell's centre and radius (m).
     centre: DVec3,
@@ -84,11 +84,13 @@ impl Radiosity {
         let leaf = cell_side / 2;
         let (normal, sub_area_m2) = self.cell_side_frame(cell_side, sub_points.len());
         let tri = self.elements.cell_triangle(leaf) as usize;
+        // Every sub-cell, in order (a centre outside the leaf, which rounding
+        // alone could give, weighs nothing).
         let subs = sub_points
             .iter()
-            .filter_map(|&q| match self.elements.shape_at(tri, q) {
-                Some((l, w)) if l == leaf => Some((q, w)),
-                _ => None,
+            .map(|&q| match self.elements.shape_at(tri, q) {
+                Some((l, w)) if l == leaf => (q, w),
+                _ => (q, [0.0; 9]),
             })
             .collect();
         // The corners (the first 4 or 3 of the leaf's points) and the centre.
@@ -113,7 +115,6 @@ impl Radiosity {
             subs,
             sub_area_m2,
             normal,
-            parts: sub_points.to_vec(),
             frame: self.cell_frame(leaf),
             centre,
             radius_m,
@@ -144,10 +145,10 @@ impl CellKernel {
     /// others by the kernel at their centre.
     fn near_weights(&self, point: DVec3, normal: DVec3) -> Box<[f32]> {
         let near = NEAR_PART_SIZES * self.sub_area_m2.sqrt();
-        self.parts
+        self.subs
             .iter()
             .enumerate()
-            .map(|(k, &q)| {
+            .map(|(k, &(q, _))| {
                 let w = if q.distance(point) < near {
                     let (corners, count) = part_corners(self.frame, k);
                     polygon_kernel(point, normal, &corners[..count])
@@ -176,7 +177,14 @@ impl CellKernel {
             }
         }
         if point.distance(self.centre) < NEAR_CELL_RADII * self.radius_m {
-            return CellGather::Near(self.near_weights(point, normal));
+            let weights = self.near_weights(point, normal);
+            let mut m = [0.0; 9];
+            for (&w, (_, shape)) in weights.iter().zip(&self.subs) {
+                for (a, &wj) in m.iter_mut().zip(shape) {
+                    *a += w as f64 * wj;
+                }
+            }
+            return CellGather::Near(weights, m.map(|x| x as f32));
         }
         let mut m = [0.0; 9];
         for (q, w) in &self.subs {
@@ -269,10 +277,9 @@ mod tests {
             })
             .collect();
         let cell = CellKernel {
-            subs: Vec::new(),
+            subs: parts.into_iter().map(|q| (q, [0.0; 9])).collect(),
             sub_area_m2: 1.0 / (n * n) as f64,
             normal: DVec3::Z,
-            parts,
             frame: (DVec3::ZERO, DVec3::X, DVec3::Y, true),
             centre: DVec3::new(0.5, 0.5, 0.0),
             radius_m: 0.5f64.sqrt(),

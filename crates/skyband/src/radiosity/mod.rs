@@ -41,6 +41,7 @@
 //!                         # diagonal of each surface's neighbourhood)
 //! ```
 
+mod adjacency;
 pub mod buried;
 pub(crate) mod cell_kernel;
 pub mod closed;
@@ -63,6 +64,7 @@ use crate::bands::{
 };
 use crate::geometry::MaterialKind;
 use crate::{Daylight, Evaluator, Scene};
+use adjacency::LeafNeighbours;
 pub use ground::{GroundField, GroundModel};
 use ground_sun::{CellSun, GroundSun};
 use neighbourhoods::Neighbourhoods;
@@ -507,6 +509,26 @@ impl Radiosity {
         pts.iter().any(|q| value(q) > 0.0) && pts.iter().any(|q| value(q) <= 0.0)
     }
 
+    /// Whether any point of cell side `cell_side` has sun in `point_sun`,
+    /// and whether any has less than none (a hanging point, from the
+    /// quadratic of the coarser edge it follows).
+    pub(crate) fn cell_sun_signs(&self, point_sun: &[f64], cell_side: u32) -> (bool, bool) {
+        let (leaf, side) = (cell_side / 2, cell_side % 2);
+        let values = self
+            .elements
+            .leaf_points(leaf)
+            .iter()
+            .map(|q| point_sun[(2 * q + side) as usize]);
+        values.fold((false, false), |(pos, neg), x| {
+            (pos || x > 0.0, neg || x < 0.0)
+        })
+    }
+
+    /// The leaf cells that share a grid point with each leaf.
+    pub(crate) fn leaf_neighbours(&self) -> LeafNeighbours {
+        LeafNeighbours::new(&self.elements)
+    }
+
     /// The leaf cell sides the sun (unit direction `sun`) faces, outside
     /// closed shells, in ascending order, with their geometry and whether
     /// their points disagree about the sun.
@@ -684,16 +706,16 @@ impl Radiosity {
             .collect()
     }
 
-    /// The value at shape weights `w` in cell side `cell_side` of the field
-    /// `point_sun` (per grid point side).
-    pub(crate) fn cell_value(&self, point_sun: &[f64], cell_side: u32, w: &[f32; 9]) -> f64 {
+    /// The field `point_sun` (per grid point side) at the points of cell
+    /// side `cell_side`, in [`Elements::leaf_points`] order (zero beyond a
+    /// triangle's six).
+    pub(crate) fn cell_point_values(&self, point_sun: &[f64], cell_side: u32) -> [f64; 9] {
         let (leaf, side) = (cell_side / 2, cell_side % 2);
-        self.elements
-            .leaf_points(leaf)
-            .iter()
-            .zip(w)
-            .map(|(&q, &wq)| wq as f64 * point_sun[(2 * q + side) as usize])
-            .sum()
+        let mut out = [0.0; 9];
+        for (o, &q) in out.iter_mut().zip(self.elements.leaf_points(leaf)) {
+            *o = point_sun[(2 * q + side) as usize];
+        }
+        out
     }
 
     /// Per grid point side, the field of the node-side `values` (index
