@@ -30,8 +30,20 @@
 //! The samples of one viewer in one cell are few (a cell is crossed by a
 //! few of its sample planes): they give a sharp patch's light only roughly,
 //! which is why the closed-form kernel is preferred wherever the cell is
-//! seen whole. A node side's excess is part of its direct light, so the
-//! sensors' responses carry it further.
+//! seen whole, for a wholly lit cell too (its interpolation is exact, the
+//! samples' gather of it is not), and why a viewer also looks at the cells
+//! beside its sampled ones (`radiosity/adjacency.rs`): a small cell between
+//! two of its sample planes has no samples at all. A shaded cell whose
+//! points follow a coarser neighbour's edge can carry a little negative
+//! sun from that edge's quadratic; every viewer's gather of it is taken
+//! back. A node side's excess is part of its direct light, so the sensors'
+//! responses carry it further.
+//!
+//! Not exact yet: where a viewer gathers one cell through its samples (seen
+//! in part) and the next through its kernel, the samples that stand for a
+//! piece of the next cell are kept as well; and a lit cell's hanging points
+//! can overshoot the uniform sun (the coarser edge's quadratic) the way a
+//! shaded one's undershoot, which is gathered as it is.
 
 use std::collections::BTreeMap;
 
@@ -122,8 +134,13 @@ impl SurfaceSun {
             let mut missed: Vec<u32> = w
                 .cells
                 .iter()
-                .flat_map(|v| neighbours.of(v.cell / 2))
-                .flat_map(|leaf| [2 * leaf, 2 * leaf + 1])
+                // Cells that share a grid point lie in one plane, so the
+                // same side of the neighbour faces the viewer.
+                .flat_map(|v| {
+                    neighbours
+                        .of(v.cell / 2)
+                        .map(move |leaf| 2 * leaf + v.cell % 2)
+                })
                 .filter(|&c| !seen(c))
                 .collect();
             missed.sort_unstable();
@@ -183,6 +200,11 @@ impl SurfaceSun {
             })
             .collect();
         for ((cell, _), (nodes, sensors)) in table.iter().zip(cells) {
+            // A cell nobody gathers (only passed-over neighbours, none seen
+            // whole) would cost every sunny hour for nothing.
+            if nodes.is_empty() && sensors.is_empty() {
+                continue;
+            }
             let triangle = rad.cell_triangle(*cell);
             let rho = materials[tris[triangle as usize].material as usize].reflectance_luminous();
             out.cells.push((*cell, rho));
@@ -197,8 +219,10 @@ impl SurfaceSun {
     /// For an hour with `sun`, where the lit node sides (`lit`) have the
     /// direct sun `side_sun` (lux, in their order): adds to `node_excess`
     /// (lit order) and `sensor_excess` (per sensor) the illuminance (lux)
-    /// that the exact sun on the cells a shadow's edge crosses gives beyond
-    /// its interpolation.
+    /// that the exact sun gives beyond what the transport's gather rows take
+    /// of its interpolation: on the cells a shadow's edge crosses, on the
+    /// wholly lit cells a viewer sees whole (through its kernel), and on the
+    /// shaded cells whose hanging points carry negative sun (none).
     #[allow(clippy::too_many_arguments)]
     pub fn add_excess(
         &self,
@@ -227,8 +251,10 @@ impl SurfaceSun {
             let subs = t.cell_sub_points(cell);
             let Some(exact) = rad.cell_sub_suns(scene, ray, cell, rho, &point_sun) else {
                 // The sun the same all over the cell. Lit, its interpolation
-                // is exact, and a viewer that sees it whole gathers it
-                // through its kernel's moments instead of its samples'. In
+                // is taken as exact (but for hanging points that follow a
+                // partly shaded coarser edge), and a viewer that sees it
+                // whole gathers it through its kernel's moments instead of
+                // its samples'. In
                 // shadow, a point that follows a coarser neighbour's edge
                 // can still carry a little negative sun from that edge's
                 // quadratic: the exact sun there is none.

@@ -51,7 +51,9 @@ pub struct CellView {
     pub shape: [f32; 9],
     /// Its samples' weights by sub-cell (the cell's regular split into
     /// equal parts):
-    /// `subs[first..first + count]` of the [`CellWeights`].
+    /// `subs[first..first + count]` of the [`CellWeights`]. A cell beside
+    /// the sampled ones that the hourly product adds (seen whole, no
+    /// sample in it) has zero moments and no sub-cells.
     pub first: u32,
     pub count: u32,
 }
