@@ -218,13 +218,7 @@ impl Scene {
     /// to infinity: 0 behind an opaque surface, the product of the glazings'
     /// angular transmittances otherwise.
     pub fn transmittance_to_infinity(&self, origin: DVec3, dir: DVec3) -> f64 {
-        self.bvh.transmittance(
-            &self.mesh.triangles,
-            &self.materials,
-            origin,
-            dir,
-            f64::INFINITY,
-        )
+        self.transmittance_to(origin, dir, f64::INFINITY)
     }
 
     /// Transmittance along the ray from `origin` in the unit direction `dir`

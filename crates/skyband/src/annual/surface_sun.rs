@@ -170,18 +170,17 @@ impl SurfaceSun {
         let cells: Vec<(Vec<Viewer>, Vec<Viewer>)> = table
             .par_iter()
             .map(|(cell, (nodes, sensors))| {
+                // A side facing straight down never has the sun: nothing to
+                // gather there, ever.
+                if rad.cell_side_frame(*cell, 1).0.z <= -NEVER_SUNLIT_COSINE {
+                    return (Vec::new(), Vec::new());
+                }
                 let kernel = rad.cell_kernel(*cell, t.cell_sub_points(*cell));
-                // A side facing straight down never has the sun.
-                let sunlit = rad.cell_side_frame(*cell, 1).0.z > -NEVER_SUNLIT_COSINE;
                 let viewers = |views: &Views, at: &dyn Fn(u32) -> (DVec3, DVec3)| {
                     views
                         .iter()
                         .filter_map(|&(id, view)| {
-                            let gather = if sunlit {
-                                kernel.gather(scene, at(id))
-                            } else {
-                                CellGather::Samples
-                            };
+                            let gather = kernel.gather(scene, at(id));
                             // A cell no sample fell in counts only when
                             // seen whole.
                             let sampled = view.count > 0;
@@ -200,8 +199,9 @@ impl SurfaceSun {
             })
             .collect();
         for ((cell, _), (nodes, sensors)) in table.iter().zip(cells) {
-            // A cell nobody gathers (only passed-over neighbours, none seen
-            // whole) would cost every sunny hour for nothing.
+            // A cell nobody gathers (never sunlit, or only passed-over
+            // neighbours, none seen whole) would cost every sunny hour for
+            // nothing.
             if nodes.is_empty() && sensors.is_empty() {
                 continue;
             }
@@ -258,11 +258,11 @@ impl SurfaceSun {
                 // shadow, a point that follows a coarser neighbour's edge
                 // can still carry a little negative sun from that edge's
                 // quadratic: the exact sun there is none.
-                let (lit_point, negative_point) = rad.cell_sun_signs(&point_sun, cell);
-                if !lit_point && !negative_point {
+                let values = rad.cell_point_values(&point_sun, cell);
+                let lit_point = values.iter().any(|&x| x > 0.0);
+                if !lit_point && !values.iter().any(|&x| x < 0.0) {
                     continue;
                 }
-                let values = rad.cell_point_values(&point_sun, cell);
                 let uniform = |v: &Viewer| {
                     inv_pi
                         * match &v.gather {

@@ -143,19 +143,18 @@ impl CellKernel {
     /// `∫ K dA` over each sub-cell for the viewer at `point` facing
     /// `normal`: those within [`NEAR_PART_SIZES`] exactly, as polygons, the
     /// others by the kernel at their centre.
-    fn near_weights(&self, point: DVec3, normal: DVec3) -> Box<[f32]> {
+    fn part_weights(&self, point: DVec3, normal: DVec3) -> Vec<f64> {
         let near = NEAR_PART_SIZES * self.sub_area_m2.sqrt();
         self.subs
             .iter()
             .enumerate()
             .map(|(k, &(q, _))| {
-                let w = if q.distance(point) < near {
+                if q.distance(point) < near {
                     let (corners, count) = part_corners(self.frame, k);
                     polygon_kernel(point, normal, &corners[..count])
                 } else {
                     kernel(point, normal, q, self.normal) * self.sub_area_m2
-                };
-                w as f32
+                }
             })
             .collect()
     }
@@ -176,24 +175,19 @@ impl CellKernel {
                 return CellGather::Samples;
             }
         }
-        if point.distance(self.centre) < NEAR_CELL_RADII * self.radius_m {
-            let weights = self.near_weights(point, normal);
-            let mut m = [0.0; 9];
-            for (&w, (_, shape)) in weights.iter().zip(&self.subs) {
-                for (a, &wj) in m.iter_mut().zip(shape) {
-                    *a += w as f64 * wj;
-                }
-            }
-            return CellGather::Near(weights, m.map(|x| x as f32));
-        }
+        let weights = self.part_weights(point, normal);
         let mut m = [0.0; 9];
-        for (q, w) in &self.subs {
-            let k = kernel(point, normal, *q, self.normal) * self.sub_area_m2;
-            for (a, &wj) in m.iter_mut().zip(w) {
-                *a += k * wj;
+        for (&w, (_, shape)) in weights.iter().zip(&self.subs) {
+            for (a, &wj) in m.iter_mut().zip(shape) {
+                *a += w * wj;
             }
         }
-        CellGather::Moments(m.map(|x| x as f32))
+        let m = m.map(|x| x as f32);
+        if point.distance(self.centre) < NEAR_CELL_RADII * self.radius_m {
+            CellGather::Near(weights.into_iter().map(|w| w as f32).collect(), m)
+        } else {
+            CellGather::Moments(m)
+        }
     }
 }
 
@@ -265,7 +259,7 @@ mod tests {
     /// cell, for a wall point 0.05–1 m from a floor cell's edge (measured
     /// within 1.3e-3).
     #[test]
-    fn near_weights_integrate_the_kernel_over_the_cell() {
+    fn part_weights_integrate_the_kernel_over_the_cell() {
         let n = crate::radiosity::CELL_SUN_SUBSAMPLES;
         let parts: Vec<DVec3> = (0..n * n)
             .map(|i| {
@@ -287,7 +281,7 @@ mod tests {
         };
         for h in [0.05, 0.25, 1.0] {
             let (p, n) = (DVec3::new(0.3, -1e-6, h), DVec3::Y);
-            let got: f64 = cell.near_weights(p, n).iter().map(|&w| w as f64).sum();
+            let got: f64 = cell.part_weights(p, n).iter().sum();
             let fine = 2000;
             let mut want = 0.0;
             for i in 0..fine {

@@ -509,21 +509,6 @@ impl Radiosity {
         pts.iter().any(|q| value(q) > 0.0) && pts.iter().any(|q| value(q) <= 0.0)
     }
 
-    /// Whether any point of cell side `cell_side` has sun in `point_sun`,
-    /// and whether any has less than none (a hanging point, from the
-    /// quadratic of the coarser edge it follows).
-    pub(crate) fn cell_sun_signs(&self, point_sun: &[f64], cell_side: u32) -> (bool, bool) {
-        let (leaf, side) = (cell_side / 2, cell_side % 2);
-        let values = self
-            .elements
-            .leaf_points(leaf)
-            .iter()
-            .map(|q| point_sun[(2 * q + side) as usize]);
-        values.fold((false, false), |(pos, neg), x| {
-            (pos || x > 0.0, neg || x < 0.0)
-        })
-    }
-
     /// The leaf cells that share a grid point with each leaf.
     pub(crate) fn leaf_neighbours(&self) -> LeafNeighbours {
         LeafNeighbours::new(&self.elements)

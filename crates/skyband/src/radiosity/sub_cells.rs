@@ -25,7 +25,7 @@ pub const CELL_SUN_LINES_PER_PART: usize = 2;
 /// Lines through a strip where the first ones met different suns (an edge
 /// of the sun runs along them: a window's sill cast onto a floor whose
 /// cells are aligned with the wall): the midpoint rule across them is
-/// within 1/64 of a part's width there.
+/// within 1/32 of a part's width there.
 pub const CELL_SUN_LINES_ALONG_EDGE: usize = 16;
 
 /// The sun's pieces along a segment: `pieces(from, to, piece)` calls
