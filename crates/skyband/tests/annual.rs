@@ -75,19 +75,6 @@ fn hours() -> Vec<HourLight> {
 /// Below this fraction of the global horizontal illuminance a difference
 /// counts against the illuminance scale, not against the value.
 const FLOOR: f64 = 1e-4;
-/// Allowed difference in the interreflected part of an hour with direct
-/// sun, as a fraction of it. Where a shadow's edge crosses an element cell
-/// the single-instant run takes the exact sun at every surface point it
-/// gathers; the hourly product takes each sub-cell's mean sun, gathered
-/// through the viewer's kernel where it sees the whole cell
-/// (docs/annual.md, "Sun patches on surfaces"), and the sunlit ground a
-/// sensor sees by sub-cells. Measured: at most 1.0 % of the interreflected
-/// light beyond the 1 % (hour 10, a ceiling point that sees the sunlit
-/// ground through the window); 16 % before the viewers' kernels and the
-/// sub-cells' means, when single sub-cell centres and a viewer's few
-/// samples in a cell held a 15 cm strip of sun. Hours without direct sun
-/// get no allowance: within 1 %.
-const INTERREFLECTION_ALLOWANCE: f64 = 0.02;
 
 fn compare(interreflection: bool) {
     let scene = scene();
@@ -117,16 +104,21 @@ fn compare(interreflection: bool) {
             let got = results.total_lux[p * hours.len() + h] as f64;
             let sun = results.direct_sun_lux[p * hours.len() + h] as f64;
             // 1 % of the value, with a floor of 1e-4 of the global
-            // horizontal illuminance for points that get almost nothing;
-            // in hours with direct sun also INTERREFLECTION_ALLOWANCE of
-            // the interreflected part.
-            let sunny = light.sun.is_some();
-            let allowed = 0.01 * (want.total_lux.abs() + FLOOR * eh)
-                + if sunny {
-                    INTERREFLECTION_ALLOWANCE * want.interreflected_lux
-                } else {
-                    0.0
-                };
+            // horizontal illuminance for points that get almost nothing, in
+            // every hour, with sun or without. Where a shadow's edge crosses
+            // an element cell or a cell of the lit ground, the
+            // single-instant run takes the exact sun at every point it
+            // gathers, the hourly product the sun of small parts of the
+            // cell through each viewer's samples spread over the patches
+            // they stand for (docs/annual.md, "Sun patches on surfaces",
+            // "The lit ground"). Measured: within 0.78 % in the sunny hours
+            // (the sun's patches inside the room on the default cells),
+            // 0.10 % in the others; before the ground's parts, its patches
+            // and the node sides' ground sun, 1.5 % (a ceiling point that
+            // sees the window's upper edge lie along the building's shadow
+            // on the ground), and 10.5 % before the viewers' kernels and
+            // the sub-cells' means.
+            let allowed = 0.01 * (want.total_lux.abs() + FLOOR * eh);
             let err = 0.01 * (got - want.total_lux).abs() / allowed;
             if err > worst {
                 worst = err;
@@ -140,7 +132,7 @@ fn compare(interreflection: bool) {
             );
         }
     }
-    eprintln!("interreflection {interreflection}: worst difference {worst:.2e} (relative, in units of the allowance x 1 %), {over} beyond: {worst_case}");
+    eprintln!("interreflection {interreflection}: worst difference {worst:.2e} (relative, in units of 1 % of the value), {over} beyond: {worst_case}");
     assert!(worst < 0.01, "{over} cases beyond 1 %, worst {worst_case}");
 }
 

@@ -440,8 +440,11 @@ fn sunlit_ground_seen_through_a_window_matches_a_quadrature() {
 }
 
 /// The same hour from annual coefficients: the sunlit strip a sensor sees
-/// is placed by the hourly product's sub-cells (docs/annual.md, "The lit
-/// ground").
+/// is placed by the hourly product's parts of the ground's cells, the
+/// sensor's samples spread over their patches (docs/annual.md, "The lit
+/// ground"). Measured 0.73 % low; 1.2 % with 8 × 8 sub-cells by shadow
+/// rays and the samples' patches 4 × 4 points, 2.0 % with finer parts and
+/// patches but the gather row's bilinear sun taken at the samples' points.
 #[test]
 fn the_hourly_product_sees_the_sunlit_strip_too() {
     let case = window_strip();
@@ -449,7 +452,7 @@ fn the_hourly_product_sees_the_sunlit_strip_too() {
         "hourly product",
         case.hourly_lux(),
         case.reference_lux,
-        0.02,
+        0.01,
     );
 }
 

@@ -16,7 +16,7 @@ use rayon::prelude::*;
 
 use std::sync::Arc;
 
-use super::ground_sun::GroundSun;
+use super::ground_sun::{self, GroundSun};
 use super::sky_grid::SkyGrid;
 use super::surface_sun::SurfaceSun;
 use crate::bands::{SkyView, SurfaceSample};
@@ -86,6 +86,9 @@ pub struct Coefficients {
 pub(crate) struct Interreflection {
     pub(crate) transport: Transport,
     pub(crate) nodes: NodeViews,
+    /// The exact sun on the lit ground each lit node side sees (by its
+    /// position among them), where a shadow's edge crosses a ground cell.
+    pub(crate) ground_sun: GroundSun,
 }
 
 impl Coefficients {
@@ -187,9 +190,13 @@ impl Coefficients {
                 &ir.transport,
                 &ir.nodes.lit,
                 seen.iter().map(|(s, _)| s.as_slice()),
+                ground_sun::SENSOR_RESOLUTION,
             ),
             _ => GroundSun::none(points.len()),
         };
+        if let Some(ir) = &surfaces.interreflection {
+            add_bilinear_deltas(&mut weights, ir, &ground_sun, scene.ground_reflectance());
+        }
         let reflected_sun = match &surfaces.interreflection {
             Some(ir) => ReflectedSun {
                 sides: ir
@@ -232,6 +239,12 @@ impl Coefficients {
         self.surface_sun
             .as_ref()
             .map(|(ir, table)| (&ir.transport, ir.nodes.lit.as_slice(), table))
+    }
+
+    /// The exact sun on the lit ground, per lit node side (`None` without
+    /// interreflection).
+    pub(crate) fn node_ground_sun(&self) -> Option<&GroundSun> {
+        self.surface_sun.as_ref().map(|(ir, _)| &ir.ground_sun)
     }
 
     pub fn grid(&self) -> &SkyGrid {
@@ -282,7 +295,7 @@ impl SurfaceViews {
     ) -> SurfaceViews {
         let grid = SkyGrid::new();
         let interreflection = settings.interreflection.then(|| {
-            let t = Transport::build(
+            let mut t = Transport::build(
                 scene,
                 &reference_daylight(),
                 settings.patch_size_m,
@@ -291,9 +304,20 @@ impl SurfaceViews {
                 progress,
             );
             let nodes = NodeViews::new(&t, &grid);
+            let samples = t.take_ground_samples();
+            let ground_sun = match t.lights_ground() {
+                true => GroundSun::new(
+                    &t,
+                    &nodes.lit,
+                    nodes.lit.iter().map(|&i| samples[i].as_slice()),
+                    ground_sun::NODE_RESOLUTION,
+                ),
+                false => GroundSun::none(nodes.lit.len()),
+            };
             Arc::new(Interreflection {
                 transport: t,
                 nodes,
+                ground_sun,
             })
         });
         SurfaceViews {
@@ -343,6 +367,33 @@ fn sparse_projection(view: &SkyView, grid: &SkyGrid) -> Vec<(u32, f64)> {
         }
     }
     merged
+}
+
+/// Adds to each sensor's reflected-sun weights (`weights`, sensor-major
+/// over the lit node sides) the ground's [`GroundSun::bilinear_delta`]:
+/// its own, and each lit node side's carried by the sensor's response to
+/// that side (the weight it already has there), so that the ground's sun
+/// reaches every viewer through its samples' patches.
+fn add_bilinear_deltas(weights: &mut [f32], ir: &Interreflection, sensors: &GroundSun, rho_g: f64) {
+    let n = ir.nodes.lit.len();
+    if n == 0 || (sensors.is_empty() && ir.ground_sun.is_empty()) {
+        return;
+    }
+    let scale = rho_g / std::f64::consts::PI;
+    weights.par_chunks_mut(n).enumerate().for_each(|(p, w)| {
+        let mut add = vec![0.0f64; n];
+        for &(g, d) in sensors.bilinear_delta(p) {
+            add[g as usize] += scale * d;
+        }
+        for (pos, &z) in w.iter().enumerate().filter(|e| *e.1 != 0.0) {
+            for &(g, d) in ir.ground_sun.bilinear_delta(pos) {
+                add[g as usize] += z as f64 * scale * d;
+            }
+        }
+        for (x, a) in w.iter_mut().zip(add) {
+            *x = (*x as f64 + a) as f32;
+        }
+    });
 }
 
 /// One sensor's grid coefficients, ground coefficient and reflected-sun

@@ -1,41 +1,85 @@
-//! The sun on the lit ground as a sensor sees it directly, where a
+//! The sun on the lit ground as a viewer sees it directly, where a
 //! shadow's edge crosses a ground cell (docs/annual.md, "The lit ground").
 //!
 //! The lit ground's exitance is bilinear between its nodes, and so would
 //! be the direct sun in it: a shadow's edge smeared over a cell. A
-//! single-instant evaluation puts the exact sun, by a shadow ray, at each
-//! point it sees in a cell a shadow crosses (its corners and probes
-//! disagree about the sun), and refines its sample planes on that light.
-//! The hourly product cannot refine per hour, so it spreads each of a
-//! sensor's ground samples over the patch of ground the sample stands for
-//! ([`SPREAD`]² points across its plane's width and along its run) and bins
-//! them into [`SUN_SUBSAMPLES`]² sub-cells of each ground cell. In an hour
-//! where a cell's corners or its sub-cells' centres disagree about the
-//! sun, the sunlit fraction of each sub-cell (shared by every sensor: a
-//! shadow ray at its centre, and [`EDGE_SUBSAMPLES`]² rays in a sub-cell
-//! whose centre disagrees with a neighbour's, where a shadow's edge passes)
-//! replaces the bilinear sun of the cell, whatever the spacing of the
-//! sensor's sample planes.
+//! single-instant evaluation puts the exact sun at each point it sees in
+//! a cell a shadow's edge crosses (from what the sun casts onto the cell),
+//! and refines its sample planes on that light. The hourly product cannot
+//! refine per hour, so it spreads each of a viewer's ground samples over
+//! the patch of ground the sample stands for (points about a part apart
+//! across its plane's width and along its run, at most
+//! [`Resolution::max_spread`] a side) and bins them into
+//! [`Resolution::parts`]² parts of each ground cell. In an hour where a
+//! shadow's edge crosses a cell (its corners disagree about the sun, or
+//! what is cast onto it varies over it), the sun on each part (exact means
+//! along lines through the rows of parts, `radiosity/sub_cells.rs`, for
+//! the sensors; the sun at the parts' centres, from the casts, for the
+//! node sides) replaces the bilinear sun of the cell, whatever the spacing
+//! of the viewer's sample planes. The parts are small so that a viewer
+//! that sees a cell only in part (through the edge of a window, which may
+//! run along a shadow's edge) takes the sun of the part it sees. What the
+//! sun casts onto a cell in an hour is found once for both tables.
+//!
+//! The viewers are the sensors and, with interreflection, the lit node
+//! sides (their gathers of the ground are part of the light they reflect).
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
 
 use glam::DVec3;
 
 use super::sun_ray::SunRay;
-use crate::bands::{SurfaceSample, GROUND_SAMPLE, SURFACE_OFFSET_M};
+use crate::bands::{SurfaceSample, GROUND_SAMPLE};
+use crate::radiosity::ground_sun::GroundCast;
 use crate::radiosity::transport::Transport;
 use crate::Scene;
 
-/// Sub-cells per side of a ground cell.
-pub const SUN_SUBSAMPLES: usize = 8;
-/// Rays per side of a sub-cell that a shadow's edge crosses.
-pub const EDGE_SUBSAMPLES: usize = 4;
-/// Points per side of the patch a ground sample is spread over.
+/// How finely a table of viewers takes the sun on the ground's cells.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Resolution {
+    /// Parts per side of a cell.
+    pub parts: usize,
+    /// At most this many points per side of a sample's patch.
+    pub max_spread: usize,
+    /// Each part's exact mean sun (along lines through its row), or the sun
+    /// at its centre.
+    pub exact_means: bool,
+    /// Whether a cell whose corners agree about the sun is looked at for a
+    /// shadow, or a patch of sun, lying wholly inside it.
+    pub shadows_inside: bool,
+}
+
+/// The sensors': 2 cm parts on the 0.6 m cells beside a 3 m room, where a
+/// window's edge seen along a shadow's edge left 7 lux (1.4 %) of sun at a
+/// ceiling point on eight parts a side, and 8 lux on sixteen.
+pub const SENSOR_RESOLUTION: Resolution = Resolution {
+    parts: 32,
+    max_spread: 16,
+    exact_means: true,
+    shadows_inside: true,
+};
+
+/// The node sides': their error reaches the sensors only after another
+/// reflection (eight parts at their centres moved no sensor of the test
+/// room by more than 0.1 % from exact means), and there are many of them
+/// (3882 over 1352 ground cells in the annual example): only the cells a
+/// shadow's edge enters are looked at, as the corners' suns show.
+pub const NODE_RESOLUTION: Resolution = Resolution {
+    parts: 8,
+    max_spread: 4,
+    exact_means: false,
+    shadows_inside: false,
+};
+
+/// Points per side of the patch a ground sample is spread over where its
+/// centre is off the lit ground.
 pub const SPREAD: usize = 4;
 
-/// A ground cell some sensor sees.
+/// A ground cell some viewer sees.
 #[derive(Clone, Debug, PartialEq)]
 struct Cell {
+    /// Its index in the ground's grid.
+    grid: u32,
     /// The corners as positions in the lit node sides (`u32::MAX` for a
     /// corner that is not an unknown).
     corners: [u32; 4],
@@ -43,196 +87,297 @@ struct Cell {
     bounds: (f64, f64, f64, f64),
 }
 
-/// The ground cells the sensors see, and per sensor its sample weight in
-/// each of their sub-cells.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct GroundSun {
-    cells: Vec<Cell>,
-    /// Sensor p's cells are `seen[start[p]..start[p + 1]]`: (cell, gather
-    /// weight per corner, its sub-cells `subs[first..last]`).
-    start: Vec<usize>,
-    seen: Vec<(u32, [f64; 4], (u32, u32))>,
-    /// (sub-cell, weight in lux per cd/m²).
-    subs: Vec<(u8, f32)>,
+/// One viewer's samples in one cell: their gather weight per corner, and
+/// per part `parts[first..last]` of the [`GroundSun`].
+#[derive(Clone, Debug, PartialEq)]
+struct View {
+    viewer: u32,
+    corners: [f64; 4],
+    parts: (u32, u32),
 }
+
+/// The ground cells the viewers see (in the grid's order), and per cell
+/// each viewer's sample weight in its parts.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GroundSun {
+    viewers: usize,
+    resolution: Resolution,
+    cells: Vec<Cell>,
+    /// Cell k's views are `views[view_start[k]..view_start[k + 1]]`, in the
+    /// viewers' order.
+    view_start: Vec<usize>,
+    views: Vec<View>,
+    /// (part, weight in lux per cd/m²).
+    parts: Vec<(u16, f32)>,
+    /// Viewer p's [`Self::bilinear_delta`] is
+    /// `delta[delta_start[p]..delta_start[p + 1]]`.
+    delta_start: Vec<usize>,
+    delta: Vec<(u32, f64)>,
+}
+
+/// One viewer's samples in one cell before they are laid out: (viewer,
+/// corner weights, part weights).
+type ViewerParts = (u32, [f64; 4], Vec<(u16, f32)>);
+
+/// Per viewer, its cells (by grid index) with their corner weights and
+/// part weights.
+type ViewerCells = BTreeMap<u32, ([f64; 4], BTreeMap<u16, f64>)>;
 
 impl GroundSun {
     /// Nothing to correct (no lit ground).
-    pub fn none(sensors: usize) -> GroundSun {
+    pub fn none(viewers: usize) -> GroundSun {
         GroundSun {
-            start: vec![0; sensors + 1],
-            ..Default::default()
+            viewers,
+            resolution: NODE_RESOLUTION,
+            cells: Vec::new(),
+            view_start: vec![0],
+            views: Vec::new(),
+            parts: Vec::new(),
+            delta_start: vec![0; viewers + 1],
+            delta: Vec::new(),
         }
     }
 
-    /// From each sensor's recorded samples; `lit` is the sorted list of
-    /// lit node sides whose hourly direct sun the product computes.
+    /// From each viewer's recorded samples; `lit` is the sorted list of
+    /// lit node sides whose hourly direct sun the product computes. Each
+    /// cell has `resolution.parts`² parts, and each sample's patch is
+    /// spread over points about a part apart.
     pub fn new<'s>(
         t: &Transport,
         lit: &[usize],
-        sensors: impl Iterator<Item = &'s [SurfaceSample]>,
+        viewers: impl Iterator<Item = &'s [SurfaceSample]>,
+        resolution: Resolution,
     ) -> GroundSun {
+        // Per grid cell, its views as (viewer, corner weights, parts).
+        let mut table: BTreeMap<u32, Vec<ViewerParts>> = BTreeMap::new();
+        let mut count = 0;
+        let (mut delta_start, mut delta) = (vec![0], Vec::new());
+        for (p, samples) in viewers.enumerate() {
+            count += 1;
+            delta.extend(bilinear_delta(t, lit, samples, resolution));
+            delta_start.push(delta.len());
+            for (cell, (corners, weights)) in viewer_cells(t, samples, resolution) {
+                let weights = weights.into_iter().map(|(k, w)| (k, w as f32)).collect();
+                table
+                    .entry(cell)
+                    .or_default()
+                    .push((p as u32, corners, weights));
+            }
+        }
         let mut out = GroundSun {
-            start: vec![0],
-            ..Default::default()
+            resolution,
+            delta_start,
+            delta,
+            ..GroundSun::none(count)
         };
-        let mut table: BTreeMap<u32, u32> = BTreeMap::new();
-        let n = SUN_SUBSAMPLES;
-        for samples in sensors {
-            // Per cell: the spread points' gather weight per corner and per
-            // sub-cell.
-            let mut cells: BTreeMap<u32, ([f64; 4], BTreeMap<u8, f64>)> = BTreeMap::new();
-            for s in samples.iter().filter(|s| s.triangle == GROUND_SAMPLE) {
-                let w = s.weight / (SPREAD * SPREAD) as f64;
-                for (u, v) in spread_offsets() {
-                    let q = s.point + u * s.spread[0] + v * s.spread[1];
-                    let Some((cell, corners)) = t.ground_cell(q.x, q.y) else {
-                        continue;
-                    };
-                    let id = *table.entry(cell).or_insert_with(|| {
-                        out.cells.push(Self::cell(t, lit, cell, corners));
-                        (out.cells.len() - 1) as u32
-                    });
-                    let entry = cells.entry(id).or_default();
-                    for (a, (_, b)) in entry.0.iter_mut().zip(corners) {
-                        *a += w * b;
-                    }
-                    let (x0, x1, y0, y1) = out.cells[id as usize].bounds;
-                    let sub = |v: f64, lo: f64, hi: f64| {
-                        (((v - lo) / (hi - lo) * n as f64) as usize).min(n - 1)
-                    };
-                    let k = (sub(q.x, x0, x1) + n * sub(q.y, y0, y1)) as u8;
-                    *entry.1.entry(k).or_insert(0.0) += w;
-                }
+        for (cell, views) in table {
+            out.cells.push(Self::cell(t, lit, cell));
+            for (viewer, corners, weights) in views {
+                let first = out.parts.len() as u32;
+                out.parts.extend(weights);
+                out.views.push(View {
+                    viewer,
+                    corners,
+                    parts: (first, out.parts.len() as u32),
+                });
             }
-            for (id, (corners, subs)) in cells {
-                let first = out.subs.len() as u32;
-                out.subs
-                    .extend(subs.into_iter().map(|(k, w)| (k, w as f32)));
-                out.seen.push((id, corners, (first, out.subs.len() as u32)));
-            }
-            out.start.push(out.seen.len());
+            out.view_start.push(out.views.len());
         }
         out
     }
 
-    fn cell(t: &Transport, lit: &[usize], cell: u32, corners: [(usize, f64); 4]) -> Cell {
+    /// A cell's corners from the grid itself, not from a point's weights:
+    /// a point gives a corner it does not take (across a wall that cuts
+    /// the cell, or not an unknown) as a placeholder of weight zero.
+    fn cell(t: &Transport, lit: &[usize], cell: u32) -> Cell {
         let position = |side: usize| lit.binary_search(&side).map_or(u32::MAX, |i| i as u32);
         Cell {
-            corners: corners.map(|(side, _)| position(side)),
+            grid: cell,
+            corners: t
+                .ground_cell_corners(cell)
+                .map(|side| side.map_or(u32::MAX, position)),
             bounds: t.ground_cell_bounds(cell).expect("a lit ground"),
         }
     }
 
-    /// The direct sun (lux) per sub-cell of cell `c`, by its sunlit
-    /// fraction; `None` where the corners and the sub-cells' centres all
-    /// agree about the sun (the bilinear sun holds). The centres find a
-    /// shadow lying wholly between the corners, as the single-instant
-    /// solve's probes do (docs/method.md, "The ground as it is lit").
-    fn sub_sun(&self, scene: &Scene, sun: &SunRay, side_sun: &[f64], c: u32) -> Option<Vec<f64>> {
-        let cell = &self.cells[c as usize];
-        let corners = cell.corners.iter().filter(|&&k| k != u32::MAX);
-        let lit = corners.clone().any(|&k| side_sun[k as usize] > 0.0);
-        let shaded = corners.clone().any(|&k| side_sun[k as usize] == 0.0);
-        let n = SUN_SUBSAMPLES;
-        let (x0, x1, y0, y1) = cell.bounds;
-        let (dx, dy) = ((x1 - x0) / n as f64, (y1 - y0) / n as f64);
-        let centre: Vec<f64> = (0..n * n)
-            .map(|i| {
-                let (x, y) = (
-                    x0 + dx * ((i % n) as f64 + 0.5),
-                    y0 + dy * ((i / n) as f64 + 0.5),
-                );
-                ground_sun_lux(scene, sun, x, y)
-            })
-            .collect();
-        let agreed = |lit_corners: bool| centre.iter().all(|&e| (e > 0.0) == lit_corners);
-        if !(lit && shaded) && agreed(lit) {
-            return None;
-        }
-        let m = EDGE_SUBSAMPLES;
-        Some(
-            (0..n * n)
-                .map(|i| {
-                    let (ix, iy) = (i % n, i / n);
-                    let neighbours = [
-                        (ix > 0).then(|| i - 1),
-                        (ix + 1 < n).then(|| i + 1),
-                        (iy > 0).then(|| i - n),
-                        (iy + 1 < n).then(|| i + n),
-                    ];
-                    let edge = neighbours
-                        .iter()
-                        .flatten()
-                        .any(|&j| (centre[j] > 0.0) != (centre[i] > 0.0));
-                    if !edge {
-                        return centre[i];
-                    }
-                    let (sx, sy) = (x0 + dx * ix as f64, y0 + dy * iy as f64);
-                    let total: f64 = (0..m * m)
-                        .map(|k| {
-                            let x = sx + dx * ((k % m) as f64 + 0.5) / m as f64;
-                            let y = sy + dy * ((k / m) as f64 + 0.5) / m as f64;
-                            ground_sun_lux(scene, sun, x, y)
-                        })
-                        .sum();
-                    total / (m * m) as f64
-                })
-                .collect(),
-        )
-    }
-
-    /// The illuminance (lux) to add to sensor `p` in an hour with `sun`,
-    /// where the direct sun of the lit node sides is `side_sun` and the
-    /// ground's reflectance `rho_g`; `cache` holds the hour's
-    /// sub-cell sun per cell (one slot per cell, `None` until
-    /// computed).
-    pub fn correction_lux(
+    /// The direct sun (lux) on each part of `cell` (part `i + n·j` at
+    /// column i, row j of n a side), each part's mean; `None` where the sun
+    /// is the same all over the cell (the bilinear sun holds): where the
+    /// corners agree about the sun and what is cast onto the cell does not
+    /// vary over it, as the single-instant solve decides it (docs/method.md,
+    /// "The ground as it is lit"). The casts come from `hour`, shared with
+    /// the other viewers' tables.
+    fn part_sun(
         &self,
         scene: &Scene,
         sun: &SunRay,
         side_sun: &[f64],
-        rho_g: f64,
-        p: usize,
-        cache: &mut [Option<Option<Vec<f64>>>],
-    ) -> f64 {
-        let mut excess = 0.0;
-        for &(c, corner_weights, (a, b)) in &self.seen[self.start[p]..self.start[p + 1]] {
-            let sub =
-                cache[c as usize].get_or_insert_with(|| self.sub_sun(scene, sun, side_sun, c));
-            let Some(sub) = sub else { continue };
-            let exact: f64 = self.subs[a as usize..b as usize]
-                .iter()
-                .map(|&(k, w)| w as f64 * sub[k as usize])
-                .sum();
-            let corners = &self.cells[c as usize].corners;
-            let bilinear: f64 = (0..4)
-                .filter(|&k| corners[k] != u32::MAX)
-                .map(|k| corner_weights[k] * side_sun[corners[k] as usize])
-                .sum();
-            excess += exact - bilinear;
+        cell: &Cell,
+        hour: &mut GroundHour,
+    ) -> Option<Vec<f64>> {
+        let corners = cell.corners.iter().filter(|&&k| k != u32::MAX);
+        let lit = corners.clone().any(|&k| side_sun[k as usize] > 0.0);
+        let shaded = corners.clone().any(|&k| side_sun[k as usize] == 0.0);
+        let disagree = lit && shaded;
+        if !(disagree || self.resolution.shadows_inside) {
+            return None;
         }
-        rho_g * excess / std::f64::consts::PI
+        let cast = hour.casts.entry(cell.grid).or_insert_with(|| {
+            GroundCast::of(scene, sun.direction(), cell.grid, cell.bounds, disagree)
+        });
+        let e = sun.unshadowed_lux(DVec3::Z);
+        let cast = cast.as_ref()?;
+        let n = self.resolution.parts;
+        let means = match self.resolution.exact_means {
+            true => cast.part_suns(scene, n),
+            false => cast.part_centre_suns(scene, n),
+        };
+        Some(means.into_iter().map(|t| e * t).collect())
     }
 
-    /// Number of cells some sensor sees (the length of a cache).
-    pub fn cells(&self) -> usize {
-        self.cells.len()
+    /// The illuminance (lux) to add to each viewer in an hour with `sun`,
+    /// where the direct sun of the lit node sides is `side_sun` and the
+    /// ground's reflectance `rho_g`. Only the cells a shadow's edge crosses
+    /// cost more than a look; each viewer's sum is taken over its cells in
+    /// the grid's order (the same bits whatever the other viewers).
+    pub fn corrections_lux(
+        &self,
+        scene: &Scene,
+        (sun, side_sun): (&SunRay, &[f64]),
+        rho_g: f64,
+        hour: &mut GroundHour,
+    ) -> Vec<f64> {
+        let mut excess = vec![0.0; self.viewers];
+        for (k, cell) in self.cells.iter().enumerate() {
+            let Some(sun_on) = self.part_sun(scene, sun, side_sun, cell, hour) else {
+                continue;
+            };
+            for v in &self.views[self.view_start[k]..self.view_start[k + 1]] {
+                let exact: f64 = self.parts[v.parts.0 as usize..v.parts.1 as usize]
+                    .iter()
+                    .map(|&(k, w)| w as f64 * sun_on[k as usize])
+                    .sum();
+                let bilinear: f64 = (0..4)
+                    .filter(|&k| cell.corners[k] != u32::MAX)
+                    .map(|k| v.corners[k] * side_sun[cell.corners[k] as usize])
+                    .sum();
+                excess[v.viewer as usize] += exact - bilinear;
+            }
+        }
+        let scale = rho_g / std::f64::consts::PI;
+        excess.iter_mut().for_each(|x| *x *= scale);
+        excess
+    }
+
+    /// Whether any viewer sees the lit ground.
+    pub fn is_empty(&self) -> bool {
+        self.cells.is_empty()
+    }
+
+    /// Viewer `p`'s spread points' bilinear weights on the lit ground's
+    /// node sides (by position among the lit ones) less its samples' own,
+    /// sorted by node side: what the hourly sun on the ground nodes gives
+    /// through the patches beyond what the gather row takes of it at the
+    /// samples' points. The bilinear sun kinks at the cells' edges, where a
+    /// shadow's edge is smeared over a cell; the gather row takes it at
+    /// the points, the patches over their area, and the exact sun of
+    /// [`Self::corrections_lux`] replaces the patches' (a ceiling point
+    /// that sees a sunlit strip of ground through a window: 2 % low
+    /// without this).
+    pub fn bilinear_delta(&self, p: usize) -> &[(u32, f64)] {
+        &self.delta[self.delta_start[p]..self.delta_start[p + 1]]
     }
 }
 
-/// Offsets (u, v) ∈ (−½, ½)² of the points a ground sample is spread over.
-fn spread_offsets() -> impl Iterator<Item = (f64, f64)> {
-    let at = |i: usize| (i as f64 + 0.5) / SPREAD as f64 - 0.5;
-    (0..SPREAD * SPREAD).map(move |i| (at(i % SPREAD), at(i / SPREAD)))
+/// One hour's casts onto the ground cells that any viewer's table looked
+/// at, by grid cell (`None` where the sun is the same all over one).
+#[derive(Default)]
+pub struct GroundHour {
+    casts: HashMap<u32, Option<GroundCast>>,
 }
 
-/// Direct sun on the ground at (x, y), with a shadow ray.
-fn ground_sun_lux(scene: &Scene, sun: &SunRay, x: f64, y: f64) -> f64 {
-    let e = sun.unshadowed_lux(DVec3::Z);
-    if e <= 0.0 {
-        return 0.0;
+/// A viewer's ground samples spread over their patches and binned into the
+/// parts of the cells they fall in, with the bilinear weights of the
+/// cells' corners there.
+fn viewer_cells(t: &Transport, samples: &[SurfaceSample], resolution: Resolution) -> ViewerCells {
+    let n = resolution.parts;
+    let mut cells = ViewerCells::new();
+    let at = |i: usize, k: usize| (i as f64 + 0.5) / k as f64 - 0.5;
+    for s in samples.iter().filter(|s| s.triangle == GROUND_SAMPLE) {
+        let (ku, kv) = spread_counts(t, s, n, resolution.max_spread);
+        let w = s.weight / (ku * kv) as f64;
+        for i in 0..ku * kv {
+            let (u, v) = (at(i % ku, ku), at(i / ku, kv));
+            let q = s.point + s.spread_centre + u * s.spread[0] + v * s.spread[1];
+            let Some((cell, corners)) = t.ground_cell(q.x, q.y) else {
+                continue;
+            };
+            let (x0, x1, y0, y1) = t.ground_cell_bounds(cell).expect("a lit ground");
+            let entry = cells.entry(cell).or_default();
+            for (a, (_, b)) in entry.0.iter_mut().zip(corners) {
+                *a += w * b;
+            }
+            let part =
+                |v: f64, lo: f64, hi: f64| (((v - lo) / (hi - lo) * n as f64) as usize).min(n - 1);
+            let k = (part(q.x, x0, x1) + n * part(q.y, y0, y1)) as u16;
+            *entry.1.entry(k).or_insert(0.0) += w;
+        }
     }
-    let origin = DVec3::new(x, y, SURFACE_OFFSET_M);
-    e * scene.transmittance_to_infinity(origin, sun.direction())
+    cells
+}
+
+/// [`GroundSun::bilinear_delta`] of one viewer.
+fn bilinear_delta(
+    t: &Transport,
+    lit: &[usize],
+    samples: &[SurfaceSample],
+    resolution: Resolution,
+) -> Vec<(u32, f64)> {
+    let position = |side: usize| lit.binary_search(&side).ok().map(|i| i as u32);
+    let mut delta: BTreeMap<u32, f64> = BTreeMap::new();
+    let mut add = |q: DVec3, w: f64| {
+        let Some((_, corners)) = t.ground_cell(q.x, q.y) else {
+            return;
+        };
+        for (side, b) in corners {
+            if let (Some(k), true) = (position(side), b != 0.0) {
+                *delta.entry(k).or_insert(0.0) += w * b;
+            }
+        }
+    };
+    let at = |i: usize, k: usize| (i as f64 + 0.5) / k as f64 - 0.5;
+    for s in samples.iter().filter(|s| s.triangle == GROUND_SAMPLE) {
+        add(s.point, -s.weight);
+        let (ku, kv) = spread_counts(t, s, resolution.parts, resolution.max_spread);
+        let w = s.weight / (ku * kv) as f64;
+        for i in 0..ku * kv {
+            let (u, v) = (at(i % ku, ku), at(i / ku, kv));
+            add(
+                s.point + s.spread_centre + u * s.spread[0] + v * s.spread[1],
+                w,
+            );
+        }
+    }
+    delta.into_iter().collect()
+}
+
+/// Points across and along a ground sample's patch: about one per part of
+/// the cell at its centre, of `parts` a side (at least one, at most
+/// `max_spread`; [`SPREAD`] off the lit ground).
+fn spread_counts(
+    t: &Transport,
+    s: &SurfaceSample,
+    parts: usize,
+    max_spread: usize,
+) -> (usize, usize) {
+    let centre = s.point + s.spread_centre;
+    let Some(part_m) = t
+        .ground_cell(centre.x, centre.y)
+        .and_then(|(cell, _)| t.ground_cell_bounds(cell))
+        .map(|(x0, x1, y0, y1)| (x1 - x0).min(y1 - y0) / parts as f64)
+    else {
+        return (SPREAD.min(max_spread), SPREAD.min(max_spread));
+    };
+    let count = |side: DVec3| ((side.length() / part_m).ceil() as usize).clamp(1, max_spread);
+    (count(s.spread[0]), count(s.spread[1]))
 }

@@ -13,6 +13,7 @@
 use rayon::prelude::*;
 
 use super::coefficients::Coefficients;
+use super::ground_sun::GroundHour;
 use super::sun_ray::SunRay;
 use crate::sky::Sky;
 use crate::sun::Sun;
@@ -114,7 +115,12 @@ impl Coefficients {
                 None => Vec::new(),
             })
             .collect();
-        let sensor_excess = self.add_surface_sun_excess(scene, &suns, &node_suns, &mut side_sun);
+        // Each hour's casts onto the lit ground, shared by the node sides'
+        // and the sensors' gathers of it.
+        let mut ground_hours: Vec<GroundHour> =
+            block.iter().map(|_| GroundHour::default()).collect();
+        let sensor_excess =
+            self.add_surface_sun_excess(scene, &suns, &node_suns, &mut side_sun, &mut ground_hours);
         let sky_sums: Vec<PerHour> = (0..np)
             .map(|p| {
                 let (nodes, weights) = self.sky(p);
@@ -139,25 +145,23 @@ impl Coefficients {
                 }
                 let ground_lum = rho_g * e_global / std::f64::consts::PI;
                 let node_sun = &node_suns[k];
-                // The hour's sun averaged over the ground cells a shadow's
-                // edge crosses, computed when a sensor first needs it.
-                let mut ground_cells = vec![None; self.ground_sun().cells()];
+                // The exact sun on the lit ground cells a shadow's edge
+                // crosses, beyond their bilinear sun.
+                let ground_excess = match (sun, node_sun.is_empty()) {
+                    (Some(s), false) if !self.ground_sun().is_empty() => {
+                        let hour = &mut ground_hours[k];
+                        self.ground_sun()
+                            .corrections_lux(scene, (s, node_sun), rho_g, hour)
+                    }
+                    _ => Vec::new(),
+                };
                 let (mut total, mut direct) = (vec![0.0f32; np], vec![0.0f32; np]);
                 for p in 0..np {
                     let mut e = ground_lum * self.ground(p);
                     e += sky_sums[p][k];
                     e += sun_sums[p][k];
                     e += sensor_excess[k].get(p).copied().unwrap_or(0.0);
-                    if let (Some(s), false) = (sun, node_sun.is_empty()) {
-                        e += self.ground_sun().correction_lux(
-                            scene,
-                            s,
-                            node_sun,
-                            rho_g,
-                            p,
-                            &mut ground_cells,
-                        );
-                    }
+                    e += ground_excess.get(p).copied().unwrap_or(0.0);
                     let d = sun.map_or(0.0, |s| s.lux_at(scene, self.points()[p]));
                     total[p] = (e + d) as f32;
                     direct[p] = d as f32;
@@ -168,17 +172,19 @@ impl Coefficients {
     }
 
     /// The surfaces' sun patches in each sunny hour of the block
-    /// ([`super::surface_sun`]): their excess over the interpolated sun is
-    /// added to the lit node sides' direct sun in `side_sun` (so that the
-    /// sensors' responses carry it) and returned per hour for each sensor
-    /// that sees them (empty for an hour without sun, or without
-    /// interreflection).
+    /// ([`super::surface_sun`]), and those on the lit ground that the node
+    /// sides see ([`super::ground_sun`]): their excess over the
+    /// interpolated sun is added to the lit node sides' direct sun in
+    /// `side_sun` (so that the sensors' responses carry it); the surfaces'
+    /// is returned per hour for each sensor that sees them (empty for an
+    /// hour without sun, or without interreflection).
     fn add_surface_sun_excess(
         &self,
         scene: &Scene,
         suns: &[Option<SunRay>],
         node_suns: &[Vec<f64>],
         side_sun: &mut [PerHour],
+        ground_hours: &mut [GroundHour],
     ) -> Vec<Vec<f64>> {
         let np = self.points().len();
         let Some((t, lit, table)) = self.surface_sun() else {
@@ -196,6 +202,15 @@ impl Coefficients {
                 }
                 let mut node_excess = vec![0.0; lit.len()];
                 let mut sensor_excess = vec![0.0; np];
+                // The exact sun on the lit ground the node sides see.
+                if let Some(gs) = self.node_ground_sun().filter(|g| !g.is_empty()) {
+                    let rho_g = scene.ground_reflectance();
+                    let corrections =
+                        gs.corrections_lux(scene, (sun, node_sun), rho_g, &mut ground_hours[k]);
+                    for (x, c) in node_excess.iter_mut().zip(corrections) {
+                        *x += c;
+                    }
+                }
                 table.add_excess(
                     t,
                     scene,

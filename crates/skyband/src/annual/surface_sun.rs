@@ -22,7 +22,8 @@
 //! * seeing the whole cell from close by, sub-cell by sub-cell through its
 //!   kernel (the nearest sub-cells as exact polygons);
 //! * seeing it in part, through its own samples: their weights per sub-cell
-//!   where the cell's points disagree, their shape moments applied to the
+//!   (each sample's shared among the sub-cells its patch covers in the
+//!   cell, `radiosity/transport.rs`) where the cell's points disagree, their shape moments applied to the
 //!   fitted quadratic where they agree (a shadow or a patch of sun wholly
 //!   inside the cell, where a few samples would each stand for a long piece
 //!   of a step).

@@ -38,6 +38,7 @@ pub mod frame;
 pub mod integrate;
 mod kernel;
 pub mod occlusion;
+mod patch;
 pub mod plane;
 mod run_splits;
 pub mod settings;
@@ -52,6 +53,7 @@ use crate::{Daylight, Scene};
 use frame::Frame;
 use integrate::{GaussRule, LineIntegrator, GL_ORDER_ALPHA};
 use kernel::{Kernel, PlaneEval, Scratch};
+use patch::{plane_hit, PatchLines};
 use plane::{alpha_of_pseudo, glass_factor, Run, Seen, Segment};
 use run_splits::RunSplits;
 pub use settings::{BandSettings, DEFAULT_BASE_BANDS, DEFAULT_MAX_DEPTH, REFINE_TOLERANCE};
@@ -228,10 +230,14 @@ pub struct SurfaceSample {
     /// Direction of sight from the calculation point (unit).
     pub direction: DVec3,
     pub weight: f64,
-    /// For a ground sample, the two sides of the patch of ground it stands
-    /// for (across its sample plane and along it; the patch is
-    /// `point + u·spread[0] + v·spread[1]`, u, v ∈ [−½, ½]); zero otherwise.
+    /// The two sides of the patch of surface it stands for (across its
+    /// sample plane and along its run; the patch is
+    /// `point + spread_centre + u·spread[0] + v·spread[1]`, u, v ∈ [−½, ½]:
+    /// `bands/patch.rs`); zero where unknown.
     pub spread: [DVec3; 2],
+    /// From the point to its patch's centre (a node need not lie in the
+    /// middle of its share of the run).
+    pub spread_centre: DVec3,
 }
 
 /// The diffuse illuminance from sky and ground at `p`, and the surface points
@@ -337,7 +343,7 @@ fn record_samples(
     // nodes would place less well than the gather's (docs/annual.md, "The
     // lit ground").
     let ground_line = LineIntegrator::new(daylight.sky(), gauss_rule(GL_ORDER_ALPHA));
-    let widths = if ground { plane_widths(s) } else { Vec::new() };
+    let widths = plane_widths(s);
     for (k, plane) in s
         .planes
         .iter()
@@ -363,19 +369,25 @@ fn record_samples(
             let Seen::Surface(tri) = r.seen else { continue };
             let seg = &segs[r.segment as usize];
             let (a0, a1) = (alpha_of_pseudo(r.p0), alpha_of_pseudo(r.p1));
+            let vertices = &triangles[tri as usize].vertices;
+            let hit = |d: DVec3| plane_hit(frame.origin, vertices, d);
+            let lines = PatchLines::new(frame, plane.delta, widths[k], &hit);
             let push = |rule: &LineIntegrator<'_>,
                         from: f64,
                         to: f64,
                         samples: &mut Vec<SurfaceSample>| {
-                rule.for_nodes(from, to, |alpha, node_weight| {
+                lines.for_nodes(rule, from, to, |alpha, node_weight, patch| {
                     let (w, [sa, ca]) = line.at(alpha);
                     let g = glass_factor(r, segs, triangles, w);
+                    let point = frame.origin + w * seg.depth_along([ca, sa]);
+                    let patch = patch(point);
                     samples.push(SurfaceSample {
                         triangle: tri,
-                        point: frame.origin + w * seg.depth_along([ca, sa]),
+                        point,
                         direction: w,
                         weight: plane.weight * node_weight * r.transmittance * g * sa * sa,
-                        spread: [DVec3::ZERO; 2],
+                        spread: patch.spread,
+                        spread_centre: patch.centre,
                     });
                 });
             };
@@ -467,37 +479,24 @@ impl GroundRun<'_> {
         samples: &mut Vec<SurfaceSample>,
     ) {
         let (frame, plane, r) = (self.frame, self.plane, self.run);
-        let at = |d: DVec3| ground_point(frame.origin, d);
         let (a0, a1) = (alpha_of_pseudo(r.p0), alpha_of_pseudo(r.p1));
         let directions = frame.line(plane.delta);
-        // The neighbouring planes' lines, once per run.
-        let dd = 0.5 * self.width;
-        let (below, above) = (frame.line(plane.delta - dd), frame.line(plane.delta + dd));
-        line.for_nodes(a0, a1, |alpha, node_weight| {
-            let (w, [sa, ca]) = directions.at(alpha);
+        let hit = |d: DVec3| ground_point(frame.origin, d);
+        let lines = PatchLines::new(frame, plane.delta, self.width, &hit);
+        lines.for_nodes(line, a0, a1, |alpha, node_weight, patch| {
+            let (w, [sa, _]) = directions.at(alpha);
             let Some(point) = ground_point(frame.origin, w) else {
                 return;
             };
-            let side = |p: Option<DVec3>, q: Option<DVec3>| match (p, q) {
-                (Some(p), Some(q)) => q - p,
-                _ => DVec3::ZERO,
-            };
-            // α ± da by the angle-sum formulas: one sin_cos, not two.
-            let (sd, cd) = (0.5 * node_weight).sin_cos();
-            let spread = [
-                side(at(below.with([sa, ca])), at(above.with([sa, ca]))),
-                side(
-                    at(directions.with([sa * cd - ca * sd, ca * cd + sa * sd])),
-                    at(directions.with([sa * cd + ca * sd, ca * cd - sa * sd])),
-                ),
-            ];
+            let patch = patch(point);
             let g = glass_factor(r, segs, triangles, w);
             samples.push(SurfaceSample {
                 triangle: GROUND_SAMPLE,
                 point,
                 direction: w,
                 weight: plane.weight * node_weight * r.transmittance * g * sa * sa,
-                spread,
+                spread: patch.spread,
+                spread_centre: patch.centre,
             });
         });
     }

@@ -17,6 +17,7 @@ use rayon::prelude::*;
 
 use super::ground::GroundField;
 use super::shadow_lines::{surface_ray, CellShadow, ShadowLines, SunCell};
+use super::sub_cells::mean_sun;
 use crate::Scene;
 
 /// What the sun does on a ground cell.
@@ -89,17 +90,7 @@ impl GroundSun {
         for k in corners.into_iter().flatten() {
             seen[usize::from(self.node_exitance[k as usize] > 0.0)] = true;
         }
-        let (x0, x1, y0, y1) = ground.cell_bounds(cell);
-        let at = |x: f64, y: f64| DVec3::new(x, y, 0.0);
-        let square = SunCell {
-            cell_side: cell,
-            triangles: vec![
-                [at(x0, y0), at(x1, y0), at(x1, y1)],
-                [at(x0, y0), at(x1, y1), at(x0, y1)],
-            ],
-            normal: DVec3::Z,
-            points_disagree: seen == [true, true],
-        };
+        let square = ground_square(cell, ground.cell_bounds(cell), seen == [true, true]);
         match CellShadow::of(scene, self.sun.0, &square) {
             Some(shadow) => (CellSun::Mixed, Some(shadow)),
             None if seen[1] => (CellSun::Lit, None),
@@ -133,5 +124,88 @@ impl GroundSun {
             .iter()
             .map(|&(k, w)| w * self.node_exitance(k))
             .sum()
+    }
+}
+
+/// Ground cell `cell` of extent (x₀, x₁, y₀, y₁) as a cell to cast onto.
+fn ground_square(cell: u32, (x0, x1, y0, y1): (f64, f64, f64, f64), disagree: bool) -> SunCell {
+    let at = |x: f64, y: f64| DVec3::new(x, y, 0.0);
+    SunCell {
+        cell_side: cell,
+        triangles: vec![
+            [at(x0, y0), at(x1, y0), at(x1, y1)],
+            [at(x0, y0), at(x1, y1), at(x0, y1)],
+        ],
+        normal: DVec3::Z,
+        points_disagree: disagree,
+    }
+}
+
+/// What the sun casts onto one ground cell that a shadow's edge crosses,
+/// for the mean sun over its parts ([`Self::part_suns`]).
+#[derive(Clone, Debug)]
+pub(crate) struct GroundCast {
+    shadow: CellShadow,
+    /// The sun's unit direction (towards it).
+    sun: DVec3,
+    bounds: (f64, f64, f64, f64),
+}
+
+impl GroundCast {
+    /// What the sun (unit direction `sun`, towards it) casts onto ground
+    /// cell `cell` of extent (x₀, x₁, y₀, y₁) where a shadow's edge
+    /// crosses it: where its corners disagree about the sun
+    /// (`corners_disagree`) or what is cast onto it varies over it; `None`
+    /// where the sun is the same all over the cell.
+    pub(crate) fn of(
+        scene: &Scene,
+        sun: DVec3,
+        cell: u32,
+        bounds: (f64, f64, f64, f64),
+        corners_disagree: bool,
+    ) -> Option<GroundCast> {
+        let square = ground_square(cell, bounds, corners_disagree);
+        Some(GroundCast {
+            shadow: CellShadow::of(scene, sun, &square)?,
+            sun,
+            bounds,
+        })
+    }
+
+    /// The sun's transmittance at the centre of each of `parts`² equal
+    /// parts of the cell (in the order of [`Self::part_suns`]), from the
+    /// casts (a ray only on an outline): a coarser answer, for gathers
+    /// whose error is reflected once more before it reaches a sensor.
+    pub(crate) fn part_centre_suns(&self, scene: &Scene, parts: usize) -> Vec<f64> {
+        let ray = surface_ray(scene, DVec3::Z, self.sun);
+        let (x0, x1, y0, y1) = self.bounds;
+        let (dx, dy) = ((x1 - x0) / parts as f64, (y1 - y0) / parts as f64);
+        (0..parts * parts)
+            .map(|k| {
+                let (i, j) = ((k % parts) as f64 + 0.5, (k / parts) as f64 + 0.5);
+                let p = DVec3::new(x0 + dx * i, y0 + dy * j, 0.0);
+                self.shadow.sun_at(p, DVec3::Z, &ray)
+            })
+            .collect()
+    }
+
+    /// The mean transmittance of the sun over each of `parts`² equal parts
+    /// of the cell (part `i + parts·j` at column i along x, row j along y),
+    /// exact along lines through the rows (`radiosity/sub_cells.rs`).
+    pub(crate) fn part_suns(&self, scene: &Scene, parts: usize) -> Vec<f64> {
+        let ray = surface_ray(scene, DVec3::Z, self.sun);
+        let (x0, x1, y0, y1) = self.bounds;
+        let frame = (
+            DVec3::new(x0, y0, 0.0),
+            DVec3::X * (x1 - x0),
+            DVec3::Y * (y1 - y0),
+            true,
+        );
+        mean_sun(frame, parts, &mut |from, to, piece| {
+            self.shadow
+                .pieces(from, to, DVec3::Z, &ray, &mut |start, tau, _| {
+                    piece(start, tau)
+                });
+        })
     }
 }

@@ -46,7 +46,7 @@ pub mod buried;
 pub(crate) mod cell_kernel;
 pub mod closed;
 pub mod ground;
-mod ground_sun;
+pub(crate) mod ground_sun;
 pub mod junctions;
 pub mod neighbourhoods;
 pub mod patches;
@@ -576,33 +576,20 @@ impl Radiosity {
         out
     }
 
-    /// The index, in [`Self::cell_sub_points`]' order, of the part of leaf
-    /// cell `leaf`'s regular split that holds `point` (a point of the cell,
-    /// located by its coordinates along the cell's sides).
-    pub(crate) fn sub_cell_of(&self, leaf: u32, point: DVec3) -> u8 {
+    /// The coordinates along leaf cell `leaf`'s sides, for locating points
+    /// in its regular split (the parts in [`Self::cell_sub_points`]'
+    /// order).
+    pub(crate) fn cell_coordinates(&self, leaf: u32) -> CellCoordinates {
         let (o, u, v, quad) = self.cell_frame(leaf);
-        let n = CELL_SUN_SUBSAMPLES;
         let (d11, d12, d22) = (u.dot(u), u.dot(v), v.dot(v));
-        let inv = 1.0 / (d11 * d22 - d12 * d12);
-        let (pu, pv) = ((point - o).dot(u), (point - o).dot(v));
-        let scaled = |x: f64| (x * n as f64).max(0.0);
-        let (x, y) = (
-            scaled((pu * d22 - pv * d12) * inv),
-            scaled((pv * d11 - pu * d12) * inv),
-        );
-        let index = if quad {
-            let (i, j) = ((x as usize).min(n - 1), (y as usize).min(n - 1));
-            i + n * j
-        } else {
-            // Rows a of the split: up-triangles (a, b) for b < n − a, each
-            // but the last followed by its down-triangle.
-            let a = (x as usize).min(n - 1);
-            let b = (y as usize).min(n - 1 - a);
-            let down = x - a as f64 + (y - b as f64) > 1.0 && a + b + 1 < n;
-            let row_start = a * (2 * n - a);
-            row_start + 2 * b + usize::from(down)
-        };
-        index as u8
+        CellCoordinates {
+            o,
+            u,
+            v,
+            quad,
+            gram: (d11, d12, d22),
+            inv: 1.0 / (d11 * d22 - d12 * d12),
+        }
     }
 
     /// ρ × the exact mean sun (lux) over each sub-cell (in the order of
@@ -635,7 +622,7 @@ impl Radiosity {
         let shadow = CellShadow::of(scene, direction, &cell)?;
         let ray = surface_ray(scene, normal, direction);
         let frame = self.cell_frame(leaf);
-        let means = sub_cells::mean_sun(frame, &mut |from, to, piece| {
+        let means = sub_cells::mean_sun(frame, CELL_SUN_SUBSAMPLES, &mut |from, to, piece| {
             shadow.pieces(from, to, normal, &ray, &mut |start, tau, _| {
                 piece(start, tau)
             });
@@ -1185,6 +1172,79 @@ fn solve_small(a: &mut [[f64; 9]; 9], b: &mut [f64; 9], n: usize) {
     }
 }
 
+/// A cell's frame (corner `o`, sides `u`, `v`; a parallelogram when
+/// `quad`, else the triangle x + y ≤ 1) ready to locate points in it.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct CellCoordinates {
+    o: DVec3,
+    u: DVec3,
+    v: DVec3,
+    quad: bool,
+    /// u·u, u·v, v·v and the inverse of the Gram determinant.
+    gram: (f64, f64, f64),
+    inv: f64,
+}
+
+impl CellCoordinates {
+    /// The cell's area (m²).
+    pub(crate) fn area_m2(&self) -> f64 {
+        self.u.cross(self.v).length() * if self.quad { 1.0 } else { 0.5 }
+    }
+
+    /// The coordinates (x, y) of `point` (in the cell's plane) along the
+    /// cell's sides.
+    fn at(&self, point: DVec3) -> (f64, f64) {
+        let (d11, d12, d22) = self.gram;
+        let (pu, pv) = ((point - self.o).dot(self.u), (point - self.o).dot(self.v));
+        (
+            (pu * d22 - pv * d12) * self.inv,
+            (pv * d11 - pu * d12) * self.inv,
+        )
+    }
+
+    /// The part of the cell's regular split that holds `point` (a point of
+    /// the cell; one just outside counts in the nearest part).
+    pub(crate) fn sub_cell_of(&self, point: DVec3) -> u8 {
+        let (x, y) = self.at(point);
+        sub_cell_index(x.max(0.0), y.max(0.0), self.quad)
+    }
+
+    /// [`Self::sub_cell_of`] for a point in the cell's plane, `None` where
+    /// it lies outside the cell.
+    pub(crate) fn sub_cell_holding(&self, point: DVec3) -> Option<u8> {
+        let (x, y) = self.at(point);
+        let inside = x >= 0.0
+            && y >= 0.0
+            && if self.quad {
+                x <= 1.0 && y <= 1.0
+            } else {
+                x + y <= 1.0
+            };
+        inside.then(|| sub_cell_index(x, y, self.quad))
+    }
+}
+
+/// The index of the part of a cell's regular split (of
+/// [`CELL_SUN_SUBSAMPLES`] a side) at coordinates (x, y) ≥ 0 along its
+/// sides, in [`Radiosity::cell_sub_points`]' order.
+fn sub_cell_index(x: f64, y: f64, quad: bool) -> u8 {
+    let n = CELL_SUN_SUBSAMPLES;
+    let (x, y) = (x * n as f64, y * n as f64);
+    let index = if quad {
+        let (i, j) = ((x as usize).min(n - 1), (y as usize).min(n - 1));
+        i + n * j
+    } else {
+        // Rows a of the split: up-triangles (a, b) for b < n − a, each
+        // but the last followed by its down-triangle.
+        let a = (x as usize).min(n - 1);
+        let b = (y as usize).min(n - 1 - a);
+        let down = x - a as f64 + (y - b as f64) > 1.0 && a + b + 1 < n;
+        let row_start = a * (2 * n - a);
+        row_start + 2 * b + usize::from(down)
+    };
+    index as u8
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1228,7 +1288,7 @@ mod tests {
             for (k, &c) in centres.iter().enumerate() {
                 for d in [DVec3::ZERO, DVec3::X, -DVec3::X, DVec3::Y, -DVec3::Y] {
                     assert_eq!(
-                        rad.sub_cell_of(leaf, c + nudge * d) as usize,
+                        rad.cell_coordinates(leaf).sub_cell_of(c + nudge * d) as usize,
                         k,
                         "leaf {leaf}"
                     );

@@ -36,9 +36,9 @@ pub type Pieces<'a> = dyn FnMut(DVec3, DVec3, &mut dyn FnMut(f64, f64)) + 'a;
 
 /// The mean transmittance of the sun over each part of the cell with corner
 /// `o` and sides `u`, `v` (a parallelogram when `quad`, else the triangle
-/// x + y ≤ 1), in the parts' order.
-pub fn mean_sun(frame: (DVec3, DVec3, DVec3, bool), pieces: &mut Pieces<'_>) -> Vec<f64> {
-    let n = CELL_SUN_SUBSAMPLES;
+/// x + y ≤ 1) split `n` parts a side (an element cell's
+/// [`CELL_SUN_SUBSAMPLES`]), in the parts' order.
+pub fn mean_sun(frame: (DVec3, DVec3, DVec3, bool), n: usize, pieces: &mut Pieces<'_>) -> Vec<f64> {
     // n² parts either way: n(n+1)/2 up- and n(n−1)/2 down-triangles.
     let parts = n * n;
     let mut work = StripWork::default();
@@ -46,7 +46,7 @@ pub fn mean_sun(frame: (DVec3, DVec3, DVec3, bool), pieces: &mut Pieces<'_>) -> 
     // lines differ).
     let strips: Vec<(Vec<LineSum>, Option<Vec<f64>>)> = (0..n)
         .map(|strip| {
-            let same = strip_lines(frame, strip, CELL_SUN_LINES_PER_PART, pieces, &mut work);
+            let same = strip_lines(frame, n, strip, CELL_SUN_LINES_PER_PART, pieces, &mut work);
             (work.sums.clone(), same.then(|| work.first.clone()))
         })
         .collect();
@@ -62,7 +62,14 @@ pub fn mean_sun(frame: (DVec3, DVec3, DVec3, bool), pieces: &mut Pieces<'_>) -> 
         };
         let fine = seen.is_none() || differs(strip.checked_sub(1)) || differs(Some(strip + 1));
         let sums = if fine {
-            strip_lines(frame, strip, CELL_SUN_LINES_ALONG_EDGE, pieces, &mut work);
+            strip_lines(
+                frame,
+                n,
+                strip,
+                CELL_SUN_LINES_ALONG_EDGE,
+                pieces,
+                &mut work,
+            );
             &work.sums
         } else {
             sums
@@ -92,16 +99,17 @@ struct StripWork {
 }
 
 /// Integrates the sun along `lines` lines through strip `strip` (a row of
-/// a parallelogram's parts, a column of a triangle's) into `work.sums`;
-/// false when the lines met different sequences of transmittance.
+/// a parallelogram's parts, a column of a triangle's, `n` a side) into
+/// `work.sums`; false when the lines met different sequences of
+/// transmittance.
 fn strip_lines(
     (o, u, v, quad): (DVec3, DVec3, DVec3, bool),
+    n: usize,
     strip: usize,
     lines: usize,
     pieces: &mut Pieces<'_>,
     work: &mut StripWork,
 ) -> bool {
-    let n = CELL_SUN_SUBSAMPLES;
     work.sums.clear();
     let mut same = true;
     for l in 0..lines {
@@ -120,7 +128,7 @@ fn strip_lines(
         } else {
             // A line of constant x through column `strip`, from y = 0 to
             // 1 − x, in λ = y / (1 − x).
-            triangle_column(strip, at, &mut work.stretches);
+            triangle_column(n, strip, at, &mut work.stretches);
             (o + u * at, o + u * at + v * (1.0 - at))
         };
         let sun = &mut work.sun;
@@ -171,11 +179,10 @@ pub fn part_corners(
 }
 
 /// The parts that the line x = `x` (in column `a`, a ∈ [a/n, (a+1)/n))
-/// crosses in a triangle cell, as (λ₀, λ₁, part) with λ = y / (1 − x):
-/// in each square [a, a+1] × [b, b+1] (in units of 1/n) the up-triangle
-/// (a, b) below the diagonal, the down-triangle above it.
-fn triangle_column(a: usize, x: f64, out: &mut Vec<(f64, f64, usize)>) {
-    let n = CELL_SUN_SUBSAMPLES;
+/// crosses in a triangle cell of `n` parts a side, as (λ₀, λ₁, part) with
+/// λ = y / (1 − x): in each square [a, a+1] × [b, b+1] (in units of 1/n)
+/// the up-triangle (a, b) below the diagonal, the down-triangle above it.
+fn triangle_column(n: usize, a: usize, x: f64, out: &mut Vec<(f64, f64, usize)>) {
     let nf = n as f64;
     let length = 1.0 - x;
     let lambda = |y: f64| (y / length).clamp(0.0, 1.0);
@@ -301,7 +308,7 @@ mod tests {
                             piece(at, lit_at(to - (to - from) * 1e-9));
                         }
                     };
-                    let got = mean_sun((o, u, v, quad), &mut pieces);
+                    let got = mean_sun((o, u, v, quad), n, &mut pieces);
                     let fine = 40 * n;
                     let (mut lit, mut all) = (vec![0.0; got.len()], vec![0.0; got.len()]);
                     for i in 0..fine {

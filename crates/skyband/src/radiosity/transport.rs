@@ -16,8 +16,10 @@
 
 use glam::DVec3;
 
-use super::{GroundModel, Progress, Radiosity, Row, RowWork, SOLVER_MAX_SWEEPS};
-use crate::bands::{BandSettings, SkyView, SurfaceSample};
+use super::{
+    GroundModel, Progress, Radiosity, Row, RowWork, CELL_SUN_SUBSAMPLES, SOLVER_MAX_SWEEPS,
+};
+use crate::bands::{BandSettings, SkyView, SurfaceSample, GROUND_SAMPLE};
 use crate::{Daylight, Evaluator, Scene};
 
 /// The transposed solve stops when no entry changes by more than this
@@ -38,6 +40,9 @@ pub struct Transport {
     /// Every cell's sub-cell centres, by leaf.
     sub_points: Vec<Vec<DVec3>>,
     rho: Vec<f64>,
+    /// Per node side, its samples of the lit ground (empty without one),
+    /// until [`Self::take_ground_samples`].
+    ground_samples: Vec<Vec<SurfaceSample>>,
 }
 
 /// One element cell side a viewer (a node side or a sensor) sees.
@@ -66,45 +71,100 @@ pub struct CellWeights {
     pub subs: Vec<(u8, f32)>,
 }
 
+/// At most this many points a side of a surface sample's patch
+/// (`bands/patch.rs`) share its weight among a cell's sub-cells.
+pub const SURFACE_MAX_SPREAD: usize = 4;
+
 /// A viewer's surface samples gathered per element cell side: their shape
-/// moments and their weights per sub-cell (the part of the cell's regular
-/// split each sample lies in, [`Radiosity::sub_cell_of`]).
+/// moments and their weights per sub-cell (the parts of the cell's regular
+/// split, located by `Radiosity::cell_coordinates`). A sample's weight is shared among
+/// the sub-cells its patch covers in its own cell, by points about a
+/// sub-cell apart (at most [`SURFACE_MAX_SPREAD`] a side): a viewer that
+/// crosses a cell with a few sample planes sees it in strips a plane's
+/// width wide, not in lines.
 fn cell_weights(rad: &Radiosity, samples: &[SurfaceSample]) -> CellWeights {
-    let mut entries: Vec<(u32, u8, f64, [f64; 9])> = samples
-        .iter()
-        .filter_map(|s| {
-            let (cell, shape) = rad.sample_cell(s)?;
-            let sub = rad.sub_cell_of(cell / 2, s.point);
-            Some((cell, sub, s.weight, shape))
-        })
-        .collect();
-    entries.sort_by_key(|e| (e.0, e.1));
+    let mut shapes: Vec<(u32, f64, [f64; 9])> = Vec::new();
+    let mut subs: Vec<(u32, u8, f64)> = Vec::new();
+    for s in samples {
+        let Some((cell, shape)) = rad.sample_cell(s) else {
+            continue;
+        };
+        shapes.push((cell, s.weight, shape));
+        spread_over_sub_cells(rad, cell, s, &mut |sub, w| subs.push((cell, sub, w)));
+    }
+    shapes.sort_unstable_by_key(|e| e.0);
+    subs.sort_unstable_by_key(|e| (e.0, e.1));
     let mut out = CellWeights::default();
-    let (mut shape, mut sub_weight) = ([0.0f64; 9], 0.0);
-    let mut first = 0u32;
-    for (k, &(cell, sub, w, phi)) in entries.iter().enumerate() {
-        for (a, p) in shape.iter_mut().zip(phi) {
-            *a += w * p;
+    let (mut i, mut k) = (0, 0);
+    while i < shapes.len() {
+        let cell = shapes[i].0;
+        let mut shape = [0.0f64; 9];
+        while i < shapes.len() && shapes[i].0 == cell {
+            let (_, w, phi) = shapes[i];
+            for (a, p) in shape.iter_mut().zip(phi) {
+                *a += w * p;
+            }
+            i += 1;
         }
-        sub_weight += w;
-        let next = entries.get(k + 1);
-        if next.is_none_or(|n| (n.0, n.1) != (cell, sub)) {
-            out.subs.push((sub, sub_weight as f32));
-            sub_weight = 0.0;
+        let first = out.subs.len() as u32;
+        while k < subs.len() && subs[k].0 == cell {
+            let (sub, mut total) = (subs[k].1, 0.0);
+            while k < subs.len() && (subs[k].0, subs[k].1) == (cell, sub) {
+                total += subs[k].2;
+                k += 1;
+            }
+            out.subs.push((sub, total as f32));
         }
-        if next.is_none_or(|n| n.0 != cell) {
-            let end = out.subs.len() as u32;
-            out.cells.push(CellView {
-                cell,
-                shape: shape.map(|x| x as f32),
-                first,
-                count: end - first,
-            });
-            first = end;
-            shape = [0.0; 9];
-        }
+        out.cells.push(CellView {
+            cell,
+            shape: shape.map(|x| x as f32),
+            first,
+            count: out.subs.len() as u32 - first,
+        });
     }
     out
+}
+
+/// Calls `sub(index, weight)` for the sub-cells of cell side `cell` that
+/// sample `s`'s patch covers, its weight shared among points about a
+/// sub-cell apart; the points outside the cell give their share to the
+/// others (the sample's point is inside).
+fn spread_over_sub_cells(
+    rad: &Radiosity,
+    cell: u32,
+    s: &SurfaceSample,
+    sub: &mut dyn FnMut(u8, f64),
+) {
+    let frame = rad.cell_coordinates(cell / 2);
+    let sub_size_m = (frame.area_m2() / (CELL_SUN_SUBSAMPLES * CELL_SUN_SUBSAMPLES) as f64).sqrt();
+    let count =
+        |side: DVec3| ((side.length() / sub_size_m).ceil() as usize).clamp(1, SURFACE_MAX_SPREAD);
+    let (ku, kv) = (count(s.spread[0]), count(s.spread[1]));
+    if ku * kv == 1 {
+        sub(frame.sub_cell_of(s.point), s.weight);
+        return;
+    }
+    let at = |i: usize, k: usize| (i as f64 + 0.5) / k as f64 - 0.5;
+    // Each sub-cell once, with its count of points.
+    let mut inside: Vec<(u8, u32)> = Vec::with_capacity(ku * kv);
+    for i in 0..ku * kv {
+        let q =
+            s.point + s.spread_centre + at(i % ku, ku) * s.spread[0] + at(i / ku, kv) * s.spread[1];
+        if let Some(k) = frame.sub_cell_holding(q) {
+            match inside.iter_mut().find(|e| e.0 == k) {
+                Some(e) => e.1 += 1,
+                None => inside.push((k, 1)),
+            }
+        }
+    }
+    let points: u32 = inside.iter().map(|e| e.1).sum();
+    if points == 0 {
+        sub(frame.sub_cell_of(s.point), s.weight);
+        return;
+    }
+    for (k, n) in inside {
+        sub(k, s.weight * n as f64 / points as f64);
+    }
 }
 
 impl Transport {
@@ -127,19 +187,32 @@ impl Transport {
         let evaluator = Evaluator::new(scene, reference).with_bands(bands.for_form_factors(false));
         let no_direct = |_: DVec3, _: DVec3, _: f64| 0.0;
         let subs = base.all_cell_sub_points();
-        let rows: Vec<(Row, SkyView, CellWeights)> = base.map_rows(progress, |rad, r, w| {
-            let mut view = SkyView::default();
-            let (_, row) = rad.row(&evaluator, r, &no_direct, w, Some(&mut view));
-            let cells = cell_weights(rad, &w.samples);
-            (row, view, cells)
-        });
+        let lit_ground = base.ground.is_some();
+        let rows: Vec<(Row, SkyView, CellWeights, Vec<SurfaceSample>)> =
+            base.map_rows(progress, |rad, r, w| {
+                let mut view = SkyView::default();
+                let (_, row) = rad.row(&evaluator, r, &no_direct, w, Some(&mut view));
+                let cells = cell_weights(rad, &w.samples);
+                let ground: Vec<SurfaceSample> = match lit_ground {
+                    true => w
+                        .samples
+                        .iter()
+                        .filter(|s| s.triangle == GROUND_SAMPLE)
+                        .copied()
+                        .collect(),
+                    false => Vec::new(),
+                };
+                (row, view, cells, ground)
+            });
         let mut views = Vec::with_capacity(rows.len());
         let mut cell_views = Vec::with_capacity(rows.len());
+        let mut ground_samples = Vec::with_capacity(rows.len());
         let rows: Vec<Row> = rows
             .into_iter()
-            .map(|(row, view, cells)| {
+            .map(|(row, view, cells, ground)| {
                 views.push(view);
                 cell_views.push(cells);
+                ground_samples.push(ground);
                 row
             })
             .collect();
@@ -158,7 +231,14 @@ impl Transport {
             cell_views,
             sub_points: subs,
             rho,
+            ground_samples,
         }
+    }
+
+    /// Each node side's samples of the lit ground (empty without one), for
+    /// the hourly product's exact ground sun; taken once, leaving none.
+    pub fn take_ground_samples(&mut self) -> Vec<Vec<SurfaceSample>> {
+        std::mem::take(&mut self.ground_samples)
     }
 
     /// A sensor's surface samples gathered per element cell side, as a
@@ -229,6 +309,19 @@ impl Transport {
         let (cell, w) = self.base.ground.as_ref()?.cell_weights(x, y)?;
         let base = 2 * self.base.elements.nodes.len();
         Some((cell, w.map(|(k, b)| (base + 2 * k as usize, b))))
+    }
+
+    /// The node sides at the corners of a cell of [`Self::ground_cell`], in
+    /// the order of its weights (`None` for a corner that is not an
+    /// unknown; all `None` without a lit ground).
+    pub fn ground_cell_corners(&self, cell: u32) -> [Option<usize>; 4] {
+        let base = 2 * self.base.elements.nodes.len();
+        match self.base.ground.as_ref() {
+            Some(g) => g
+                .corner_unknowns(cell)
+                .map(|k| k.map(|k| base + 2 * k as usize)),
+            None => [None; 4],
+        }
     }
 
     /// The extent (x₀, x₁, y₀, y₁) of a cell of [`Self::ground_cell`].
@@ -312,5 +405,59 @@ impl Transport {
         (0..m)
             .map(|s| (0..n).map(|j| u[j * m + s] * self.rho[j]).collect())
             .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::Material;
+
+    /// A sample whose patch reaches past its cell's edge: its weight is
+    /// shared among the sub-cells of the patch inside the cell, all of it
+    /// (none given to the cell beyond), and each of them holds a point of
+    /// the patch.
+    #[test]
+    fn a_samples_weight_is_spread_over_its_patch_inside_its_cell() {
+        let mut b = Scene::builder();
+        let m = b.material(Material::opaque("grey", 0.5));
+        let (p, q, r, s) = (
+            DVec3::ZERO,
+            DVec3::new(2.0, 0.0, 0.0),
+            DVec3::new(2.0, 2.0, 0.0),
+            DVec3::new(0.0, 2.0, 0.0),
+        );
+        b.triangle([p, q, r], m).triangle([p, r, s], m);
+        let scene = b.build().unwrap();
+        let rad = Radiosity::elements_of(&scene, Some(1.0), false, GroundModel::Uniform);
+        let sample = |point: DVec3| SurfaceSample {
+            triangle: 0,
+            point,
+            direction: -DVec3::Z,
+            weight: 0.3,
+            spread: [DVec3::new(0.25, 0.0, 0.0), DVec3::new(0.0, 0.2, 0.0)],
+            spread_centre: DVec3::new(0.02, 0.0, 0.0),
+        };
+        // Near the cell's edge at x = 1 and well inside it.
+        for point in [DVec3::new(0.95, 0.5, 0.0), DVec3::new(0.5, 0.5, 0.0)] {
+            let s = sample(point);
+            let (cell, _) = rad.sample_cell(&s).expect("a cell of the floor");
+            let centres = rad.cell_sub_points(cell);
+            let mut shares = Vec::new();
+            spread_over_sub_cells(&rad, cell, &s, &mut |k, w| shares.push((k, w)));
+            let total: f64 = shares.iter().map(|e| e.1).sum();
+            assert!((total - s.weight).abs() < 1e-12, "{total}");
+            assert!(shares.len() > 1, "{shares:?}");
+            let centre = s.point + s.spread_centre;
+            let half_sub = 0.5 * centres[0].distance(centres[1]);
+            for &(k, _) in &shares {
+                let c = centres[k as usize];
+                assert!(
+                    (c.x - centre.x).abs() <= 0.125 + half_sub
+                        && (c.y - centre.y).abs() <= 0.1 + half_sub,
+                    "{c} outside the patch about {centre}"
+                );
+            }
+        }
     }
 }
