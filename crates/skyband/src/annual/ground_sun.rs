@@ -27,6 +27,7 @@
 use std::collections::{BTreeMap, HashMap};
 
 use glam::DVec3;
+use rayon::prelude::*;
 
 use super::sun_ray::SunRay;
 use crate::bands::{SurfaceSample, GROUND_SAMPLE};
@@ -148,16 +149,31 @@ impl GroundSun {
         viewers: impl Iterator<Item = &'s [SurfaceSample]>,
         resolution: Resolution,
     ) -> GroundSun {
+        // Each viewer's cells and delta apart (in parallel), then laid out
+        // per grid cell in the viewers' order.
+        let viewers: Vec<&[SurfaceSample]> = viewers.collect();
+        type Compact = Vec<(u32, [f64; 4], Vec<(u16, f32)>)>;
+        let per_viewer: Vec<(Compact, Vec<(u32, f64)>)> = viewers
+            .par_iter()
+            .map(|samples| {
+                let cells = viewer_cells(t, samples, resolution)
+                    .into_iter()
+                    .map(|(cell, (corners, parts))| {
+                        let parts = parts.into_iter().map(|(k, w)| (k, w as f32)).collect();
+                        (cell, corners, parts)
+                    })
+                    .collect();
+                (cells, bilinear_delta(t, lit, samples, resolution))
+            })
+            .collect();
+        let count = viewers.len();
         // Per grid cell, its views as (viewer, corner weights, parts).
         let mut table: BTreeMap<u32, Vec<ViewerParts>> = BTreeMap::new();
-        let mut count = 0;
         let (mut delta_start, mut delta) = (vec![0], Vec::new());
-        for (p, samples) in viewers.enumerate() {
-            count += 1;
-            delta.extend(bilinear_delta(t, lit, samples, resolution));
+        for (p, (cells, viewer_delta)) in per_viewer.into_iter().enumerate() {
+            delta.extend(viewer_delta);
             delta_start.push(delta.len());
-            for (cell, (corners, weights)) in viewer_cells(t, samples, resolution) {
-                let weights = weights.into_iter().map(|(k, w)| (k, w as f32)).collect();
+            for (cell, corners, weights) in cells {
                 table
                     .entry(cell)
                     .or_default()
@@ -201,12 +217,14 @@ impl GroundSun {
     }
 
     /// The direct sun (lux) on each part of `cell` (part `i + n·j` at
-    /// column i, row j of n a side), each part's mean; `None` where the sun
-    /// is the same all over the cell (the bilinear sun holds): where the
-    /// corners agree about the sun and what is cast onto the cell does not
-    /// vary over it, as the single-instant solve decides it (docs/method.md,
-    /// "The ground as it is lit"). The casts come from `hour`, shared with
-    /// the other viewers' tables.
+    /// column i, row j of n a side); `None` where the sun is the same all
+    /// over the cell (the bilinear sun holds): where the corners agree
+    /// about the sun and what is cast onto the cell does not vary over it,
+    /// as the single-instant solve decides it (docs/method.md, "The ground
+    /// as it is lit"), or, for a table that does not look for shadows
+    /// inside a cell ([`Resolution::shadows_inside`]), wherever the corners
+    /// agree. The casts come from `hour`, shared with the other viewers'
+    /// tables.
     fn part_sun(
         &self,
         scene: &Scene,
@@ -237,9 +255,12 @@ impl GroundSun {
 
     /// The illuminance (lux) to add to each viewer in an hour with `sun`,
     /// where the direct sun of the lit node sides is `side_sun` and the
-    /// ground's reflectance `rho_g`. Only the cells a shadow's edge crosses
-    /// cost more than a look; each viewer's sum is taken over its cells in
-    /// the grid's order (the same bits whatever the other viewers).
+    /// ground's reflectance `rho_g`. A cell costs what the sun casts onto it
+    /// (once an hour for every table, [`GroundHour`]; the node sides'
+    /// table looks only at the cells whose corners disagree), and only
+    /// the cells a shadow's edge crosses cost their viewers' sums; each
+    /// viewer's sum is taken over its cells in the grid's order (the same
+    /// bits whatever the other viewers).
     pub fn corrections_lux(
         &self,
         scene: &Scene,
@@ -302,16 +323,8 @@ pub struct GroundHour {
 fn viewer_cells(t: &Transport, samples: &[SurfaceSample], resolution: Resolution) -> ViewerCells {
     let n = resolution.parts;
     let mut cells = ViewerCells::new();
-    let at = |i: usize, k: usize| (i as f64 + 0.5) / k as f64 - 0.5;
     for s in samples.iter().filter(|s| s.triangle == GROUND_SAMPLE) {
-        let (ku, kv) = spread_counts(t, s, n, resolution.max_spread);
-        let w = s.weight / (ku * kv) as f64;
-        for i in 0..ku * kv {
-            let (u, v) = (at(i % ku, ku), at(i / ku, kv));
-            let q = s.point + s.spread_centre + u * s.spread[0] + v * s.spread[1];
-            let Some((cell, corners)) = t.ground_cell(q.x, q.y) else {
-                continue;
-            };
+        for (q, cell, corners, w) in patch_on_ground(t, s, resolution) {
             let (x0, x1, y0, y1) = t.ground_cell_bounds(cell).expect("a lit ground");
             let entry = cells.entry(cell).or_default();
             for (a, (_, b)) in entry.0.iter_mut().zip(corners) {
@@ -335,30 +348,57 @@ fn bilinear_delta(
 ) -> Vec<(u32, f64)> {
     let position = |side: usize| lit.binary_search(&side).ok().map(|i| i as u32);
     let mut delta: BTreeMap<u32, f64> = BTreeMap::new();
-    let mut add = |q: DVec3, w: f64| {
-        let Some((_, corners)) = t.ground_cell(q.x, q.y) else {
-            return;
-        };
+    let mut add = |corners: [(usize, f64); 4], w: f64| {
         for (side, b) in corners {
             if let (Some(k), true) = (position(side), b != 0.0) {
                 *delta.entry(k).or_insert(0.0) += w * b;
             }
         }
     };
-    let at = |i: usize, k: usize| (i as f64 + 0.5) / k as f64 - 0.5;
     for s in samples.iter().filter(|s| s.triangle == GROUND_SAMPLE) {
-        add(s.point, -s.weight);
-        let (ku, kv) = spread_counts(t, s, resolution.parts, resolution.max_spread);
-        let w = s.weight / (ku * kv) as f64;
-        for i in 0..ku * kv {
-            let (u, v) = (at(i % ku, ku), at(i / ku, kv));
-            add(
-                s.point + s.spread_centre + u * s.spread[0] + v * s.spread[1],
-                w,
-            );
+        let Some((_, corners)) = t.ground_cell(s.point.x, s.point.y) else {
+            continue;
+        };
+        add(corners, -s.weight);
+        for (_, _, corners, w) in patch_on_ground(t, s, resolution) {
+            add(corners, w);
         }
     }
     delta.into_iter().collect()
+}
+
+/// A point of a sample's patch on the lit ground: (point, cell, the cell's
+/// corners (node side, bilinear weight) there, share of the weight).
+type PatchPoint = (DVec3, u32, [(usize, f64); 4], f64);
+
+/// The points of sample `s`'s patch that lie on the lit ground, each with
+/// its cell, the cell's corners' bilinear weights there, and its share of
+/// the sample's weight (the points off the lit ground give theirs to the
+/// rest: the gather row took the whole sample off the far ground); none
+/// where the sample's own point is off the lit ground (the row left it in
+/// the far ground), the point alone where no point of its patch is on it.
+fn patch_on_ground(t: &Transport, s: &SurfaceSample, resolution: Resolution) -> Vec<PatchPoint> {
+    let Some((cell, corners)) = t.ground_cell(s.point.x, s.point.y) else {
+        return Vec::new();
+    };
+    let at = |i: usize, k: usize| (i as f64 + 0.5) / k as f64 - 0.5;
+    let (ku, kv) = spread_counts(t, s, resolution.parts, resolution.max_spread);
+    let mut points: Vec<PatchPoint> = (0..ku * kv)
+        .filter_map(|i| {
+            let (u, v) = (at(i % ku, ku), at(i / ku, kv));
+            let q = s.point + s.spread_centre + u * s.spread[0] + v * s.spread[1];
+            let (cell, corners) = t.ground_cell(q.x, q.y)?;
+            Some((q, cell, corners, 0.0))
+        })
+        .collect();
+    if points.is_empty() {
+        points.push((s.point, cell, corners, 0.0));
+    }
+    let w = s.weight / points.len() as f64;
+    for p in &mut points {
+        p.3 = w;
+    }
+    points
 }
 
 /// Points across and along a ground sample's patch: about one per part of

@@ -192,6 +192,11 @@ impl Transport {
             base.map_rows(progress, |rad, r, w| {
                 let mut view = SkyView::default();
                 let (_, row) = rad.row(&evaluator, r, &no_direct, w, Some(&mut view));
+                // A side inside a closed shell records nothing (the samples
+                // left are another row's).
+                if rad.is_inside(r) {
+                    return (row, view, CellWeights::default(), Vec::new());
+                }
                 let cells = cell_weights(rad, &w.samples);
                 let ground: Vec<SurfaceSample> = match lit_ground {
                     true => w
