@@ -111,7 +111,7 @@ fn compare(interreflection: bool) {
             // gathers, the hourly product the sun of small parts of the
             // cell through each viewer's samples spread over the patches
             // they stand for (docs/annual.md, "Sun patches on surfaces",
-            // "The lit ground"). Measured: within 0.78 % in the sunny hours
+            // "The lit ground"). Measured: within 0.82 % in the sunny hours
             // (the sun's patches inside the room on the default cells),
             // 0.10 % in the others; before the ground's parts, its patches
             // and the node sides' ground sun, 1.5 % (a ceiling point that
