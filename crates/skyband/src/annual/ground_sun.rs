@@ -116,13 +116,13 @@ pub struct GroundSun {
     delta: Vec<(u32, f64)>,
 }
 
-/// One viewer's samples in one cell before they are laid out: (viewer,
-/// corner weights, part weights).
+/// One viewer's samples in one cell before they are laid out: (viewer or
+/// grid cell, corner weights, part weights).
 type ViewerParts = (u32, [f64; 4], Vec<(u16, f32)>);
 
-/// Per viewer, its cells (by grid index) with their corner weights and
-/// part weights.
-type ViewerCells = BTreeMap<u32, ([f64; 4], BTreeMap<u16, f64>)>;
+/// One viewer's cells (as [`ViewerParts`] by grid cell) and its
+/// [`GroundSun::bilinear_delta`].
+type ViewerTable = (Vec<ViewerParts>, Vec<(u32, f64)>);
 
 impl GroundSun {
     /// Nothing to correct (no lit ground).
@@ -152,19 +152,9 @@ impl GroundSun {
         // Each viewer's cells and delta apart (in parallel), then laid out
         // per grid cell in the viewers' order.
         let viewers: Vec<&[SurfaceSample]> = viewers.collect();
-        type Compact = Vec<(u32, [f64; 4], Vec<(u16, f32)>)>;
-        let per_viewer: Vec<(Compact, Vec<(u32, f64)>)> = viewers
+        let per_viewer: Vec<ViewerTable> = viewers
             .par_iter()
-            .map(|samples| {
-                let cells = viewer_cells(t, samples, resolution)
-                    .into_iter()
-                    .map(|(cell, (corners, parts))| {
-                        let parts = parts.into_iter().map(|(k, w)| (k, w as f32)).collect();
-                        (cell, corners, parts)
-                    })
-                    .collect();
-                (cells, bilinear_delta(t, lit, samples, resolution))
-            })
+            .map(|samples| viewer_table(t, lit, samples, resolution))
             .collect();
         let count = viewers.len();
         // Per grid cell, its views as (viewer, corner weights, parts).
@@ -206,12 +196,12 @@ impl GroundSun {
     /// a point gives a corner it does not take (across a wall that cuts
     /// the cell, or not an unknown) as a placeholder of weight zero.
     fn cell(t: &Transport, lit: &[usize], cell: u32) -> Cell {
-        let position = |side: usize| lit.binary_search(&side).map_or(u32::MAX, |i| i as u32);
         Cell {
             grid: cell,
-            corners: t
-                .ground_cell_corners(cell)
-                .map(|side| side.map_or(u32::MAX, position)),
+            corners: t.ground_cell_corners(cell).map(|side| {
+                side.and_then(|side| lit_position(lit, side))
+                    .unwrap_or(u32::MAX)
+            }),
             bounds: t.ground_cell_bounds(cell).expect("a lit ground"),
         }
     }
@@ -319,12 +309,31 @@ pub struct GroundHour {
 
 /// A viewer's ground samples spread over their patches and binned into the
 /// parts of the cells they fall in, with the bilinear weights of the
-/// cells' corners there.
-fn viewer_cells(t: &Transport, samples: &[SurfaceSample], resolution: Resolution) -> ViewerCells {
+/// cells' corners there (per grid cell, in the grid's order), and its
+/// [`GroundSun::bilinear_delta`].
+fn viewer_table(
+    t: &Transport,
+    lit: &[usize],
+    samples: &[SurfaceSample],
+    resolution: Resolution,
+) -> ViewerTable {
     let n = resolution.parts;
-    let mut cells = ViewerCells::new();
+    let mut cells: BTreeMap<u32, ([f64; 4], BTreeMap<u16, f64>)> = BTreeMap::new();
+    let mut delta: BTreeMap<u32, f64> = BTreeMap::new();
+    let mut add_delta = |corners: Corners, w: f64| {
+        for (side, b) in corners {
+            if let (Some(k), true) = (lit_position(lit, side), b != 0.0) {
+                *delta.entry(k).or_insert(0.0) += w * b;
+            }
+        }
+    };
     for s in samples.iter().filter(|s| s.triangle == GROUND_SAMPLE) {
-        for (q, cell, corners, w) in patch_on_ground(t, s, resolution) {
+        let Some((own_corners, points)) = patch_on_ground(t, s, resolution) else {
+            continue;
+        };
+        add_delta(own_corners, -s.weight);
+        for (q, cell, corners, w) in points {
+            add_delta(corners, w);
             let (x0, x1, y0, y1) = t.ground_cell_bounds(cell).expect("a lit ground");
             let entry = cells.entry(cell).or_default();
             for (a, (_, b)) in entry.0.iter_mut().zip(corners) {
@@ -336,51 +345,42 @@ fn viewer_cells(t: &Transport, samples: &[SurfaceSample], resolution: Resolution
             *entry.1.entry(k).or_insert(0.0) += w;
         }
     }
-    cells
+    let cells = cells
+        .into_iter()
+        .map(|(cell, (corners, parts))| {
+            let parts = parts.into_iter().map(|(k, w)| (k, w as f32)).collect();
+            (cell, corners, parts)
+        })
+        .collect();
+    (cells, delta.into_iter().collect())
 }
 
-/// [`GroundSun::bilinear_delta`] of one viewer.
-fn bilinear_delta(
-    t: &Transport,
-    lit: &[usize],
-    samples: &[SurfaceSample],
-    resolution: Resolution,
-) -> Vec<(u32, f64)> {
-    let position = |side: usize| lit.binary_search(&side).ok().map(|i| i as u32);
-    let mut delta: BTreeMap<u32, f64> = BTreeMap::new();
-    let mut add = |corners: [(usize, f64); 4], w: f64| {
-        for (side, b) in corners {
-            if let (Some(k), true) = (position(side), b != 0.0) {
-                *delta.entry(k).or_insert(0.0) += w * b;
-            }
-        }
-    };
-    for s in samples.iter().filter(|s| s.triangle == GROUND_SAMPLE) {
-        let Some((_, corners)) = t.ground_cell(s.point.x, s.point.y) else {
-            continue;
-        };
-        add(corners, -s.weight);
-        for (_, _, corners, w) in patch_on_ground(t, s, resolution) {
-            add(corners, w);
-        }
-    }
-    delta.into_iter().collect()
+/// The position of node side `side` among the lit ones.
+fn lit_position(lit: &[usize], side: usize) -> Option<u32> {
+    lit.binary_search(&side).ok().map(|i| i as u32)
 }
 
 /// A point of a sample's patch on the lit ground: (point, cell, the cell's
 /// corners (node side, bilinear weight) there, share of the weight).
-type PatchPoint = (DVec3, u32, [(usize, f64); 4], f64);
+type PatchPoint = (DVec3, u32, Corners, f64);
 
-/// The points of sample `s`'s patch that lie on the lit ground, each with
-/// its cell, the cell's corners' bilinear weights there, and its share of
-/// the sample's weight (the points off the lit ground give theirs to the
-/// rest: the gather row took the whole sample off the far ground); none
-/// where the sample's own point is off the lit ground (the row left it in
-/// the far ground), the point alone where no point of its patch is on it.
-fn patch_on_ground(t: &Transport, s: &SurfaceSample, resolution: Resolution) -> Vec<PatchPoint> {
-    let Some((cell, corners)) = t.ground_cell(s.point.x, s.point.y) else {
-        return Vec::new();
-    };
+/// A ground cell's corners at a point: (node side, bilinear weight).
+type Corners = [(usize, f64); 4];
+
+/// The corners' bilinear weights at sample `s`'s own point (what its
+/// gather row takes), and the points of its patch that lie on the lit
+/// ground, each with its cell, the cell's corners' bilinear weights there,
+/// and its share of the sample's weight (the points off the lit ground
+/// give theirs to the rest: the gather row took the whole sample off the
+/// far ground); `None` where the sample's own point is off the lit ground
+/// (the row left it in the far ground), the point alone where no point of
+/// its patch is on it.
+fn patch_on_ground(
+    t: &Transport,
+    s: &SurfaceSample,
+    resolution: Resolution,
+) -> Option<(Corners, Vec<PatchPoint>)> {
+    let (cell, corners) = t.ground_cell(s.point.x, s.point.y)?;
     let at = |i: usize, k: usize| (i as f64 + 0.5) / k as f64 - 0.5;
     let (ku, kv) = spread_counts(t, s, resolution.parts, resolution.max_spread);
     let mut points: Vec<PatchPoint> = (0..ku * kv)
@@ -398,7 +398,7 @@ fn patch_on_ground(t: &Transport, s: &SurfaceSample, resolution: Resolution) -> 
     for p in &mut points {
         p.3 = w;
     }
-    points
+    Some((corners, points))
 }
 
 /// Points across and along a ground sample's patch: about one per part of
