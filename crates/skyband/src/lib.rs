@@ -47,12 +47,16 @@
 //! assert!((e.sky_lux / (7.0 * std::f64::consts::PI / 9.0 * 1000.0) - 1.0).abs() < 1e-6);
 //! ```
 
+// The elementary functions through `math` (clippy.toml).
+#![deny(clippy::disallowed_methods)]
+
 pub mod analysis;
 pub mod annual;
 pub mod bands;
 pub mod daylight;
 pub mod evaluator;
 pub mod geometry;
+pub mod math;
 pub mod radiosity;
 pub mod render;
 pub mod scene;

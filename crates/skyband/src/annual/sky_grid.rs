@@ -14,6 +14,7 @@
 //! which holds the sharpest circumsolar term of the Perez model
 //! (|d| ≈ 7 per radian) to about 0.7 % at its peak.
 
+use crate::math;
 use glam::DVec3;
 
 use crate::sky::Sky;
@@ -57,9 +58,9 @@ impl SkyGrid {
         let per_ring = (360.0 / AZIMUTH_STEP_DEG).round() as usize;
         let mut directions = Vec::with_capacity(altitudes_deg.len() * per_ring);
         for &alt in &altitudes_deg {
-            let (sa, ca) = alt.to_radians().sin_cos();
+            let (sa, ca) = math::sin_cos(alt.to_radians());
             for j in 0..per_ring {
-                let (sz, cz) = (j as f64 * AZIMUTH_STEP_DEG).to_radians().sin_cos();
+                let (sz, cz) = math::sin_cos((j as f64 * AZIMUTH_STEP_DEG).to_radians());
                 directions.push(DVec3::new(ca * sz, ca * cz, sa));
             }
         }
@@ -88,14 +89,14 @@ impl SkyGrid {
     /// direction below counts as on it) and their bilinear weights, which
     /// sum to 1.
     pub fn weights(&self, d: DVec3) -> [(u32, f64); 4] {
-        let alt = d.z.clamp(0.0, 1.0).asin().to_degrees();
+        let alt = math::asin(d.z.clamp(0.0, 1.0)).to_degrees();
         let rings = &self.altitudes_deg;
         let i0 = rings
             .partition_point(|&a| a <= alt)
             .clamp(1, rings.len() - 1)
             - 1;
         let t = ((alt - rings[i0]) / (rings[i0 + 1] - rings[i0])).clamp(0.0, 1.0);
-        let mut az = d.x.atan2(d.y).to_degrees();
+        let mut az = math::atan2(d.x, d.y).to_degrees();
         if az < 0.0 {
             az += 360.0;
         }
@@ -117,7 +118,7 @@ impl SkyGrid {
     pub fn luminance_cd_m2(&self, sky: &Sky, out: &mut Vec<f64>) {
         out.clear();
         out.resize(self.directions.len(), 0.0);
-        let (s, c) = HORIZON_LIMIT_ALTITUDE_RAD.sin_cos();
+        let (s, c) = math::sin_cos(HORIZON_LIMIT_ALTITUDE_RAD);
         let rings = self.directions.chunks(self.per_ring);
         for (ring, values) in rings.zip(out.chunks_mut(self.per_ring)) {
             if ring[0].z > 0.0 {

@@ -6,6 +6,7 @@
 //! `V(δ) = cos δ · Y + sin δ · N`; its sample line is
 //! `ω(α, δ) = cos α · X + sin α · V(δ)`, α ∈ [0, π].
 
+use crate::math;
 use glam::DVec3;
 
 /// Below this horizontal length of `Z × N` the surface counts as horizontal.
@@ -44,7 +45,7 @@ impl Frame {
     /// The in-plane direction V(δ).
     #[inline]
     pub fn v(&self, delta: f64) -> DVec3 {
-        let (s, c) = delta.sin_cos();
+        let (s, c) = math::sin_cos(delta);
         self.y * c + self.n * s
     }
 
@@ -62,7 +63,7 @@ impl Frame {
     /// planes with δ < δ_h look at the sky, beyond it at the ground. For a
     /// surface tilted β from horizontal, δ_h = π − β (docs/formulas.md §0).
     pub fn horizon_delta(&self) -> f64 {
-        let beta = self.n.z.clamp(-1.0, 1.0).acos();
+        let beta = math::acos(self.n.z.clamp(-1.0, 1.0));
         std::f64::consts::PI - beta
     }
 }
@@ -87,7 +88,7 @@ mod tests {
             assert!(f.x.dot(f.y).abs() < 1e-12 && f.x.dot(f.n).abs() < 1e-12);
             // cos(ω, N) = sin α sin δ.
             let (a, d) = (1.1, 0.7);
-            assert!((f.line(d).at(a).0.dot(f.n) - a.sin() * d.sin()).abs() < 1e-12);
+            assert!((f.line(d).at(a).0.dot(f.n) - math::sin(a) * math::sin(d)).abs() < 1e-12);
             // The sample line at δ_h is horizontal.
             let dh = f.horizon_delta();
             assert!(f.v(dh).z.abs() < 1e-12, "{n:?}");
@@ -113,7 +114,7 @@ impl LineDirections {
     /// direction, its depth along a segment and its sin²α weight.
     #[inline]
     pub fn at(&self, alpha: f64) -> (DVec3, [f64; 2]) {
-        let (sa, ca) = alpha.sin_cos();
+        let (sa, ca) = math::sin_cos(alpha);
         (self.with([sa, ca]), [sa, ca])
     }
 
@@ -127,6 +128,6 @@ impl LineDirections {
     /// [`Self::at`] for a direction in it).
     #[inline]
     pub fn alpha_of(&self, d: DVec3) -> f64 {
-        d.dot(self.v).atan2(d.dot(self.x))
+        math::atan2(d.dot(self.v), d.dot(self.x))
     }
 }

@@ -12,6 +12,7 @@
 //! integrating that against sin δ exactly ([`band_weights`]). An unobstructed
 //! uniform sky is therefore exact for any number of bands.
 
+use crate::math;
 use glam::DVec3;
 
 use crate::bands::frame::Frame;
@@ -25,14 +26,14 @@ pub const GL_ORDER_ALPHA: usize = 8;
 /// F(α) = ∫₀^α sin²t dt = (α − sin α cos α)/2 (paper eq. 3).
 #[inline]
 pub fn sin2_integral(alpha: f64) -> f64 {
-    let (s, c) = alpha.sin_cos();
+    let (s, c) = math::sin_cos(alpha);
     0.5 * (alpha - s * c)
 }
 
 /// H(α) = ∫₀^α sin³t dt = 2/3 − cos α + cos³α/3.
 #[inline]
 pub fn sin3_integral(alpha: f64) -> f64 {
-    let c = alpha.cos();
+    let c = math::cos(alpha);
     2.0 / 3.0 - c + c * c * c / 3.0
 }
 
@@ -128,7 +129,7 @@ impl<'a> LineIntegrator<'a> {
         let mut count = 2;
         if let Some(s) = self.sun {
             // α of the line's closest approach to the sun.
-            let a = s.dot(v).atan2(s.dot(x));
+            let a = math::atan2(s.dot(v), s.dot(x));
             if a > alpha0 && a < alpha1 {
                 bounds = [alpha0, a, alpha1];
                 count = 3;
@@ -142,7 +143,7 @@ impl<'a> LineIntegrator<'a> {
             for k in 0..pieces {
                 let (a, b) = (lo + step * k as f64, lo + step * (k + 1) as f64);
                 total += self.rule.integrate(a, b, |alpha| {
-                    let (sa, ca) = alpha.sin_cos();
+                    let (sa, ca) = math::sin_cos(alpha);
                     self.sky.luminance_cd_m2(x * ca + v * sa) * sa * sa
                 });
             }
@@ -161,8 +162,8 @@ const SERIES_HALF_WIDTH_RAD: f64 = 1e-2;
 pub fn band_weights(a: f64, b: f64) -> [f64; 3] {
     let h = 0.5 * (b - a);
     let m = 0.5 * (a + b);
-    let (sm, cm) = m.sin_cos();
-    let (sh, ch) = h.sin_cos();
+    let (sm, cm) = math::sin_cos(m);
+    let (sh, ch) = math::sin_cos(h);
     // Moments of t = δ − m against sin(m + t) over [−h, h].
     let m0 = 2.0 * sm * sh;
     let m1 = 2.0 * cm * (sh - h * ch);
@@ -198,7 +199,7 @@ mod tests {
             let w = band_weights(a, b);
             let m = 0.5 * (a + b);
             for q in [|_: f64| 1.0, |t: f64| t, |t: f64| t * t - 0.5] {
-                let exact = rule.integrate(a, b, |d| q(d) * d.sin());
+                let exact = rule.integrate(a, b, |d| q(d) * math::sin(d));
                 let approx = w[0] * q(a) + w[1] * q(m) + w[2] * q(b);
                 assert!(
                     (exact - approx).abs() < 1e-13 * (1.0 + exact.abs()),

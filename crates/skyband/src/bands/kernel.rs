@@ -4,6 +4,7 @@
 //! bisection of bands where the planes see different things
 //! (docs/method.md, "Adaptive bands").
 
+use crate::math;
 use glam::DVec3;
 
 use super::frame::Frame;
@@ -268,7 +269,7 @@ impl<'a> Kernel<'a> {
     fn sun_plane_tilt(&self) -> Option<f64> {
         let sun = self.daylight.sky().model().sun()?;
         let l = self.frame.local(self.frame.origin + sun.direction());
-        (l.z > 0.0).then(|| l.z.atan2(l.y))
+        (l.z > 0.0).then(|| math::atan2(l.z, l.y))
     }
 
     fn signature<'s>(s: &'s Scratch, q: &PlaneEval) -> &'s [u64] {
@@ -289,7 +290,7 @@ impl<'a> Kernel<'a> {
         let gaps = pa.gap_after || pm.gap_after;
         let total = |q: &PlaneEval| q.g + q.g_ground + q.g_surface;
         // Deviation of the middle from the chord, over the band's weight.
-        let weight = pa.delta.cos() - pb.delta.cos();
+        let weight = math::cos(pa.delta) - math::cos(pb.delta);
         let error = (total(pm) - 0.5 * (total(pa) + total(pb))).abs() * weight * (2.0 / 3.0);
         let tolerance = if same {
             CURVATURE_TOLERANCE.max(self.bands.refine_tolerance)
@@ -506,7 +507,7 @@ impl<'a> Kernel<'a> {
         inside.sort_unstable_by(|a, b| a.0.total_cmp(&b.0));
         inside.dedup_by(|a, b| a.1 == b.1 && a.2 == b.2);
         for &(_, y, z) in &inside {
-            let d = z.atan2(y);
+            let d = math::atan2(z, y);
             // A vertex at an end plane (within rounding) needs that plane
             // re-evaluated a hair inside; one within the merge distance of
             // an end (as where the end plane is itself the offset plane of
@@ -557,7 +558,7 @@ impl<'a> Kernel<'a> {
         let w = [w, -w]
             .into_iter()
             .find(|&w| on_arc(w, a0, b0, n0) && on_arc(w, a1, b1, n1))?;
-        (w.z > 0.0).then(|| w.z.atan2(w.y))
+        (w.z > 0.0).then(|| math::atan2(w.z, w.y))
     }
 
     /// Splits a band exactly at the vertex tilts in `s.kinks`, evaluating
@@ -623,7 +624,7 @@ impl<'a> Kernel<'a> {
     }
 
     fn push_plane(&self, s: &mut Scratch, delta: f64, region: Region) -> u32 {
-        let (sd, cd) = delta.sin_cos();
+        let (sd, cd) = math::sin_cos(delta);
         s.planes.push(PlaneEval {
             delta,
             cos_d: cd,

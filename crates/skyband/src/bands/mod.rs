@@ -44,6 +44,7 @@ mod run_splits;
 pub mod settings;
 mod traverse;
 
+use crate::math;
 use std::cell::RefCell;
 use std::sync::OnceLock;
 
@@ -53,7 +54,7 @@ use crate::{Daylight, Scene};
 use frame::Frame;
 use integrate::{GaussRule, LineIntegrator, GL_ORDER_ALPHA};
 use kernel::{Kernel, PlaneEval, Scratch};
-use patch::{plane_hit, PatchLines};
+use patch::{plane_hit, Hit, PatchLines};
 use plane::{alpha_of_pseudo, glass_factor, Run, Seen, Segment};
 use run_splits::RunSplits;
 pub use settings::{BandSettings, DEFAULT_BASE_BANDS, DEFAULT_MAX_DEPTH, REFINE_TOLERANCE};
@@ -266,7 +267,10 @@ pub fn surface_samples(
         (p, normal),
         samples,
         None,
-        ground,
+        Listing {
+            ground,
+            patches: false,
+        },
         split,
     )
 }
@@ -293,9 +297,23 @@ pub fn record(
         (p, normal),
         samples,
         open,
-        ground,
+        Listing {
+            ground,
+            patches: true,
+        },
         None,
     )
+}
+
+/// What a recording run lists besides the surfaces' samples as points.
+#[derive(Clone, Copy, Debug)]
+struct Listing {
+    /// The open ground seen, as samples ([`GROUND_SAMPLE`]).
+    ground: bool,
+    /// Each sample's patch ([`SurfaceSample::spread`]; zero without): the
+    /// hourly product spreads samples over them, a single-instant solve
+    /// takes them as points and needs none.
+    patches: bool,
 }
 
 /// [`record`] with runs cut at `split`'s edges ([`surface_samples`]).
@@ -307,7 +325,7 @@ fn record_with(
     (p, normal): (DVec3, DVec3),
     samples: &mut Vec<SurfaceSample>,
     open: Option<&mut SkyView>,
-    ground: bool,
+    listing: Listing,
     split: Option<&dyn SurfaceLuminance>,
 ) -> DiffuseParts {
     SCRATCH.with(|s| {
@@ -315,7 +333,7 @@ fn record_with(
         let frame = Frame::at(p, normal);
         let kernel = Kernel::new(scene, daylight, frame, None, true, bands);
         let parts = kernel.run(s);
-        record_samples(scene, daylight, &frame, s, samples, ground, split);
+        record_samples(scene, daylight, &frame, s, samples, listing, split);
         if let Some(view) = open {
             record_open(scene, daylight, &frame, s, view);
         }
@@ -331,13 +349,13 @@ fn record_samples(
     frame: &Frame,
     s: &Scratch,
     samples: &mut Vec<SurfaceSample>,
-    ground: bool,
+    listing: Listing,
     split: Option<&dyn SurfaceLuminance>,
 ) {
     let triangles = scene.triangles();
     let record_line = LineIntegrator::new(daylight.sky(), gauss_rule(GL_ORDER_RECORD));
     let piece_line = LineIntegrator::new(daylight.sky(), gauss_rule(GL_ORDER_RECORD_PIECE));
-    let ground = ground && frame.origin.z > 0.0;
+    let ground = listing.ground && frame.origin.z > 0.0;
     // The ground's samples take the final gather's rule: a shadow's edge on
     // the ground is a step along the run, which the record rule's four
     // nodes would place less well than the gather's (docs/annual.md, "The
@@ -362,6 +380,7 @@ fn record_samples(
                     plane,
                     width: widths[k],
                     run: r,
+                    patches: listing.patches,
                 };
                 ground_run.record(segs, triangles, &ground_line, samples);
                 continue;
@@ -371,7 +390,12 @@ fn record_samples(
             let (a0, a1) = (alpha_of_pseudo(r.p0), alpha_of_pseudo(r.p1));
             let vertices = &triangles[tri as usize].vertices;
             let hit = |d: DVec3| plane_hit(frame.origin, vertices, d);
-            let lines = PatchLines::new(frame, plane.delta, widths[k], &hit);
+            let lines = PatchLines::new(
+                frame,
+                plane.delta,
+                widths[k],
+                listing.patches.then_some(&hit as &Hit),
+            );
             let push = |rule: &LineIntegrator<'_>,
                         from: f64,
                         to: f64,
@@ -453,7 +477,7 @@ fn plane_widths(s: &Scratch) -> Vec<f64> {
     // the spacing of the neighbours says it.
     let weighted = s.planes.iter().filter(|q| q.evaluated && q.weight != 0.0);
     for (width, q) in widths.iter_mut().zip(weighted) {
-        let sin_d = q.delta.sin();
+        let sin_d = math::sin(q.delta);
         if sin_d > WIDTH_FROM_WEIGHT_MIN_SIN && q.weight > 0.0 {
             *width = (q.weight / sin_d).min(WIDTH_FROM_WEIGHT_CAP * *width);
         }
@@ -468,6 +492,8 @@ struct GroundRun<'a> {
     /// The tilt width the plane stands for.
     width: f64,
     run: &'a Run,
+    /// Whether the samples' patches are wanted.
+    patches: bool,
 }
 
 impl GroundRun<'_> {
@@ -482,7 +508,12 @@ impl GroundRun<'_> {
         let (a0, a1) = (alpha_of_pseudo(r.p0), alpha_of_pseudo(r.p1));
         let directions = frame.line(plane.delta);
         let hit = |d: DVec3| ground_point(frame.origin, d);
-        let lines = PatchLines::new(frame, plane.delta, self.width, &hit);
+        let lines = PatchLines::new(
+            frame,
+            plane.delta,
+            self.width,
+            self.patches.then_some(&hit as &Hit),
+        );
         lines.for_nodes(line, a0, a1, |alpha, node_weight, patch| {
             let (w, [sa, _]) = directions.at(alpha);
             let Some(point) = ground_point(frame.origin, w) else {

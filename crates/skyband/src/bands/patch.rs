@@ -14,6 +14,7 @@
 //! tile it and none reaches past the edge that ends the run: a window's
 //! frame), and a node need not lie in the middle of its share.
 
+use crate::math;
 use glam::DVec3;
 
 use super::frame::{Frame, LineDirections};
@@ -23,8 +24,14 @@ use super::integrate::LineIntegrator;
 /// (`None` where it does not, looking away or along it).
 pub(super) type Hit<'a> = dyn Fn(DVec3) -> Option<DVec3> + 'a;
 
-/// The lines of one run's plane and of its neighbours at half its width.
+/// The lines of one run's plane and of its neighbours at half its width,
+/// or nothing where the samples' patches are not wanted (a single-instant
+/// solve takes its samples as points).
 pub(super) struct PatchLines<'a> {
+    lines: Option<Lines<'a>>,
+}
+
+struct Lines<'a> {
     line: LineDirections,
     below: LineDirections,
     above: LineDirections,
@@ -43,14 +50,17 @@ pub(super) struct Patch {
 
 impl<'a> PatchLines<'a> {
     /// The plane of tilt `delta` and width `width` (in tilt) through
-    /// `frame`'s point, on the surface that `hit` finds.
-    pub(super) fn new(frame: &Frame, delta: f64, width: f64, hit: &'a Hit<'a>) -> Self {
+    /// `frame`'s point, on the surface that `hit` finds; with no `hit`, no
+    /// patches (each node's is zero).
+    pub(super) fn new(frame: &Frame, delta: f64, width: f64, hit: Option<&'a Hit<'a>>) -> Self {
         let dd = 0.5 * width;
         PatchLines {
-            line: frame.line(delta),
-            below: frame.line(delta - dd),
-            above: frame.line(delta + dd),
-            hit,
+            lines: hit.map(|hit| Lines {
+                line: frame.line(delta),
+                below: frame.line(delta - dd),
+                above: frame.line(delta + dd),
+                hit,
+            }),
         }
     }
 
@@ -64,8 +74,33 @@ impl<'a> PatchLines<'a> {
         alpha1: f64,
         mut node: impl FnMut(f64, f64, &dyn Fn(DVec3) -> Patch),
     ) {
+        match &self.lines {
+            Some(lines) => lines.for_nodes(rule, alpha0, alpha1, node),
+            None => rule.for_nodes(alpha0, alpha1, |alpha, weight| {
+                node(alpha, weight, &|_| Patch::NONE)
+            }),
+        }
+    }
+}
+
+impl Patch {
+    /// No patch: the sample is a point.
+    const NONE: Patch = Patch {
+        spread: [DVec3::ZERO; 2],
+        centre: DVec3::ZERO,
+    };
+}
+
+impl Lines<'_> {
+    fn for_nodes(
+        &self,
+        rule: &LineIntegrator<'_>,
+        alpha0: f64,
+        alpha1: f64,
+        mut node: impl FnMut(f64, f64, &dyn Fn(DVec3) -> Patch),
+    ) {
         let end_at = |alpha: f64| {
-            let (s, c) = alpha.sin_cos();
+            let (s, c) = math::sin_cos(alpha);
             (self.hit)(self.line.with([s, c]))
         };
         // The end of the share before each node's, carried along the run.
@@ -75,7 +110,7 @@ impl<'a> PatchLines<'a> {
             let hi_end = end_at(hi);
             let along = (lo_end, hi_end);
             (lo, lo_end) = (hi, hi_end);
-            let (sa, ca) = alpha.sin_cos();
+            let (sa, ca) = math::sin_cos(alpha);
             let across = (
                 (self.hit)(self.below.with([sa, ca])),
                 (self.hit)(self.above.with([sa, ca])),
@@ -131,7 +166,7 @@ mod tests {
         .unwrap();
         let rule = LineIntegrator::new(&sky, gauss_rule(4));
         let (delta, width) = (1.3, 0.02);
-        let lines = PatchLines::new(&frame, delta, width, &hit);
+        let lines = PatchLines::new(&frame, delta, width, Some(&hit));
         let line = frame.line(delta);
         let on = |alpha: f64| hit(line.at(alpha).0).unwrap();
         let (a0, a1) = (0.4, 1.2);

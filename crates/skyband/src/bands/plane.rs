@@ -8,6 +8,7 @@
 //! segment is what the point sees; where none covers α the line is open (sky
 //! or ground), possibly through glass.
 
+use crate::math;
 use glam::DVec3;
 
 /// How a segment endpoint arose: the plane cut edge 0 (v0v1), 1 (v1v2) or
@@ -47,7 +48,7 @@ pub fn pseudo_direction(p: f64) -> [f64; 2] {
 #[inline]
 pub fn alpha_of_pseudo(p: f64) -> f64 {
     let [a, b] = pseudo_direction(p);
-    b.atan2(a)
+    math::atan2(b, a)
 }
 
 /// Most panes of glass in front of a surface that are tracked one by one
@@ -129,7 +130,7 @@ impl Segment {
     /// Distance from P along direction α to the segment's line.
     #[inline]
     pub fn depth(&self, alpha: f64) -> f64 {
-        let (s, c) = alpha.sin_cos();
+        let (s, c) = math::sin_cos(alpha);
         self.depth_along([c, s])
     }
 
@@ -142,7 +143,7 @@ impl Segment {
         let den = c * d[1] - s * d[0];
         if den.abs() < RADIAL_DEN {
             // Radial segment: its nearer end.
-            (self.q0[0].hypot(self.q0[1])).min(self.q1[0].hypot(self.q1[1]))
+            (math::hypot(self.q0[0], self.q0[1])).min(math::hypot(self.q1[0], self.q1[1]))
         } else {
             num / den
         }
@@ -555,7 +556,11 @@ mod tests {
         let far = seg(0, [10.0, 10.0], [-10.0, 10.0]);
         let a = 80f64.to_radians();
         let b = 100f64.to_radians();
-        let near = seg(1, [a.cos(), a.sin()], [b.cos(), b.sin()]);
+        let near = seg(
+            1,
+            [math::cos(a), math::sin(a)],
+            [math::cos(b), math::sin(b)],
+        );
         let mut runs = Vec::new();
         let mut sig = Vec::new();
         resolve(
@@ -592,7 +597,7 @@ mod tests {
             DVec3::new(0.0, 2.0, 3.0),
         ];
         let d = 45f64.to_radians();
-        let s = cut_triangle(7, &v, d.cos(), d.sin(), None).unwrap();
+        let s = cut_triangle(7, &v, math::cos(d), math::sin(d), None).unwrap();
         // The plane at 45° meets y = 2 at n = 2: b = 2√2, a ∈ [−1/3, 1/3].
         assert!((s.q0[1] - 2.0 * 2f64.sqrt()).abs() < 1e-12);
         assert!((s.q0[0].abs() - 1.0 / 3.0).abs() < 1e-12);

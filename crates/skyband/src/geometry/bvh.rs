@@ -666,6 +666,7 @@ pub trait FrontToBack {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::math;
 
     /// Numbers uniform in [0, 1) from `seed` (xorshift64).
     fn uniform(mut seed: u64) -> impl FnMut() -> f64 {
@@ -811,7 +812,8 @@ mod tests {
         for k in 0..200 {
             let f = k as f64;
             let origin = DVec3::new((f * 0.37) % 12.0, (f * 0.61) % 12.0, 5.0);
-            let dir = DVec3::new((f * 0.13).sin() * 0.3, (f * 0.29).cos() * 0.3, -1.0).normalize();
+            let dir =
+                DVec3::new(math::sin(f * 0.13) * 0.3, math::cos(f * 0.29) * 0.3, -1.0).normalize();
             let brute = tris
                 .iter()
                 .enumerate()

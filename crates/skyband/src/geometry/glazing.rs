@@ -12,6 +12,8 @@
 //! transmittance = 0.88    # at normal incidence
 //! ```
 
+use crate::math;
+
 /// Refractive index of soda-lime glass (docs/formulas.md §10, the CIE 171 5.10 model).
 pub const GLASS_REFRACTIVE_INDEX: f64 = 1.52;
 
@@ -77,7 +79,7 @@ impl Glazing {
         let rs = ((ci - n * ct) / (ci + n * ct)).powi(2);
         let rp = ((n * ci - ct) / (n * ci + ct)).powi(2);
         // Path length through the pane grows as 1/cos θ_t.
-        let t = self.internal.powf(1.0 / ct);
+        let t = math::powf(self.internal, 1.0 / ct);
         self.scale * 0.5 * (slab(rs, t) + slab(rp, t))
     }
 }
@@ -101,7 +103,7 @@ mod tests {
             (80.0, 0.4235),
             (85.0, 0.2189),
         ] {
-            let got = g.transmittance(f64::to_radians(deg).cos());
+            let got = g.transmittance(math::cos(f64::to_radians(deg)));
             assert!((got - want).abs() < 6e-5, "{deg}°: {got} vs {want}");
         }
         assert_eq!(g.transmittance(0.0), 0.0);

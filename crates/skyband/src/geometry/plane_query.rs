@@ -167,6 +167,7 @@ pub fn triangle_tilt_range(v: &[DVec3; 3]) -> Option<(f64, f64)> {
 mod tests {
     use super::*;
     use crate::geometry::Aabb;
+    use crate::math;
     use proptest::prelude::*;
 
     proptest! {
@@ -184,7 +185,7 @@ mod tests {
             let lo = DVec3::from_array(lo);
             let hi = lo + DVec3::from_array(size);
             let corners = Aabb { min: lo, max: hi }.corners();
-            let (cos_d, sin_d) = (delta.cos(), delta.sin());
+            let (cos_d, sin_d) = (math::cos(delta), math::sin(delta));
             let x_range = (lo.x, hi.x);
             let range = box_alpha_range(&corners, x_range, cos_d, sin_d);
             const STEPS: usize = 12;

@@ -24,6 +24,7 @@
 //!   floor cell got 33 % too much of its sun that way), so the hourly
 //!   product weights each sub-cell's sun by `K` at its centre.
 
+use crate::math;
 use glam::DVec3;
 
 use super::sub_cells::part_corners;
@@ -218,7 +219,7 @@ pub fn polygon_kernel(p: DVec3, n: DVec3, corners: &[DVec3]) -> f64 {
         let g = ra.cross(rb);
         let len = g.length();
         if len > 0.0 {
-            sum += ra.dot(rb).clamp(-1.0, 1.0).acos() * n.dot(g / len);
+            sum += math::acos(ra.dot(rb).clamp(-1.0, 1.0)) * n.dot(g / len);
         }
     }
     0.5 * sum.abs()
@@ -236,8 +237,8 @@ mod tests {
     fn polygon_kernel_is_the_form_factor_of_a_parallel_rectangle() {
         for (a, b, c) in [(1.0f64, 2.0f64, 0.5f64), (0.3, 0.3, 2.0), (4.0, 0.1, 0.05)] {
             let (x, y) = (a / c, b / c);
-            let f = (x / (1.0 + x * x).sqrt() * (y / (1.0 + x * x).sqrt()).atan()
-                + y / (1.0 + y * y).sqrt() * (x / (1.0 + y * y).sqrt()).atan())
+            let f = (x / (1.0 + x * x).sqrt() * math::atan(y / (1.0 + x * x).sqrt())
+                + y / (1.0 + y * y).sqrt() * math::atan(x / (1.0 + y * y).sqrt()))
                 / (2.0 * std::f64::consts::PI);
             let corners = [
                 DVec3::new(0.0, 0.0, 0.0),

@@ -35,6 +35,7 @@
 //! the ground, by [`CUT_SUBCELLS`]² sub-cells whose centres were tested
 //! against each corner with a ray just above the ground.
 
+use crate::math;
 use std::collections::HashMap;
 
 use glam::DVec3;
@@ -371,8 +372,8 @@ impl GroundField {
     pub fn reach(width_m: f64, depth_m: f64, height_m: f64) -> f64 {
         let w = width_m.max(depth_m).max(height_m);
         let obstruction =
-            (w * height_m * height_m / (2.0 * std::f64::consts::PI * FAR_OBSTRUCTION)).cbrt();
-        let shadow = height_m / SHADOW_SUN_ALTITUDE_DEG.to_radians().tan();
+            math::cbrt(w * height_m * height_m / (2.0 * std::f64::consts::PI * FAR_OBSTRUCTION));
+        let shadow = height_m / math::tan(SHADOW_SUN_ALTITUDE_DEG.to_radians());
         obstruction.max(shadow)
     }
 
@@ -662,7 +663,7 @@ mod tests {
         let d = GroundField::reach(10.0, 6.0, 8.0);
         let f = 10.0 * 64.0 / (2.0 * std::f64::consts::PI * d.powi(3));
         assert!(f <= FAR_OBSTRUCTION * (1.0 + 1e-12));
-        assert!(d >= 8.0 / 10f64.to_radians().tan() - 1e-9);
+        assert!(d >= 8.0 / math::tan(10f64.to_radians()) - 1e-9);
     }
 
     /// The neighbourhoods of `scene` with patches of `patch_m`.

@@ -21,6 +21,7 @@
 //! around it), and their area integrals (Simpson weights) are exact for
 //! quadratics.
 
+use crate::math;
 use std::collections::HashMap;
 
 use glam::DVec3;
@@ -1407,7 +1408,7 @@ impl Elements {
             // the inside's sign to the other; a segment along the edge (to
             // rounding) does not cross it.
             let slope = e.0 * dir.1 - e.1 * dir.0;
-            let along = PARALLEL_SINE * (e.0.hypot(e.1) * dir.0.hypot(dir.1));
+            let along = PARALLEL_SINE * (math::hypot(e.0, e.1) * math::hypot(dir.0, dir.1));
             if slope.abs() <= along || slope.signum() == inside.signum() {
                 continue;
             }

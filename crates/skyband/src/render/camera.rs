@@ -27,6 +27,7 @@
 //! projection = "perspective"   # or "fisheye"
 //! ```
 
+use crate::math;
 use glam::DVec3;
 
 /// `up` counts as parallel to the view when |forward × up| is below this
@@ -146,16 +147,14 @@ impl Camera {
         let aspect = self.height as f64 / self.width as f64;
         match self.projection {
             Projection::Perspective => {
-                2.0 * ((self.fov_deg.to_radians() / 2.0).tan() * aspect)
-                    .atan()
-                    .to_degrees()
+                2.0 * math::atan(math::tan(self.fov_deg.to_radians() / 2.0) * aspect).to_degrees()
             }
             Projection::Fisheye => self.fov_deg * aspect,
         }
     }
 
     fn tan_half(&self) -> f64 {
-        (self.fov_deg.to_radians() / 2.0).tan()
+        math::tan(self.fov_deg.to_radians() / 2.0)
     }
 
     /// Screen coordinates (sx, sy) of image point (x, y): sx ∈ [−1, 1] across
@@ -198,7 +197,7 @@ impl Camera {
         let (sx, sy) = self.screen(x, y);
         let r = (sx * sx + sy * sy).sqrt();
         let theta = r * self.fov_deg.to_radians() / 2.0;
-        let (st, ct) = theta.sin_cos();
+        let (st, ct) = math::sin_cos(theta);
         let (c, s) = if r > 0.0 {
             (sx / r, sy / r)
         } else {
@@ -223,7 +222,7 @@ impl Camera {
             }
             Projection::Fisheye => {
                 let lateral = (xr * xr + yu * yu).sqrt();
-                let theta = lateral.atan2(z);
+                let theta = math::atan2(lateral, z);
                 if theta > self.fov_deg.to_radians() / 2.0 + FISHEYE_EDGE_EPS_RAD
                     || v.length_squared() == 0.0
                 {

@@ -21,6 +21,7 @@
 //! ```
 
 use super::film::{luminance, Image};
+use crate::math;
 
 /// Percentile of surface luminance that the automatic exposure places at
 /// [`AUTO_PERCENTILE_DISPLAY`].
@@ -102,7 +103,7 @@ pub fn srgb_encode(d: f64) -> f64 {
     if d <= SRGB_LINEAR_LIMIT {
         SRGB_LINEAR_SLOPE * d
     } else {
-        (1.0 + SRGB_A) * d.powf(1.0 / SRGB_GAMMA) - SRGB_A
+        (1.0 + SRGB_A) * math::powf(d, 1.0 / SRGB_GAMMA) - SRGB_A
     }
 }
 

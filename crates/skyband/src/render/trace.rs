@@ -17,6 +17,7 @@
 //! transmittance = 0.8
 //! ```
 
+use crate::math;
 use std::collections::HashMap;
 
 use glam::DVec3;
@@ -165,7 +166,7 @@ pub struct Tracer<'a> {
 
 impl<'a> Tracer<'a> {
     pub fn new(evaluator: &'a Evaluator<'a>, keys: &'a SurfaceKeys) -> Self {
-        let cos_sun_radius = SUN_RADIUS_DEG.to_radians().cos();
+        let cos_sun_radius = math::cos(SUN_RADIUS_DEG.to_radians());
         let (sun_dir, sun_luminance) = match evaluator.daylight().sun() {
             Some(s) if s.position.altitude_deg > 0.0 && s.direct_normal_illuminance_lux > 0.0 => {
                 let omega = 2.0 * std::f64::consts::PI * (1.0 - cos_sun_radius);

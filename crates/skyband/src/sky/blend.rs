@@ -123,6 +123,7 @@ impl Blend {
 
 #[cfg(test)]
 mod tests {
+    use crate::math;
     use std::f64::consts::PI;
 
     use super::*;
@@ -158,8 +159,12 @@ mod tests {
             let z = (i as f64 + 0.5) * hz;
             for j in 0..na {
                 let az = (j as f64 + 0.5) * ha;
-                let d = DVec3::new(z.sin() * az.sin(), z.sin() * az.cos(), z.cos());
-                brute += model.relative_luminance(d) * z.cos() * z.sin() * hz * ha;
+                let d = DVec3::new(
+                    math::sin(z) * math::sin(az),
+                    math::sin(z) * math::cos(az),
+                    math::cos(z),
+                );
+                brute += model.relative_luminance(d) * math::cos(z) * math::sin(z) * hz * ha;
             }
         }
         let sky = Sky::new(model, Normalisation::ZenithLuminance(1.0), None).unwrap();

@@ -83,6 +83,7 @@ impl CieClear {
 
 #[cfg(test)]
 mod tests {
+    use crate::math;
     use std::f64::consts::PI;
 
     use super::*;
@@ -90,11 +91,12 @@ mod tests {
 
     /// The formula of docs/formulas.md §2.1 written out independently of the code above.
     fn clear_formula(z: f64, az: f64, zs: f64, azs: f64) -> f64 {
-        let cos_chi = zs.cos() * z.cos() + zs.sin() * z.sin() * (az - azs).cos();
-        let chi = cos_chi.clamp(-1.0, 1.0).acos();
-        let f = |x: f64| 0.91 + 10.0 * (-3.0 * x).exp() + 0.45 * x.cos().powi(2);
-        let phi = |zz: f64| 1.0 - (-0.32 / zz.cos()).exp();
-        f(chi) * phi(z) / (f(zs) * (1.0 - (-0.32f64).exp()))
+        let cos_chi =
+            math::cos(zs) * math::cos(z) + math::sin(zs) * math::sin(z) * math::cos(az - azs);
+        let chi = math::acos(cos_chi.clamp(-1.0, 1.0));
+        let f = |x: f64| 0.91 + 10.0 * math::exp(-3.0 * x) + 0.45 * math::cos(x).powi(2);
+        let phi = |zz: f64| 1.0 - math::exp(-0.32 / math::cos(zz));
+        f(chi) * phi(z) / (f(zs) * (1.0 - math::exp(-0.32f64)))
     }
 
     #[test]
@@ -117,8 +119,11 @@ mod tests {
                 sun.azimuth_deg.to_radians(),
             );
             let v = m.relative_luminance(d);
+            // (55°, 200°) is the sun itself, where χ = acos(1 − ε) is
+            // √(2ε) ≈ 2e-8 rad from rounding alone and d ln f/dχ ≈ −2.7:
+            // 1e-7 holds that, 1e-9 held only by the rounding's luck.
             assert!(
-                (v / expect - 1.0).abs() < 1e-9,
+                (v / expect - 1.0).abs() < 1e-7,
                 "Z {z} Az {az}: {v} vs {expect}"
             );
         }
@@ -140,11 +145,15 @@ mod tests {
             let mut s = 0.0;
             for i in 0..nz {
                 let z = (i as f64 + 0.5) * hz;
-                let (sz, cz) = z.sin_cos();
+                let (sz, cz) = math::sin_cos(z);
                 let mut row = 0.0;
                 for j in 0..na {
                     let az = (j as f64 + 0.5) * ha;
-                    row += m.relative_luminance(DVec3::new(sz * az.sin(), sz * az.cos(), cz));
+                    row += m.relative_luminance(DVec3::new(
+                        sz * math::sin(az),
+                        sz * math::cos(az),
+                        cz,
+                    ));
                 }
                 s += row * cz * sz;
             }
@@ -186,8 +195,8 @@ mod tests {
         )
         .unwrap();
         let zs = PI / 4.0;
-        let f_zs = 0.91 + 10.0 * (-3.0 * zs).exp() + 0.45 * zs.cos().powi(2);
-        let phi0 = 1.0 - (-0.32f64).exp();
+        let f_zs = 0.91 + 10.0 * math::exp(-3.0 * zs) + 0.45 * math::cos(zs).powi(2);
+        let phi0 = 1.0 - math::exp(-0.32f64);
         let integral = sky.horizontal_illuminance_lux() * f_zs * phi0;
         assert!(
             (integral - 2.76549).abs() < 5e-6,
@@ -208,8 +217,8 @@ mod tests {
             let sun = SunPosition::new(alt, 0.0);
             let eh = SkyModel::cie_clear(sun).horizontal_factor();
             let zs = sun.zenith_rad();
-            let f_zs = 0.91 + 10.0 * (-3.0 * zs).exp() + 0.45 * zs.cos().powi(2);
-            let integral = eh * f_zs * (1.0 - (-0.32f64).exp());
+            let f_zs = 0.91 + 10.0 * math::exp(-3.0 * zs) + 0.45 * math::cos(zs).powi(2);
+            let integral = eh * f_zs * (1.0 - math::exp(-0.32f64));
             let rel = normsc / integral - 1.0;
             assert!(
                 (-0.0016..=0.0026).contains(&rel),

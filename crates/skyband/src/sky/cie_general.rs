@@ -30,6 +30,7 @@
 //! clear sky of [`super::cie_clear`] (Kittler's f and φ, which the ISO sky
 //! generalises), and the sun-bound evaluation both use.
 
+use crate::math;
 use std::f64::consts::FRAC_PI_2;
 
 use glam::DVec3;
@@ -131,7 +132,7 @@ impl GradationIndicatrix {
         GradationIndicatrix {
             a: t.a,
             b: t.b,
-            f0: 1.0 - t.c * (t.d * FRAC_PI_2).exp(),
+            f0: 1.0 - t.c * math::exp(t.d * FRAC_PI_2),
             c: t.c,
             d: t.d,
             e: t.e,
@@ -143,7 +144,7 @@ impl GradationIndicatrix {
     #[inline]
     pub fn gradation(&self, cos_z: f64) -> f64 {
         if cos_z > 0.0 {
-            1.0 + self.a * (self.b / cos_z).exp()
+            1.0 + self.a * math::exp(self.b / cos_z)
         } else {
             1.0
         }
@@ -152,7 +153,7 @@ impl GradationIndicatrix {
     /// Indicatrix f of the angle χ (radians) to the sun, with cos χ given.
     #[inline]
     pub fn indicatrix(&self, chi: f64, cos_chi: f64) -> f64 {
-        self.f0 + self.c * (self.d * chi).exp() + self.e * cos_chi * cos_chi
+        self.f0 + self.c * math::exp(self.d * chi) + self.e * cos_chi * cos_chi
     }
 
     /// f(χ) φ(Z), unnormalised.
@@ -227,7 +228,7 @@ impl SunRelative {
     #[inline]
     fn unnormalised(&self, dir: DVec3) -> f64 {
         let cos_chi = dir.dot(self.sun_dir);
-        let chi = dir.cross(self.sun_dir).length().atan2(cos_chi);
+        let chi = math::atan2(dir.cross(self.sun_dir).length(), cos_chi);
         self.shape.value(chi, cos_chi, dir.z)
     }
 
@@ -245,7 +246,7 @@ impl SunRelative {
         let shape = self.shape;
         let integral =
             sun_centred_horizontal_integral(zs, &shape.horizon_levels(), |chi, cos_z| {
-                shape.value(chi, chi.cos(), cos_z)
+                shape.value(chi, math::cos(chi), cos_z)
             });
         integral / self.zenith_value
     }

@@ -475,6 +475,7 @@ impl Sky {
 
 #[cfg(test)]
 mod tests {
+    use crate::math;
     use std::f64::consts::PI;
 
     use glam::DQuat;
@@ -634,7 +635,7 @@ mod tests {
     #[test]
     fn solar_altitude_defaults_are_gensky_numbers() {
         let sun60 = SunPosition::new(60.0, 180.0);
-        let ks60 = 123.0 + 8600.0 * 60f64.to_radians().sin();
+        let ks60 = 123.0 + 8600.0 * math::sin(60f64.to_radians());
         for m in [SkyModel::cie_overcast(), SkyModel::uniform()] {
             let sky = Sky::new(m, Normalisation::SolarAltitude, Some(sun60)).unwrap();
             assert!((sky.zenith_luminance_cd_m2() - ks60).abs() < 1e-9);
@@ -682,7 +683,7 @@ mod tests {
             );
         }
         // ISO 6–10: the mean of the two formulas.
-        let ks45 = 123.0 + 8600.0 * 45f64.to_radians().sin();
+        let ks45 = 123.0 + 8600.0 * math::sin(45f64.to_radians());
         for t in 6..=10 {
             let sky = Sky::new(
                 SkyModel::cie_general(t, sun45).unwrap(),

@@ -43,6 +43,7 @@
 //! Unlike gendaylit's perezlum.cal, there is no blend towards the ground
 //! near the horizon: the sky is the model itself.
 
+use crate::math;
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use glam::DVec3;
@@ -99,8 +100,8 @@ impl PerezParameters {
             let [c1, c2, c3, c4] = k[2];
             let [d1, d2, d3, d4] = k[3];
             (
-                (brightness * (c1 + c2 * z_rad)).powf(c3).exp() - c4,
-                -(brightness * (d1 + d2 * z_rad)).exp() + d3 + brightness * d4,
+                math::exp(math::powf(brightness * (c1 + c2 * z_rad), c3)) - c4,
+                -math::exp(brightness * (d1 + d2 * z_rad)) + d3 + brightness * d4,
             )
         } else {
             (linear(&k[2]), linear(&k[3]))
@@ -129,14 +130,14 @@ impl PerezParameters {
     /// Gradation 1 + a exp(b / cos ζ), cos ζ ≥ [`GRADATION_MIN_COS_ZENITH`].
     #[inline]
     pub fn gradation(&self, cos_zeta: f64) -> f64 {
-        1.0 + self.a * (self.b / cos_zeta.max(GRADATION_MIN_COS_ZENITH)).exp()
+        1.0 + self.a * math::exp(self.b / cos_zeta.max(GRADATION_MIN_COS_ZENITH))
     }
 
     /// Indicatrix 1 + c exp(d γ) + e cos²γ for the angle γ (radians) to the
     /// sun, cos γ given.
     #[inline]
     pub fn indicatrix(&self, gamma: f64, cos_gamma: f64) -> f64 {
-        1.0 + self.c * (self.d * gamma).exp() + self.e * cos_gamma * cos_gamma
+        1.0 + self.c * math::exp(self.d * gamma) + self.e * cos_gamma * cos_gamma
     }
 
     /// lv = gradation · indicatrix, never negative.
@@ -203,7 +204,7 @@ impl Perez {
         let zs = distribution_sun.zenith_rad().clamp(0.0, FRAC_PI_2);
         let integral =
             sun_centred_horizontal_integral(zs, &parameters.horizon_levels(), |chi, cos_z| {
-                parameters.lv(cos_z, chi, chi.cos())
+                parameters.lv(cos_z, chi, math::cos(chi))
             });
         if !integral.is_finite() {
             return Err(SkyError::PerezInput {
@@ -292,7 +293,7 @@ impl Perez {
     #[inline]
     fn relative_luminance_after_gradation(&self, gradation: f64, dir: DVec3) -> f64 {
         let cos_gamma = dir.dot(self.sun_dir);
-        let gamma = cos_gamma.clamp(-1.0, 1.0).acos();
+        let gamma = math::acos(cos_gamma.clamp(-1.0, 1.0));
         let lv = (gradation * self.parameters.indicatrix(gamma, cos_gamma)).max(0.0);
         lv / self.reference_value
     }

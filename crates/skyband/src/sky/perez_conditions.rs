@@ -27,6 +27,7 @@
 //!   times D = Dv/K_diffuse, I = Iv/K_direct with ε, Δ and the bin
 //!   recomputed, until both change by no more than 10 W/m².
 
+use crate::math;
 use std::f64::consts::PI;
 
 use super::perez_efficacy::{
@@ -122,14 +123,14 @@ pub struct PerezConditions {
 
 /// Relative optical air mass at zenith angle `z_rad` (Kasten 1966).
 pub fn air_mass(z_rad: f64) -> f64 {
-    1.0 / (z_rad.cos() + KASTEN_A * (KASTEN_B_DEG - z_rad.to_degrees()).powf(-KASTEN_C))
+    1.0 / (math::cos(z_rad) + KASTEN_A * math::powf(KASTEN_B_DEG - z_rad.to_degrees(), -KASTEN_C))
 }
 
 /// E₀ = (R₀/R)² on day `day_of_year` (Spencer 1971).
 pub fn eccentricity(day_of_year: u16) -> f64 {
     let g = 2.0 * PI * (f64::from(day_of_year) - 1.0) / DAYS_PER_YEAR;
     let [c0, c1, s1, c2, s2] = SPENCER;
-    c0 + c1 * g.cos() + s1 * g.sin() + c2 * (2.0 * g).cos() + s2 * (2.0 * g).sin()
+    c0 + c1 * math::cos(g) + s1 * math::sin(g) + c2 * math::cos(2.0 * g) + s2 * math::sin(2.0 * g)
 }
 
 /// ε from D, I (W/m²) and Z (radians), before limits (Perez 1990).

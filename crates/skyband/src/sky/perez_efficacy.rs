@@ -16,6 +16,7 @@
 use super::perez_tables::{
     EfficacyCoefficients, DIFFUSE_EFFICACY, DIRECT_EFFICACY, GLOBAL_EFFICACY,
 };
+use crate::math;
 
 /// Precipitable water assumed without a dew point, cm (gendaylit's fixed
 /// `atm_preci_water = 2`).
@@ -34,7 +35,7 @@ pub const DIRECT_ZENITH_SHIFT: f64 = 5.0;
 /// Precipitable water in cm from the surface dew point in °C:
 /// W = exp(0.07 T_d − 0.075) (Perez 1990).
 pub fn precipitable_water_cm(dew_point_c: f64) -> f64 {
-    (DEW_POINT_SLOPE_PER_C * dew_point_c + DEW_POINT_OFFSET).exp()
+    math::exp(DEW_POINT_SLOPE_PER_C * dew_point_c + DEW_POINT_OFFSET)
 }
 
 /// What the efficacy models need: bin (1..=8), precipitable water (cm),
@@ -54,20 +55,21 @@ fn row(table: &[EfficacyCoefficients; 8], bin: usize) -> EfficacyCoefficients {
 /// K_global, lm/W.
 pub fn global_efficacy_lm_w(x: &EfficacyInputs) -> f64 {
     let [a, b, c, d] = row(&GLOBAL_EFFICACY, x.bin);
-    a + b * x.precipitable_water_cm + c * x.sun_zenith_rad.cos() + d * x.brightness.ln()
+    a + b * x.precipitable_water_cm + c * math::cos(x.sun_zenith_rad) + d * math::ln(x.brightness)
 }
 
 /// K_diffuse, lm/W.
 pub fn diffuse_efficacy_lm_w(x: &EfficacyInputs) -> f64 {
     let [a, b, c, d] = row(&DIFFUSE_EFFICACY, x.bin);
-    a + b * x.precipitable_water_cm + c * x.sun_zenith_rad.cos() + d * x.brightness.ln()
+    a + b * x.precipitable_water_cm + c * math::cos(x.sun_zenith_rad) + d * math::ln(x.brightness)
 }
 
 /// K_direct, lm/W, never negative (the max(0, …) of Perez 1990, kept by
 /// gendaylit and gendaymtx).
 pub fn direct_efficacy_lm_w(x: &EfficacyInputs) -> f64 {
     let [a, b, c, d] = row(&DIRECT_EFFICACY, x.bin);
-    let zenith_term = (DIRECT_ZENITH_RATE_PER_RAD * x.sun_zenith_rad - DIRECT_ZENITH_SHIFT).exp();
+    let zenith_term =
+        math::exp(DIRECT_ZENITH_RATE_PER_RAD * x.sun_zenith_rad - DIRECT_ZENITH_SHIFT);
     (a + b * x.precipitable_water_cm + c * zenith_term + d * x.brightness).max(0.0)
 }
 
@@ -79,12 +81,12 @@ mod tests {
     fn precipitable_water_from_dew_point() {
         // exp(0.07·11 − 0.075) = exp(0.695) = 2.00371: gendaymtx's default
         // dew point of 11 °C gives gendaylit's 2 cm to 0.2 %.
-        assert!((precipitable_water_cm(11.0) - 0.695f64.exp()).abs() < 1e-15);
+        assert!((precipitable_water_cm(11.0) - math::exp(0.695f64)).abs() < 1e-15);
         assert!((precipitable_water_cm(11.0) - 2.003_71).abs() < 1e-5);
         // T_d = 0: exp(−0.075) = 0.927743.
         assert!((precipitable_water_cm(0.0) - 0.927_743).abs() < 1e-6);
         // Doubling per ln 2 / 0.07 = 9.902 °C.
-        let r = precipitable_water_cm(20.0 + 2f64.ln() / 0.07) / precipitable_water_cm(20.0);
+        let r = precipitable_water_cm(20.0 + math::ln(2f64) / 0.07) / precipitable_water_cm(20.0);
         assert!((r - 2.0).abs() < 1e-12);
     }
 
@@ -98,12 +100,12 @@ mod tests {
             brightness: 0.2,
         };
         let c45 = std::f64::consts::FRAC_1_SQRT_2;
-        let ln02 = 0.2f64.ln();
+        let ln02 = math::ln(0.2f64);
         let k_g = 92.72 + 0.56 * 2.0 + 8.36 * c45 - 8.31 * ln02;
         let k_d = 102.39 + 5.59 * 2.0 - 13.95 * c45 - 13.90 * ln02;
         let k_b = 110.34
             - 5.84 * 2.0
-            - 1.99 * (5.73 * std::f64::consts::FRAC_PI_4 - 5.0).exp()
+            - 1.99 * math::exp(5.73 * std::f64::consts::FRAC_PI_4 - 5.0)
             - 4.56 * 0.2;
         assert!((global_efficacy_lm_w(&x) - k_g).abs() < 1e-12);
         assert!((diffuse_efficacy_lm_w(&x) - k_d).abs() < 1e-12);
@@ -124,7 +126,8 @@ mod tests {
             sun_zenith_rad: std::f64::consts::FRAC_PI_2,
             brightness: 0.01,
         };
-        let raw = 57.20 - 45.5 - 2.98 * (5.73 * std::f64::consts::FRAC_PI_2 - 5.0).exp() + 1.1712;
+        let raw =
+            57.20 - 45.5 - 2.98 * math::exp(5.73 * std::f64::consts::FRAC_PI_2 - 5.0) + 1.1712;
         assert!(raw < 0.0);
         assert_eq!(direct_efficacy_lm_w(&x), 0.0);
     }

@@ -21,6 +21,7 @@
 //! ```
 //! and the horizontal illuminance of that sky is computed with the rule below.
 
+use crate::math;
 use std::f64::consts::{FRAC_PI_2, PI};
 
 /// Newton iterations stop when the correction is below this (|x| ≤ 1).
@@ -44,7 +45,7 @@ pub fn gauss_legendre(n: usize) -> (Vec<f64>, Vec<f64>) {
     let nf = n as f64;
     // Roots are symmetric: compute the positive half (largest first).
     for i in 0..n.div_ceil(2) {
-        let mut x = (PI * (i as f64 + 0.75) / (nf + 0.5)).cos();
+        let mut x = math::cos(PI * (i as f64 + 0.75) / (nf + 0.5));
         let mut derivative = 1.0;
         for _ in 0..NEWTON_MAX_ITERATIONS {
             let (p, dp) = legendre_with_derivative(n, x);
@@ -154,8 +155,8 @@ pub fn sun_centred_horizontal_integral(
     g: impl Fn(f64, f64) -> f64,
 ) -> f64 {
     let rule = gauss_legendre(SUN_RULE_NODES);
-    let cos_zs = sun_zenith_rad.cos().max(0.0);
-    let sin_zs = sun_zenith_rad.sin().abs();
+    let cos_zs = math::cos(sun_zenith_rad).max(0.0);
+    let sin_zs = math::sin(sun_zenith_rad).abs();
 
     // ψ piece boundaries: 0, π/2 − ε₁, …, π/2 − ε_K, π/2, π/2 + ε_K, …, π.
     let mut eps = Vec::new();
@@ -175,18 +176,18 @@ pub fn sun_centred_horizontal_integral(
 
     let mut chi_breaks: Vec<f64> = Vec::with_capacity(2 * horizon_levels.len() + 2);
     let mut along_ray = |psi: f64| -> f64 {
-        let b = sin_zs * psi.cos();
-        let r = cos_zs.hypot(b);
+        let b = sin_zs * math::cos(psi);
+        let r = math::hypot(cos_zs, b);
         if r <= 0.0 {
             return 0.0;
         }
-        let theta0 = b.atan2(cos_zs);
+        let theta0 = math::atan2(b, cos_zs);
         let chi_max = theta0 + FRAC_PI_2;
         chi_breaks.clear();
         chi_breaks.push(0.0);
         for &u in horizon_levels {
             if u < r {
-                let half_width = (u / r).acos();
+                let half_width = math::acos(u / r);
                 for chi in [theta0 - half_width, theta0 + half_width] {
                     if chi > 0.0 && chi < chi_max {
                         chi_breaks.push(chi);
@@ -201,11 +202,11 @@ pub fn sun_centred_horizontal_integral(
             .filter(|w| w[1] > w[0])
             .map(|w| {
                 integrate(&rule, w[0], w[1], |chi| {
-                    let cos_z = cos_zs * chi.cos() + b * chi.sin();
+                    let cos_z = cos_zs * math::cos(chi) + b * math::sin(chi);
                     if cos_z <= 0.0 {
                         0.0
                     } else {
-                        g(chi, cos_z) * cos_z * chi.sin()
+                        g(chi, cos_z) * cos_z * math::sin(chi)
                     }
                 })
             })
@@ -280,10 +281,10 @@ mod tests {
         let rule = gauss_legendre(200);
         let s: f64 = rule.1.iter().sum();
         assert!((s - 2.0).abs() < 1e-13);
-        let q = integrate(&rule, 0.0, PI, f64::sin);
+        let q = integrate(&rule, 0.0, PI, math::sin);
         assert!((q - 2.0).abs() < 1e-13);
-        let q = integrate(&gauss_legendre(20), -1.0, 2.0, f64::exp);
-        assert!((q - (2f64.exp() - (-1f64).exp())).abs() < 1e-13);
+        let q = integrate(&gauss_legendre(20), -1.0, 2.0, math::exp);
+        assert!((q - (math::exp(2f64) - math::exp(-1f64))).abs() < 1e-13);
     }
 
     #[test]
@@ -303,8 +304,8 @@ mod tests {
             );
             // ∫ cos²χ cos Z dω = ∫ (ω·s)² (ω·z) dω = π/4 · (1 + cos² Zs)
             // (expand (ω·s)² in the sun's vertical plane; derived here).
-            let c2 = sun_centred_horizontal_integral(zs, &[0.2], |chi, _| chi.cos().powi(2));
-            let exact = PI / 4.0 * (1.0 + zs.cos().powi(2));
+            let c2 = sun_centred_horizontal_integral(zs, &[0.2], |chi, _| math::cos(chi).powi(2));
+            let exact = PI / 4.0 * (1.0 + math::cos(zs).powi(2));
             assert!(
                 (c2 / exact - 1.0).abs() < 1e-13,
                 "Zs {zs_deg}: {c2} vs {exact}"

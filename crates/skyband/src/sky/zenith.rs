@@ -29,6 +29,8 @@
 //!   print W/sr/m² (docs/formulas.md §4.4, \[COLORH\]). We return cd/m² and do not apply that
 //!   conversion.
 
+use crate::math;
+
 /// Krochmann–Seidl overcast zenith luminance, constant term: 0.123 kcd/m²
 /// (docs/formulas.md §4.1 \[GENSKY\]).
 pub const KROCHMANN_SEIDL_OFFSET_CD_M2: f64 = 123.0;
@@ -79,7 +81,7 @@ impl ZenithFormula {
 /// Krochmann–Seidl: Lz = 123 + 8600 sin αs cd/m² (docs/formulas.md §4.1 \[GENSKY\]).
 pub fn krochmann_seidl_cd_m2(solar_altitude_deg: f64) -> f64 {
     KROCHMANN_SEIDL_OFFSET_CD_M2
-        + KROCHMANN_SEIDL_SLOPE_CD_M2 * solar_altitude_deg.to_radians().sin()
+        + KROCHMANN_SEIDL_SLOPE_CD_M2 * math::sin(solar_altitude_deg.to_radians())
 }
 
 /// gensky clear sky: Lz = ((1.376 T − 1.81) tan αs + 0.38) kcd/m² with
@@ -90,7 +92,7 @@ pub fn gensky_clear_cd_m2(solar_altitude_deg: f64) -> f64 {
         .to_radians();
     let kcd = (GENSKY_CLEAR_TURBIDITY_COEFF * GENSKY_DEFAULT_TURBIDITY
         - GENSKY_CLEAR_TURBIDITY_OFFSET)
-        * alt.tan()
+        * math::tan(alt)
         + GENSKY_CLEAR_CONSTANT_KCD_M2;
     (kcd * CD_PER_KCD).max(0.0)
 }
@@ -103,7 +105,7 @@ pub fn gensky_intermediate_cd_m2(solar_altitude_deg: f64) -> f64 {
     let alt = capped.to_radians();
     let clear_kcd = (GENSKY_CLEAR_TURBIDITY_COEFF * GENSKY_DEFAULT_TURBIDITY
         - GENSKY_CLEAR_TURBIDITY_OFFSET)
-        * alt.tan()
+        * math::tan(alt)
         + GENSKY_CLEAR_CONSTANT_KCD_M2;
     (0.5 * (clear_kcd * CD_PER_KCD + krochmann_seidl_cd_m2(capped))).max(0.0)
 }
@@ -120,7 +122,7 @@ mod tests {
     fn gensky_test_vectors() {
         // `gensky -ang 60 0 -c`: zenith 37.2947 W/sr/m² (docs/formulas.md §4.4).
         let lz = krochmann_seidl_cd_m2(60.0);
-        assert!((lz - (123.0 + 8600.0 * 60f64.to_radians().sin())).abs() < 1e-9);
+        assert!((lz - (123.0 + 8600.0 * math::sin(60f64.to_radians()))).abs() < 1e-9);
         assert!((lz / SKYEFFICACY_LM_PER_W - 37.2947).abs() < 5e-5);
         // `gensky -ang 45 0 +s` (T = 2.45): zenith 9.5626 W/sr/m².
         let lz = gensky_clear_cd_m2(45.0);

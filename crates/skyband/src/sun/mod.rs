@@ -13,6 +13,7 @@
 
 pub mod position;
 
+use crate::math;
 use glam::DVec3;
 
 /// A direction in the sky by altitude and azimuth (docs/conventions.md, "Sun and sky angles": azimuth in
@@ -35,7 +36,11 @@ impl SunPosition {
     pub fn direction(&self) -> DVec3 {
         let alt = self.altitude_deg.to_radians();
         let az = self.azimuth_deg.to_radians();
-        DVec3::new(az.sin() * alt.cos(), az.cos() * alt.cos(), alt.sin())
+        DVec3::new(
+            math::sin(az) * math::cos(alt),
+            math::cos(az) * math::cos(alt),
+            math::sin(alt),
+        )
     }
 
     /// Zenith angle of the sun, radians.

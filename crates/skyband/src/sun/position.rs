@@ -34,6 +34,7 @@
 //! assert!((sun.azimuth_deg - 194.340241).abs() < 1e-5);
 //! ```
 
+use crate::math;
 use solar_positioning::time::JulianDate;
 use solar_positioning::{Location, RefractionCorrection, SolarPositions};
 
@@ -291,7 +292,7 @@ pub fn clear_sky_direct_normal_illuminance_lux(altitude_deg: f64) -> f64 {
     if altitude_deg.is_nan() || altitude_deg <= 0.0 {
         return 0.0;
     }
-    let s = altitude_deg.to_radians().sin().max(GENSKY_SUN_MIN_SIN);
+    let s = math::sin(altitude_deg.to_radians()).max(GENSKY_SUN_MIN_SIN);
     GENSKY_SUN_LUMINANCE_CD_M2 * (GENSKY_SUN_A - GENSKY_SUN_B / s) * GENSKY_SUN_SOLID_ANGLE_SR
 }
 

@@ -14,6 +14,7 @@ pub mod pixels;
 pub mod position_index;
 pub mod sources;
 
+use crate::math;
 use glam::DVec3;
 
 pub use class::GlareClass;
@@ -96,7 +97,7 @@ pub fn dgp(vertical_illuminance_lux: f64, sources: &[GlareSource]) -> f64 {
     let ev = vertical_illuminance_lux;
     let sum: f64 = sources.iter().map(GlareSource::dgp_term).sum();
     let contrast = if ev > 0.0 {
-        DGP_C2 * (1.0 + sum / ev.powf(DGP_EV_EXPONENT)).log10()
+        DGP_C2 * math::log10(1.0 + sum / math::powf(ev, DGP_EV_EXPONENT))
     } else {
         0.0
     };

@@ -2,6 +2,7 @@
 //! at its centre and its solid angle, the spherical quadrilateral between
 //! the directions of its four corners (docs/glare.md, "The image").
 
+use crate::math;
 use glam::DVec3;
 
 use crate::render::camera::{Camera, Projection};
@@ -60,7 +61,7 @@ pub fn check_camera(camera: &Camera) -> Result<(), GlareImageError> {
 fn triangle_sr(a: DVec3, b: DVec3, c: DVec3) -> f64 {
     let num = a.dot(b.cross(c)).abs();
     let den = 1.0 + a.dot(b) + b.dot(c) + c.dot(a);
-    2.0 * num.atan2(den)
+    2.0 * math::atan2(num, den)
 }
 
 /// Every pixel whose centre lies in the hemisphere in front of the eye
@@ -72,7 +73,7 @@ pub fn hemisphere_pixels(camera: &Camera) -> Vec<Pixel> {
     for y in 0..h {
         for x in 0..w {
             let (cx, cy) = (x as f64 + 0.5, y as f64 + 0.5);
-            if (cx - half).hypot(cy - half) > half {
+            if math::hypot(cx - half, cy - half) > half {
                 continue;
             }
             let corner = |dx: f64, dy: f64| camera.fisheye_direction(x as f64 + dx, y as f64 + dy);

@@ -4,6 +4,7 @@
 //! Lighting Handbook; below it the index of Iwata and Tokura, as evalglare
 //! uses them.
 
+use crate::math;
 use glam::DVec3;
 
 /// Largest position index (evalglare's cap).
@@ -36,9 +37,9 @@ impl ViewFrame {
 /// ln P = (35.2 − 0.31889 τ − 1.22 e^(−2τ/9)) 10⁻³ σ + (21 + 0.26667 τ − 0.002963 τ²) 10⁻⁵ σ².
 pub fn guth(sigma_deg: f64, tau_deg: f64) -> f64 {
     let t = tau_deg;
-    let a = (35.2 - 0.31889 * t - 1.22 * (-2.0 * t / 9.0).exp()) * 1e-3;
+    let a = (35.2 - 0.31889 * t - 1.22 * math::exp(-2.0 * t / 9.0)) * 1e-3;
     let b = (21.0 + 0.26667 * t - 0.002963 * t * t) * 1e-5;
-    (a * sigma_deg + b * sigma_deg * sigma_deg).exp()
+    math::exp(a * sigma_deg + b * sigma_deg * sigma_deg)
 }
 
 /// Iwata and Tokura's index below the line of sight, at distance `r` from
@@ -55,21 +56,21 @@ pub fn iwata(r: f64) -> f64 {
 /// The position index of unit direction `v` in `view`.
 pub fn position_index(view: &ViewFrame, v: DVec3) -> f64 {
     let cos_sigma = view.forward.dot(v).clamp(-1.0, 1.0);
-    let elevation = view.up.dot(v).clamp(-1.0, 1.0).asin();
+    let elevation = math::asin(view.up.dot(v).clamp(-1.0, 1.0));
     let p = if elevation < 0.0 {
-        let azimuth = view.right().dot(v).clamp(-1.0, 1.0).asin();
-        let r = (elevation.tan().powi(2) + azimuth.tan().powi(2)).sqrt();
+        let azimuth = math::asin(view.right().dot(v).clamp(-1.0, 1.0));
+        let r = (math::tan(elevation).powi(2) + math::tan(azimuth).powi(2)).sqrt();
         iwata(r)
     } else {
         // τ: the angle about the line of sight between the upward vertical
         // and the source (0° straight above the line of sight).
         let across = v - view.forward * cos_sigma;
         let tau = if across.length_squared() > 0.0 {
-            view.up.dot(across.normalize()).clamp(-1.0, 1.0).acos()
+            math::acos(view.up.dot(across.normalize()).clamp(-1.0, 1.0))
         } else {
             0.0
         };
-        guth(cos_sigma.acos().to_degrees(), tau.to_degrees())
+        guth(math::acos(cos_sigma).to_degrees(), tau.to_degrees())
     };
     p.min(MAX_POSITION_INDEX)
 }
@@ -91,7 +92,7 @@ mod tests {
         let mut last = 1.0;
         for deg in [10.0f64, 20.0, 40.0, 60.0] {
             let r = deg.to_radians();
-            let above = DVec3::new(0.0, r.cos(), r.sin());
+            let above = DVec3::new(0.0, math::cos(r), math::sin(r));
             let p = position_index(&view(), above);
             assert!(p > last, "{deg}°: {p}");
             last = p;
@@ -103,18 +104,18 @@ mod tests {
         // σ = 30°, τ = 90° (level, to the side): a = (35.2 − 28.7001 −
         // 1.22 e^−20) 10⁻³ = 6.4999e-3; b = (21 + 24.0003 − 24.0003) 10⁻⁵
         // = 2.1e-4; ln P = 0.194997 + 0.189 = 0.383997.
-        assert!((guth(30.0, 90.0) - 0.383997f64.exp()).abs() < 1e-5);
+        assert!((guth(30.0, 90.0) - math::exp(0.383997f64)).abs() < 1e-5);
         // σ = 30° straight up (τ = 0): a = 33.98e-3, b = 21e-5.
-        assert!((guth(30.0, 0.0) - (1.0194f64 + 0.189).exp()).abs() < 1e-4);
+        assert!((guth(30.0, 0.0) - math::exp(1.0194f64 + 0.189)).abs() < 1e-4);
     }
 
     #[test]
     fn below_the_line_of_sight_iwata_applies() {
         // 20° below the line of sight, straight ahead: r = tan 20° = 0.364.
         let r = 20f64.to_radians();
-        let v = DVec3::new(0.0, r.cos(), -r.sin());
+        let v = DVec3::new(0.0, math::cos(r), -math::sin(r));
         let p = position_index(&view(), v);
-        assert!((p - (1.0 + 0.8 * r.tan())).abs() < 1e-12);
+        assert!((p - (1.0 + 0.8 * math::tan(r))).abs() < 1e-12);
         // Far below: the cap of r at 3 gives 1 + 1.2·3.
         let v = DVec3::new(0.0, 0.05, -1.0).normalize();
         assert!((position_index(&view(), v) - 4.6).abs() < 1e-12);

@@ -6,6 +6,7 @@
 //! source form sources of their own, so that the sun is not averaged with
 //! the sky around it.
 
+use crate::math;
 use std::collections::HashMap;
 
 use glam::DVec3;
@@ -26,8 +27,8 @@ pub struct Cluster {
 /// Groups come in the order of their first pixel; members in index order.
 pub fn single_linkage(pixels: &[Pixel], candidates: &[usize], angle_rad: f64) -> Vec<Cluster> {
     // Unit vectors at most `angle` apart are at most this far apart.
-    let chord = 2.0 * (angle_rad / 2.0).sin();
-    let cos_angle = angle_rad.cos();
+    let chord = 2.0 * math::sin(angle_rad / 2.0);
+    let cos_angle = math::cos(angle_rad);
     let cell = |d: DVec3| -> [i64; 3] { (d / chord).floor().as_i64vec3().to_array() };
     let mut grid: HashMap<[i64; 3], Vec<usize>> = HashMap::new();
     for (k, &i) in candidates.iter().enumerate() {
