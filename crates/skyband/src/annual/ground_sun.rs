@@ -152,9 +152,10 @@ impl GroundSun {
         // Each viewer's cells and delta apart (in parallel), then laid out
         // per grid cell in the viewers' order.
         let viewers: Vec<&[SurfaceSample]> = viewers.collect();
+        let positions = LitPositions::new(lit, t.unknowns());
         let per_viewer: Vec<ViewerTable> = viewers
             .par_iter()
-            .map(|samples| viewer_table(t, lit, samples, resolution))
+            .map(|samples| viewer_table(t, &positions, samples, resolution))
             .collect();
         let count = viewers.len();
         // Per grid cell, its views as (viewer, corner weights, parts).
@@ -177,7 +178,7 @@ impl GroundSun {
             ..GroundSun::none(count)
         };
         for (cell, views) in table {
-            out.cells.push(Self::cell(t, lit, cell));
+            out.cells.push(Self::cell(t, &positions, cell));
             for (viewer, corners, weights) in views {
                 let first = out.parts.len() as u32;
                 out.parts.extend(weights);
@@ -195,13 +196,12 @@ impl GroundSun {
     /// A cell's corners from the grid itself, not from a point's weights:
     /// a point gives a corner it does not take (across a wall that cuts
     /// the cell, or not an unknown) as a placeholder of weight zero.
-    fn cell(t: &Transport, lit: &[usize], cell: u32) -> Cell {
+    fn cell(t: &Transport, lit: &LitPositions, cell: u32) -> Cell {
         Cell {
             grid: cell,
-            corners: t.ground_cell_corners(cell).map(|side| {
-                side.and_then(|side| lit_position(lit, side))
-                    .unwrap_or(u32::MAX)
-            }),
+            corners: t
+                .ground_cell_corners(cell)
+                .map(|side| side.and_then(|side| lit.of(side)).unwrap_or(u32::MAX)),
             bounds: t.ground_cell_bounds(cell).expect("a lit ground"),
         }
     }
@@ -310,54 +310,82 @@ pub struct GroundHour {
 /// A viewer's ground samples spread over their patches and binned into the
 /// parts of the cells they fall in, with the bilinear weights of the
 /// cells' corners there (per grid cell, in the grid's order), and its
-/// [`GroundSun::bilinear_delta`].
+/// [`GroundSun::bilinear_delta`]. Each sum is taken in the order the
+/// points come (stable sorts gather them by key).
 fn viewer_table(
     t: &Transport,
-    lit: &[usize],
+    lit: &LitPositions,
     samples: &[SurfaceSample],
     resolution: Resolution,
 ) -> ViewerTable {
     let n = resolution.parts;
-    let mut cells: BTreeMap<u32, ([f64; 4], BTreeMap<u16, f64>)> = BTreeMap::new();
-    let mut delta: BTreeMap<u32, f64> = BTreeMap::new();
-    let mut add_delta = |corners: Corners, w: f64| {
+    // (cell, part, weight) per point, and each cell's corners' bilinear
+    // weights summed over its points.
+    let mut points: Vec<(u32, u16, f64)> = Vec::new();
+    let mut corner_sums: HashMap<u32, [f64; 4]> = HashMap::new();
+    // (lit position, weight) per corner of each point, and of each
+    // sample's own point (negative).
+    let mut delta: Vec<(u32, f64)> = Vec::new();
+    let add_delta = |delta: &mut Vec<(u32, f64)>, corners: Corners, w: f64| {
         for (side, b) in corners {
-            if let (Some(k), true) = (lit_position(lit, side), b != 0.0) {
-                *delta.entry(k).or_insert(0.0) += w * b;
+            if let (Some(k), true) = (lit.of(side), b != 0.0) {
+                delta.push((k, w * b));
             }
         }
     };
     for s in samples.iter().filter(|s| s.triangle == GROUND_SAMPLE) {
-        let Some((own_corners, points)) = patch_on_ground(t, s, resolution) else {
+        let Some((own_corners, patch)) = patch_on_ground(t, s, resolution) else {
             continue;
         };
-        add_delta(own_corners, -s.weight);
-        for (q, cell, corners, w) in points {
-            add_delta(corners, w);
-            let (x0, x1, y0, y1) = t.ground_cell_bounds(cell).expect("a lit ground");
-            let entry = cells.entry(cell).or_default();
-            for (a, (_, b)) in entry.0.iter_mut().zip(corners) {
+        add_delta(&mut delta, own_corners, -s.weight);
+        for (q, cell, corners, w) in patch {
+            add_delta(&mut delta, corners, w);
+            let sums = corner_sums.entry(cell).or_default();
+            for (a, (_, b)) in sums.iter_mut().zip(corners) {
                 *a += w * b;
             }
+            let (x0, x1, y0, y1) = t.ground_cell_bounds(cell).expect("a lit ground");
             let part =
                 |v: f64, lo: f64, hi: f64| (((v - lo) / (hi - lo) * n as f64) as usize).min(n - 1);
             let k = (part(q.x, x0, x1) + n * part(q.y, y0, y1)) as u16;
-            *entry.1.entry(k).or_insert(0.0) += w;
+            points.push((cell, k, w));
         }
     }
-    let cells = cells
-        .into_iter()
-        .map(|(cell, (corners, parts))| {
-            let parts = parts.into_iter().map(|(k, w)| (k, w as f32)).collect();
-            (cell, corners, parts)
-        })
+    points.sort_by_key(|p| (p.0, p.1));
+    let mut cells = Vec::new();
+    for group in points.chunk_by(|a, b| a.0 == b.0) {
+        let parts = group
+            .chunk_by(|a, b| a.1 == b.1)
+            .map(|part| (part[0].1, part.iter().fold(0.0, |sum, p| sum + p.2) as f32))
+            .collect();
+        cells.push((group[0].0, corner_sums[&group[0].0], parts));
+    }
+    delta.sort_by_key(|d| d.0);
+    let delta = delta
+        .chunk_by(|a, b| a.0 == b.0)
+        .map(|d| (d[0].0, d.iter().fold(0.0, |sum, e| sum + e.1)))
         .collect();
-    (cells, delta.into_iter().collect())
+    (cells, delta)
 }
 
-/// The position of node side `side` among the lit ones.
-fn lit_position(lit: &[usize], side: usize) -> Option<u32> {
-    lit.binary_search(&side).ok().map(|i| i as u32)
+/// Each node side's position among the lit ones (`u32::MAX` where it is
+/// not lit).
+struct LitPositions(Vec<u32>);
+
+impl LitPositions {
+    /// From the sorted lit node sides of `unknowns`.
+    fn new(lit: &[usize], unknowns: usize) -> Self {
+        let mut at = vec![u32::MAX; unknowns];
+        for (k, &side) in lit.iter().enumerate() {
+            at[side] = k as u32;
+        }
+        LitPositions(at)
+    }
+
+    /// Node side `side`'s position among the lit ones.
+    fn of(&self, side: usize) -> Option<u32> {
+        self.0.get(side).copied().filter(|&k| k != u32::MAX)
+    }
 }
 
 /// A point of a sample's patch on the lit ground: (point, cell, the cell's
