@@ -16,11 +16,11 @@ use rayon::prelude::*;
 
 use std::sync::Arc;
 
-use super::ground_sun::{self, GroundSun};
+use super::ground_sun::{self, GroundSun, GroundView};
 use super::sky_grid::SkyGrid;
 use super::surface_sun::SurfaceSun;
 use crate::bands::{SkyView, SurfaceSample};
-use crate::radiosity::transport::Transport;
+use crate::radiosity::transport::{GroundLookup, Transport};
 use crate::radiosity::Row;
 use crate::sky::{Normalisation, Sky, SkyModel};
 use crate::{Daylight, Evaluator, Scene, Settings};
@@ -295,23 +295,31 @@ impl SurfaceViews {
     ) -> SurfaceViews {
         let grid = SkyGrid::new();
         let interreflection = settings.interreflection.then(|| {
-            let mut t = Transport::build(
+            // Each node side's view of the lit ground, made while its
+            // samples are at hand.
+            let ground_view = |ground: &GroundLookup<'_>, samples: &[SurfaceSample]| {
+                GroundView::of(ground, samples, ground_sun::NODE_RESOLUTION)
+            };
+            let reference = reference_daylight();
+            let setup = (
                 scene,
-                &reference_daylight(),
+                &reference,
                 settings.patch_size_m,
                 settings.bands.for_coefficients(),
                 settings.ground,
-                progress,
             );
+            let (t, ground_views) = Transport::build_with(setup, progress, &ground_view);
             let nodes = NodeViews::new(&t, &grid);
-            let samples = t.take_ground_samples();
             let ground_sun = match t.lights_ground() {
-                true => GroundSun::new(
-                    &t,
-                    &nodes.lit,
-                    nodes.lit.iter().map(|&i| samples[i].as_slice()),
-                    ground_sun::NODE_RESOLUTION,
-                ),
+                true => {
+                    let lit_views = ground_views
+                        .into_iter()
+                        .enumerate()
+                        .filter(|(i, _)| !t.is_inside(*i))
+                        .map(|(_, v)| v)
+                        .collect();
+                    GroundSun::from_views(&t, &nodes.lit, lit_views, ground_sun::NODE_RESOLUTION)
+                }
                 false => GroundSun::none(nodes.lit.len()),
             };
             Arc::new(Interreflection {

@@ -32,7 +32,7 @@ use rayon::prelude::*;
 use super::sun_ray::SunRay;
 use crate::bands::{SurfaceSample, GROUND_SAMPLE};
 use crate::radiosity::ground_sun::GroundCast;
-use crate::radiosity::transport::Transport;
+use crate::radiosity::transport::{GroundLookup, Transport};
 use crate::Scene;
 
 /// How finely a table of viewers takes the sun on the ground's cells.
@@ -120,9 +120,27 @@ pub struct GroundSun {
 /// grid cell, corner weights, part weights).
 type ViewerParts = (u32, [f64; 4], Vec<(u16, f32)>);
 
-/// One viewer's cells (as [`ViewerParts`] by grid cell) and its
-/// [`GroundSun::bilinear_delta`].
-type ViewerTable = (Vec<ViewerParts>, Vec<(u32, f64)>);
+/// One viewer's samples of the lit ground binned into the parts of the
+/// cells they fall in ([`ViewerParts`] by grid cell), and its
+/// [`GroundSun::bilinear_delta`] by node side (not yet by position among
+/// the lit ones): what a [`GroundSun`] is made of, built where the
+/// samples are at hand ([`crate::radiosity::transport::Transport::build_with`]).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct GroundView {
+    cells: Vec<ViewerParts>,
+    delta: Vec<(u32, f64)>,
+}
+
+impl GroundView {
+    /// Of a viewer's recorded samples, on the lit ground of `ground`.
+    pub fn of(
+        ground: &GroundLookup<'_>,
+        samples: &[SurfaceSample],
+        resolution: Resolution,
+    ) -> Self {
+        viewer_table(ground, samples, resolution)
+    }
+}
 
 impl GroundSun {
     /// Nothing to correct (no lit ground).
@@ -149,22 +167,37 @@ impl GroundSun {
         viewers: impl Iterator<Item = &'s [SurfaceSample]>,
         resolution: Resolution,
     ) -> GroundSun {
-        // Each viewer's cells and delta apart (in parallel), then laid out
-        // per grid cell in the viewers' order.
         let viewers: Vec<&[SurfaceSample]> = viewers.collect();
-        let positions = LitPositions::new(lit, t.unknowns());
-        let per_viewer: Vec<ViewerTable> = viewers
+        let ground = t.ground_lookup();
+        let views: Vec<GroundView> = viewers
             .par_iter()
-            .map(|samples| viewer_table(t, &positions, samples, resolution))
+            .map(|samples| GroundView::of(&ground, samples, resolution))
             .collect();
-        let count = viewers.len();
+        Self::from_views(t, lit, views, resolution)
+    }
+
+    /// From each viewer's [`GroundView`] (made with `resolution`), laid
+    /// out per grid cell in the viewers' order.
+    pub fn from_views(
+        t: &Transport,
+        lit: &[usize],
+        views: Vec<GroundView>,
+        resolution: Resolution,
+    ) -> GroundSun {
+        let positions = LitPositions::new(lit, t.unknowns());
+        let count = views.len();
         // Per grid cell, its views as (viewer, corner weights, parts).
         let mut table: BTreeMap<u32, Vec<ViewerParts>> = BTreeMap::new();
         let (mut delta_start, mut delta) = (vec![0], Vec::new());
-        for (p, (cells, viewer_delta)) in per_viewer.into_iter().enumerate() {
-            delta.extend(viewer_delta);
+        for (p, view) in views.into_iter().enumerate() {
+            // Node sides in order are lit positions in order.
+            delta.extend(
+                view.delta
+                    .into_iter()
+                    .filter_map(|(side, w)| positions.of(side as usize).map(|k| (k, w))),
+            );
             delta_start.push(delta.len());
-            for (cell, corners, weights) in cells {
+            for (cell, corners, weights) in view.cells {
                 table
                     .entry(cell)
                     .or_default()
@@ -197,6 +230,7 @@ impl GroundSun {
     /// a point gives a corner it does not take (across a wall that cuts
     /// the cell, or not an unknown) as a placeholder of weight zero.
     fn cell(t: &Transport, lit: &LitPositions, cell: u32) -> Cell {
+        let t = t.ground_lookup();
         Cell {
             grid: cell,
             corners: t
@@ -313,23 +347,22 @@ pub struct GroundHour {
 /// [`GroundSun::bilinear_delta`]. Each sum is taken in the order the
 /// points come (stable sorts gather them by key).
 fn viewer_table(
-    t: &Transport,
-    lit: &LitPositions,
+    t: &GroundLookup<'_>,
     samples: &[SurfaceSample],
     resolution: Resolution,
-) -> ViewerTable {
+) -> GroundView {
     let n = resolution.parts;
     // (cell, part, weight) per point, and each cell's corners' bilinear
     // weights summed over its points.
     let mut points: Vec<(u32, u16, f64)> = Vec::new();
     let mut corner_sums: HashMap<u32, [f64; 4]> = HashMap::new();
-    // (lit position, weight) per corner of each point, and of each
+    // (node side, weight) per lit corner of each point, and of each
     // sample's own point (negative).
     let mut delta: Vec<(u32, f64)> = Vec::new();
     let add_delta = |delta: &mut Vec<(u32, f64)>, corners: Corners, w: f64| {
         for (side, b) in corners {
-            if let (Some(k), true) = (lit.of(side), b != 0.0) {
-                delta.push((k, w * b));
+            if !t.is_inside(side) && b != 0.0 {
+                delta.push((side as u32, w * b));
             }
         }
     };
@@ -365,7 +398,7 @@ fn viewer_table(
         .chunk_by(|a, b| a.0 == b.0)
         .map(|d| (d[0].0, d.iter().fold(0.0, |sum, e| sum + e.1)))
         .collect();
-    (cells, delta)
+    GroundView { cells, delta }
 }
 
 /// Each node side's position among the lit ones (`u32::MAX` where it is
@@ -404,7 +437,7 @@ type Corners = [(usize, f64); 4];
 /// (the row left it in the far ground), the point alone where no point of
 /// its patch is on it.
 fn patch_on_ground(
-    t: &Transport,
+    t: &GroundLookup<'_>,
     s: &SurfaceSample,
     resolution: Resolution,
 ) -> Option<(Corners, Vec<PatchPoint>)> {
@@ -433,7 +466,7 @@ fn patch_on_ground(
 /// the cell at its centre, of `parts` a side (at least one, at most
 /// `max_spread`; [`SPREAD`] off the lit ground).
 fn spread_counts(
-    t: &Transport,
+    t: &GroundLookup<'_>,
     s: &SurfaceSample,
     parts: usize,
     max_spread: usize,

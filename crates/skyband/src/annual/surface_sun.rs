@@ -82,7 +82,9 @@ pub struct SurfaceSun {
     cells: Vec<(u32, f64)>,
     /// Cell k's lit node sides (by position among the lit sides) are
     /// `nodes[node_start[k]..node_start[k + 1]]`, its sensors likewise;
-    /// each view's sub-cell weights index `subs`.
+    /// a sensor's view's sub-cell weights index `subs`, a node side's
+    /// those of its transport cell view
+    /// ([`crate::radiosity::transport::Transport::cell_view`]).
     node_start: Vec<usize>,
     nodes: Vec<Viewer>,
     sensor_start: Vec<usize>,
@@ -123,6 +125,12 @@ impl SurfaceSun {
                 }
             };
             for v in &w.cells {
+                // A node side's sub-cell weights stay in the transport's
+                // cell view; a sensor's move into the shared list.
+                if node {
+                    push(v.cell, *v);
+                    continue;
+                }
                 let first = out.subs.len() as u32;
                 out.subs
                     .extend_from_slice(&w.subs[v.first as usize..(v.first + v.count) as usize]);
@@ -284,7 +292,8 @@ impl SurfaceSun {
             };
             let gather = CellSunGather::new(rad, cell, subs, exact, &point_sun);
             for v in nodes {
-                node_excess[v.id as usize] += gather.excess(v, &self.subs) * inv_pi;
+                let own = &t.cell_view(lit[v.id as usize]).subs;
+                node_excess[v.id as usize] += gather.excess(v, own) * inv_pi;
             }
             for v in sensors {
                 sensor_excess[v.id as usize] += gather.excess(v, &self.subs) * inv_pi;

@@ -19,7 +19,7 @@ use glam::DVec3;
 use super::{
     GroundModel, Progress, Radiosity, Row, RowWork, CELL_SUN_SUBSAMPLES, SOLVER_MAX_SWEEPS,
 };
-use crate::bands::{BandSettings, SkyView, SurfaceSample, GROUND_SAMPLE};
+use crate::bands::{BandSettings, SkyView, SurfaceSample};
 use crate::{Daylight, Evaluator, Scene};
 
 /// The transposed solve stops when no entry changes by more than this
@@ -40,9 +40,6 @@ pub struct Transport {
     /// Every cell's sub-cell centres, by leaf.
     sub_points: Vec<Vec<DVec3>>,
     rho: Vec<f64>,
-    /// Per node side, its samples of the lit ground (empty without one),
-    /// until [`Self::take_ground_samples`].
-    ground_samples: Vec<Vec<SurfaceSample>>,
 }
 
 /// One element cell side a viewer (a node side or a sensor) sees.
@@ -181,43 +178,55 @@ impl Transport {
         ground: GroundModel,
         progress: Progress<'_>,
     ) -> Transport {
+        let per_row = |_: &GroundLookup<'_>, _: &[SurfaceSample]| ();
+        let setup = (scene, reference, patch_size_m, bands, ground);
+        Self::build_with(setup, progress, &per_row).0
+    }
+
+    /// [`Self::build`] of `(scene, reference, patch_size_m, bands,
+    /// ground)`, and per node side what `per_row` makes of its recorded
+    /// samples (none inside closed shells) while they are at hand: the
+    /// samples themselves are not kept (a room's node sides see some
+    /// thousand samples of the lit ground each).
+    pub fn build_with<T: Send>(
+        (scene, reference, patch_size_m, bands, ground): (
+            &Scene,
+            &Daylight,
+            Option<f64>,
+            BandSettings,
+            GroundModel,
+        ),
+        progress: Progress<'_>,
+        per_row: &(dyn Fn(&GroundLookup<'_>, &[SurfaceSample]) -> T + Sync),
+    ) -> (Transport, Vec<T>) {
         let base = Radiosity::elements_of(scene, patch_size_m, true, ground);
         // The reference sky has no sun: the hours' sun patches are the
         // hourly product's (`annual/surface_sun.rs`).
         let evaluator = Evaluator::new(scene, reference).with_bands(bands.for_form_factors(false));
         let no_direct = |_: DVec3, _: DVec3, _: f64| 0.0;
         let subs = base.all_cell_sub_points();
-        let lit_ground = base.ground.is_some();
-        let rows: Vec<(Row, SkyView, CellWeights, Vec<SurfaceSample>)> =
-            base.map_rows(progress, |rad, r, w| {
-                let mut view = SkyView::default();
-                let (_, row) = rad.row(&evaluator, r, &no_direct, w, Some(&mut view));
-                // A side inside a closed shell records nothing (the samples
-                // left are another row's).
-                if rad.is_inside(r) {
-                    return (row, view, CellWeights::default(), Vec::new());
-                }
-                let cells = cell_weights(rad, &w.samples);
-                let ground: Vec<SurfaceSample> = match lit_ground {
-                    true => w
-                        .samples
-                        .iter()
-                        .filter(|s| s.triangle == GROUND_SAMPLE)
-                        .copied()
-                        .collect(),
-                    false => Vec::new(),
-                };
-                (row, view, cells, ground)
-            });
+        let rows: Vec<(Row, SkyView, CellWeights, T)> = base.map_rows(progress, |rad, r, w| {
+            let mut view = SkyView::default();
+            let (_, row) = rad.row(&evaluator, r, &no_direct, w, Some(&mut view));
+            let lookup = GroundLookup { rad };
+            // A side inside a closed shell records nothing (the samples
+            // left are another row's).
+            if rad.is_inside(r) {
+                let made = per_row(&lookup, &[]);
+                return (row, view, CellWeights::default(), made);
+            }
+            let cells = cell_weights(rad, &w.samples);
+            (row, view, cells, per_row(&lookup, &w.samples))
+        });
         let mut views = Vec::with_capacity(rows.len());
         let mut cell_views = Vec::with_capacity(rows.len());
-        let mut ground_samples = Vec::with_capacity(rows.len());
+        let mut made = Vec::with_capacity(rows.len());
         let rows: Vec<Row> = rows
             .into_iter()
-            .map(|(row, view, cells, ground)| {
+            .map(|(row, view, cells, m)| {
                 views.push(view);
                 cell_views.push(cells);
-                ground_samples.push(ground);
+                made.push(m);
                 row
             })
             .collect();
@@ -228,7 +237,7 @@ impl Transport {
             }
         }
         let rho = base.reflectances(scene);
-        Transport {
+        let transport = Transport {
             base,
             rows,
             columns,
@@ -236,14 +245,13 @@ impl Transport {
             cell_views,
             sub_points: subs,
             rho,
-            ground_samples,
-        }
+        };
+        (transport, made)
     }
 
-    /// Each node side's samples of the lit ground (empty without one), for
-    /// the hourly product's exact ground sun; taken once, leaving none.
-    pub fn take_ground_samples(&mut self) -> Vec<Vec<SurfaceSample>> {
-        std::mem::take(&mut self.ground_samples)
+    /// The lit ground's grid ([`GroundLookup`]).
+    pub fn ground_lookup(&self) -> GroundLookup<'_> {
+        GroundLookup { rad: &self.base }
     }
 
     /// A sensor's surface samples gathered per element cell side, as a
@@ -306,32 +314,6 @@ impl Transport {
     /// sensors must record the ground they see ([`crate::Evaluator::with_ground_samples`]).
     pub fn lights_ground(&self) -> bool {
         self.base.ground.is_some()
-    }
-
-    /// The grid cell of the lit ground at ground point (x, y) and its
-    /// corners as (node side, bilinear weight); `None` off the lit ground.
-    pub fn ground_cell(&self, x: f64, y: f64) -> Option<(u32, [(usize, f64); 4])> {
-        let (cell, w) = self.base.ground.as_ref()?.cell_weights(x, y)?;
-        let base = 2 * self.base.elements.nodes.len();
-        Some((cell, w.map(|(k, b)| (base + 2 * k as usize, b))))
-    }
-
-    /// The node sides at the corners of a cell of [`Self::ground_cell`], in
-    /// the order of its weights (`None` for a corner that is not an
-    /// unknown; all `None` without a lit ground).
-    pub fn ground_cell_corners(&self, cell: u32) -> [Option<usize>; 4] {
-        let base = 2 * self.base.elements.nodes.len();
-        match self.base.ground.as_ref() {
-            Some(g) => g
-                .corner_unknowns(cell)
-                .map(|k| k.map(|k| base + 2 * k as usize)),
-            None => [None; 4],
-        }
-    }
-
-    /// The extent (x₀, x₁, y₀, y₁) of a cell of [`Self::ground_cell`].
-    pub fn ground_cell_bounds(&self, cell: u32) -> Option<(f64, f64, f64, f64)> {
-        Some(self.base.ground.as_ref()?.cell_bounds(cell))
     }
 
     /// The gather row of a sensor's surface samples (`E_ir = Σ w M_j / π`),
@@ -410,6 +392,46 @@ impl Transport {
         (0..m)
             .map(|s| (0..n).map(|j| u[j * m + s] * self.rho[j]).collect())
             .collect()
+    }
+}
+
+/// The lit ground's grid of a scene's elements: its cells, their corners'
+/// node sides and extents (`radiosity/ground.rs`).
+#[derive(Clone, Copy)]
+pub struct GroundLookup<'a> {
+    rad: &'a Radiosity,
+}
+
+impl GroundLookup<'_> {
+    /// The grid cell of the lit ground at ground point (x, y) and its
+    /// corners as (node side, bilinear weight); `None` off the lit ground.
+    pub fn ground_cell(&self, x: f64, y: f64) -> Option<(u32, [(usize, f64); 4])> {
+        let (cell, w) = self.rad.ground.as_ref()?.cell_weights(x, y)?;
+        let base = 2 * self.rad.elements.nodes.len();
+        Some((cell, w.map(|(k, b)| (base + 2 * k as usize, b))))
+    }
+
+    /// The node sides at the corners of a cell of [`Self::ground_cell`], in
+    /// the order of its weights (`None` for a corner that is not an
+    /// unknown; all `None` without a lit ground).
+    pub fn ground_cell_corners(&self, cell: u32) -> [Option<usize>; 4] {
+        let base = 2 * self.rad.elements.nodes.len();
+        match self.rad.ground.as_ref() {
+            Some(g) => g
+                .corner_unknowns(cell)
+                .map(|k| k.map(|k| base + 2 * k as usize)),
+            None => [None; 4],
+        }
+    }
+
+    /// The extent (x₀, x₁, y₀, y₁) of a cell of [`Self::ground_cell`].
+    pub fn ground_cell_bounds(&self, cell: u32) -> Option<(f64, f64, f64, f64)> {
+        Some(self.rad.ground.as_ref()?.cell_bounds(cell))
+    }
+
+    /// Whether node side `i` is never lit (inside a closed shell).
+    pub fn is_inside(&self, i: usize) -> bool {
+        self.rad.is_inside(i)
     }
 }
 
