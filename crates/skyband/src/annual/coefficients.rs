@@ -20,7 +20,7 @@ use super::ground_sun::{self, GroundSun, GroundView};
 use super::sky_grid::SkyGrid;
 use super::surface_sun::SurfaceSun;
 use crate::bands::{SkyView, SurfaceSample};
-use crate::radiosity::transport::{GroundLookup, Transport};
+use crate::radiosity::transport::{RowRecord, Transport};
 use crate::radiosity::Row;
 use crate::sky::{Normalisation, Sky, SkyModel};
 use crate::{Daylight, Evaluator, Scene, Settings};
@@ -295,10 +295,11 @@ impl SurfaceViews {
     ) -> SurfaceViews {
         let grid = SkyGrid::new();
         let interreflection = settings.interreflection.then(|| {
-            // Each node side's view of the lit ground, made while its
-            // samples are at hand.
-            let ground_view = |ground: &GroundLookup<'_>, samples: &[SurfaceSample]| {
-                GroundView::of(ground, samples, ground_sun::NODE_RESOLUTION)
+            // Each node side's sky on the grid and view of the lit ground,
+            // made while its samples are at hand.
+            let per_row = |r: &RowRecord<'_>| {
+                let ground = GroundView::of(&r.ground, r.samples, ground_sun::NODE_RESOLUTION);
+                (sparse_projection(r.view, &grid), ground)
             };
             let reference = reference_daylight();
             let setup = (
@@ -308,17 +309,17 @@ impl SurfaceViews {
                 settings.bands.for_coefficients(),
                 settings.ground,
             );
-            let (t, ground_views) = Transport::build_with(setup, progress, &ground_view);
-            let nodes = NodeViews::new(&t, &grid);
+            let (t, made) = Transport::build_with(setup, progress, &per_row);
+            let (skies, ground_views): (Vec<_>, Vec<_>) = made
+                .into_iter()
+                .enumerate()
+                .filter(|(i, _)| !t.is_inside(*i))
+                .map(|(_, m)| m)
+                .unzip();
+            let nodes = NodeViews::new(&t, skies);
             let ground_sun = match t.lights_ground() {
                 true => {
-                    let lit_views = ground_views
-                        .into_iter()
-                        .enumerate()
-                        .filter(|(i, _)| !t.is_inside(*i))
-                        .map(|(_, v)| v)
-                        .collect();
-                    GroundSun::from_views(&t, &nodes.lit, lit_views, ground_sun::NODE_RESOLUTION)
+                    GroundSun::from_views(&t, &nodes.lit, ground_views, ground_sun::NODE_RESOLUTION)
                 }
                 false => GroundSun::none(nodes.lit.len()),
             };
@@ -346,11 +347,14 @@ pub(crate) struct NodeViews {
 }
 
 impl NodeViews {
-    fn new(t: &Transport, grid: &SkyGrid) -> Self {
+    /// From each lit node side's sky on the grid ([`sparse_projection`]),
+    /// in order.
+    fn new(t: &Transport, skies: Vec<Vec<(u32, f64)>>) -> Self {
         let lit: Vec<usize> = (0..t.unknowns()).filter(|&i| !t.is_inside(i)).collect();
-        let views = lit
-            .par_iter()
-            .map(|&i| (sparse_projection(t.view(i), grid), t.view(i).ground_factor))
+        let views = skies
+            .into_iter()
+            .zip(&lit)
+            .map(|(sky, &i)| (sky, t.ground_factor(i)))
             .collect();
         NodeViews { lit, views }
     }

@@ -34,7 +34,10 @@ pub struct Transport {
     rows: Vec<Row>,
     /// The rows transposed: for node side j, the (i, F_ij) with j in row i.
     columns: Vec<Row>,
-    views: Vec<SkyView>,
+    /// Per node side, what it sees of a uniform ground beyond the lit one
+    /// (lux per cd/m²); its sky is the per-row hook's
+    /// ([`Self::build_with`]).
+    ground_factors: Vec<f64>,
     /// Per node side, the element cells it sees ([`Self::cell_view`]).
     cell_views: Vec<CellWeights>,
     /// Every cell's sub-cell centres, by leaf.
@@ -166,10 +169,10 @@ fn spread_over_sub_cells(
 
 impl Transport {
     /// The elements of `scene` with patches of `patch_size_m`, their form
-    /// factors and open views; the bands are refined as for `reference`
-    /// (the weights themselves do not depend on its sky), with the
-    /// form-factor preset of `bands`, as single-instant solves; the ground
-    /// near the scene is lit as `ground` says.
+    /// factors and ground factors; the bands are refined as for
+    /// `reference` (the weights themselves do not depend on its sky), with
+    /// the form-factor preset of `bands`, as single-instant solves; the
+    /// ground near the scene is lit as `ground` says.
     pub fn build(
         scene: &Scene,
         reference: &Daylight,
@@ -178,16 +181,16 @@ impl Transport {
         ground: GroundModel,
         progress: Progress<'_>,
     ) -> Transport {
-        let per_row = |_: &GroundLookup<'_>, _: &[SurfaceSample]| ();
+        let per_row = |_: &RowRecord<'_>| ();
         let setup = (scene, reference, patch_size_m, bands, ground);
         Self::build_with(setup, progress, &per_row).0
     }
 
     /// [`Self::build`] of `(scene, reference, patch_size_m, bands,
     /// ground)`, and per node side what `per_row` makes of its recorded
-    /// samples (none inside closed shells) while they are at hand: the
-    /// samples themselves are not kept (a room's node sides see some
-    /// thousand samples of the lit ground each).
+    /// samples and open view (both empty inside closed shells) while they
+    /// are at hand: neither is kept (a room's node sides see some thousand
+    /// samples of the lit ground and of the sky each).
     pub fn build_with<T: Send>(
         (scene, reference, patch_size_m, bands, ground): (
             &Scene,
@@ -197,7 +200,7 @@ impl Transport {
             GroundModel,
         ),
         progress: Progress<'_>,
-        per_row: &(dyn Fn(&GroundLookup<'_>, &[SurfaceSample]) -> T + Sync),
+        per_row: &(dyn Fn(&RowRecord<'_>) -> T + Sync),
     ) -> (Transport, Vec<T>) {
         let base = Radiosity::elements_of(scene, patch_size_m, true, ground);
         // The reference sky has no sun: the hours' sun patches are the
@@ -205,26 +208,32 @@ impl Transport {
         let evaluator = Evaluator::new(scene, reference).with_bands(bands.for_form_factors(false));
         let no_direct = |_: DVec3, _: DVec3, _: f64| 0.0;
         let subs = base.all_cell_sub_points();
-        let rows: Vec<(Row, SkyView, CellWeights, T)> = base.map_rows(progress, |rad, r, w| {
+        let rows: Vec<(Row, f64, CellWeights, T)> = base.map_rows(progress, |rad, r, w| {
             let mut view = SkyView::default();
             let (_, row) = rad.row(&evaluator, r, &no_direct, w, Some(&mut view));
-            let lookup = GroundLookup { rad };
+            let ground = GroundLookup { rad };
             // A side inside a closed shell records nothing (the samples
             // left are another row's).
-            if rad.is_inside(r) {
-                let made = per_row(&lookup, &[]);
-                return (row, view, CellWeights::default(), made);
-            }
-            let cells = cell_weights(rad, &w.samples);
-            (row, view, cells, per_row(&lookup, &w.samples))
+            let inside = rad.is_inside(r);
+            let record = RowRecord {
+                ground,
+                samples: if inside { &[] } else { &w.samples },
+                view: &view,
+            };
+            let made = per_row(&record);
+            let cells = match inside {
+                true => CellWeights::default(),
+                false => cell_weights(rad, &w.samples),
+            };
+            (row, view.ground_factor, cells, made)
         });
-        let mut views = Vec::with_capacity(rows.len());
+        let mut ground_factors = Vec::with_capacity(rows.len());
         let mut cell_views = Vec::with_capacity(rows.len());
         let mut made = Vec::with_capacity(rows.len());
         let rows: Vec<Row> = rows
             .into_iter()
-            .map(|(row, view, cells, m)| {
-                views.push(view);
+            .map(|(row, ground_factor, cells, m)| {
+                ground_factors.push(ground_factor);
                 cell_views.push(cells);
                 made.push(m);
                 row
@@ -241,7 +250,7 @@ impl Transport {
             base,
             rows,
             columns,
-            views,
+            ground_factors,
             cell_views,
             sub_points: subs,
             rho,
@@ -298,10 +307,10 @@ impl Transport {
         self.base.node_side(i)
     }
 
-    /// What node side `i` sees of the sky and the ground (empty inside
-    /// closed shells).
-    pub fn view(&self, i: usize) -> &SkyView {
-        &self.views[i]
+    /// What node side `i` sees of a uniform ground beyond the lit one (lux
+    /// per cd/m²; zero inside closed shells).
+    pub fn ground_factor(&self, i: usize) -> f64 {
+        self.ground_factors[i]
     }
 
     /// Whether node side `i` is never lit (inside a closed shell, the
@@ -393,6 +402,17 @@ impl Transport {
             .map(|s| (0..n).map(|j| u[j * m + s] * self.rho[j]).collect())
             .collect()
     }
+}
+
+/// What one node side's form-factor run recorded, for
+/// [`Transport::build_with`]'s per-row hook.
+pub struct RowRecord<'a> {
+    /// The lit ground's grid.
+    pub ground: GroundLookup<'a>,
+    /// The surface and ground points it sees.
+    pub samples: &'a [SurfaceSample],
+    /// What it sees of the open sky and the ground.
+    pub view: &'a SkyView,
 }
 
 /// The lit ground's grid of a scene's elements: its cells, their corners'
