@@ -285,6 +285,9 @@ pub fn glass_factor(
 pub struct ResolveScratch {
     events: Vec<f64>,
     order: Vec<u32>,
+    /// Sort keys of `events` and `order` ([`total_order_key`]).
+    event_keys: Vec<i64>,
+    order_keys: Vec<(i64, u32, u32)>,
     active: Vec<u32>,
     glass: Vec<u32>,
 }
@@ -338,27 +341,60 @@ pub enum SignatureEdges {
 }
 
 /// The elementary intervals between segment ends, and the segments by
-/// where they start, into `scratch`.
+/// where they start, into `scratch`. Both sorts are of integer keys in the
+/// order of `f64::total_cmp` (a sort with a comparison closure was 14 % of
+/// a radiosity solve's time).
 fn events(segments: &[Segment], scratch: &mut ResolveScratch) {
-    let ev = &mut scratch.events;
-    ev.clear();
-    ev.push(PSEUDO_ALPHA_MIN);
-    ev.push(PSEUDO_ALPHA_MAX);
-    for s in segments {
-        ev.push(s.p0);
-        ev.push(s.p1);
-    }
-    ev.sort_unstable_by(|a, b| a.total_cmp(b));
-    ev.dedup();
-    let order = &mut scratch.order;
-    order.clear();
-    order.extend(0..segments.len() as u32);
     // Keys are unique (one segment per triangle), so an unstable sort is
     // deterministic.
-    order.sort_unstable_by(|&i, &j| {
-        let (a, b) = (&segments[i as usize], &segments[j as usize]);
-        a.p0.total_cmp(&b.p0).then(a.triangle.cmp(&b.triangle))
-    });
+    let keyed = &mut scratch.order_keys;
+    keyed.clear();
+    keyed.extend(
+        segments
+            .iter()
+            .enumerate()
+            .map(|(i, s)| (total_order_key(s.p0), s.triangle, i as u32)),
+    );
+    keyed.sort_unstable();
+    let order = &mut scratch.order;
+    order.clear();
+    order.extend(keyed.iter().map(|k| k.2));
+    // The ends: the starts (in order already) merged with the sorted ends.
+    let ends = &mut scratch.event_keys;
+    ends.clear();
+    ends.push(total_order_key(PSEUDO_ALPHA_MAX));
+    ends.extend(segments.iter().map(|s| total_order_key(s.p1)));
+    ends.sort_unstable();
+    let ev = &mut scratch.events;
+    ev.clear();
+    let mut starts = std::iter::once(total_order_key(PSEUDO_ALPHA_MIN))
+        .chain(keyed.iter().map(|k| k.0))
+        .peekable();
+    let mut ends = ends.iter().copied().peekable();
+    while let (Some(&a), Some(&b)) = (starts.peek(), ends.peek()) {
+        ev.push(f64_of_order_key(a.min(b)));
+        if a <= b {
+            starts.next();
+        } else {
+            ends.next();
+        }
+    }
+    ev.extend(starts.chain(ends).map(f64_of_order_key));
+    ev.dedup();
+}
+
+/// An integer that orders as `x` does under `f64::total_cmp` (the same
+/// transformation: negative values' magnitude bits flipped).
+#[inline]
+fn total_order_key(x: f64) -> i64 {
+    let bits = x.to_bits() as i64;
+    bits ^ ((((bits >> 63) as u64) >> 1) as i64)
+}
+
+/// The inverse of [`total_order_key`] (the transformation is its own).
+#[inline]
+fn f64_of_order_key(key: i64) -> f64 {
+    f64::from_bits((key ^ ((((key >> 63) as u64) >> 1) as i64)) as u64)
 }
 
 /// Sweeps α. Opaque segments that overlap in α keep their depth order
@@ -371,6 +407,7 @@ fn sweep(segments: &[Segment], scratch: &mut ResolveScratch, runs: &mut Vec<Run>
         order,
         active,
         glass,
+        ..
     } = scratch;
     active.clear();
     glass.clear();
