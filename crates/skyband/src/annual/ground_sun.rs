@@ -121,7 +121,7 @@ pub struct GroundSun {
 type ViewerParts = (u32, [f64; 4], Vec<(u16, f32)>);
 
 /// One viewer's samples of the lit ground binned into the parts of the
-/// cells they fall in ([`ViewerParts`] by grid cell), and its
+/// cells they fall in (per grid cell: its corner weights and parts), and its
 /// [`GroundSun::bilinear_delta`] by node side (not yet by position among
 /// the lit ones): what a [`GroundSun`] is made of, built where the
 /// samples are at hand ([`crate::radiosity::transport::Transport::build_with`]).
