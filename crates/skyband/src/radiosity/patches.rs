@@ -1399,6 +1399,7 @@ impl Elements {
         let cross =
             |o: (f64, f64), e: (f64, f64), p: (f64, f64)| e.0 * (p.1 - o.1) - e.1 * (p.0 - o.0);
         let dir = (b.0 - a.0, b.1 - a.1);
+        let dir_length = math::hypot(dir.0, dir.1);
         let mut exit = f64::INFINITY;
         for k in 0..n {
             let (p, q) = (corners[k], corners[(k + 1) % n]);
@@ -1408,7 +1409,7 @@ impl Elements {
             // the inside's sign to the other; a segment along the edge (to
             // rounding) does not cross it.
             let slope = e.0 * dir.1 - e.1 * dir.0;
-            let along = PARALLEL_SINE * (math::hypot(e.0, e.1) * math::hypot(dir.0, dir.1));
+            let along = PARALLEL_SINE * (math::hypot(e.0, e.1) * dir_length);
             if slope.abs() <= along || slope.signum() == inside.signum() {
                 continue;
             }
