@@ -301,15 +301,15 @@ impl SurfaceViews {
                 let ground = GroundView::of(&r.ground, r.samples, ground_sun::NODE_RESOLUTION);
                 (sparse_projection(r.view, &grid), ground)
             };
-            let reference = reference_daylight();
-            let setup = (
+            let (t, made) = Transport::build(
                 scene,
-                &reference,
+                &reference_daylight(),
                 settings.patch_size_m,
                 settings.bands.for_coefficients(),
                 settings.ground,
+                progress,
+                &per_row,
             );
-            let (t, made) = Transport::build_with(setup, progress, &per_row);
             let (skies, ground_views): (Vec<_>, Vec<_>) = made
                 .into_iter()
                 .enumerate()

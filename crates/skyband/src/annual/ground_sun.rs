@@ -124,22 +124,11 @@ type ViewerParts = (u32, [f64; 4], Vec<(u16, f32)>);
 /// cells they fall in (per grid cell: its corner weights and parts), and its
 /// [`GroundSun::bilinear_delta`] by node side (not yet by position among
 /// the lit ones): what a [`GroundSun`] is made of, built where the
-/// samples are at hand ([`crate::radiosity::transport::Transport::build_with`]).
+/// samples are at hand ([`crate::radiosity::transport::Transport::build`]).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct GroundView {
     cells: Vec<ViewerParts>,
     delta: Vec<(u32, f64)>,
-}
-
-impl GroundView {
-    /// Of a viewer's recorded samples, on the lit ground of `ground`.
-    pub fn of(
-        ground: &GroundLookup<'_>,
-        samples: &[SurfaceSample],
-        resolution: Resolution,
-    ) -> Self {
-        viewer_table(ground, samples, resolution)
-    }
 }
 
 impl GroundSun {
@@ -341,64 +330,67 @@ pub struct GroundHour {
     casts: HashMap<u32, Option<GroundCast>>,
 }
 
-/// A viewer's ground samples spread over their patches and binned into the
-/// parts of the cells they fall in, with the bilinear weights of the
-/// cells' corners there (per grid cell, in the grid's order), and its
-/// [`GroundSun::bilinear_delta`]. Each sum is taken in the order the
-/// points come (stable sorts gather them by key).
-fn viewer_table(
-    t: &GroundLookup<'_>,
-    samples: &[SurfaceSample],
-    resolution: Resolution,
-) -> GroundView {
-    let n = resolution.parts;
-    // (cell, part, weight) per point, and each cell's corners' bilinear
-    // weights summed over its points.
-    let mut points: Vec<(u32, u16, f64)> = Vec::new();
-    let mut corner_sums: HashMap<u32, [f64; 4]> = HashMap::new();
-    // (node side, weight) per lit corner of each point, and of each
-    // sample's own point (negative).
-    let mut delta: Vec<(u32, f64)> = Vec::new();
-    let add_delta = |delta: &mut Vec<(u32, f64)>, corners: Corners, w: f64| {
-        for (side, b) in corners {
-            if !t.is_inside(side) && b != 0.0 {
-                delta.push((side as u32, w * b));
+impl GroundView {
+    /// A viewer's recorded samples of the lit ground of `t`, spread over
+    /// their patches and binned into the parts of the cells they fall in,
+    /// with the bilinear weights of the cells' corners there (per grid
+    /// cell, in the grid's order), and its [`GroundSun::bilinear_delta`]. Each sum is taken in the order the
+    /// points come (stable sorts gather them by key).
+    pub fn of(
+        t: &GroundLookup<'_>,
+        samples: &[SurfaceSample],
+        resolution: Resolution,
+    ) -> GroundView {
+        let n = resolution.parts;
+        // (cell, part, weight) per point, and each cell's corners' bilinear
+        // weights summed over its points.
+        let mut points: Vec<(u32, u16, f64)> = Vec::new();
+        let mut corner_sums: HashMap<u32, [f64; 4]> = HashMap::new();
+        // (node side, weight) per lit corner of each point, and of each
+        // sample's own point (negative).
+        let mut delta: Vec<(u32, f64)> = Vec::new();
+        let add_delta = |delta: &mut Vec<(u32, f64)>, corners: Corners, w: f64| {
+            for (side, b) in corners {
+                if !t.is_inside(side) && b != 0.0 {
+                    delta.push((side as u32, w * b));
+                }
             }
-        }
-    };
-    for s in samples.iter().filter(|s| s.triangle == GROUND_SAMPLE) {
-        let Some((own_corners, patch)) = patch_on_ground(t, s, resolution) else {
-            continue;
         };
-        add_delta(&mut delta, own_corners, -s.weight);
-        for (q, cell, corners, w) in patch {
-            add_delta(&mut delta, corners, w);
-            let sums = corner_sums.entry(cell).or_default();
-            for (a, (_, b)) in sums.iter_mut().zip(corners) {
-                *a += w * b;
+        for s in samples.iter().filter(|s| s.triangle == GROUND_SAMPLE) {
+            let Some((own_corners, patch)) = patch_on_ground(t, s, resolution) else {
+                continue;
+            };
+            add_delta(&mut delta, own_corners, -s.weight);
+            for (q, cell, corners, w) in patch {
+                add_delta(&mut delta, corners, w);
+                let sums = corner_sums.entry(cell).or_default();
+                for (a, (_, b)) in sums.iter_mut().zip(corners) {
+                    *a += w * b;
+                }
+                let (x0, x1, y0, y1) = t.ground_cell_bounds(cell).expect("a lit ground");
+                let part = |v: f64, lo: f64, hi: f64| {
+                    (((v - lo) / (hi - lo) * n as f64) as usize).min(n - 1)
+                };
+                let k = (part(q.x, x0, x1) + n * part(q.y, y0, y1)) as u16;
+                points.push((cell, k, w));
             }
-            let (x0, x1, y0, y1) = t.ground_cell_bounds(cell).expect("a lit ground");
-            let part =
-                |v: f64, lo: f64, hi: f64| (((v - lo) / (hi - lo) * n as f64) as usize).min(n - 1);
-            let k = (part(q.x, x0, x1) + n * part(q.y, y0, y1)) as u16;
-            points.push((cell, k, w));
         }
-    }
-    points.sort_by_key(|p| (p.0, p.1));
-    let mut cells = Vec::new();
-    for group in points.chunk_by(|a, b| a.0 == b.0) {
-        let parts = group
-            .chunk_by(|a, b| a.1 == b.1)
-            .map(|part| (part[0].1, part.iter().fold(0.0, |sum, p| sum + p.2) as f32))
+        points.sort_by_key(|p| (p.0, p.1));
+        let mut cells = Vec::new();
+        for group in points.chunk_by(|a, b| a.0 == b.0) {
+            let parts = group
+                .chunk_by(|a, b| a.1 == b.1)
+                .map(|part| (part[0].1, part.iter().fold(0.0, |sum, p| sum + p.2) as f32))
+                .collect();
+            cells.push((group[0].0, corner_sums[&group[0].0], parts));
+        }
+        delta.sort_by_key(|d| d.0);
+        let delta = delta
+            .chunk_by(|a, b| a.0 == b.0)
+            .map(|d| (d[0].0, d.iter().fold(0.0, |sum, e| sum + e.1)))
             .collect();
-        cells.push((group[0].0, corner_sums[&group[0].0], parts));
+        GroundView { cells, delta }
     }
-    delta.sort_by_key(|d| d.0);
-    let delta = delta
-        .chunk_by(|a, b| a.0 == b.0)
-        .map(|d| (d[0].0, d.iter().fold(0.0, |sum, e| sum + e.1)))
-        .collect();
-    GroundView { cells, delta }
 }
 
 /// Each node side's position among the lit ones (`u32::MAX` where it is

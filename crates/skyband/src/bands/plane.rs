@@ -383,18 +383,23 @@ fn events(segments: &[Segment], scratch: &mut ResolveScratch) {
     ev.dedup();
 }
 
-/// An integer that orders as `x` does under `f64::total_cmp` (the same
-/// transformation: negative values' magnitude bits flipped).
+/// An integer that orders as `x` does under `f64::total_cmp`.
 #[inline]
 fn total_order_key(x: f64) -> i64 {
-    let bits = x.to_bits() as i64;
-    bits ^ ((((bits >> 63) as u64) >> 1) as i64)
+    flip_negative_magnitude(x.to_bits() as i64)
 }
 
-/// The inverse of [`total_order_key`] (the transformation is its own).
+/// The inverse of [`total_order_key`].
 #[inline]
 fn f64_of_order_key(key: i64) -> f64 {
-    f64::from_bits((key ^ ((((key >> 63) as u64) >> 1) as i64)) as u64)
+    f64::from_bits(flip_negative_magnitude(key) as u64)
+}
+
+/// `f64::total_cmp`'s transformation of a float's bits (its own inverse):
+/// a negative value's magnitude bits flipped.
+#[inline]
+fn flip_negative_magnitude(bits: i64) -> i64 {
+    bits ^ ((((bits >> 63) as u64) >> 1) as i64)
 }
 
 /// Sweeps α. Opaque segments that overlap in α keep their depth order

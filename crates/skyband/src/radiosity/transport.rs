@@ -36,7 +36,7 @@ pub struct Transport {
     columns: Vec<Row>,
     /// Per node side, what it sees of a uniform ground beyond the lit one
     /// (lux per cd/m²); its sky is the per-row hook's
-    /// ([`Self::build_with`]).
+    /// ([`Self::build`]).
     ground_factors: Vec<f64>,
     /// Per node side, the element cells it sees ([`Self::cell_view`]).
     cell_views: Vec<CellWeights>,
@@ -172,33 +172,17 @@ impl Transport {
     /// factors and ground factors; the bands are refined as for
     /// `reference` (the weights themselves do not depend on its sky), with
     /// the form-factor preset of `bands`, as single-instant solves; the
-    /// ground near the scene is lit as `ground` says.
-    pub fn build(
+    /// ground near the scene is lit as `ground` says. Per node side, what
+    /// `per_row` makes of its recorded samples and open view (both empty
+    /// inside closed shells) while they are at hand: neither is kept (a
+    /// room's node sides see some thousand samples of the lit ground and
+    /// of the sky each).
+    pub fn build<T: Send>(
         scene: &Scene,
         reference: &Daylight,
         patch_size_m: Option<f64>,
         bands: BandSettings,
         ground: GroundModel,
-        progress: Progress<'_>,
-    ) -> Transport {
-        let per_row = |_: &RowRecord<'_>| ();
-        let setup = (scene, reference, patch_size_m, bands, ground);
-        Self::build_with(setup, progress, &per_row).0
-    }
-
-    /// [`Self::build`] of `(scene, reference, patch_size_m, bands,
-    /// ground)`, and per node side what `per_row` makes of its recorded
-    /// samples and open view (both empty inside closed shells) while they
-    /// are at hand: neither is kept (a room's node sides see some thousand
-    /// samples of the lit ground and of the sky each).
-    pub fn build_with<T: Send>(
-        (scene, reference, patch_size_m, bands, ground): (
-            &Scene,
-            &Daylight,
-            Option<f64>,
-            BandSettings,
-            GroundModel,
-        ),
         progress: Progress<'_>,
         per_row: &(dyn Fn(&RowRecord<'_>) -> T + Sync),
     ) -> (Transport, Vec<T>) {
@@ -405,7 +389,7 @@ impl Transport {
 }
 
 /// What one node side's form-factor run recorded, for
-/// [`Transport::build_with`]'s per-row hook.
+/// [`Transport::build`]'s per-row hook.
 pub struct RowRecord<'a> {
     /// The lit ground's grid.
     pub ground: GroundLookup<'a>,
