@@ -130,7 +130,7 @@ impl<'a> Evaluator<'a> {
 
     /// As [`Self::surface_samples`], with the runs cut where the light of
     /// `surfaces` is not smooth (its cell edges and shadows' edges,
-    /// [`SurfaceLuminance::cell_edges`]).
+    /// [`SurfaceLuminance::cell_pieces`]).
     pub fn surface_samples_split(
         &self,
         p: DVec3,

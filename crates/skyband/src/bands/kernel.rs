@@ -814,12 +814,24 @@ impl<'a> Kernel<'a> {
                             let (w, [sa, ca]) = line.at(alpha);
                             (w, sa, self.frame.origin + w * seg.depth_along([ca, sa]))
                         };
-                        let piece = |b0: f64, b1: f64, sun: Option<f64>| {
-                            self.surface_line.pieces(b0, b1, |alpha| {
-                                let (w, sa, q) = seen(alpha);
-                                let g = if layers.is_empty() { 1.0 } else { glass(w) };
-                                lum.luminance_cd_m2(self.scene, tri, q, w, sun) * g * sa * sa
-                            })
+                        let piece = |b0: f64, b1: f64, sun: Option<f64>, cell: Option<u32>| {
+                            let mut value = 0.0;
+                            let towards = seen(b0).0;
+                            lum.with_piece_luminance(
+                                self.scene,
+                                tri,
+                                towards,
+                                sun,
+                                cell,
+                                &mut |l| {
+                                    value = self.surface_line.pieces(b0, b1, |alpha| {
+                                        let (w, sa, q) = seen(alpha);
+                                        let g = if layers.is_empty() { 1.0 } else { glass(w) };
+                                        l(q, w) * g * sa * sa
+                                    })
+                                },
+                            );
+                            value
                         };
                         let mut total = 0.0;
                         let seen_at = |alpha: f64| {
@@ -836,7 +848,9 @@ impl<'a> Kernel<'a> {
                             a0,
                             a1,
                         );
-                        splits.pieces(a0, a1, |b0, b1, sun| total += piece(b0, b1, sun));
+                        splits.pieces(a0, a1, |b0, b1, sun, cell| {
+                            total += piece(b0, b1, sun, cell)
+                        });
                         if self.bands.signature_edges
                             == super::settings::SignatureEdges::AllBoundaries
                         {

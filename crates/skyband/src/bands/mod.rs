@@ -72,12 +72,19 @@ pub struct DiffuseParts {
     pub planes: u32,
 }
 
+/// The luminance (cd/m²) over one piece of a run, as a function of the
+/// point seen and the direction towards the viewer
+/// ([`SurfaceLuminance::with_piece_luminance`]).
+pub type PieceLuminance<'a> = dyn Fn(DVec3, DVec3) -> f64 + 'a;
+
 /// Luminance of the scene's surfaces as seen from outside (for interreflection).
 pub trait SurfaceLuminance: Sync + Send {
     /// Luminance (cd/m²) of triangle `triangle` of `scene` at world point
     /// `point`, on the side facing direction `-towards_viewer`;
     /// `sun_transmittance` is the sun's transmittance there where the
-    /// caller knows it (from [`Self::surface_sun_pieces`]).
+    /// caller knows it (from [`Self::surface_sun_pieces`]); `cell` is the
+    /// element cell that holds the point where the caller knows it (from
+    /// [`Self::cell_pieces`]).
     fn luminance_cd_m2(
         &self,
         scene: &Scene,
@@ -85,7 +92,29 @@ pub trait SurfaceLuminance: Sync + Send {
         point: DVec3,
         towards_viewer: DVec3,
         sun_transmittance: Option<f64>,
+        cell: Option<u32>,
     ) -> f64;
+
+    /// Calls `f` once with the luminance of one piece of a run over
+    /// triangle `triangle`, as a function of (point, towards_viewer) equal
+    /// to [`Self::luminance_cd_m2`] there, `sun_transmittance` and `cell`
+    /// holding for the whole piece and `towards_viewer` giving the side
+    /// seen: where the light is one smooth field over the piece, it is set
+    /// up once for all the piece's quadrature nodes.
+    #[allow(clippy::too_many_arguments)]
+    fn with_piece_luminance(
+        &self,
+        scene: &Scene,
+        triangle: u32,
+        _towards_viewer: DVec3,
+        sun_transmittance: Option<f64>,
+        cell: Option<u32>,
+        f: &mut dyn FnMut(&PieceLuminance<'_>),
+    ) {
+        f(&|point, towards| {
+            self.luminance_cd_m2(scene, triangle, point, towards, sun_transmittance, cell)
+        })
+    }
 
     /// Luminance (cd/m²) of the ground plane z = 0 of `scene` at `point`
     /// where it is lit as it is near the scene (docs/method.md, "The ground
@@ -113,7 +142,8 @@ pub trait SurfaceLuminance: Sync + Send {
     /// λ₀ ∈ [0, 1) where it starts, τ the sun's transmittance on it (0 in
     /// shade, 1 in full sun, a glass transmittance through a pane) and
     /// `edge` the shadow's edge crossed at λ₀ (`None` for the first
-    /// piece); nothing elsewhere. The kernel splits its runs over surfaces
+    /// piece); nothing elsewhere. `cell` is the element cell of the segment
+    /// where the caller knows it ([`Self::cell_pieces`]). The kernel splits its runs over surfaces
     /// at the pieces' ends, at a shadow's edge, passes τ to
     /// [`Self::luminance_cd_m2`], and tells its planes apart by the edges
     /// they cross.
@@ -124,6 +154,7 @@ pub trait SurfaceLuminance: Sync + Send {
         _from: DVec3,
         _to: DVec3,
         _towards_viewer: DVec3,
+        _cell: Option<u32>,
         _piece: &mut dyn FnMut(f64, f64, Option<SunEdge>),
     ) {
     }
@@ -141,11 +172,21 @@ pub trait SurfaceLuminance: Sync + Send {
         false
     }
 
-    /// Where the segment from `from` to `to` on triangle `triangle` passes
-    /// from one element of the surface's light into the next (`edge(λ)`,
-    /// λ ∈ (0, 1) increasing): the light is smooth between them and only
-    /// continuous across them, so the kernel splits its runs there.
-    fn cell_edges(&self, _triangle: u32, _from: DVec3, _to: DVec3, _edge: &mut dyn FnMut(f64)) {}
+    /// The elements of the surface's light that the segment from `from` to
+    /// `to` on triangle `triangle` passes through: `piece(λ, cell)` where
+    /// it enters each, in order (λ = 0 for the first, then λ ∈ (0, 1)
+    /// increasing), `cell` an index the other methods take back as a hint
+    /// for the points of that piece. The light is smooth within an element
+    /// and only continuous across its edges, so the kernel splits its runs
+    /// there.
+    fn cell_pieces(
+        &self,
+        _triangle: u32,
+        _from: DVec3,
+        _to: DVec3,
+        _piece: &mut dyn FnMut(f64, u32),
+    ) {
+    }
 }
 
 /// A shadow's edge on a surface that a run crosses
@@ -246,7 +287,7 @@ pub struct SurfaceSample {
 /// factors of interreflection, from the same band kernel.
 ///
 /// With `split`, runs are cut where the light of the surface seen is not
-/// smooth ([`SurfaceLuminance::cell_edges`], a shadow's edge), so that the
+/// smooth ([`SurfaceLuminance::cell_pieces`], a shadow's edge), so that the
 /// samples of each piece integrate smooth light however the surface was
 /// meshed.
 #[allow(clippy::too_many_arguments)]
@@ -430,7 +471,7 @@ fn record_samples(
                     } else {
                         &record_line
                     };
-                    splits.pieces(a0, a1, |b0, b1, _| push(rule, b0, b1, samples));
+                    splits.pieces(a0, a1, |b0, b1, _, _| push(rule, b0, b1, samples));
                 }
                 None => push(&record_line, a0, a1, samples),
             }

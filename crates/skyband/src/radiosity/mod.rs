@@ -50,6 +50,7 @@ pub(crate) mod ground_sun;
 pub mod junctions;
 pub mod neighbourhoods;
 pub mod patches;
+mod piece_field;
 pub mod proximity;
 pub mod regions;
 mod shadow_lines;
@@ -60,7 +61,7 @@ use glam::DVec3;
 use rayon::prelude::*;
 
 use crate::bands::{
-    BandSettings, SkyView, SunEdge, SurfaceLuminance, SurfaceSample, GROUND_SAMPLE,
+    BandSettings, PieceLuminance, SkyView, SunEdge, SurfaceLuminance, SurfaceSample, GROUND_SAMPLE,
 };
 use crate::geometry::MaterialKind;
 use crate::{Daylight, Evaluator, Scene};
@@ -69,6 +70,7 @@ pub use ground::{GroundField, GroundModel};
 use ground_sun::{CellSun, GroundSun};
 use neighbourhoods::Neighbourhoods;
 use patches::{Elements, Node, Sizing, CONSTANT_BIT};
+use piece_field::PieceField;
 use shadow_lines::{surface_ray, CellShadow, ShadowLines, SunCell};
 
 /// Gauss–Seidel stops when no exitance changes by more than this fraction
@@ -464,8 +466,14 @@ impl Radiosity {
     /// The interpolated exitance (lm/m²) of triangle `tri` at `point` on
     /// side `side`, and, where a shadow's edge crosses the cell, the
     /// interpolated ρ × sun and the cell side.
-    fn interpolated(&self, tri: u32, point: DVec3, side: u32) -> (f64, Option<(f64, u32)>) {
-        let Some((leaf, w)) = self.elements.shape_at(tri as usize, point) else {
+    fn interpolated(
+        &self,
+        tri: u32,
+        point: DVec3,
+        side: u32,
+        cell: Option<u32>,
+    ) -> (f64, Option<(f64, u32)>) {
+        let Some((leaf, w)) = self.elements.shape_at_hinted(tri as usize, point, cell) else {
             return (0.0, None);
         };
         let field = |values: &[f64]| {
@@ -486,6 +494,47 @@ impl Radiosity {
             && leaf & CONSTANT_BIT == 0
             && self.shadow_lines.has(cell_side);
         (m, mixed.then(|| (field(&self.point_sun), cell_side)))
+    }
+
+    /// The field of leaf `leaf` of triangle `tri` on the side facing
+    /// `-towards_viewer` ([`PieceField`]), where it stands for
+    /// [`SurfaceLuminance::luminance_cd_m2`] over a piece of a run in the
+    /// leaf: after the solve, and in a cell a shadow's edge crosses only
+    /// where the piece's sun is known.
+    fn piece_field(
+        &self,
+        tri: u32,
+        leaf: u32,
+        towards_viewer: DVec3,
+        sun_transmittance: Option<f64>,
+    ) -> Option<PieceField> {
+        if self.point_exitance.is_empty() {
+            return None;
+        }
+        let map = self.elements.leaf_map(tri as usize, leaf)?;
+        let side = self.side_seen(tri, towards_viewer);
+        let values = |of: &[f64]| {
+            let mut v = [0.0; 9];
+            for (slot, &q) in v.iter_mut().zip(self.elements.leaf_points(leaf)) {
+                *slot = of[(2 * q + side) as usize];
+            }
+            v
+        };
+        let cell_side = 2 * leaf + side;
+        let sun = if !self.point_sun.is_empty() && self.shadow_lines.has(cell_side) {
+            let exact = sun_transmittance? * self.surface_sun_lux(tri, towards_viewer);
+            Some((
+                values(&self.point_sun),
+                self.triangle_rho[tri as usize] * exact,
+            ))
+        } else {
+            None
+        };
+        Some(PieceField {
+            map,
+            exitance: values(&self.point_exitance),
+            sun,
+        })
     }
 
     /// The element cell side (2·leaf + side) a surface sample falls in,
@@ -865,7 +914,8 @@ impl Radiosity {
         let mut excess = self.ground_sun_excess(scene, samples);
         for s in samples.iter().filter(|s| s.triangle != GROUND_SAMPLE) {
             let side = self.side_seen(s.triangle, s.direction);
-            if let (_, Some((sun, cell_side))) = self.interpolated(s.triangle, s.point, side) {
+            if let (_, Some((sun, cell_side))) = self.interpolated(s.triangle, s.point, side, None)
+            {
                 let exact = self.triangle_rho[s.triangle as usize]
                     * self.exact_surface_sun(scene, s.triangle, s.point, s.direction, cell_side);
                 excess += s.weight * (exact - sun);
@@ -1039,9 +1089,10 @@ impl SurfaceLuminance for Radiosity {
         point: DVec3,
         towards_viewer: DVec3,
         sun_transmittance: Option<f64>,
+        cell: Option<u32>,
     ) -> f64 {
         let side = self.side_seen(triangle, towards_viewer);
-        let m = match self.interpolated(triangle, point, side) {
+        let m = match self.interpolated(triangle, point, side, cell) {
             (m, None) => m,
             // A shadow's edge crosses the cell: the diffuse part
             // interpolated, the sun exact.
@@ -1059,6 +1110,33 @@ impl SurfaceLuminance for Radiosity {
         m.max(0.0) / std::f64::consts::PI
     }
 
+    /// Over a piece in one leaf cell, the field of that cell's points set
+    /// up once (`radiosity/piece_field.rs`); elsewhere, and at points the
+    /// field does not hold, [`Self::luminance_cd_m2`] at each point.
+    fn with_piece_luminance(
+        &self,
+        scene: &Scene,
+        triangle: u32,
+        towards_viewer: DVec3,
+        sun_transmittance: Option<f64>,
+        cell: Option<u32>,
+        f: &mut dyn FnMut(&PieceLuminance<'_>),
+    ) {
+        let per_point = |point: DVec3, towards: DVec3| {
+            self.luminance_cd_m2(scene, triangle, point, towards, sun_transmittance, cell)
+        };
+        match cell
+            .and_then(|leaf| self.piece_field(triangle, leaf, towards_viewer, sun_transmittance))
+        {
+            Some(field) => f(&|point, towards| {
+                field
+                    .luminance_cd_m2(point)
+                    .unwrap_or_else(|| per_point(point, towards))
+            }),
+            None => f(&per_point),
+        }
+    }
+
     /// In a cell a shadow's edge crosses, the pieces between the segment's
     /// crossings with the outlines of what the sun casts onto the cell
     /// (`radiosity/shadow_lines.rs`), each piece's sun from the casts.
@@ -1069,12 +1147,17 @@ impl SurfaceLuminance for Radiosity {
         from: DVec3,
         to: DVec3,
         towards_viewer: DVec3,
+        cell: Option<u32>,
         piece: &mut dyn FnMut(f64, f64, Option<SunEdge>),
     ) {
         let Some((dir, _)) = self.sun_normal else {
             return;
         };
-        let Some((leaf, _)) = self.elements.shape_at(triangle as usize, 0.5 * (from + to)) else {
+        let Some(leaf) = cell.or_else(|| {
+            self.elements
+                .shape_at(triangle as usize, 0.5 * (from + to))
+                .map(|(leaf, _)| leaf)
+        }) else {
             return;
         };
         if leaf & CONSTANT_BIT != 0 {
@@ -1099,9 +1182,9 @@ impl SurfaceLuminance for Radiosity {
         !self.point_sun.is_empty() && self.sun_normal.is_some()
     }
 
-    fn cell_edges(&self, triangle: u32, from: DVec3, to: DVec3, edge: &mut dyn FnMut(f64)) {
+    fn cell_pieces(&self, triangle: u32, from: DVec3, to: DVec3, piece: &mut dyn FnMut(f64, u32)) {
         self.elements
-            .cell_crossings(triangle as usize, from, to, edge);
+            .cell_pieces(triangle as usize, from, to, piece);
     }
 
     /// Bilinear in the ground's nodes, but in a cell a shadow's edge
@@ -1249,6 +1332,69 @@ fn sub_cell_index(x: f64, y: f64, quad: bool) -> u8 {
 mod tests {
     use super::*;
     use crate::geometry::Material;
+
+    /// Over any leaf of a lit floor that a slab above shades in part, the
+    /// field set up once per piece gives the luminance of the per-point
+    /// path, in cells a shadow's edge crosses as elsewhere.
+    #[test]
+    fn a_piece_field_gives_the_per_point_luminance() {
+        use crate::sky::{Normalisation, Sky, SkyModel};
+        use crate::sun::{Sun, SunPosition};
+        let mut b = Scene::builder();
+        let m = b.material(Material::opaque("grey", 0.5));
+        let v = |x: f64, y: f64, z: f64| DVec3::new(x, y, z);
+        b.triangle([v(0., 0., 0.), v(3., 0., 0.), v(3., 2., 0.)], m)
+            .triangle([v(0., 0., 0.), v(3., 2., 0.), v(0., 2., 0.)], m)
+            .triangle([v(0.5, 0.4, 1.), v(1.7, 0.4, 1.), v(1.7, 1.3, 1.)], m)
+            .triangle([v(0.5, 0.4, 1.), v(1.7, 1.3, 1.), v(0.5, 1.3, 1.)], m);
+        let scene = b.build().unwrap();
+        let position = SunPosition::new(50.0, 200.0);
+        let sky = Sky::new(
+            SkyModel::cie_clear(position),
+            Normalisation::ZenithLuminance(5000.0),
+            None,
+        )
+        .unwrap();
+        let sun = Sun {
+            position,
+            direct_normal_illuminance_lux: 60_000.0,
+        };
+        let daylight = Daylight::new(sky, Some(sun));
+        let rad = Radiosity::solve(
+            &scene,
+            &daylight,
+            Some(0.5),
+            BandSettings::default().for_form_factors(true),
+            GroundModel::Uniform,
+            &|_, _| {},
+        );
+        let towards = -DVec3::Z;
+        let (mut mixed, mut plain) = (0, 0);
+        for a in 0..60 {
+            for c in 0..40 {
+                let p = v((a as f64 + 0.37) / 20.0, (c as f64 + 0.61) / 20.0, 0.0);
+                let tri = if p.y < p.x * 2.0 / 3.0 { 0 } else { 1 };
+                let (leaf, _) = rad.elements.shape_at(tri, p).expect("a lit floor");
+                for tau in [0.0, 1.0] {
+                    let field = rad
+                        .piece_field(tri as u32, leaf, towards, Some(tau))
+                        .expect("a field after the solve");
+                    let got = field.luminance_cd_m2(p).expect("the point is in its leaf");
+                    let want = rad.luminance_cd_m2(&scene, tri as u32, p, towards, Some(tau), None);
+                    assert!(
+                        (got - want).abs() <= 1e-12 * want.abs().max(1.0),
+                        "{p}: {got} {want}"
+                    );
+                    if field.sun.is_some() {
+                        mixed += 1;
+                    } else {
+                        plain += 1;
+                    }
+                }
+            }
+        }
+        assert!(mixed > 0 && plain > 0, "{mixed} {plain}");
+    }
 
     /// Every sub-cell centre of every cell — of a rectangle's cells
     /// (parallelograms) and of a lone triangle's (triangles) — lies in its

@@ -449,6 +449,83 @@ fn lagrange(x: f64) -> [f64; 3] {
     ]
 }
 
+/// The quadratic shape functions of a triangle cell at barycentric `l`:
+/// corners 0–2, then the midpoints of edges 01, 12 and 20.
+#[inline]
+fn triangle_weights(l: [f64; 3]) -> [f64; 9] {
+    [
+        l[0] * (2.0 * l[0] - 1.0),
+        l[1] * (2.0 * l[1] - 1.0),
+        l[2] * (2.0 * l[2] - 1.0),
+        4.0 * l[0] * l[1],
+        4.0 * l[1] * l[2],
+        4.0 * l[2] * l[0],
+        0.0,
+        0.0,
+        0.0,
+    ]
+}
+
+/// The biquadratic shape functions of a parallelogram cell at local (x, y)
+/// ∈ [0, 1]²: corners (0,0) (1,0) (1,1) (0,1), midpoints of the edges
+/// along them, centre.
+#[inline]
+fn quad_weights(x: f64, y: f64) -> [f64; 9] {
+    let (a, b) = (lagrange(x), lagrange(y));
+    [
+        a[0] * b[0],
+        a[2] * b[0],
+        a[2] * b[2],
+        a[0] * b[2],
+        a[1] * b[0],
+        a[2] * b[1],
+        a[1] * b[2],
+        a[0] * b[1],
+        a[1] * b[1],
+    ]
+}
+
+/// The affine map from world points to a leaf cell's local coordinates
+/// (barycentric l₁, l₂ of a triangle cell; x, y ∈ [0, 1] of a
+/// parallelogram cell), for its shape functions at many of its points
+/// ([`Elements::leaf_map`]).
+#[derive(Clone, Copy, Debug)]
+pub struct LeafMap {
+    rows: [DVec3; 2],
+    offsets: [f64; 2],
+    triangle: bool,
+}
+
+impl LeafMap {
+    /// The shape weights at world point `p` of the leaf (as
+    /// [`Elements::shape_at`]), its local coordinates clamped into the
+    /// leaf; `None` where `p` lies farther than [`HINT_SLACK`] outside it.
+    #[inline]
+    pub fn weights(&self, p: DVec3) -> Option<[f64; 9]> {
+        let u = self.rows[0].dot(p) + self.offsets[0];
+        let v = self.rows[1].dot(p) + self.offsets[1];
+        let inside = |x: f64| (-HINT_SLACK..=1.0 + HINT_SLACK).contains(&x);
+        if self.triangle {
+            if !(inside(u) && inside(v) && inside(1.0 - u - v)) {
+                return None;
+            }
+            let (u, v) = (u.clamp(0.0, 1.0), v.clamp(0.0, 1.0));
+            let sum = u + v;
+            let (u, v) = if sum > 1.0 {
+                (u / sum, v / sum)
+            } else {
+                (u, v)
+            };
+            Some(triangle_weights([1.0 - u - v, u, v]))
+        } else {
+            if !(inside(u) && inside(v)) {
+                return None;
+            }
+            Some(quad_weights(u.clamp(0.0, 1.0), v.clamp(0.0, 1.0)))
+        }
+    }
+}
+
 /// How a domain is represented at patch size h.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sizing {
@@ -1218,9 +1295,73 @@ impl Elements {
         }
     }
 
+    /// As [`Self::shape_at`], where `cell` may name the leaf that holds
+    /// `p` (from [`Self::cell_pieces`] along a segment through it): its
+    /// weights then come from the leaf's local coordinates without
+    /// descending the tree. A hint that does not hold `p` (to within
+    /// [`HINT_SLACK`] of the leaf's size) is ignored.
+    #[inline]
+    pub fn shape_at_hinted(
+        &self,
+        tri: usize,
+        p: DVec3,
+        cell: Option<u32>,
+    ) -> Option<(u32, [f64; 9])> {
+        if let Some(w) = cell
+            .and_then(|leaf| self.leaf_map(tri, leaf))
+            .and_then(|map| map.weights(p))
+        {
+            return Some((cell.expect("a hint"), w));
+        }
+        self.shape_at(tri, p)
+    }
+
+    /// The map from world points to the local coordinates of leaf `leaf`,
+    /// where it is a cell of scene triangle `tri`'s domain.
+    pub fn leaf_map(&self, tri: usize, leaf: u32) -> Option<LeafMap> {
+        let Element::Cells { domain } = self.elements[tri] else {
+            return None;
+        };
+        let c = &self.cells[leaf as usize];
+        if c.domain != domain || c.children != NO_CHILD {
+            return None;
+        }
+        let d = &self.domains[domain as usize];
+        // s(p) = p·to_s − o·to_s, t(p) likewise.
+        let (os, ot) = (d.origin.dot(d.to_s), d.origin.dot(d.to_t));
+        Some(match d.shape {
+            Shape::Triangle { .. } => {
+                // Barycentric (l₁, l₂) over the corners p₀, p₁, p₂ in (s, t).
+                let [p0, p1, p2] = [0, 1, 2].map(|k| self.coord_st(d, c.corners[k]));
+                let (e1, e2) = ((p1.0 - p0.0, p1.1 - p0.1), (p2.0 - p0.0, p2.1 - p0.1));
+                let det = e1.0 * e2.1 - e1.1 * e2.0;
+                let (cs, ct) = (os + p0.0, ot + p0.1);
+                LeafMap {
+                    rows: [
+                        (d.to_s * e2.1 - d.to_t * e2.0) / det,
+                        (d.to_t * e1.0 - d.to_s * e1.1) / det,
+                    ],
+                    offsets: [(ct * e2.0 - cs * e2.1) / det, (cs * e1.1 - ct * e1.0) / det],
+                    triangle: true,
+                }
+            }
+            Shape::Parallelogram { .. } => {
+                let (a, b) = (
+                    self.coord_st(d, c.corners[0]),
+                    self.coord_st(d, c.corners[2]),
+                );
+                let (ds, dt) = (b.0 - a.0, b.1 - a.1);
+                LeafMap {
+                    rows: [d.to_s / ds, d.to_t / dt],
+                    offsets: [-(os + a.0) / ds, -(ot + a.1) / dt],
+                    triangle: false,
+                }
+            }
+        })
+    }
+
     #[inline]
     fn shape_in(&self, d: &Domain, s: f64, t: f64) -> (u32, [f64; 9]) {
-        let mut w = [0.0; 9];
         match d.shape {
             Shape::Triangle { k0 } => {
                 let (base, mut l) = Subdivision { k: k0 }.locate(s, t);
@@ -1241,15 +1382,7 @@ impl Elements {
                         (ch + 3, [1.0 - 2.0 * l0, 1.0 - 2.0 * l1, 1.0 - 2.0 * l2])
                     };
                 }
-                w[..6].copy_from_slice(&[
-                    l[0] * (2.0 * l[0] - 1.0),
-                    l[1] * (2.0 * l[1] - 1.0),
-                    l[2] * (2.0 * l[2] - 1.0),
-                    4.0 * l[0] * l[1],
-                    4.0 * l[1] * l[2],
-                    4.0 * l[2] * l[0],
-                ]);
-                (cell, w)
+                (cell, triangle_weights(l))
             }
             Shape::Parallelogram { ns, nt } => {
                 let g = &self.grids[d.grid as usize];
@@ -1273,21 +1406,7 @@ impl Elements {
                     x = if right { 2.0 * x - 1.0 } else { 2.0 * x };
                     y = if up { 2.0 * y - 1.0 } else { 2.0 * y };
                 }
-                let (a, b) = (lagrange(x), lagrange(y));
-                // Nodes: corners (0,0) (1,0) (1,1) (0,1), midpoints of the
-                // edges along them, centre.
-                w = [
-                    a[0] * b[0],
-                    a[2] * b[0],
-                    a[2] * b[2],
-                    a[0] * b[2],
-                    a[1] * b[0],
-                    a[2] * b[1],
-                    a[1] * b[2],
-                    a[0] * b[1],
-                    a[1] * b[1],
-                ];
-                (cell, w)
+                (cell, quad_weights(x, y))
             }
         }
     }
@@ -1354,12 +1473,14 @@ impl Elements {
         out
     }
 
-    /// Where the segment from `from` to `to` on scene triangle `tri` passes
-    /// from one leaf cell into the next: `f(λ)` at each crossing, λ ∈ (0, 1)
-    /// increasing (nothing on constant and unlit elements). The exitance is
-    /// smooth between crossings and only continuous across them, so a
-    /// quadrature along the segment is split there.
-    pub fn cell_crossings(&self, tri: usize, from: DVec3, to: DVec3, f: &mut dyn FnMut(f64)) {
+    /// The leaf cells the segment from `from` to `to` on scene triangle
+    /// `tri` passes through: `f(λ, leaf)` where it enters each, in order,
+    /// λ = 0 for the first and λ ∈ (0, 1) increasing after it (nothing on
+    /// constant and unlit elements). The exitance is smooth within a leaf
+    /// and only continuous across its edges, so a quadrature along the
+    /// segment is split there, and the leaf is a hint to
+    /// [`Self::shape_at_hinted`] for the points of its piece.
+    pub fn cell_pieces(&self, tri: usize, from: DVec3, to: DVec3, f: &mut dyn FnMut(f64, u32)) {
         let Element::Cells { domain } = self.elements[tri] else {
             return;
         };
@@ -1367,18 +1488,18 @@ impl Elements {
         let (a, b) = (d.st(from), d.st(to));
         let at = |l: f64| (a.0 + (b.0 - a.0) * l, a.1 + (b.1 - a.1) * l);
         let mut lambda = 0.0;
-        for _ in 0..MAX_CELL_CROSSINGS {
+        for crossings in 0..=MAX_CELL_CROSSINGS {
+            let (s, t) = at((lambda + CROSSING_STEP).min(1.0));
+            let (leaf, _) = self.shape_in(d, s, t);
+            f(lambda, leaf);
             let probe = lambda + CROSSING_STEP;
-            if probe >= 1.0 {
+            if crossings == MAX_CELL_CROSSINGS || probe >= 1.0 {
                 return;
             }
-            let (s, t) = at(probe);
-            let (leaf, _) = self.shape_in(d, s, t);
             let exit = self.leaf_exit(d, leaf, a, b, probe);
             if exit >= 1.0 {
                 return;
             }
-            f(exit);
             lambda = exit;
         }
     }
@@ -1447,6 +1568,9 @@ impl Elements {
 /// A segment within this sine of a cell edge's direction runs along it
 /// and does not cross it (rounding would otherwise cut it anywhere).
 const PARALLEL_SINE: f64 = 1e-9;
+/// A leaf hint holds a point that lies within this fraction of the leaf's
+/// size outside it (rounding at its edges); farther, the tree is descended.
+pub const HINT_SLACK: f64 = 1e-6;
 /// Most cell crossings reported along one segment.
 const MAX_CELL_CROSSINGS: usize = 64;
 /// A crossing is looked for from this far (in the segment's fraction)
@@ -1562,6 +1686,86 @@ mod tests {
         }
         let area: f64 = e.nodes.iter().map(|n| n.area_m2).sum();
         assert!((area - 2.5).abs() < 1e-12, "{area}");
+    }
+
+    /// The rectangle and the lone triangle beside it of the test above,
+    /// each with a cell split and one of its children split again (the
+    /// triangle's inverted middle child among them).
+    fn refined_pair() -> (Vec<Triangle>, Elements) {
+        let mut tris = rectangle().to_vec();
+        tris.push(Triangle::new(
+            DVec3::new(2.0, 0.0, 0.0),
+            DVec3::new(3.0, 0.0, 0.0),
+            DVec3::new(2.0, 1.0, 0.0),
+            0,
+        ));
+        let mut e = Elements::new(&tris, &[true; 3], &[None; 3], &|_| sizing(0.25, 2), None);
+        for d in 0..2 {
+            let first_leaf = e.leaves_of(d)[0];
+            let first = e.split(first_leaf);
+            e.split(first + 3);
+        }
+        e.finish();
+        (tris, e)
+    }
+
+    #[test]
+    fn a_leaf_map_gives_the_weights_of_the_tree_descent() {
+        let (tris, e) = refined_pair();
+        let mut checked = 0;
+        for a in 0..=150 {
+            for b in 0..=50 {
+                let p = DVec3::new(a as f64 / 50.0 + 1e-3, b as f64 / 50.0 + 1e-3, 0.0);
+                for (ti, t) in tris.iter().enumerate() {
+                    let (u, v) = barycentric(t, p);
+                    if u < 0.0 || v < 0.0 || u + v > 1.0 {
+                        continue;
+                    }
+                    let (leaf, w) = e.shape_at(ti, p).expect("a lit triangle");
+                    let map = e.leaf_map(ti, leaf).expect("a leaf of the triangle");
+                    let wm = map.weights(p).expect("the point is in its leaf");
+                    for (x, y) in w.iter().zip(&wm) {
+                        assert!((x - y).abs() < 1e-12, "{p}: {w:?} vs {wm:?}");
+                    }
+                    assert_eq!(e.shape_at_hinted(ti, p, Some(leaf)), Some((leaf, wm)));
+                    checked += 1;
+                    // A hint naming another leaf of the domain that does
+                    // not hold the point is ignored.
+                    let other = e
+                        .leaves()
+                        .into_iter()
+                        .find(|&l| {
+                            e.cells[l as usize].domain == e.cells[leaf as usize].domain
+                                && e.leaf_map(ti, l).and_then(|m| m.weights(p)).is_none()
+                        })
+                        .expect("a leaf away from the point");
+                    assert_eq!(e.shape_at_hinted(ti, p, Some(other)), Some((leaf, w)));
+                }
+            }
+        }
+        assert!(checked > 2000, "{checked}");
+    }
+
+    #[test]
+    fn cell_pieces_name_the_leaf_of_each_piece() {
+        let (_, e) = refined_pair();
+        let segments = [
+            (0, DVec3::new(0.01, 0.13, 0.0), DVec3::new(1.97, 0.41, 0.0)),
+            (1, DVec3::new(0.03, 0.02, 0.0), DVec3::new(0.11, 0.93, 0.0)),
+            (2, DVec3::new(2.01, 0.02, 0.0), DVec3::new(2.6, 0.35, 0.0)),
+            (2, DVec3::new(2.9, 0.05, 0.0), DVec3::new(2.05, 0.9, 0.0)),
+        ];
+        for (tri, from, to) in segments {
+            let mut pieces = Vec::new();
+            e.cell_pieces(tri, from, to, &mut |l, leaf| pieces.push((l, leaf)));
+            assert!(pieces.len() > 1 && pieces[0].0 == 0.0, "{pieces:?}");
+            for (k, &(l, leaf)) in pieces.iter().enumerate() {
+                let end = pieces.get(k + 1).map_or(1.0, |p| p.0);
+                assert!(end > l, "{pieces:?}");
+                let mid = from + (to - from) * (0.5 * (l + end));
+                assert_eq!(e.shape_at(tri, mid).map(|s| s.0), Some(leaf), "{mid}");
+            }
+        }
     }
 
     fn barycentric(t: &Triangle, p: DVec3) -> (f64, f64) {
