@@ -1649,23 +1649,8 @@ mod tests {
     /// triangles and on a lone triangle; the area weights integrate it.
     #[test]
     fn refined_cells_keep_quadratics_exact_and_the_field_continuous() {
-        let mut tris = rectangle().to_vec();
-        // A lone triangle next to the rectangle.
-        tris.push(Triangle::new(
-            DVec3::new(2.0, 0.0, 0.0),
-            DVec3::new(3.0, 0.0, 0.0),
-            DVec3::new(2.0, 1.0, 0.0),
-            0,
-        ));
-        let mut e = Elements::new(&tris, &[true; 3], &[None; 3], &|_| sizing(0.25, 2), None);
+        let (tris, e) = refined_pair();
         assert_eq!(e.domains.len(), 2);
-        // Split a cell of each domain, then one of each's children.
-        for d in 0..2 {
-            let first_leaf = e.leaves_of(d)[0];
-            let first = e.split(first_leaf);
-            e.split(first + 3);
-        }
-        e.finish();
         let f = |p: DVec3| 1.0 + 0.5 * p.x - 0.3 * p.y + 0.2 * p.x * p.x + 0.1 * p.x * p.y;
         let values: Vec<f64> = e.nodes.iter().map(|n| f(n.point)).collect();
         for a in 0..=75 {
@@ -1688,9 +1673,9 @@ mod tests {
         assert!((area - 2.5).abs() < 1e-12, "{area}");
     }
 
-    /// The rectangle and the lone triangle beside it of the test above,
-    /// each with a cell split and one of its children split again (the
-    /// triangle's inverted middle child among them).
+    /// A rectangle and a lone triangle beside it, each with a cell split
+    /// and one of its children split again (the triangle's inverted middle
+    /// child among them).
     fn refined_pair() -> (Vec<Triangle>, Elements) {
         let mut tris = rectangle().to_vec();
         tris.push(Triangle::new(
