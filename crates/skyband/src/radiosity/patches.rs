@@ -150,9 +150,67 @@ pub struct BaseGrid {
     base: Vec<u32>,
     /// Uniform lines and every cell present.
     plain: bool,
+    /// Where to start counting the lines at or below a coordinate
+    /// ([`LineIndex`]), for `s` and `t`.
+    s_index: LineIndex,
+    t_index: LineIndex,
+}
+
+/// A bucket table over [0, 1] for counting the sorted lines of a base grid
+/// at or below a coordinate x: bucket b = ⌊x·m⌋ holds how many lines have
+/// ⌊l·m⌋ < b, all of them at or below x (rounding is monotone), and the
+/// count goes on from there through the few lines of x's own bucket. The
+/// same count as a binary search over all lines, which was 3 % of an
+/// exterior image's time where a façade's fins make hundreds of lines.
+#[derive(Clone, Debug, Default)]
+struct LineIndex {
+    before_bucket: Vec<u32>,
+}
+
+impl LineIndex {
+    fn new(lines: &[f64]) -> LineIndex {
+        let m = lines.len().max(1);
+        let mut before_bucket = vec![0u32; m];
+        let mut k = 0;
+        for (b, slot) in before_bucket.iter_mut().enumerate() {
+            while k < lines.len() && Self::bucket(lines[k], m) < b {
+                k += 1;
+            }
+            *slot = k as u32;
+        }
+        LineIndex { before_bucket }
+    }
+
+    /// ⌊x·m⌋ clamped to the table (0 for NaN).
+    #[inline]
+    fn bucket(x: f64, m: usize) -> usize {
+        ((x * m as f64) as isize).clamp(0, m as isize - 1) as usize
+    }
+
+    /// How many of `lines` (those the table was made of) are ≤ x.
+    #[inline]
+    fn count_at_or_below(&self, lines: &[f64], x: f64) -> usize {
+        let b = Self::bucket(x, self.before_bucket.len());
+        let mut k = self.before_bucket[b] as usize;
+        while k < lines.len() && lines[k] <= x {
+            k += 1;
+        }
+        k
+    }
 }
 
 impl BaseGrid {
+    fn new(s: Vec<f64>, t: Vec<f64>, base: Vec<u32>, plain: bool) -> BaseGrid {
+        BaseGrid {
+            s_index: LineIndex::new(&s),
+            t_index: LineIndex::new(&t),
+            s,
+            t,
+            base,
+            plain,
+        }
+    }
+
     /// Line `i` of the finest grid (`scale` finest steps a base cell).
     fn at(lines: &[f64], i: u32, scale: u32) -> f64 {
         let (c, r) = ((i / scale) as usize, i % scale);
@@ -192,13 +250,16 @@ impl BaseGrid {
     /// to the nearest cell present.
     fn locate(&self, s: f64, t: f64, e1_m: f64, e2_m: f64) -> (u32, f64, f64) {
         let (ns, nt) = (self.s.len() - 1, self.t.len() - 1);
-        let slab = |lines: &[f64], x: f64, n: usize| {
-            lines
-                .partition_point(|&l| l <= x)
+        let slab = |lines: &[f64], index: &LineIndex, x: f64, n: usize| {
+            index
+                .count_at_or_below(lines, x)
                 .saturating_sub(1)
                 .min(n - 1)
         };
-        let (c, r) = (slab(&self.s, s, ns), slab(&self.t, t, nt));
+        let (c, r) = (
+            slab(&self.s, &self.s_index, s, ns),
+            slab(&self.t, &self.t_index, t, nt),
+        );
         let mut best = (f64::INFINITY, c, r);
         if self.base[r * ns + c] != NO_CHILD {
             best = (0.0, c, r);
@@ -645,12 +706,12 @@ fn uniform_lines(n: u32) -> Vec<f64> {
 }
 
 fn uniform_grid(ns: u32, nt: u32) -> BaseGrid {
-    BaseGrid {
-        s: uniform_lines(ns),
-        t: uniform_lines(nt),
-        base: vec![0; (ns * nt) as usize],
-        plain: true,
-    }
+    BaseGrid::new(
+        uniform_lines(ns),
+        uniform_lines(nt),
+        vec![0; (ns * nt) as usize],
+        true,
+    )
 }
 
 /// A grid region's corners (a, b, d, c) and base grid: each slab between
@@ -692,7 +753,7 @@ fn base_grid(g: &RegionGrid, sizing: &Sizing) -> ([DVec3; 4], BaseGrid) {
     let o = g.origin;
     (
         [o, o + g.e1, o + g.e1 + g.e2, o + g.e2],
-        BaseGrid { s, t, base, plain },
+        BaseGrid::new(s, t, base, plain),
     )
 }
 
@@ -1692,6 +1753,36 @@ mod tests {
         }
         e.finish();
         (tris, e)
+    }
+
+    /// The bucket table counts the lines at or below x as a binary search
+    /// does, for uneven lines, at the lines themselves, between them and
+    /// outside [0, 1].
+    #[test]
+    fn a_line_index_counts_as_a_binary_search() {
+        let mut x: u64 = 0x9e37_79b9_7f4a_7c15;
+        let mut rnd = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for n in [1, 2, 3, 7, 40, 300] {
+            let mut lines: Vec<f64> = (0..n).map(|_| rnd().powi(3)).collect();
+            lines.extend([0.0, 1.0, 0.5, 0.5 + 1e-17, 1.0 / 3.0]);
+            lines.sort_by(f64::total_cmp);
+            let index = LineIndex::new(&lines);
+            let mut probes: Vec<f64> = (0..2000).map(|_| 1.2 * rnd() - 0.1).collect();
+            probes.extend(lines.iter().flat_map(|&l| [l, l.next_up(), l.next_down()]));
+            probes.push(f64::NAN);
+            for p in probes {
+                assert_eq!(
+                    index.count_at_or_below(&lines, p),
+                    lines.partition_point(|&l| l <= p),
+                    "n = {n}, x = {p}"
+                );
+            }
+        }
     }
 
     #[test]
