@@ -179,12 +179,14 @@ pub fn run(args: &RenderArgs, limits: &Limits, quiet: bool) -> Result<()> {
     if !quiet {
         let s = rendered.stats;
         eprintln!(
-            "wrote {} ({} × {}, {} anti-aliased pixels, {} kernel evaluations, {:.1} s)",
+            "wrote {} ({} × {}, {} anti-aliased pixels, {} kernel evaluations of which {} at \
+             sub-pixel features, {:.1} s)",
             args.output.display(),
             camera.width,
             camera.height,
             s.antialiased_pixels,
             s.evaluations,
+            s.orphan_evaluations,
             started.elapsed().as_secs_f64()
         );
     }
