@@ -101,7 +101,6 @@ pub trait SurfaceLuminance: Sync + Send {
     /// holding for the whole piece and `towards_viewer` giving the side
     /// seen: where the light is one smooth field over the piece, it is set
     /// up once for all the piece's quadrature nodes.
-    #[allow(clippy::too_many_arguments)]
     fn with_piece_luminance(
         &self,
         scene: &Scene,
@@ -143,10 +142,10 @@ pub trait SurfaceLuminance: Sync + Send {
     /// shade, 1 in full sun, a glass transmittance through a pane) and
     /// `edge` the shadow's edge crossed at λ₀ (`None` for the first
     /// piece); nothing elsewhere. `cell` is the element cell of the segment
-    /// where the caller knows it ([`Self::cell_pieces`]). The kernel splits its runs over surfaces
-    /// at the pieces' ends, at a shadow's edge, passes τ to
-    /// [`Self::luminance_cd_m2`], and tells its planes apart by the edges
-    /// they cross.
+    /// where the caller knows it ([`Self::cell_pieces`]). The kernel splits
+    /// its runs over surfaces at the pieces' ends, at a shadow's edge,
+    /// passes τ to [`Self::luminance_cd_m2`], and tells its planes apart by
+    /// the edges they cross.
     fn surface_sun_pieces(
         &self,
         _scene: &Scene,

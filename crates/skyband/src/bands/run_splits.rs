@@ -21,15 +21,25 @@ const MAX_RUN_CELL_EDGES: usize = 128;
 /// smooth light, and does not depend on where the surface's triangles
 /// happen to end.
 pub(crate) struct RunSplits {
-    /// By tilt: each split's tilt, the sun's transmittance after it where
-    /// known, and the element cell after it where it is a cell's edge.
-    at: Vec<(f64, Option<f64>, Option<u32>)>,
+    /// The splits, by tilt.
+    at: Vec<Split>,
     /// The sun's transmittance at the run's start, where known.
-    first: Option<f64>,
+    first_sun: Option<f64>,
     /// The element cell at the run's start, where known.
     first_cell: Option<u32>,
     /// The shadows' edges crossed, in order along the run.
     sun_edges: Vec<SunEdge>,
+}
+
+/// One split of a run ([`RunSplits`]).
+#[derive(Clone, Copy, Debug)]
+struct Split {
+    /// Its tilt α (rad).
+    alpha: f64,
+    /// The sun's transmittance after it, where known.
+    sun_after: Option<f64>,
+    /// The element cell after it, where it is a cell's edge.
+    cell_after: Option<u32>,
 }
 
 impl RunSplits {
@@ -49,7 +59,7 @@ impl RunSplits {
     ) -> RunSplits {
         let mut out = RunSplits {
             at: Vec::new(),
-            first: None,
+            first_sun: None,
             first_cell: None,
             sun_edges: Vec::new(),
         };
@@ -57,15 +67,22 @@ impl RunSplits {
         let at = |l: f64| p0 + (p1 - p0) * l;
         let alpha = |l: f64| line.alpha_of(at(l) - origin);
         // The cells' edges as fractions λ of the segment p0–p1 (the points
-        // seen lie on it, λ increasing), each with the cell it leads into.
+        // seen lie on it, λ increasing), each with the cell it leads into;
+        // their tilts kept in order against rounding, so that the last
+        // cell named before a piece is the piece's.
         let mut first_cell = None;
+        let mut last_edge_alpha = f64::NEG_INFINITY;
+        let mut edge_alpha = |l: f64| {
+            last_edge_alpha = alpha(l).max(last_edge_alpha);
+            last_edge_alpha
+        };
         if !lum.has_surface_sun() {
             let mut n = 0;
             lum.cell_pieces(triangle, p0, p1, &mut |l, cell| {
                 if l == 0.0 {
                     first_cell = Some(cell);
                 } else if n < MAX_RUN_CELL_EDGES {
-                    out.push(alpha(l), None, Some(cell));
+                    out.push(edge_alpha(l), None, Some(cell));
                     n += 1;
                 }
             });
@@ -112,9 +129,9 @@ impl RunSplits {
                 lum.surface_sun_pieces(scene, triangle, q0, q1, towards, cell, &mut piece);
             }
             if k == 0 {
-                out.first = entry;
+                out.first_sun = entry;
             } else {
-                out.push(alpha(cuts[k - 1].0), entry, cell);
+                out.push(edge_alpha(cuts[k - 1].0), entry, cell);
             }
             start = end;
         }
@@ -127,17 +144,21 @@ impl RunSplits {
         &self.sun_edges
     }
 
-    fn push(&mut self, alpha: f64, sun: Option<f64>, cell: Option<u32>) {
-        self.at.push((alpha, sun, cell));
+    fn push(&mut self, alpha: f64, sun_after: Option<f64>, cell_after: Option<u32>) {
+        self.at.push(Split {
+            alpha,
+            sun_after,
+            cell_after,
+        });
     }
 
     fn sort(&mut self) {
-        self.at.sort_by(|a, b| a.0.total_cmp(&b.0));
+        self.at.sort_by(|a, b| a.alpha.total_cmp(&b.alpha));
     }
 
     /// Whether any split falls inside (a0, a1).
     pub(crate) fn cuts(&self, a0: f64, a1: f64) -> bool {
-        self.at.iter().any(|&(e, _, _)| e > a0 && e < a1)
+        self.at.iter().any(|e| e.alpha > a0 && e.alpha < a1)
     }
 
     /// Calls `f(b0, b1, sun, cell)` for each piece of [a0, a1] between the
@@ -152,10 +173,15 @@ impl RunSplits {
         mut f: impl FnMut(f64, f64, Option<f64>, Option<u32>),
     ) {
         let mut start = a0;
-        let mut sun = self.first;
+        let mut sun = self.first_sun;
         let mut cell = self.first_cell;
         let mut last = f64::NEG_INFINITY;
-        for &(e, after, cell_after) in &self.at {
+        for &Split {
+            alpha: e,
+            sun_after: after,
+            cell_after,
+        } in &self.at
+        {
             if e >= a1 {
                 break;
             }
@@ -174,5 +200,116 @@ impl RunSplits {
             last = e;
         }
         f(start, a1, sun, cell);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::bands::frame::Frame;
+    use crate::geometry::Material;
+
+    /// A surface whose cells start at `CELLS` (λ along the segment given)
+    /// and, with sun, whose second cell has a shadow's edge half-way along
+    /// its part of the segment.
+    struct Striped {
+        sun: bool,
+    }
+
+    const CELLS: [(f64, u32); 3] = [(0.0, 7), (0.25, 8), (0.6, 9)];
+
+    impl SurfaceLuminance for Striped {
+        fn luminance_cd_m2(
+            &self,
+            _: &Scene,
+            _: u32,
+            _: DVec3,
+            _: DVec3,
+            _: Option<f64>,
+            _: Option<u32>,
+        ) -> f64 {
+            0.0
+        }
+
+        fn cell_pieces(&self, _: u32, _: DVec3, _: DVec3, piece: &mut dyn FnMut(f64, u32)) {
+            for (l, cell) in CELLS {
+                piece(l, cell);
+            }
+        }
+
+        fn has_surface_sun(&self) -> bool {
+            self.sun
+        }
+
+        fn surface_sun_pieces(
+            &self,
+            _: &Scene,
+            _: u32,
+            _: DVec3,
+            _: DVec3,
+            _: DVec3,
+            cell: Option<u32>,
+            piece: &mut dyn FnMut(f64, f64, Option<SunEdge>),
+        ) {
+            piece(0.0, 1.0, None);
+            if cell == Some(8) {
+                piece(
+                    0.5,
+                    0.0,
+                    Some(SunEdge {
+                        cell_side: 16,
+                        edge: 0,
+                    }),
+                );
+            }
+        }
+    }
+
+    /// Every piece between the splits is given the cell that holds it,
+    /// and with sun the sun on either side of the shadow's edge.
+    #[test]
+    fn each_piece_is_given_its_cell() {
+        let mut b = Scene::builder();
+        let m = b.material(Material::opaque("grey", 0.5));
+        b.triangle([DVec3::ZERO, DVec3::X, DVec3::Y], m);
+        let scene = b.build().unwrap();
+        let frame = Frame::at(DVec3::ZERO, DVec3::Z);
+        let line = frame.line(1.1);
+        // A segment from A to B in the plane of the line, and where a
+        // direction ω(α) meets it.
+        let (xa, va) = (line.with([0.0, 1.0]), line.with([1.0, 0.0]));
+        let (a, bq) = (2.0 * xa + 0.5 * va, -1.0 * xa + 3.0 * va);
+        let seen = |alpha: f64| {
+            let (w, _) = line.at(alpha);
+            // a + λ (b − a) = r w: solve in the plane's (x, v) coordinates.
+            let (d, e) = (bq - a, w);
+            let (d2, e2) = ([d.dot(xa), d.dot(va)], [e.dot(xa), e.dot(va)]);
+            let a2 = [a.dot(xa), a.dot(va)];
+            let lambda = (e2[0] * a2[1] - e2[1] * a2[0]) / (d2[0] * e2[1] - d2[1] * e2[0]);
+            (w, a + d * lambda)
+        };
+        let lambda_of = |alpha: f64| {
+            let p = seen(alpha).1;
+            (p - a).dot(bq - a) / (bq - a).length_squared()
+        };
+        let (a0, a1) = (line.alpha_of(a), line.alpha_of(bq));
+        assert!(a0 < a1);
+        for sun in [false, true] {
+            let lum = Striped { sun };
+            let splits = RunSplits::of(&lum, &scene, 0, frame.origin, &line, &seen, a0, a1);
+            let mut pieces = Vec::new();
+            splits.pieces(a0, a1, |b0, b1, sun, cell| pieces.push((b0, b1, sun, cell)));
+            assert_eq!(pieces.len(), if sun { 4 } else { 3 }, "{pieces:?}");
+            for &(b0, b1, piece_sun, cell) in &pieces {
+                let l = lambda_of(0.5 * (b0 + b1));
+                let want = CELLS.iter().rev().find(|c| c.0 <= l).map(|c| c.1);
+                assert_eq!(cell, want, "sun {sun}: λ {l}");
+                if sun {
+                    // In cell 8 the shade starts half-way along its part.
+                    let shade = cell == Some(8) && l > 0.25 + 0.5 * (0.6 - 0.25);
+                    assert_eq!(piece_sun, Some(if shade { 0.0 } else { 1.0 }), "λ {l}");
+                }
+            }
+        }
     }
 }

@@ -48,6 +48,7 @@ pub mod closed;
 pub mod ground;
 pub(crate) mod ground_sun;
 pub mod junctions;
+mod line_index;
 pub mod neighbourhoods;
 pub mod patches;
 mod piece_field;
@@ -70,7 +71,7 @@ pub use ground::{GroundField, GroundModel};
 use ground_sun::{CellSun, GroundSun};
 use neighbourhoods::Neighbourhoods;
 use patches::{Elements, Node, Sizing, CONSTANT_BIT};
-use piece_field::PieceField;
+use piece_field::{MixedSun, PieceField};
 use shadow_lines::{surface_ray, CellShadow, ShadowLines, SunCell};
 
 /// Gauss–Seidel stops when no exitance changes by more than this fraction
@@ -523,16 +524,16 @@ impl Radiosity {
         let cell_side = 2 * leaf + side;
         let sun = if !self.point_sun.is_empty() && self.shadow_lines.has(cell_side) {
             let exact = sun_transmittance? * self.surface_sun_lux(tri, towards_viewer);
-            Some((
-                values(&self.point_sun),
-                self.triangle_rho[tri as usize] * exact,
-            ))
+            Some(MixedSun {
+                sun_lm_m2: values(&self.point_sun),
+                exact_sun_lm_m2: self.triangle_rho[tri as usize] * exact,
+            })
         } else {
             None
         };
         Some(PieceField {
             map,
-            exitance: values(&self.point_exitance),
+            exitance_lm_m2: values(&self.point_exitance),
             sun,
         })
     }
@@ -1122,18 +1123,19 @@ impl SurfaceLuminance for Radiosity {
         cell: Option<u32>,
         f: &mut dyn FnMut(&PieceLuminance<'_>),
     ) {
-        let per_point = |point: DVec3, towards: DVec3| {
+        let per_point = |point: DVec3, towards: DVec3, cell: Option<u32>| {
             self.luminance_cd_m2(scene, triangle, point, towards, sun_transmittance, cell)
         };
         match cell
             .and_then(|leaf| self.piece_field(triangle, leaf, towards_viewer, sun_transmittance))
         {
+            // A point the field does not hold is not in the hinted leaf.
             Some(field) => f(&|point, towards| {
                 field
                     .luminance_cd_m2(point)
-                    .unwrap_or_else(|| per_point(point, towards))
+                    .unwrap_or_else(|| per_point(point, towards, None))
             }),
-            None => f(&per_point),
+            None => f(&|point, towards| per_point(point, towards, cell)),
         }
     }
 

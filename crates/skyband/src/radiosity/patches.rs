@@ -27,6 +27,7 @@ use std::collections::HashMap;
 use glam::DVec3;
 
 use super::buried::{lit_normal, Solids};
+use super::line_index::LineIndex;
 use super::regions::{
     edge_key, key as position_key, outline_runs, regions, Region, RegionGrid, RegionShape,
 };
@@ -154,49 +155,6 @@ pub struct BaseGrid {
     /// ([`LineIndex`]), for `s` and `t`.
     s_index: LineIndex,
     t_index: LineIndex,
-}
-
-/// A bucket table over [0, 1] for counting the sorted lines of a base grid
-/// at or below a coordinate x: bucket b = ⌊x·m⌋ holds how many lines have
-/// ⌊l·m⌋ < b, all of them at or below x (rounding is monotone), and the
-/// count goes on from there through the few lines of x's own bucket. The
-/// same count as a binary search over all lines, which was 3 % of an
-/// exterior image's time where a façade's fins make hundreds of lines.
-#[derive(Clone, Debug, Default)]
-struct LineIndex {
-    before_bucket: Vec<u32>,
-}
-
-impl LineIndex {
-    fn new(lines: &[f64]) -> LineIndex {
-        let m = lines.len().max(1);
-        let mut before_bucket = vec![0u32; m];
-        let mut k = 0;
-        for (b, slot) in before_bucket.iter_mut().enumerate() {
-            while k < lines.len() && Self::bucket(lines[k], m) < b {
-                k += 1;
-            }
-            *slot = k as u32;
-        }
-        LineIndex { before_bucket }
-    }
-
-    /// ⌊x·m⌋ clamped to the table (0 for NaN).
-    #[inline]
-    fn bucket(x: f64, m: usize) -> usize {
-        ((x * m as f64) as isize).clamp(0, m as isize - 1) as usize
-    }
-
-    /// How many of `lines` (those the table was made of) are ≤ x.
-    #[inline]
-    fn count_at_or_below(&self, lines: &[f64], x: f64) -> usize {
-        let b = Self::bucket(x, self.before_bucket.len());
-        let mut k = self.before_bucket[b] as usize;
-        while k < lines.len() && lines[k] <= x {
-            k += 1;
-        }
-        k
-    }
 }
 
 impl BaseGrid {
@@ -1383,7 +1341,7 @@ impl Elements {
         let Element::Cells { domain } = self.elements[tri] else {
             return None;
         };
-        let c = &self.cells[leaf as usize];
+        let c = self.cells.get(leaf as usize)?;
         if c.domain != domain || c.children != NO_CHILD {
             return None;
         }
@@ -1755,36 +1713,6 @@ mod tests {
         (tris, e)
     }
 
-    /// The bucket table counts the lines at or below x as a binary search
-    /// does, for uneven lines, at the lines themselves, between them and
-    /// outside [0, 1].
-    #[test]
-    fn a_line_index_counts_as_a_binary_search() {
-        let mut x: u64 = 0x9e37_79b9_7f4a_7c15;
-        let mut rnd = move || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            (x >> 11) as f64 / (1u64 << 53) as f64
-        };
-        for n in [1, 2, 3, 7, 40, 300] {
-            let mut lines: Vec<f64> = (0..n).map(|_| rnd().powi(3)).collect();
-            lines.extend([0.0, 1.0, 0.5, 0.5 + 1e-17, 1.0 / 3.0]);
-            lines.sort_by(f64::total_cmp);
-            let index = LineIndex::new(&lines);
-            let mut probes: Vec<f64> = (0..2000).map(|_| 1.2 * rnd() - 0.1).collect();
-            probes.extend(lines.iter().flat_map(|&l| [l, l.next_up(), l.next_down()]));
-            probes.push(f64::NAN);
-            for p in probes {
-                assert_eq!(
-                    index.count_at_or_below(&lines, p),
-                    lines.partition_point(|&l| l <= p),
-                    "n = {n}, x = {p}"
-                );
-            }
-        }
-    }
-
     #[test]
     fn a_leaf_map_gives_the_weights_of_the_tree_descent() {
         let (tris, e) = refined_pair();
@@ -1820,6 +1748,60 @@ mod tests {
             }
         }
         assert!(checked > 2000, "{checked}");
+    }
+
+    /// The same on a wall ear-clipped around its window: one grid region
+    /// whose base grid has uneven lines and a missing slab (not plain), so
+    /// that the leaves' corners come from the grid's own lines.
+    #[test]
+    fn a_leaf_map_holds_on_a_base_grid_with_a_hole() {
+        let p = |x: f64, y: f64| DVec3::new(x, y, 0.0);
+        let (w, h) = (
+            [p(0., 0.), p(5., 0.), p(5., 3.), p(0., 3.)],
+            [p(1.3, 0.9), p(3.7, 0.9), p(3.7, 2.3), p(1.3, 2.3)],
+        );
+        let mut tris = Vec::new();
+        for k in 0..4 {
+            let (a, b) = (w[k], w[(k + 1) % 4]);
+            let (c, d) = (h[k], h[(k + 1) % 4]);
+            tris.push(Triangle::new(a, b, d, 0));
+            tris.push(Triangle::new(a, d, c, 0));
+        }
+        let n = tris.len();
+        let mut e = Elements::new(
+            &tris,
+            &vec![true; n],
+            &vec![None; n],
+            &|_| sizing(0.4, 2),
+            None,
+        );
+        assert_eq!(e.domains.len(), 1);
+        assert!(!e.grids[e.domains[0].grid as usize].plain);
+        let first = e.split(e.leaves_of(0)[3]);
+        e.split(first + 2);
+        e.finish();
+        let mut checked = 0;
+        for a in 0..100 {
+            for b in 0..60 {
+                let q = p((a as f64 + 0.31) / 20.0, (b as f64 + 0.57) / 20.0);
+                let Some(ti) = tris.iter().position(|t| {
+                    let (u, v) = barycentric(t, q);
+                    u >= 0.0 && v >= 0.0 && u + v <= 1.0
+                }) else {
+                    continue;
+                };
+                let (leaf, w) = e.shape_at(ti, q).expect("a lit wall");
+                let wm = e
+                    .leaf_map(ti, leaf)
+                    .and_then(|m| m.weights(q))
+                    .expect("in its leaf");
+                for (x, y) in w.iter().zip(&wm) {
+                    assert!((x - y).abs() < 1e-12, "{q}: {w:?} vs {wm:?}");
+                }
+                checked += 1;
+            }
+        }
+        assert!(checked > 3000, "{checked}");
     }
 
     #[test]

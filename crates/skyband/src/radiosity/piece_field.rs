@@ -17,12 +17,20 @@ use super::patches::LeafMap;
 pub(crate) struct PieceField {
     /// From world points to the leaf's local coordinates.
     pub map: LeafMap,
-    /// Exitance (lm/m²) at the leaf's points, on the side seen.
-    pub exitance: [f64; 9],
-    /// Where a shadow's edge crosses the cell: ρ × the sun's illuminance
-    /// (lm/m²) at the leaf's points, which the interpolation replaces by
-    /// `exact_sun_lm_m2`, the piece's own.
-    pub sun: Option<([f64; 9], f64)>,
+    /// Exitance at the leaf's points, on the side seen.
+    pub exitance_lm_m2: [f64; 9],
+    /// Where a shadow's edge crosses the cell, the sun's part of it.
+    pub sun: Option<MixedSun>,
+}
+
+/// The sun's part of the exitance of a leaf cell side that a shadow's
+/// edge crosses: interpolated, it is replaced by the piece's exact sun.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct MixedSun {
+    /// ρ × the sun's illuminance at the leaf's points.
+    pub sun_lm_m2: [f64; 9],
+    /// ρ × the sun's illuminance on the piece (its known transmittance).
+    pub exact_sun_lm_m2: f64,
 }
 
 impl PieceField {
@@ -39,9 +47,9 @@ impl PieceField {
             }
             v
         };
-        let mut m = field(&self.exitance);
-        if let Some((sun, exact)) = &self.sun {
-            m = (m - field(sun)).max(0.0) + exact;
+        let mut m = field(&self.exitance_lm_m2);
+        if let Some(sun) = &self.sun {
+            m = (m - field(&sun.sun_lm_m2)).max(0.0) + sun.exact_sun_lm_m2;
         }
         // Quadratics may undershoot a little next to a sharp change.
         Some(m.max(0.0) / std::f64::consts::PI)
