@@ -1755,18 +1755,8 @@ mod tests {
     /// that the leaves' corners come from the grid's own lines.
     #[test]
     fn a_leaf_map_holds_on_a_base_grid_with_a_hole() {
-        let p = |x: f64, y: f64| DVec3::new(x, y, 0.0);
-        let (w, h) = (
-            [p(0., 0.), p(5., 0.), p(5., 3.), p(0., 3.)],
-            [p(1.3, 0.9), p(3.7, 0.9), p(3.7, 2.3), p(1.3, 2.3)],
-        );
-        let mut tris = Vec::new();
-        for k in 0..4 {
-            let (a, b) = (w[k], w[(k + 1) % 4]);
-            let (c, d) = (h[k], h[(k + 1) % 4]);
-            tris.push(Triangle::new(a, b, d, 0));
-            tris.push(Triangle::new(a, d, c, 0));
-        }
+        let tris = super::super::regions::window_wall();
+        let p = |x: f64, z: f64| DVec3::new(x, 0.0, z);
         let n = tris.len();
         let mut e = Elements::new(
             &tris,

@@ -758,6 +758,26 @@ fn bury_slabs(
     any
 }
 
+/// A 5 × 3 m wall in the plane y = 0 (x along it, z up) with a 2.4 ×
+/// 1.4 m window, ear-clipped into eight triangles from the wall's corners
+/// to the window's: a test surface of this module and of `patches.rs`.
+#[cfg(test)]
+pub(crate) fn window_wall() -> Vec<Triangle> {
+    let v = |x: f64, z: f64| DVec3::new(x, 0.0, z);
+    let (w, h) = (
+        [v(0., 0.), v(5., 0.), v(5., 3.), v(0., 3.)],
+        [v(1.3, 0.9), v(3.7, 0.9), v(3.7, 2.3), v(1.3, 2.3)],
+    );
+    let mut t = Vec::new();
+    for k in 0..4 {
+        let (a, b) = (w[k], w[(k + 1) % 4]);
+        let (c, d) = (h[k], h[(k + 1) % 4]);
+        t.push(Triangle::new(a, b, d, 0));
+        t.push(Triangle::new(a, d, c, 0));
+    }
+    t
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -848,17 +868,7 @@ mod tests {
     /// with the window's slab outside.
     #[test]
     fn a_wall_clipped_around_its_window_is_a_grid_with_a_hole() {
-        let (w, h) = (
-            [v(0., 0.), v(5., 0.), v(5., 3.), v(0., 3.)],
-            [v(1.3, 0.9), v(3.7, 0.9), v(3.7, 2.3), v(1.3, 2.3)],
-        );
-        let mut t = Vec::new();
-        for k in 0..4 {
-            let (a, b) = (w[k], w[(k + 1) % 4]);
-            let (c, d) = (h[k], h[(k + 1) % 4]);
-            t.push(Triangle::new(a, b, d, 0));
-            t.push(Triangle::new(a, d, c, 0));
-        }
+        let t = window_wall();
         let r = one_region(&t);
         let g = grid_of(&r);
         assert_eq!(g.slabs(), (3, 3));
