@@ -814,9 +814,10 @@ impl<'a> Kernel<'a> {
                             let (w, [sa, ca]) = line.at(alpha);
                             (w, sa, self.frame.origin + w * seg.depth_along([ca, sa]))
                         };
+                        // The side seen, the same along the whole run.
+                        let towards = line.at(a0).0;
                         let piece = |b0: f64, b1: f64, sun: Option<f64>, cell: Option<u32>| {
                             let mut value = 0.0;
-                            let towards = seen(b0).0;
                             lum.with_piece_luminance(
                                 self.scene,
                                 tri,

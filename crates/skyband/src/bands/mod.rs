@@ -82,9 +82,7 @@ pub trait SurfaceLuminance: Sync + Send {
     /// Luminance (cd/m²) of triangle `triangle` of `scene` at world point
     /// `point`, on the side facing direction `-towards_viewer`;
     /// `sun_transmittance` is the sun's transmittance there where the
-    /// caller knows it (from [`Self::surface_sun_pieces`]); `cell` is the
-    /// element cell that holds the point where the caller knows it (from
-    /// [`Self::cell_pieces`]).
+    /// caller knows it (from [`Self::surface_sun_pieces`]).
     fn luminance_cd_m2(
         &self,
         scene: &Scene,
@@ -92,7 +90,6 @@ pub trait SurfaceLuminance: Sync + Send {
         point: DVec3,
         towards_viewer: DVec3,
         sun_transmittance: Option<f64>,
-        cell: Option<u32>,
     ) -> f64;
 
     /// Calls `f` once with the luminance of one piece of a run over
@@ -107,11 +104,11 @@ pub trait SurfaceLuminance: Sync + Send {
         triangle: u32,
         _towards_viewer: DVec3,
         sun_transmittance: Option<f64>,
-        cell: Option<u32>,
+        _cell: Option<u32>,
         f: &mut dyn FnMut(&PieceLuminance<'_>),
     ) {
         f(&|point, towards| {
-            self.luminance_cd_m2(scene, triangle, point, towards, sun_transmittance, cell)
+            self.luminance_cd_m2(scene, triangle, point, towards, sun_transmittance)
         })
     }
 
@@ -174,8 +171,8 @@ pub trait SurfaceLuminance: Sync + Send {
     /// The elements of the surface's light that the segment from `from` to
     /// `to` on triangle `triangle` passes through: `piece(λ, cell)` where
     /// it enters each, in order (λ = 0 for the first, then λ ∈ (0, 1)
-    /// increasing), `cell` an index the other methods take back as a hint
-    /// for the points of that piece. The light is smooth within an element
+    /// increasing), `cell` an index [`Self::with_piece_luminance`] and
+    /// [`Self::surface_sun_pieces`] take back for that piece. The light is smooth within an element
     /// and only continuous across its edges, so the kernel splits its runs
     /// there.
     fn cell_pieces(

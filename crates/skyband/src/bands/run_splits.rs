@@ -219,15 +219,7 @@ mod tests {
     const CELLS: [(f64, u32); 3] = [(0.0, 7), (0.25, 8), (0.6, 9)];
 
     impl SurfaceLuminance for Striped {
-        fn luminance_cd_m2(
-            &self,
-            _: &Scene,
-            _: u32,
-            _: DVec3,
-            _: DVec3,
-            _: Option<f64>,
-            _: Option<u32>,
-        ) -> f64 {
+        fn luminance_cd_m2(&self, _: &Scene, _: u32, _: DVec3, _: DVec3, _: Option<f64>) -> f64 {
             0.0
         }
 

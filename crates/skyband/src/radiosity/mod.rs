@@ -467,14 +467,8 @@ impl Radiosity {
     /// The interpolated exitance (lm/m²) of triangle `tri` at `point` on
     /// side `side`, and, where a shadow's edge crosses the cell, the
     /// interpolated ρ × sun and the cell side.
-    fn interpolated(
-        &self,
-        tri: u32,
-        point: DVec3,
-        side: u32,
-        cell: Option<u32>,
-    ) -> (f64, Option<(f64, u32)>) {
-        let Some((leaf, w)) = self.elements.shape_at_hinted(tri as usize, point, cell) else {
+    fn interpolated(&self, tri: u32, point: DVec3, side: u32) -> (f64, Option<(f64, u32)>) {
+        let Some((leaf, w)) = self.elements.shape_at(tri as usize, point) else {
             return (0.0, None);
         };
         let field = |values: &[f64]| {
@@ -915,8 +909,7 @@ impl Radiosity {
         let mut excess = self.ground_sun_excess(scene, samples);
         for s in samples.iter().filter(|s| s.triangle != GROUND_SAMPLE) {
             let side = self.side_seen(s.triangle, s.direction);
-            if let (_, Some((sun, cell_side))) = self.interpolated(s.triangle, s.point, side, None)
-            {
+            if let (_, Some((sun, cell_side))) = self.interpolated(s.triangle, s.point, side) {
                 let exact = self.triangle_rho[s.triangle as usize]
                     * self.exact_surface_sun(scene, s.triangle, s.point, s.direction, cell_side);
                 excess += s.weight * (exact - sun);
@@ -1090,10 +1083,9 @@ impl SurfaceLuminance for Radiosity {
         point: DVec3,
         towards_viewer: DVec3,
         sun_transmittance: Option<f64>,
-        cell: Option<u32>,
     ) -> f64 {
         let side = self.side_seen(triangle, towards_viewer);
-        let m = match self.interpolated(triangle, point, side, cell) {
+        let m = match self.interpolated(triangle, point, side) {
             (m, None) => m,
             // A shadow's edge crosses the cell: the diffuse part
             // interpolated, the sun exact.
@@ -1123,19 +1115,18 @@ impl SurfaceLuminance for Radiosity {
         cell: Option<u32>,
         f: &mut dyn FnMut(&PieceLuminance<'_>),
     ) {
-        let per_point = |point: DVec3, towards: DVec3, cell: Option<u32>| {
-            self.luminance_cd_m2(scene, triangle, point, towards, sun_transmittance, cell)
+        let per_point = |point: DVec3, towards: DVec3| {
+            self.luminance_cd_m2(scene, triangle, point, towards, sun_transmittance)
         };
         match cell
             .and_then(|leaf| self.piece_field(triangle, leaf, towards_viewer, sun_transmittance))
         {
-            // A point the field does not hold is not in the hinted leaf.
             Some(field) => f(&|point, towards| {
                 field
                     .luminance_cd_m2(point)
-                    .unwrap_or_else(|| per_point(point, towards, None))
+                    .unwrap_or_else(|| per_point(point, towards))
             }),
-            None => f(&|point, towards| per_point(point, towards, cell)),
+            None => f(&per_point),
         }
     }
 
@@ -1382,7 +1373,7 @@ mod tests {
                         .piece_field(tri as u32, leaf, towards, Some(tau))
                         .expect("a field after the solve");
                     let got = field.luminance_cd_m2(p).expect("the point is in its leaf");
-                    let want = rad.luminance_cd_m2(&scene, tri as u32, p, towards, Some(tau), None);
+                    let want = rad.luminance_cd_m2(&scene, tri as u32, p, towards, Some(tau));
                     assert!(
                         (got - want).abs() <= 1e-12 * want.abs().max(1.0),
                         "{p}: {got} {want}"

@@ -1314,29 +1314,10 @@ impl Elements {
         }
     }
 
-    /// As [`Self::shape_at`], where `cell` may name the leaf that holds
-    /// `p` (from [`Self::cell_pieces`] along a segment through it): its
-    /// weights then come from the leaf's local coordinates without
-    /// descending the tree. A hint that does not hold `p` (to within
-    /// [`HINT_SLACK`] of the leaf's size) is ignored.
-    #[inline]
-    pub fn shape_at_hinted(
-        &self,
-        tri: usize,
-        p: DVec3,
-        cell: Option<u32>,
-    ) -> Option<(u32, [f64; 9])> {
-        if let Some(w) = cell
-            .and_then(|leaf| self.leaf_map(tri, leaf))
-            .and_then(|map| map.weights(p))
-        {
-            return Some((cell.expect("a hint"), w));
-        }
-        self.shape_at(tri, p)
-    }
-
-    /// The map from world points to the local coordinates of leaf `leaf`,
-    /// where it is a cell of scene triangle `tri`'s domain.
+    /// The map from world points to the local coordinates of leaf `leaf`
+    /// (from [`Self::cell_pieces`] along a segment through it), where it is
+    /// a leaf of scene triangle `tri`'s domain: the shape weights of many
+    /// points of the leaf without descending the tree for each.
     pub fn leaf_map(&self, tri: usize, leaf: u32) -> Option<LeafMap> {
         let Element::Cells { domain } = self.elements[tri] else {
             return None;
@@ -1498,7 +1479,7 @@ impl Elements {
     /// constant and unlit elements). The exitance is smooth within a leaf
     /// and only continuous across its edges, so a quadrature along the
     /// segment is split there, and the leaf is a hint to
-    /// [`Self::shape_at_hinted`] for the points of its piece.
+    /// [`Self::leaf_map`] for the points of its piece.
     pub fn cell_pieces(&self, tri: usize, from: DVec3, to: DVec3, f: &mut dyn FnMut(f64, u32)) {
         let Element::Cells { domain } = self.elements[tri] else {
             return;
@@ -1587,7 +1568,7 @@ impl Elements {
 /// A segment within this sine of a cell edge's direction runs along it
 /// and does not cross it (rounding would otherwise cut it anywhere).
 const PARALLEL_SINE: f64 = 1e-9;
-/// A leaf hint holds a point that lies within this fraction of the leaf's
+/// A leaf's map holds a point that lies within this fraction of the leaf's
 /// size outside it (rounding at its edges); farther, the tree is descended.
 pub const HINT_SLACK: f64 = 1e-6;
 /// Most cell crossings reported along one segment.
@@ -1731,19 +1712,15 @@ mod tests {
                     for (x, y) in w.iter().zip(&wm) {
                         assert!((x - y).abs() < 1e-12, "{p}: {w:?} vs {wm:?}");
                     }
-                    assert_eq!(e.shape_at_hinted(ti, p, Some(leaf)), Some((leaf, wm)));
                     checked += 1;
-                    // A hint naming another leaf of the domain that does
-                    // not hold the point is ignored.
-                    let other = e
-                        .leaves()
-                        .into_iter()
-                        .find(|&l| {
-                            e.cells[l as usize].domain == e.cells[leaf as usize].domain
-                                && e.leaf_map(ti, l).and_then(|m| m.weights(p)).is_none()
-                        })
-                        .expect("a leaf away from the point");
-                    assert_eq!(e.shape_at_hinted(ti, p, Some(other)), Some((leaf, w)));
+                    // Another leaf of the domain, away from the point,
+                    // refuses it; a constant element's mark names no leaf.
+                    assert!(e.leaves().into_iter().any(|l| {
+                        l != leaf
+                            && e.cells[l as usize].domain == e.cells[leaf as usize].domain
+                            && e.leaf_map(ti, l).and_then(|m| m.weights(p)).is_none()
+                    }));
+                    assert!(e.leaf_map(ti, leaf | CONSTANT_BIT).is_none());
                 }
             }
         }
