@@ -19,7 +19,8 @@
 
 use glam::DVec3;
 
-use crate::geometry::{Bvh, Material, MaterialId, MaterialKind, Triangle, TriangleMesh};
+use crate::geometry::closed::{self, Shell};
+use crate::geometry::{BackFaces, Bvh, Material, MaterialId, MaterialKind, Triangle, TriangleMesh};
 
 /// Default ground reflectance when a scene gives none (Radiance's gensky default).
 pub const DEFAULT_GROUND_REFLECTANCE: f64 = 0.2;
@@ -103,7 +104,21 @@ impl SceneBuilder {
         let mesh = TriangleMesh { triangles: kept };
         let bvh = Bvh::build(&mesh.triangles);
         let free_edges = crate::geometry::edges::free_edge_masks(&mesh.triangles, &self.materials);
+        let opaque: Vec<bool> = mesh
+            .triangles
+            .iter()
+            .map(|t| {
+                matches!(
+                    self.materials[t.material as usize].kind,
+                    MaterialKind::Opaque
+                )
+            })
+            .collect();
+        let shells = closed::shells(&mesh.triangles, &opaque);
+        let back_faces = BackFaces::new(&mesh.triangles, &shells);
         Ok(Scene {
+            shells,
+            back_faces,
             ground_reflectance: self.ground_reflectance,
             materials: self.materials.clone(),
             mesh,
@@ -179,6 +194,11 @@ pub struct Scene {
     /// Per triangle, which of its edges are free
     /// ([`crate::geometry::edges::free_edge_masks`]).
     free_edges: Vec<u8>,
+    /// Per triangle, its closed opaque shell, if any
+    /// ([`crate::geometry::closed::shells`]).
+    shells: Vec<Option<Shell>>,
+    /// The shells' back faces, for the band kernel to skip.
+    back_faces: BackFaces,
     dropped_degenerate: usize,
 }
 
@@ -207,6 +227,14 @@ impl Scene {
     }
     pub fn bvh(&self) -> &Bvh {
         &self.bvh
+    }
+    /// Per triangle, the closed opaque shell it belongs to, if any.
+    pub fn shells(&self) -> &[Option<Shell>] {
+        &self.shells
+    }
+    /// The back faces of the closed shells ([`BackFaces`]).
+    pub fn back_faces(&self) -> &BackFaces {
+        &self.back_faces
     }
 
     /// How many degenerate (zero-area) triangles `build` dropped.

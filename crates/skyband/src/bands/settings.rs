@@ -88,6 +88,11 @@ pub struct BandSettings {
     /// then see fewer edges, which can change refinement decisions, so the
     /// results agree within the refinement tolerance, not bit for bit.
     pub occlusion_culling: bool,
+    /// Skip the triangles of closed shells that show the point their inward
+    /// side ([`crate::geometry::BackFaces`]): they are never seen. Their
+    /// tilt ranges still flag the gaps between planes as before, so the
+    /// refinement is unchanged where occlusion culling is off.
+    pub back_face_culling: bool,
     /// Estimated quadrature error allowed per band where its planes see
     /// different edges, as a fraction of the illuminance scale pro rata to
     /// the band's share of the hemisphere ([`REFINE_TOLERANCE`] by default).
@@ -109,6 +114,7 @@ impl Default for BandSettings {
             base_bands: DEFAULT_BASE_BANDS,
             max_depth: DEFAULT_MAX_DEPTH,
             occlusion_culling: true,
+            back_face_culling: true,
             refine_tolerance: REFINE_TOLERANCE,
             signature_edges: SignatureEdges::AllBoundaries,
             surface_order: super::integrate::GL_ORDER_ALPHA,

@@ -94,15 +94,28 @@ impl FrontToBack for PlaneQuery<'_, '_> {
         let frame = &self.kernel.frame;
         let tris = self.kernel.scene.triangles();
         let materials = self.kernel.scene.materials();
+        let back_faces = self
+            .kernel
+            .bands
+            .back_face_culling
+            .then(|| self.kernel.scene.back_faces());
         for &ti in triangles {
             let tri = &tris[ti as usize];
             let v = tri.vertices.map(|p| frame.local(p));
             let Some((lo, hi)) = triangle_tilt_range(&v) else {
                 continue;
             };
+            // A back face still flags the gap it lies in, so the planes are
+            // chosen as without culling: the gap rule judges geometry by
+            // each triangle's tilt range, and a shell's back faces span
+            // ranges its front faces do not (without them a roof point of
+            // the generated city lost bands it needed: 1e-4 off, 3e-6 with).
             let Some((j0, j1)) = planes_in(self.s, lo, hi) else {
                 continue;
             };
+            if back_faces.is_some_and(|b| b.hidden_from(ti, tri, frame.origin)) {
+                continue;
+            }
             let (j0, j1) = (j0.max(qlo as usize), j1.min(qhi as usize));
             let glass = match materials[tri.material as usize].kind {
                 MaterialKind::Glass {

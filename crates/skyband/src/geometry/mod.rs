@@ -14,7 +14,9 @@
 //! transmittance = 0.8
 //! ```
 
+pub mod back_faces;
 pub mod bvh;
+pub mod closed;
 pub mod direction;
 pub mod edges;
 pub mod glazing;
@@ -22,6 +24,7 @@ pub mod material;
 pub mod mesh;
 pub mod plane_query;
 
+pub use back_faces::BackFaces;
 pub use bvh::{Aabb, Bvh, FrontToBack, Node, RayHit};
 pub use direction::unit_direction;
 pub use material::{Material, MaterialId, MaterialKind};

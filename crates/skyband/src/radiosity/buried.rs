@@ -12,7 +12,7 @@
 //!
 //! A point of a face is *buried* on one side when rays from it on that
 //! side first meet a closed shell other than its own from that shell's
-//! inside ([`super::closed`]). The rays leave in fixed directions tilted
+//! inside ([`crate::geometry::closed`]). The rays leave in fixed directions tilted
 //! off the normal; any of them saying so counts, so that a point on another
 //! solid's face (the fin's side along the slab's underside) is buried too.
 //!
@@ -28,10 +28,10 @@
 
 use glam::DVec3;
 
-use super::closed::Shell;
 use super::patches::{Element, Elements};
 use super::regions::{cut_grid, Cuts, Region, RegionShape};
 use crate::bands::SURFACE_OFFSET_M;
+use crate::geometry::closed::Shell;
 use crate::geometry::Triangle;
 use crate::Scene;
 

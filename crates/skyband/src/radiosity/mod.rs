@@ -22,7 +22,7 @@
 //! ceiling (once), and where a cabinet standing a few centimetres from a
 //! wall or a shelf's edge cuts the light off ([`proximity`]). The insides of
 //! closed shells (a cabinet, a desk leg) get no daylight and are not
-//! computed ([`closed`]), nor are the parts of faces inside or against
+//! computed ([`crate::geometry::closed`]), nor are the parts of faces inside or against
 //! other solids (a fin's back against its wall, a fin's side where a slab
 //! runs through it: [`buried`]).
 //!
@@ -44,7 +44,6 @@
 mod adjacency;
 pub mod buried;
 pub(crate) mod cell_kernel;
-pub mod closed;
 pub mod ground;
 pub(crate) mod ground_sun;
 pub mod junctions;
@@ -321,7 +320,7 @@ impl Radiosity {
             .iter()
             .map(|t| matches!(materials[t.material as usize].kind, MaterialKind::Opaque))
             .collect();
-        let shells = closed::shells(tris, &opaque);
+        let shells = scene.shells();
         let inside: Vec<Option<bool>> = if closed_shells_dark {
             shells
                 .iter()
@@ -337,7 +336,7 @@ impl Radiosity {
             constant_area_fraction: CONSTANT_AREA_FRACTION,
             max_cells: MAX_DIVISIONS,
         };
-        let solids = buried::Solids::new(scene, &shells);
+        let solids = buried::Solids::new(scene, shells);
         let mut elements = Elements::new(tris, &opaque, &inside, &sizing, Some(&solids));
         buried::unbury_constants(&mut elements, &solids);
         Self::refine(scene, &mut elements);

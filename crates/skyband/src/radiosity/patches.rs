@@ -362,7 +362,7 @@ pub struct Node {
     /// Index of the (first) scene triangle the node belongs to.
     pub triangle: u32,
     /// The side (0 or 1) that faces the inside of a closed shell, when every
-    /// triangle of the node belongs to one (see [`super::closed`]).
+    /// triangle of the node belongs to one (see [`crate::geometry::closed`]).
     pub inside: Option<u8>,
 }
 

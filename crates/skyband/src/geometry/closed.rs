@@ -7,8 +7,6 @@
 //! windings can be made consistent (a closed orientable surface). Its inside
 //! is told by the sign of the enclosed volume.
 
-use std::collections::HashMap;
-
 use crate::geometry::Triangle;
 
 type Key = [u64; 3];
@@ -43,42 +41,25 @@ pub struct Shell {
 pub fn shells(triangles: &[Triangle], opaque: &[bool]) -> Vec<Option<Shell>> {
     let n = triangles.len();
     let mut out = vec![None; n];
-    // Edge → (triangle, winding runs from the smaller key to the larger).
-    let mut edges: HashMap<(Key, Key), Vec<(u32, bool)>> = HashMap::new();
-    for (ti, t) in triangles.iter().enumerate() {
-        if !opaque[ti] {
-            continue;
-        }
-        let k = t.vertices.map(key);
-        for e in 0..3 {
-            let (a, b) = (k[e], k[(e + 1) % 3]);
-            if a == b {
-                continue;
-            }
-            let forward = a < b;
-            let edge = if forward { (a, b) } else { (b, a) };
-            edges.entry(edge).or_default().push((ti as u32, forward));
-        }
-    }
+    let edges = sorted_edges(triangles, opaque);
     // Neighbours across manifold edges. Where more than two triangles meet
     // at an edge (two boxes stacked edge to edge), each shell must have two
     // of them there, checked once the shells are known.
-    let mut neighbours: Vec<Vec<(u32, bool)>> = vec![Vec::new(); n];
-    let mut shared: Vec<Vec<usize>> = vec![Vec::new(); n];
-    let mut edge_lists: Vec<&Vec<(u32, bool)>> = Vec::new();
+    let mut neighbours = vec![Adjacent::<(u32, bool)>::default(); n];
+    let mut shared = vec![Adjacent::<u32>::default(); n];
+    let mut edge_lists: Vec<&[EdgeEntry]> = Vec::new();
     // (The order of the edges does not matter: a closed shell's orientation
     // is fixed by its first triangle.)
-    for list in edges.values() {
-        if list.len() == 2 {
-            let ((t0, f0), (t1, f1)) = (list[0], list[1]);
+    for list in edges.chunk_by(|a, b| a.edge == b.edge) {
+        if let [a, b] = list {
             // Consistent windings run a shared edge in opposite directions:
             // `same` marks a pair whose windings disagree.
-            let same = f0 == f1;
-            neighbours[t0 as usize].push((t1, same));
-            neighbours[t1 as usize].push((t0, same));
+            let same = a.forward == b.forward;
+            neighbours[a.triangle as usize].push((b.triangle, same));
+            neighbours[b.triangle as usize].push((a.triangle, same));
         } else {
-            for &(t, _) in list {
-                shared[t as usize].push(edge_lists.len());
+            for e in list {
+                shared[e.triangle as usize].push(edge_lists.len() as u32);
             }
             edge_lists.push(list);
         }
@@ -100,7 +81,7 @@ pub fn shells(triangles: &[Triangle], opaque: &[bool]) -> Vec<Option<Shell>> {
         while let Some(t) = stack.pop() {
             component.push(t);
             closed &= neighbours[t as usize].len() + shared[t as usize].len() == 3;
-            for &(u, same) in &neighbours[t as usize] {
+            for &(u, same) in neighbours[t as usize].as_slice() {
                 let want = flip[t as usize] ^ same;
                 if shell[u as usize] != u32::MAX {
                     closed &= flip[u as usize] == want;
@@ -113,8 +94,9 @@ pub fn shells(triangles: &[Triangle], opaque: &[bool]) -> Vec<Option<Shell>> {
         }
         closed &= component.iter().all(|&t| {
             shared[t as usize]
+                .as_slice()
                 .iter()
-                .all(|&e| pairs_within(edge_lists[e], id, &shell, &flip))
+                .all(|&e| pairs_within(edge_lists[e as usize], id, &shell, &flip))
         });
         if !closed {
             continue;
@@ -144,16 +126,85 @@ pub fn shells(triangles: &[Triangle], opaque: &[bool]) -> Vec<Option<Shell>> {
 }
 
 /// Whether shell `id` has exactly two triangles at an edge shared by more
-/// (`list`: triangle, winding from the smaller key), run in opposite
-/// directions once oriented.
-fn pairs_within(list: &[(u32, bool)], id: u32, shell: &[u32], flip: &[bool]) -> bool {
+/// (`list`), run in opposite directions once oriented.
+fn pairs_within(list: &[EdgeEntry], id: u32, shell: &[u32], flip: &[bool]) -> bool {
     let mut own = list
         .iter()
-        .filter(|(t, _)| shell[*t as usize] == id)
-        .map(|&(t, forward)| forward ^ flip[t as usize]);
+        .filter(|e| shell[e.triangle as usize] == id)
+        .map(|e| e.forward ^ flip[e.triangle as usize]);
     match (own.next(), own.next(), own.next()) {
         (Some(a), Some(b), None) => a != b,
         _ => false,
+    }
+}
+
+/// One triangle's side of an edge: the edge as its two vertex numbers
+/// (smaller first, packed), the triangle, and whether its winding runs the
+/// edge from the smaller number to the larger.
+#[derive(Clone, Copy, Debug)]
+struct EdgeEntry {
+    edge: u64,
+    triangle: u32,
+    forward: bool,
+}
+
+/// The edges of the opaque triangles, sorted by edge and triangle, with the
+/// vertices numbered by position (equal coordinates, one number). A sort of
+/// small records instead of a map of lists: a city of a million triangles
+/// takes a fraction of a second.
+fn sorted_edges(triangles: &[Triangle], opaque: &[bool]) -> Vec<EdgeEntry> {
+    let mut corners: Vec<(Key, u32)> = triangles
+        .iter()
+        .enumerate()
+        .filter(|&(ti, _)| opaque[ti])
+        .flat_map(|(ti, t)| (0..3).map(move |c| (key(t.vertices[c]), (3 * ti + c) as u32)))
+        .collect();
+    corners.sort_unstable();
+    let mut number = vec![u32::MAX; 3 * triangles.len()];
+    for (vertex, group) in corners.chunk_by(|a, b| a.0 == b.0).enumerate() {
+        for &(_, slot) in group {
+            number[slot as usize] = vertex as u32;
+        }
+    }
+    let mut edges = Vec::with_capacity(corners.len());
+    for (ti, _) in triangles.iter().enumerate().filter(|&(ti, _)| opaque[ti]) {
+        for c in 0..3 {
+            let (a, b) = (number[3 * ti + c], number[3 * ti + (c + 1) % 3]);
+            if a == b {
+                continue;
+            }
+            edges.push(EdgeEntry {
+                edge: (u64::from(a.min(b)) << 32) | u64::from(a.max(b)),
+                triangle: ti as u32,
+                forward: a < b,
+            });
+        }
+    }
+    edges.sort_unstable_by_key(|e| (e.edge, e.triangle, e.forward));
+    edges
+}
+
+/// Up to three entries of a triangle (one per edge), without allocating.
+#[derive(Clone, Copy, Debug, Default)]
+struct Adjacent<T: Copy + Default> {
+    items: [T; 3],
+    len: u8,
+}
+
+impl<T: Copy + Default> Adjacent<T> {
+    /// Adds an entry; a fourth (a triangle listed twice at one edge) is
+    /// counted but not kept, so the shell's edge count fails.
+    fn push(&mut self, item: T) {
+        if (self.len as usize) < 3 {
+            self.items[self.len as usize] = item;
+        }
+        self.len = self.len.saturating_add(1);
+    }
+    fn len(&self) -> usize {
+        self.len as usize
+    }
+    fn as_slice(&self) -> &[T] {
+        &self.items[..self.len().min(3)]
     }
 }
 
