@@ -402,9 +402,13 @@ fn flip_negative_magnitude(bits: i64) -> i64 {
     bits ^ ((((bits >> 63) as u64) >> 1) as i64)
 }
 
-/// Sweeps α. Opaque segments that overlap in α keep their depth order
-/// (triangles do not interpenetrate), so the nearest one only needs a full
-/// search when it ends; in between, only segments that start can displace it.
+/// Sweeps α. Between two events (segment ends) the nearest opaque segment
+/// changes only where a segment starts or ends, or where two segments cross:
+/// solids that run through each other (a slab through a fin) leave segments
+/// that cross in the plane. So the nearest needs a full search only when it
+/// ends; in between, segments that start are compared with it, and each
+/// interval is split where another active segment crosses it (the nearest
+/// is then searched again beyond the crossing).
 fn sweep(segments: &[Segment], scratch: &mut ResolveScratch, runs: &mut Vec<Run>) {
     events(segments, scratch);
     let ResolveScratch {
@@ -419,18 +423,10 @@ fn sweep(segments: &[Segment], scratch: &mut ResolveScratch, runs: &mut Vec<Run>
     let mut next = 0usize;
     let mut best: Option<u32> = None;
     for w in 0..ev.len() - 1 {
-        let (lo, hi) = (ev[w], ev[w + 1]);
+        let (mut lo, hi) = (ev[w], ev[w + 1]);
         if hi - lo < MIN_INTERVAL {
             continue;
         }
-        let mid = pseudo_direction(0.5 * (lo + hi));
-        let depth = |i: u32| segments[i as usize].depth_along(mid);
-        let nearer = |i: u32, b: Option<u32>| {
-            b.is_none_or(|b| {
-                let (t, tb) = (depth(i), depth(b));
-                t < tb || (t == tb && segments[i as usize].triangle < segments[b as usize].triangle)
-            })
-        };
         let expired = best.is_some_and(|b| segments[b as usize].p1 < hi);
         let first_new = active.len();
         while next < order.len() && segments[order[next] as usize].p0 <= lo {
@@ -442,51 +438,126 @@ fn sweep(segments: &[Segment], scratch: &mut ResolveScratch, runs: &mut Vec<Run>
             }
             next += 1;
         }
+        let mid = pseudo_direction(0.5 * (lo + hi));
         if expired || best.is_none() {
             active.retain(|&i| segments[i as usize].p1 >= hi);
-            best = None;
-            for &i in active.iter() {
-                if nearer(i, best) {
-                    best = Some(i);
-                }
-            }
+            best = nearest(segments, active, None, mid);
         } else {
-            for &i in &active[first_new..] {
-                if nearer(i, best) {
-                    best = Some(i);
-                }
-            }
+            best = nearest(segments, &active[first_new..], best, mid);
         }
-        let (tau, layers, nlayers) = glass_in_front(
-            segments,
-            glass,
-            hi,
-            best.map_or(f64::INFINITY, depth),
-            depth,
-        );
-        let (seen, seg) = match best {
-            Some(i) => (Seen::Surface(segments[i as usize].triangle), i),
-            None => (Seen::Open, u32::MAX),
-        };
-        match runs.last_mut() {
-            Some(r)
-                if r.seen == seen
-                    && r.transmittance == tau
-                    && r.glass[..r.glass_layers as usize] == layers[..nlayers]
-                    && r.p1 == lo =>
-            {
-                r.p1 = hi
+        // Where the nearest found at the middle is crossed, the interval is
+        // cut at the crossing and the first part searched again, until the
+        // nearest of a part crosses nothing in it.
+        let mut end = hi;
+        while lo < hi {
+            while let Some(c) = best.and_then(|b| first_crossing(segments, active, b, lo, end)) {
+                end = c;
+                active.retain(|&i| segments[i as usize].p1 >= hi);
+                best = nearest(segments, active, None, pseudo_direction(0.5 * (lo + end)));
             }
-            _ => runs.push(Run {
-                p0: lo,
-                p1: hi,
-                seen,
-                transmittance: tau,
-                segment: seg,
-                glass: layers,
-                glass_layers: nlayers as u8,
-            }),
+            push_run(segments, glass, runs, lo, end, best);
+            if end == hi {
+                break;
+            }
+            (lo, end) = (end, hi);
+            best = nearest(segments, active, None, pseudo_direction(0.5 * (lo + end)));
         }
+    }
+}
+
+/// The nearest of `candidates` and `best` along direction `mid` (ties to
+/// the lower triangle index).
+fn nearest(
+    segments: &[Segment],
+    candidates: &[u32],
+    mut best: Option<u32>,
+    mid: [f64; 2],
+) -> Option<u32> {
+    let depth = |i: u32| segments[i as usize].depth_along(mid);
+    for &i in candidates {
+        let nearer = best.is_none_or(|b| {
+            let (t, tb) = (depth(i), depth(b));
+            t < tb || (t == tb && segments[i as usize].triangle < segments[b as usize].triangle)
+        });
+        if nearer {
+            best = Some(i);
+        }
+    }
+    best
+}
+
+/// The first pseudo angle in (lo, hi), at least [`MIN_INTERVAL`] inside,
+/// where the line of an active segment crosses that of segment `b` in front
+/// of the point; `None` if there is none.
+fn first_crossing(segments: &[Segment], active: &[u32], b: u32, lo: f64, hi: f64) -> Option<f64> {
+    let sb = &segments[b as usize];
+    let r = [sb.q1[0] - sb.q0[0], sb.q1[1] - sb.q0[1]];
+    let mut first: Option<f64> = None;
+    for &i in active {
+        let si = &segments[i as usize];
+        if i == b || si.p1 <= lo || si.p0 >= hi {
+            continue;
+        }
+        let q = [si.q1[0] - si.q0[0], si.q1[1] - si.q0[1]];
+        let den = r[0] * q[1] - r[1] * q[0];
+        if den == 0.0 {
+            continue;
+        }
+        let ca = [si.q0[0] - sb.q0[0], si.q0[1] - sb.q0[1]];
+        let s = (ca[0] * q[1] - ca[1] * q[0]) / den;
+        let x = [sb.q0[0] + s * r[0], sb.q0[1] + s * r[1]];
+        if x[1].is_nan() || x[1] <= 0.0 {
+            continue;
+        }
+        let c = pseudo_alpha(x[0], x[1]);
+        if c > lo + MIN_INTERVAL && c < hi - MIN_INTERVAL && first.is_none_or(|f| c < f) {
+            first = Some(c);
+        }
+    }
+    first
+}
+
+/// Appends the run [lo, hi] seeing `best` (open where `None`), with the
+/// glass in front of it, merged into the last run when it sees the same.
+fn push_run(
+    segments: &[Segment],
+    glass: &mut Vec<u32>,
+    runs: &mut Vec<Run>,
+    lo: f64,
+    hi: f64,
+    best: Option<u32>,
+) {
+    let mid = pseudo_direction(0.5 * (lo + hi));
+    let depth = |i: u32| segments[i as usize].depth_along(mid);
+    let (tau, layers, nlayers) = glass_in_front(
+        segments,
+        glass,
+        hi,
+        best.map_or(f64::INFINITY, depth),
+        depth,
+    );
+    let (seen, seg) = match best {
+        Some(i) => (Seen::Surface(segments[i as usize].triangle), i),
+        None => (Seen::Open, u32::MAX),
+    };
+    match runs.last_mut() {
+        Some(r)
+            if r.seen == seen
+                && r.transmittance == tau
+                && r.glass[..r.glass_layers as usize] == layers[..nlayers]
+                && r.p1 == lo =>
+        {
+            r.p1 = hi
+        }
+        _ => runs.push(Run {
+            p0: lo,
+            p1: hi,
+            seen,
+            transmittance: tau,
+            segment: seg,
+            glass: layers,
+            glass_layers: nlayers as u8,
+        }),
     }
 }
 
@@ -589,6 +660,43 @@ mod tests {
             edge0: 0,
             edge1: 1,
             glass: None,
+        }
+    }
+
+    /// Two solids that run through each other (a slab through a fin) leave
+    /// segments that cross: the nearest changes at the crossing, between
+    /// two segment ends, wherever the middle of the interval lies.
+    #[test]
+    fn crossing_segments_swap_at_the_crossing() {
+        // A fin's face at a = 1 (b from 0.1 to 5) and a slab's underside at
+        // b = 1 (a from 3 to -3): they cross at (1, 1), pseudo angle 0.5.
+        let fin = seg(1, [1.0, 0.1], [1.0, 5.0]);
+        let slab = seg(2, [3.0, 1.0], [-3.0, 1.0]);
+        for segments in [[fin, slab], [slab, fin]] {
+            let mut runs = Vec::new();
+            resolve(
+                &segments,
+                &mut ResolveScratch::default(),
+                &mut runs,
+                &mut Vec::new(),
+                SignatureEdges::OpenBoundaries,
+                &[],
+            );
+            let seen = |p: f64| runs.iter().find(|r| r.p0 <= p && p < r.p1).map(|r| r.seen);
+            // Below the crossing the ray reaches a = 1 first, above it b = 1.
+            assert_eq!(
+                seen(pseudo_alpha(3.0f64.sqrt(), 1.0)),
+                Some(Seen::Surface(1))
+            );
+            assert_eq!(
+                seen(pseudo_alpha(1.0, 3.0f64.sqrt())),
+                Some(Seen::Surface(2))
+            );
+            let swap = runs
+                .iter()
+                .find(|r| r.seen == Seen::Surface(2))
+                .expect("the slab is seen");
+            assert!((swap.p0 - 0.5).abs() < 1e-12, "{runs:?}");
         }
     }
 
