@@ -14,10 +14,11 @@ use skyband::sky::{Normalisation, Sky, SkyModel};
 use skyband::sun::SunPosition;
 use skyband::Settings;
 
-/// A random town: boxes as (min, max) corners, on the ground or stacked.
-fn town(rng: &mut Rng) -> Vec<(DVec3, DVec3)> {
+/// A random town of `blocks` blocks: boxes as (min, max) corners, on the
+/// ground or stacked.
+fn town(rng: &mut Rng, blocks: usize) -> Vec<(DVec3, DVec3)> {
     let mut boxes: Vec<(DVec3, DVec3)> = Vec::new();
-    for _ in 0..rng.below(6) + 5 {
+    for _ in 0..blocks {
         let lo = DVec3::new(rng.range(-20.0, 16.0), rng.range(-20.0, 16.0), 0.0);
         let size = DVec3::new(
             rng.range(2.0, 8.0),
@@ -117,21 +118,32 @@ fn random_sky(rng: &mut Rng) -> Sky {
 #[test]
 fn culling_back_faces_changes_nothing_beyond_the_tolerance() {
     let (mut hidden, mut met) = (0usize, 0usize);
-    for seed in 0..12 {
+    // Twelve small towns, and two of 60 blocks (over 512 triangles: the
+    // occlusion culling is on there too).
+    for seed in 0..14 {
         let mut rng = Rng::new(seed);
-        let boxes = town(&mut rng);
+        let large = seed >= 12;
+        let blocks = if large { 60 } else { rng.below(6) + 5 };
+        let boxes = town(&mut rng, blocks);
         let sky = random_sky(&mut rng);
         let (on, off) = (
             scene(&boxes, sky.clone(), true),
             scene(&boxes, sky.clone(), false),
         );
+        assert_eq!(on.scene.triangles().len() >= 512, large);
         let eh = sky.horizontal_illuminance_lux();
         for (p, n) in points(&mut rng, &boxes) {
             let (a, b) = (on.illuminance(p, n), off.illuminance(p, n));
-            // Both are refined to the kernel's tolerance, 1e-5 of E_h; the
-            // planes are chosen alike, so they agree far closer.
+            // The planes are chosen alike, so without occlusion culling the
+            // two see the same surfaces on the same planes: they agree far
+            // within the kernel's tolerance (1e-5 of E_h), and a hundredth
+            // of it is asked (measured: up to 7e-9 of E_h). With occlusion
+            // culling, what the coverage hides depends on what was drawn
+            // before and the refinement may differ: both stay within the
+            // tolerance.
+            let allowed = if large { 1e-5 } else { 1e-7 };
             let diff = (a.sky_lux - b.sky_lux).abs();
-            assert!(diff <= 1e-5 * eh, "seed {seed} {p} {n}: {a:?} vs {b:?}");
+            assert!(diff <= allowed * eh, "seed {seed} {p} {n}: {a:?} vs {b:?}");
             for (i, t) in on.scene.triangles().iter().enumerate() {
                 met += 1;
                 hidden += usize::from(on.scene.back_faces().hidden_from(i as u32, t, p));
@@ -146,7 +158,8 @@ fn culling_back_faces_changes_nothing_beyond_the_tolerance() {
 #[test]
 fn a_point_inside_a_closed_box_still_sees_nothing() {
     let mut rng = Rng::new(99);
-    let boxes = town(&mut rng);
+    let blocks = rng.below(6) + 5;
+    let boxes = town(&mut rng, blocks);
     let sky = random_sky(&mut rng);
     let on = scene(&boxes, sky, true);
     for &(lo, hi) in &boxes {
@@ -169,7 +182,8 @@ fn a_point_inside_a_closed_box_still_sees_nothing() {
 #[test]
 fn culling_back_faces_keeps_the_interreflection() {
     let mut rng = Rng::new(7);
-    let boxes = town(&mut rng);
+    let blocks = rng.below(6) + 5;
+    let boxes = town(&mut rng, blocks);
     let sky = random_sky(&mut rng);
     let build = |culling: bool| {
         let mut b = common::lit(sky.clone());

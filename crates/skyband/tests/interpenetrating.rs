@@ -110,6 +110,10 @@ fn the_surface_seen_changes_where_solids_cross() {
             DVec3::new(-0.6, 0.3, 0.74).normalize(),
         ),
     ];
+    let rays: Vec<f64> = points
+        .iter()
+        .map(|&(p, n)| ray_cast(&lit.scene, p, n, RAYS_PER_AXIS))
+        .collect();
     for culling in [false, true] {
         let bands = BandSettings {
             back_face_culling: culling,
@@ -118,9 +122,8 @@ fn the_surface_seen_changes_where_solids_cross() {
         let ev = Evaluator::new(&lit.scene, &lit.daylight)
             .with_bands(bands)
             .with_surfaces(Some(&ByTriangle));
-        for (p, n) in points {
+        for (&(p, n), &rays) in points.iter().zip(&rays) {
             let kernel = ev.diffuse(p, n).surface_lux;
-            let rays = ray_cast(&lit.scene, p, n, RAYS_PER_AXIS);
             // The ray estimate's own error: rays of a stratum on the wrong
             // side of an edge whose luminance steps by up to 1000 cd/m², of
             // order 1/RAYS_PER_AXIS (measured 1e-3 at the worst point with

@@ -422,12 +422,17 @@ fn sweep(segments: &[Segment], scratch: &mut ResolveScratch, runs: &mut Vec<Run>
     glass.clear();
     let mut next = 0usize;
     let mut best: Option<u32> = None;
+    // Whether the nearest may have been crossed where no interval looked
+    // (in a skipped sliver, or within `MIN_INTERVAL` of an interval's end).
+    let mut stale = false;
     for w in 0..ev.len() - 1 {
         let (mut lo, hi) = (ev[w], ev[w + 1]);
         if hi - lo < MIN_INTERVAL {
+            stale = true;
             continue;
         }
-        let expired = best.is_some_and(|b| segments[b as usize].p1 < hi);
+        let expired = stale || best.is_some_and(|b| segments[b as usize].p1 < hi);
+        stale = false;
         let first_new = active.len();
         while next < order.len() && segments[order[next] as usize].p0 <= lo {
             let i = order[next];
@@ -450,7 +455,12 @@ fn sweep(segments: &[Segment], scratch: &mut ResolveScratch, runs: &mut Vec<Run>
         // nearest of a part crosses nothing in it.
         let mut end = hi;
         while lo < hi {
-            while let Some(c) = best.and_then(|b| first_crossing(segments, active, b, lo, end)) {
+            while let Some(b) = best {
+                let crossing = first_crossing(segments, active, b, lo, end);
+                let Some(c) = crossing.inside else {
+                    stale |= end == hi && crossing.near_end;
+                    break;
+                };
                 end = c;
                 active.retain(|&i| segments[i as usize].p1 >= hi);
                 best = nearest(segments, active, None, pseudo_direction(0.5 * (lo + end)));
@@ -486,13 +496,25 @@ fn nearest(
     best
 }
 
-/// The first pseudo angle in (lo, hi), at least [`MIN_INTERVAL`] inside,
-/// where the line of an active segment crosses that of segment `b` in front
-/// of the point; `None` if there is none.
-fn first_crossing(segments: &[Segment], active: &[u32], b: u32, lo: f64, hi: f64) -> Option<f64> {
+/// Where the lines of active segments cross that of segment `b` in front
+/// of the point, within an interval (lo, hi).
+struct Crossings {
+    /// The first crossing at least [`MIN_INTERVAL`] inside the interval.
+    inside: Option<f64>,
+    /// Whether one lies within [`MIN_INTERVAL`] of `hi`, on either side:
+    /// not worth a part of its own, but the nearest must be searched afresh
+    /// in the next interval (whose incremental search compares only the
+    /// segments that start there).
+    near_end: bool,
+}
+
+fn first_crossing(segments: &[Segment], active: &[u32], b: u32, lo: f64, hi: f64) -> Crossings {
     let sb = &segments[b as usize];
     let r = [sb.q1[0] - sb.q0[0], sb.q1[1] - sb.q0[1]];
-    let mut first: Option<f64> = None;
+    let mut out = Crossings {
+        inside: None,
+        near_end: false,
+    };
     for &i in active {
         let si = &segments[i as usize];
         if i == b || si.p1 <= lo || si.p0 >= hi {
@@ -510,11 +532,15 @@ fn first_crossing(segments: &[Segment], active: &[u32], b: u32, lo: f64, hi: f64
             continue;
         }
         let c = pseudo_alpha(x[0], x[1]);
-        if c > lo + MIN_INTERVAL && c < hi - MIN_INTERVAL && first.is_none_or(|f| c < f) {
-            first = Some(c);
+        if c > lo + MIN_INTERVAL && c < hi - MIN_INTERVAL {
+            if out.inside.is_none_or(|f| c < f) {
+                out.inside = Some(c);
+            }
+        } else if c >= hi - MIN_INTERVAL && c <= hi + MIN_INTERVAL {
+            out.near_end = true;
         }
     }
-    first
+    out
 }
 
 /// Appends the run [lo, hi] seeing `best` (open where `None`), with the

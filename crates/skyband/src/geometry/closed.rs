@@ -192,8 +192,9 @@ struct Adjacent<T: Copy + Default> {
 }
 
 impl<T: Copy + Default> Adjacent<T> {
-    /// Adds an entry; a fourth (a triangle listed twice at one edge) is
-    /// counted but not kept, so the shell's edge count fails.
+    /// Adds an entry. Each of a triangle's edges adds one to its
+    /// neighbours or its shared edges, so a fourth cannot come; were it to,
+    /// it would be counted but not kept, and the shell's edge count fail.
     fn push(&mut self, item: T) {
         if (self.len as usize) < 3 {
             self.items[self.len as usize] = item;
