@@ -93,20 +93,36 @@ fn points(rng: &mut Rng, boxes: &[(DVec3, DVec3)]) -> Vec<(DVec3, DVec3)> {
     out
 }
 
-fn scene(boxes: &[(DVec3, DVec3)], sky: Sky, culling: bool) -> common::lit::Lit {
+/// The town under `sky`, its back faces culled or not, with or without
+/// interreflection.
+fn scene(
+    boxes: &[(DVec3, DVec3)],
+    sky: Sky,
+    culling: bool,
+    interreflection: bool,
+) -> common::lit::Lit {
     let mut b = common::lit(sky);
     b.ground_reflectance(0.2);
-    let m = b.material(Material::opaque("block", 0.4));
+    let m = b.material(Material::opaque("block", 0.6));
     for &(lo, hi) in boxes {
         common::cuboid(&mut b, lo, hi, m);
     }
     let mut settings = Settings {
-        interreflection: false,
+        interreflection,
         ..Settings::default()
     };
     settings.bands.back_face_culling = culling;
     b.settings(settings);
     b.build().unwrap()
+}
+
+/// A small town and a sky, from `seed`.
+fn small_town(seed: u64) -> (Rng, Vec<(DVec3, DVec3)>, Sky) {
+    let mut rng = Rng::new(seed);
+    let blocks = rng.below(6) + 5;
+    let boxes = town(&mut rng, blocks);
+    let sky = random_sky(&mut rng);
+    (rng, boxes, sky)
 }
 
 fn random_sky(rng: &mut Rng) -> Sky {
@@ -127,8 +143,8 @@ fn culling_back_faces_changes_nothing_beyond_the_tolerance() {
         let boxes = town(&mut rng, blocks);
         let sky = random_sky(&mut rng);
         let (on, off) = (
-            scene(&boxes, sky.clone(), true),
-            scene(&boxes, sky.clone(), false),
+            scene(&boxes, sky.clone(), true, false),
+            scene(&boxes, sky.clone(), false, false),
         );
         assert_eq!(on.scene.triangles().len() >= 512, large);
         let eh = sky.horizontal_illuminance_lux();
@@ -157,11 +173,8 @@ fn culling_back_faces_changes_nothing_beyond_the_tolerance() {
 
 #[test]
 fn a_point_inside_a_closed_box_still_sees_nothing() {
-    let mut rng = Rng::new(99);
-    let blocks = rng.below(6) + 5;
-    let boxes = town(&mut rng, blocks);
-    let sky = random_sky(&mut rng);
-    let on = scene(&boxes, sky, true);
+    let (_, boxes, sky) = small_town(99);
+    let on = scene(&boxes, sky, true, false);
     for &(lo, hi) in &boxes {
         let c = 0.5 * (lo + hi);
         for n in [
@@ -181,23 +194,11 @@ fn a_point_inside_a_closed_box_still_sees_nothing() {
 /// (1e-3 of the scale).
 #[test]
 fn culling_back_faces_keeps_the_interreflection() {
-    let mut rng = Rng::new(7);
-    let blocks = rng.below(6) + 5;
-    let boxes = town(&mut rng, blocks);
-    let sky = random_sky(&mut rng);
-    let build = |culling: bool| {
-        let mut b = common::lit(sky.clone());
-        b.ground_reflectance(0.2);
-        let m = b.material(Material::opaque("block", 0.6));
-        for &(lo, hi) in &boxes {
-            common::cuboid(&mut b, lo, hi, m);
-        }
-        let mut settings = Settings::default();
-        settings.bands.back_face_culling = culling;
-        b.settings(settings);
-        b.build().unwrap()
-    };
-    let (on, off) = (build(true), build(false));
+    let (mut rng, boxes, sky) = small_town(7);
+    let (on, off) = (
+        scene(&boxes, sky.clone(), true, true),
+        scene(&boxes, sky.clone(), false, true),
+    );
     let eh = sky.horizontal_illuminance_lux();
     for (p, n) in points(&mut rng, &boxes) {
         let (a, b) = (on.illuminance(p, n), off.illuminance(p, n));
