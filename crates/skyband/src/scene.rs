@@ -117,6 +117,7 @@ impl SceneBuilder {
         let shells = closed::shells(&mesh.triangles, &opaque);
         let back_faces = BackFaces::new(&mesh.triangles, &shells);
         Ok(Scene {
+            opaque,
             shells,
             back_faces,
             ground_reflectance: self.ground_reflectance,
@@ -194,6 +195,8 @@ pub struct Scene {
     /// Per triangle, which of its edges are free
     /// ([`crate::geometry::edges::free_edge_masks`]).
     free_edges: Vec<u8>,
+    /// Per triangle, whether its material is opaque.
+    opaque: Vec<bool>,
     /// Per triangle, its closed opaque shell, if any
     /// ([`crate::geometry::closed::shells`]).
     shells: Vec<Option<Shell>>,
@@ -227,6 +230,10 @@ impl Scene {
     }
     pub fn bvh(&self) -> &Bvh {
         &self.bvh
+    }
+    /// Per triangle, whether its material is opaque (not glass).
+    pub fn opaque(&self) -> &[bool] {
+        &self.opaque
     }
     /// Per triangle, the closed opaque shell it belongs to, if any.
     pub fn shells(&self) -> &[Option<Shell>] {

@@ -63,7 +63,6 @@ use rayon::prelude::*;
 use crate::bands::{
     BandSettings, PieceLuminance, SkyView, SunEdge, SurfaceLuminance, SurfaceSample, GROUND_SAMPLE,
 };
-use crate::geometry::MaterialKind;
 use crate::{Daylight, Evaluator, Scene};
 use adjacency::LeafNeighbours;
 pub use ground::{GroundField, GroundModel};
@@ -315,11 +314,7 @@ impl Radiosity {
         ground: GroundModel,
     ) -> Radiosity {
         let tris = scene.triangles();
-        let materials = scene.materials();
-        let opaque: Vec<bool> = tris
-            .iter()
-            .map(|t| matches!(materials[t.material as usize].kind, MaterialKind::Opaque))
-            .collect();
+        let opaque = scene.opaque();
         let shells = scene.shells();
         let inside: Vec<Option<bool>> = if closed_shells_dark {
             shells
@@ -337,7 +332,7 @@ impl Radiosity {
             max_cells: MAX_DIVISIONS,
         };
         let solids = buried::Solids::new(scene, shells);
-        let mut elements = Elements::new(tris, &opaque, &inside, &sizing, Some(&solids));
+        let mut elements = Elements::new(tris, opaque, &inside, &sizing, Some(&solids));
         buried::unbury_constants(&mut elements, &solids);
         Self::refine(scene, &mut elements);
         elements.finish();
